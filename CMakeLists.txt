@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(airpilot VERSION 0.1.0 LANGUAGES CXX)
+project(airpilot VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -31,13 +31,21 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(spdlog REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(PNG REQUIRED)
 
 # Every library folder globs its own sources so that adding a file needs no CMake edit.
 function(airpilot_library name dir)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cc)
-  add_library(${name} STATIC ${srcs})
-  target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${name} PUBLIC ${ARGN})
+  if(srcs)
+    add_library(${name} STATIC ${srcs})
+    target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(${name} PUBLIC ${ARGN})
+  else()  # headers only
+    add_library(${name} INTERFACE)
+    target_include_directories(${name} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(${name} INTERFACE ${ARGN})
+  endif()
 endfunction()
 
 # The dependency rule: control laws know Eigen only; envs add MuJoCo; experiments add files/CLI.
@@ -51,9 +59,16 @@ airpilot_library(airpilot_agents agents/baselines airpilot_common Eigen3::Eigen)
 airpilot_library(airpilot_nn agents/nn airpilot_common Eigen3::Eigen)
 airpilot_library(airpilot_ppo agents/ppo airpilot_nn)
 airpilot_library(airpilot_pendulum envs/pendulum airpilot_common Eigen3::Eigen)
+# The 3D A* planner: Eigen only, the scene handed over as plain shapes.
+airpilot_library(airpilot_planning agents/planning airpilot_common Eigen3::Eigen)
+# Offscreen rendering: OSMesa by default (link -lOSMesa, not -lGL: MuJoCo 2.2 then finds
+# OSMesa's GL functions itself); EGL is opened at run time with dlopen where a GPU exists.
+airpilot_library(airpilot_render envs/render airpilot_envs OSMesa PNG::PNG ${CMAKE_DL_LIBS})
 airpilot_library(airpilot_config experiments/config airpilot_envs tomlplusplus::tomlplusplus fmt::fmt)
+airpilot_library(airpilot_hdf5 experiments/hdf5 HDF5::HDF5)
 airpilot_library(airpilot_experiments experiments airpilot_config airpilot_agents airpilot_ppo
-                 airpilot_pendulum CLI11::CLI11 fmt::fmt spdlog::spdlog)
+                 airpilot_pendulum airpilot_planning airpilot_render airpilot_hdf5
+                 CLI11::CLI11 fmt::fmt spdlog::spdlog)
 
 add_executable(airpilot experiments/main/airpilot_main.cc)
 target_link_libraries(airpilot PRIVATE airpilot_experiments)
@@ -68,6 +83,9 @@ if(AIRPILOT_BUILD_TESTS)
   # One test binary per source folder; tests/<folder>/*_test.cc mirror <folder>/.
   function(airpilot_tests name dir)
     file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/${dir}/*_test.cc)
+    if(NOT srcs)
+      return()
+    endif()
     add_executable(${name} ${srcs} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_main.cc)
     target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest)
@@ -91,6 +109,9 @@ if(AIRPILOT_BUILD_TESTS)
   airpilot_tests(ppo_test agents/ppo airpilot_ppo airpilot_pendulum
                  -Wl,--whole-archive airpilot_allocation_counter -Wl,--no-whole-archive)
   airpilot_tests(pendulum_test envs/pendulum airpilot_pendulum)
+  airpilot_tests(planning_test agents/planning airpilot_planning)
+  airpilot_tests(render_test envs/render airpilot_render)
+  airpilot_tests(hdf5_test experiments/hdf5 airpilot_hdf5)
 endif()
 
 if(AIRPILOT_BUILD_BENCHMARKS)
@@ -99,4 +120,12 @@ if(AIRPILOT_BUILD_BENCHMARKS)
   target_link_libraries(control_bench PRIVATE airpilot_control benchmark::benchmark_main)
   add_executable(ppo_bench bench/ppo_bench.cc)
   target_link_libraries(ppo_bench PRIVATE airpilot_ppo airpilot_pendulum benchmark::benchmark_main)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/planning_bench.cc)
+    add_executable(planning_bench bench/planning_bench.cc)
+    target_link_libraries(planning_bench PRIVATE airpilot_planning benchmark::benchmark_main)
+  endif()
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/render_bench.cc)
+    add_executable(render_bench bench/render_bench.cc)
+    target_link_libraries(render_bench PRIVATE airpilot_render)
+  endif()
 endif()

@@ -1,0 +1,21 @@
+#include "envs/trajectory.h"
+
+#include "envs/clover_env.h"
+
+namespace airpilot {
+
+TrajectorySample SampleOf(const CloverEnv& env) {
+  TrajectorySample s;
+  s.time_s = env.time();
+  s.position = env.position();
+  s.velocity = env.velocity();
+  s.attitude = env.attitude();
+  s.target = env.target();
+  const PidGains& g = env.state().gains;
+  s.gains = {g.kp, g.ki, g.kd};
+  s.motors = env.cascade_outputs().motors;
+  s.wind = env.state().wind_velocity;
+  return s;
+}
+
+}  // namespace airpilot
