@@ -70,6 +70,15 @@ airpilot_library(airpilot_experiments experiments airpilot_config airpilot_agent
                  airpilot_pendulum airpilot_planning airpilot_render airpilot_hdf5
                  CLI11::CLI11 fmt::fmt spdlog::spdlog)
 
+# The commit the binary is built from, stored in every results file.
+add_custom_target(airpilot_git_commit
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
+          -DOUT=${CMAKE_BINARY_DIR}/generated/airpilot_git_commit.h -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/git_commit.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/airpilot_git_commit.h)
+add_dependencies(airpilot_experiments airpilot_git_commit)
+target_include_directories(airpilot_experiments PRIVATE ${CMAKE_BINARY_DIR}/generated)
+target_compile_definitions(airpilot_experiments PRIVATE AIRPILOT_VERSION="${PROJECT_VERSION}")
+
 add_executable(airpilot experiments/main/airpilot_main.cc)
 target_link_libraries(airpilot PRIVATE airpilot_experiments)
 

@@ -79,6 +79,9 @@ std::vector<config::Section> RunSections(RunConfig& c) {
   sections.push_back(MakeSection("ppo", c.ppo, [&c] { return c.ppo.Validate(c.num_envs()); }));
   sections.push_back(MakeSection("train", c.train, [&c] { return c.train.Validate(); }));
   sections.push_back(MakeSection("pendulum", c.pendulum, [&c] { return c.pendulum.Validate(); }));
+  sections.push_back(MakeSection("run", c.run, [&c] { return c.run.Validate(); }));
+  sections.push_back(
+      MakeSection("evaluation", c.evaluation, [&c] { return c.evaluation.Validate(); }));
   return sections;
 }
 

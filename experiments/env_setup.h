@@ -11,6 +11,7 @@
 #include "agents/ppo/ppo_params.h"
 #include "envs/pendulum/pendulum_env.h"
 #include "experiments/baseline_params.h"
+#include "experiments/run_params.h"
 #include "experiments/train_params.h"
 #include "experiments/config/section.h"
 
@@ -30,6 +31,8 @@ struct RunConfig {
   agents::PpoParams ppo;
   TrainParams train;
   pendulum::PendulumParams pendulum;
+  RunParams run;
+  EvaluationParams evaluation;
 
   int num_envs() const { return train.env == "pendulum" ? pendulum.num_envs : env.vec_env.num_envs; }
 };

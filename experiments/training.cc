@@ -136,6 +136,7 @@ TrainResult RunTraining(const RunConfig& config, const std::string& config_toml,
     }
     if (ckpt_every > 0 && now / ckpt_every != last / ckpt_every) save(checkpoint);
     last = now;
+    if (options.on_update) options.on_update(stats);
     return true;
   });
   save(checkpoint);
@@ -143,6 +144,7 @@ TrainResult RunTraining(const RunConfig& config, const std::string& config_toml,
   result.final_evaluation = EvaluatePolicy(trainer, config, model).summary;
   result.timesteps = trainer->timesteps();
   result.final_checkpoint = final_path;
+  result.policy = trainer;
   result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }

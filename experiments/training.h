@@ -4,6 +4,7 @@
 // uninterrupted run of the same seed ends.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -17,6 +18,7 @@ namespace airpilot {
 struct TrainOptions {
   std::string out_dir = "out";
   bool resume = false;
+  std::function<void(const agents::PpoStats&)> on_update;  // progress, after every update
 };
 
 struct TrainResult {
@@ -25,6 +27,7 @@ struct TrainResult {
   EvaluationSummary final_evaluation;  // clover: the metrics; pendulum: mean_return only
   TrainingCurves curves;
   std::string final_checkpoint;
+  std::shared_ptr<agents::PpoTrainer> policy;  // the trained policy
 };
 
 // config_toml must be the resolved config of `config` (it is stored in every checkpoint, and a

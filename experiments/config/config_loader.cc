@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -43,6 +44,7 @@ std::string Suggest(const std::string& name, const std::vector<std::string>& val
 // A file issue keeps its position so that issues can be reported in file order: toml++ tables
 // iterate in key order, not in the order the user wrote them.
 struct FileIssue {
+  int file = 0;  // files in the order they were loaded (bases first)
   toml::source_position at;
   ConfigIssue issue;
 };
@@ -67,18 +69,28 @@ class Loader {
     }
   }
 
-  void LoadText(std::string_view text) {
+  // Loads one file or text; a top-level `base = "other.toml"` (relative to the file naming it)
+  // is loaded first, so a file is its base plus overrides; tables in skip_tables are left to
+  // their own readers (the sweep's [sweep], say).
+  void LoadText(std::string_view text, const std::string& source_name,
+                const std::set<std::string>& skip_tables) {
     toml::table root;
     try {
-      root = toml::parse(text, source_name_);
+      root = toml::parse(text, source_name);
     } catch (const toml::parse_error& e) {
-      throw ConfigError(Where(e.source().begin), std::string(e.description()));
+      throw ConfigError(Where(e.source()), std::string(e.description()));
     }
-    LoadTable(root, "");
+    if (const toml::node* base = root.get("base")) LoadBase(*base, source_name, skip_tables);
+    LoadTable(root, "", skip_tables);
+    ++file_sequence_;
+  }
+
+  void SortFileIssues() {
     std::stable_sort(file_issues_.begin(), file_issues_.end(), [](const auto& a, const auto& b) {
-      return std::tie(a.at.line, a.at.column) < std::tie(b.at.line, b.at.column);
+      return std::tie(a.file, a.at.line, a.at.column) < std::tie(b.file, b.at.line, b.at.column);
     });
     for (FileIssue& f : file_issues_) issues_.push_back(std::move(f.issue));
+    file_issues_.clear();
   }
 
   void ApplySet(const std::string& arg) {
@@ -139,12 +151,36 @@ class Loader {
   const std::vector<ConfigIssue>& issues() const { return issues_; }
 
  private:
-  std::string Where(const toml::source_position& at) const {
-    return fmt::format("{}:{}:{}", source_name_, at.line, at.column);
+  std::string Where(const toml::source_region& at) const {
+    const std::string& file = at.path ? *at.path : source_name_;
+    return fmt::format("{}:{}:{}", file, at.begin.line, at.begin.column);
   }
 
   void AddFileIssue(const toml::source_region& region, std::string message) {
-    file_issues_.push_back({region.begin, {Where(region.begin), std::move(message)}});
+    file_issues_.push_back({file_sequence_, region.begin, {Where(region), std::move(message)}});
+  }
+
+  void LoadBase(const toml::node& node, const std::string& source_name,
+                const std::set<std::string>& skip_tables) {
+    const std::optional<std::string> name = node.value<std::string>();
+    if (!name) throw ConfigError(Where(node.source()), "base must be a file name (a string)");
+    namespace fs = std::filesystem;
+    fs::path path(*name);
+    if (path.is_relative()) path = fs::path(source_name).parent_path() / path;
+    const std::string file = path.lexically_normal().string();
+    if (std::find(chain_.begin(), chain_.end(), file) != chain_.end() || chain_.size() > 16) {
+      throw ConfigError(Where(node.source()), "base '" + *name + "' makes a cycle of bases");
+    }
+    std::error_code ec;
+    if (!fs::is_regular_file(file, ec)) {
+      throw ConfigError(Where(node.source()), "base '" + *name + "': no such file (" + file + ")");
+    }
+    std::ifstream in(file, std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    chain_.push_back(file);
+    LoadText(text.str(), file, skip_tables);
+    chain_.pop_back();
   }
 
   Section* FindSection(const std::string& name) const {
@@ -180,25 +216,27 @@ class Loader {
     return children;
   }
 
-  void LoadTable(const toml::table& table, const std::string& path) {
+  void LoadTable(const toml::table& table, const std::string& path,
+                 const std::set<std::string>& skip_tables) {
     const Section* section = FindSection(path);
     const std::vector<std::string> child_tables = ChildTables(path);
     for (const auto& [toml_key, node] : table) {
       const std::string key(toml_key.str());
+      if (path.empty() && (key == "base" || skip_tables.count(key))) continue;
       const std::string full = path.empty() ? key : path + "." + key;
       if (section) {
         if (const Param* param = FindParam(*section, key)) {
           if (auto e = ReadParam(*param, node)) {
             AddFileIssue(e->region, full + e->key_suffix + ": " + e->message);
           } else {
-            origin_[full] = Where(toml_key.source().begin);
+            origin_[full] = Where(toml_key.source());
           }
           continue;
         }
       }
       if (std::find(child_tables.begin(), child_tables.end(), key) != child_tables.end()) {
         if (const toml::table* sub = node.as_table()) {
-          LoadTable(*sub, full);
+          LoadTable(*sub, full, skip_tables);
         } else {
           AddFileIssue(node.source(), fmt::format("'{}' must be a table [{}], got {}", full, full,
                                                   DescribeNode(node)));
@@ -244,21 +282,25 @@ class Loader {
   std::map<std::string, Section*> by_name_;
   std::map<std::string, std::string> origin_;  // "section.key" -> where it was last set
   std::vector<FileIssue> file_issues_;
+  int file_sequence_ = 0;
+  std::vector<std::string> chain_;  // the files being loaded, for cycles of bases
   std::vector<ConfigIssue> issues_;
 };
 
 }  // namespace
 
 void LoadConfigText(std::string_view toml_text, const std::string& source_name,
-                    const std::vector<std::string>& sets, std::vector<Section>& sections) {
+                    const std::vector<std::string>& sets, std::vector<Section>& sections,
+                    const std::set<std::string>& skip_tables) {
   Loader loader(sections, source_name);
   const ParamSnapshot before(sections);
   try {
-    loader.LoadText(toml_text);
+    loader.LoadText(toml_text, source_name, skip_tables);
   } catch (const ConfigError&) {
     before.Restore();
     throw;
   }
+  loader.SortFileIssues();
   for (const std::string& arg : sets) loader.ApplySet(arg);
   loader.Validate();
   if (!loader.issues().empty()) {
@@ -267,12 +309,7 @@ void LoadConfigText(std::string_view toml_text, const std::string& source_name,
   }
 }
 
-void LoadConfig(const std::string& path, const std::vector<std::string>& sets,
-                std::vector<Section>& sections) {
-  if (path.empty()) {
-    LoadConfigText("", "(defaults)", sets, sections);
-    return;
-  }
+std::string ReadConfigFile(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) {
     throw ConfigError(path, "cannot read config file: no such file");
@@ -284,7 +321,16 @@ void LoadConfig(const std::string& path, const std::vector<std::string>& sets,
   std::ostringstream text;
   text << in.rdbuf();
   if (!in) throw ConfigError(path, "cannot read config file");
-  LoadConfigText(text.str(), path, sets, sections);
+  return text.str();
+}
+
+void LoadConfig(const std::string& path, const std::vector<std::string>& sets,
+                std::vector<Section>& sections, const std::set<std::string>& skip_tables) {
+  if (path.empty()) {
+    LoadConfigText("", "(defaults)", sets, sections, skip_tables);
+    return;
+  }
+  LoadConfigText(ReadConfigFile(path), path, sets, sections, skip_tables);
 }
 
 }  // namespace airpilot::config

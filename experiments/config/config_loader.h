@@ -3,6 +3,7 @@
 // thrown together as one ConfigError.
 #pragma once
 
+#include <set>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -15,11 +16,18 @@ namespace airpilot::config {
 // Reads the TOML file at path (an empty path means defaults only), then applies sets in order.
 // On ConfigError every field is restored to the value it had before the call. Throws
 // std::invalid_argument for programming errors (two sections or keys with the same name).
+// A file may start from another: a top-level `base = "other.toml"` (relative to the file) is
+// loaded first, then the file's own values override it; bases may have bases. Top-level tables
+// named in skip_tables are ignored here (they belong to another reader, e.g. [sweep]).
 void LoadConfig(const std::string& path, const std::vector<std::string>& sets,
-                std::vector<Section>& sections);
+                std::vector<Section>& sections, const std::set<std::string>& skip_tables = {});
 
 // As LoadConfig, from TOML text; source_name stands for the file in messages ("x.toml:3:1").
 void LoadConfigText(std::string_view toml_text, const std::string& source_name,
-                    const std::vector<std::string>& sets, std::vector<Section>& sections);
+                    const std::vector<std::string>& sets, std::vector<Section>& sections,
+                    const std::set<std::string>& skip_tables = {});
+
+// The text of a config file; ConfigError naming the path if it cannot be read.
+std::string ReadConfigFile(const std::string& path);
 
 }  // namespace airpilot::config

@@ -11,6 +11,10 @@ int main(int argc, char** argv) {
   airpilot::RegisterEvalCommand(app, &exit_code);
   airpilot::RegisterConfigCommand(app, &exit_code);
   airpilot::RegisterTrainCommand(app, &exit_code);
+  airpilot::RegisterRunCommand(app, &exit_code);
+  airpilot::RegisterSweepCommand(app, &exit_code);
+  airpilot::RegisterMergeCommand(app, &exit_code);
+  airpilot::RegisterReportCommand(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

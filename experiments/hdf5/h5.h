@@ -1,0 +1,127 @@
+// A thin RAII layer over the HDF5 C library: File -> Group -> attributes and n-d datasets of
+// doubles, integers and strings. Every id is closed by its owner; every failure is a
+// std::runtime_error naming the file and the object path. Datasets are chunked and compressed
+// (shuffle + deflate) with an unlimited first axis, so that empty and growing data both work.
+#pragma once
+
+#include <hdf5.h>
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace airpilot::h5 {
+
+// Owns one HDF5 id and releases it with the matching close call.
+class Handle {
+ public:
+  Handle() = default;
+  explicit Handle(hid_t id) : id_(id) {}
+  ~Handle() { Reset(); }
+  Handle(Handle&& other) noexcept : id_(std::exchange(other.id_, H5I_INVALID_HID)) {}
+  Handle& operator=(Handle&& other) noexcept {
+    if (this != &other) {
+      Reset();
+      id_ = std::exchange(other.id_, H5I_INVALID_HID);
+    }
+    return *this;
+  }
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+
+  hid_t get() const { return id_; }
+  bool valid() const { return id_ >= 0; }
+  void Reset();
+  hid_t Release() { return std::exchange(id_, H5I_INVALID_HID); }  // without closing
+
+ private:
+  hid_t id_ = H5I_INVALID_HID;
+};
+
+// A dataset read back: its shape and its values in row-major order.
+template <class T>
+struct Array {
+  std::vector<hsize_t> shape;
+  std::vector<T> values;
+};
+
+class Group {
+ public:
+  Group(Handle id, std::string file, std::string path)
+      : id_(std::move(id)), file_(std::move(file)), path_(std::move(path)) {}
+
+  const std::string& path() const { return path_; }
+  const std::string& file() const { return file_; }
+  hid_t id() const { return id_.get(); }
+
+  bool Has(const std::string& name) const;  // a direct child link
+  std::vector<std::string> Children() const;  // names of direct children, sorted
+  bool IsGroup(const std::string& name) const;
+  Group CreateGroup(const std::string& name);
+  Group OpenGroup(const std::string& name) const;
+  void Remove(const std::string& name);
+
+  // Attributes on this group (replaced if present).
+  void SetAttribute(const std::string& name, const std::string& value);
+  void SetAttribute(const std::string& name, const char* value) { SetAttribute(name, std::string(value)); }
+  void SetAttribute(const std::string& name, double value);
+  void SetAttribute(const std::string& name, int64_t value);
+  void SetAttribute(const std::string& name, int value) { SetAttribute(name, int64_t{value}); }
+  bool HasAttribute(const std::string& name) const;
+  std::vector<std::string> AttributeNames() const;  // sorted
+  std::string StringAttribute(const std::string& name) const;
+  double DoubleAttribute(const std::string& name) const;
+  int64_t IntAttribute(const std::string& name) const;
+
+  // Datasets: shape's product must equal values.size(); `units` and `doc` (if not empty) become
+  // attributes of the same names.
+  void WriteDoubles(const std::string& name, const std::vector<double>& values,
+                    const std::vector<hsize_t>& shape, const std::string& units = "",
+                    const std::string& doc = "");
+  void WriteInts(const std::string& name, const std::vector<int64_t>& values,
+                 const std::vector<hsize_t>& shape, const std::string& units = "",
+                 const std::string& doc = "");
+  void WriteString(const std::string& name, const std::string& text, const std::string& doc = "");
+  Array<double> ReadDoubles(const std::string& name) const;
+  Array<int64_t> ReadInts(const std::string& name) const;
+  std::string ReadString(const std::string& name) const;
+  // An attribute of a child dataset (its "units", say); empty if absent.
+  std::string DatasetStringAttribute(const std::string& dataset, const std::string& name) const;
+  void SetDatasetAttribute(const std::string& dataset, const std::string& name,
+                           const std::string& value);
+
+  // Copies the child `name` of `source` (a whole subtree) under this group as `as`.
+  void CopyFrom(const Group& source, const std::string& name, const std::string& as);
+
+ private:
+  std::string Where(const std::string& name) const;
+  Handle OpenDataset(const std::string& name) const;
+  Handle id_;
+  std::string file_;
+  std::string path_;
+};
+
+class File {
+ public:
+  // Creates (truncating) or opens a file; opening for reading fails on a file that is not a
+  // complete HDF5 file (e.g. one cut short by a kill).
+  static File Create(const std::string& path);
+  static File OpenReadOnly(const std::string& path);
+  static File OpenReadWrite(const std::string& path);
+
+  Group root() const;
+  const std::string& path() const { return path_; }
+  void Flush();
+  void Close();  // closes now and reports errors (the destructor closes silently)
+
+ private:
+  File(Handle id, std::string path) : id_(std::move(id)), path_(std::move(path)) {}
+  Handle id_;
+  std::string path_;
+};
+
+// Whether path is an HDF5 file that opens cleanly.
+bool IsReadableHdf5(const std::string& path);
+
+}  // namespace airpilot::h5

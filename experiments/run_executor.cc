@@ -1,0 +1,75 @@
+#include "experiments/run_executor.h"
+
+#include <chrono>
+#include <filesystem>
+
+#include "experiments/baselines.h"
+#include "experiments/policy_baselines.h"
+#include "experiments/sweep.h"
+#include "experiments/training.h"
+
+namespace airpilot {
+
+bool ControllerTrains(const std::string& controller) {
+  return controller == "airpilot" || controller == "steady-state" || controller == "pure-drl";
+}
+
+RunRecord ExecuteRun(const std::string& config_toml, const std::string& source,
+                     const RunOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  RunConfig config = LoadResolvedRunConfig(config_toml, source);
+  if (options.threads > 0) config.env.vec_env.threads = options.threads;
+  const auto progress = [&](const char* phase, int64_t done, int64_t total) {
+    if (options.on_progress) options.on_progress({phase, done, total});
+  };
+
+  RunRecord record;
+  record.id = StableId(config_toml);
+  record.status = "complete";
+  record.controller = config.run.controller;
+  record.seed = config.run.seed;
+  record.config_toml = config_toml;
+
+  std::shared_ptr<const CloverModel> model = LoadModel(config.env);
+  ControllerFactory factory;
+  if (ControllerTrains(config.run.controller)) {
+    TrainOptions train;
+    train.out_dir = options.work_dir;
+    train.resume = std::filesystem::exists(std::filesystem::path(options.work_dir) / "checkpoint.ckpt");
+    train.on_update = [&](const agents::PpoStats& s) {
+      progress("train", s.timesteps, config.train.timesteps);
+    };
+    progress("train", 0, config.train.timesteps);
+    TrainResult trained = RunTraining(config, config_toml, train);
+    record.training = std::move(trained.curves);
+    factory = MakePolicyBaseline(config.run.controller, trained.policy, config, model);
+  } else {
+    if (config.run.controller == "tuned-pid") progress("tune", 0, 1);
+    factory = MakeBaseline(config.run.controller, model, config.env, config.baselines);
+  }
+
+  const EvaluationParams& e = config.evaluation;
+  std::optional<Eigen::Vector3d> target;
+  if (e.targets == "fixed") target = Eigen::Vector3d(e.target[0], e.target[1], e.target[2]);
+  const int stored = std::min(e.trajectories, e.episodes);
+  record.trajectories.resize(stored);
+  for (int k = 0; k < stored; ++k) {
+    record.trajectories[k].controller = config.run.controller;
+    record.trajectory_legs.push_back(k);
+  }
+  int last_episode = -1;
+  record.evaluation = Evaluate(
+      model, config.env, factory, e.episodes, static_cast<uint64_t>(e.seed) + config.run.seed, target,
+      [&](int k, const CloverEnv& env) {
+        if (k != last_episode) {
+          progress("evaluate", k, e.episodes);
+          last_episode = k;
+        }
+        if (k < stored) record.trajectories[k].samples.push_back(SampleOf(env));
+      });
+  progress("evaluate", e.episodes, e.episodes);
+  record.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return record;
+}
+
+}  // namespace airpilot
