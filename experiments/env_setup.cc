@@ -7,11 +7,6 @@
 namespace airpilot {
 namespace {
 
-// The rate checks need the physics rate, which lives in the model file the config names.
-double PhysicsRateOf(const EnvConfig& config) {
-  const CloverModel model(ResolveModelPath(config.model.path));
-  return model.physics_rate_hz();
-}
 
 template <class Params>
 config::Section MakeSection(const std::string& name, Params& params,
@@ -31,9 +26,21 @@ std::string ResolveModelPath(const std::string& path) {
   return (std::filesystem::path(AIRPILOT_SOURCE_DIR) / p).string();
 }
 
-std::vector<config::Section> EnvSections(EnvConfig& c) {
+double PhysicsRateCache::RateOf(const std::string& path) {
+  const auto it = rates_.find(path);
+  if (it != rates_.end()) return it->second;
+  const CloverModel model(path);
+  return rates_[path] = model.physics_rate_hz();
+}
+
+std::vector<config::Section> EnvSections(EnvConfig& c, std::shared_ptr<PhysicsRateCache> cache) {
+  if (!cache) cache = std::make_shared<PhysicsRateCache>();
+  // The rate checks need the physics rate, which lives in the model file the config names.
+  auto PhysicsRateOf = [cache](const EnvConfig& config) {
+    return cache->RateOf(ResolveModelPath(config.model.path));
+  };
   std::vector<config::Section> sections;
-  sections.push_back(MakeSection("model", c.model, [&c]() -> std::vector<ParamError> {
+  sections.push_back(MakeSection("model", c.model, [&c, PhysicsRateOf]() -> std::vector<ParamError> {
     try {
       PhysicsRateOf(c);
     } catch (const ModelError& e) {
@@ -42,8 +49,8 @@ std::vector<config::Section> EnvSections(EnvConfig& c) {
     return c.model.Validate();
   }));
   // A model that fails to load is reported once, under model.path; rate checks then wait.
-  auto rate_checked = [&c](auto own, auto with_rate) {
-    return [&c, own, with_rate]() {
+  auto rate_checked = [&c, PhysicsRateOf](auto own, auto with_rate) {
+    return [&c, own, with_rate, PhysicsRateOf]() {
       std::vector<ParamError> errors = own();
       if (!errors.empty()) return errors;
       double rate;
@@ -72,8 +79,8 @@ std::vector<config::Section> EnvSections(EnvConfig& c) {
   return sections;
 }
 
-std::vector<config::Section> RunSections(RunConfig& c) {
-  std::vector<config::Section> sections = EnvSections(c.env);
+std::vector<config::Section> RunSections(RunConfig& c, std::shared_ptr<PhysicsRateCache> cache) {
+  std::vector<config::Section> sections = EnvSections(c.env, std::move(cache));
   sections.push_back(
       MakeSection("baselines", c.baselines, [&c] { return c.baselines.Validate(); }));
   sections.push_back(MakeSection("ppo", c.ppo, [&c] { return c.ppo.Validate(c.num_envs()); }));

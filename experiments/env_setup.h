@@ -2,6 +2,7 @@
 // -> the loaded CloverModel it names. The one path every command takes to an environment.
 #pragma once
 
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -17,9 +18,21 @@
 
 namespace airpilot {
 
+// The physics rate of each model file validated so far: rate checks need it, and loading a model
+// (textures included) costs tens of milliseconds, so a sweep of many runs shares one cache.
+class PhysicsRateCache {
+ public:
+  double RateOf(const std::string& resolved_path);  // throws ModelError
+
+ private:
+  std::map<std::string, double> rates_;
+};
+
 // Sections of the schema bound to the fields of `config`; `config` must outlive them. Rate checks
-// that need the model load the model named by model.path while validating.
-std::vector<config::Section> EnvSections(EnvConfig& config);
+// that need the model load the model named by model.path while validating (once per path and
+// cache; a fresh cache when none is given).
+std::vector<config::Section> EnvSections(EnvConfig& config,
+                                         std::shared_ptr<PhysicsRateCache> cache = nullptr);
 
 // Relative model paths are resolved against the project root (the source tree).
 std::string ResolveModelPath(const std::string& path);
@@ -36,7 +49,8 @@ struct RunConfig {
 
   int num_envs() const { return train.env == "pendulum" ? pendulum.num_envs : env.vec_env.num_envs; }
 };
-std::vector<config::Section> RunSections(RunConfig& config);
+std::vector<config::Section> RunSections(RunConfig& config,
+                                         std::shared_ptr<PhysicsRateCache> cache = nullptr);
 
 // Throws config::ConfigError (bad input, names file:line or --set) or ModelError.
 EnvConfig LoadEnvConfig(const std::string& config_path, const std::vector<std::string>& sets);

@@ -2,8 +2,10 @@
 // train if needed, evaluate, store -> a results file holding that run. A sweep's children are
 // this command; with --progress it prints "progress PHASE DONE TOTAL" lines on stdout.
 #include <fmt/format.h>
+#include <sys/prctl.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 
@@ -26,6 +28,12 @@ struct RunCommandOptions {
 };
 
 int RunOne(const RunCommandOptions& o) {
+  if (o.progress) {
+    // A sweep's child: die with the sweep, so that a killed sweep leaves no run behind that
+    // could race a resumed one for the same output.
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (getppid() == 1) return kExitFailure;
+  }
   RunConfig config;
   std::vector<config::Section> sections = RunSections(config);
   config::LoadConfig(o.file, o.common.sets, sections, {"sweep"});

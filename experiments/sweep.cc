@@ -219,8 +219,9 @@ SweepPlan PlanSweep(const std::string& path, const std::vector<std::string>& set
   ReadSweepTables(chain, plan);
 
   // The base config alone: the stored sweep config starts from it.
+  auto rates = std::make_shared<PhysicsRateCache>();  // one model load for all runs
   RunConfig base;
-  std::vector<config::Section> base_sections = RunSections(base);
+  std::vector<config::Section> base_sections = RunSections(base, rates);
   config::LoadConfig(path, sets, base_sections, {"sweep"});
   if (plan.seeds.empty()) plan.seeds = {base.run.seed};
   plan.config_toml = config::ToToml(base_sections) + SweepTable(plan);
@@ -244,7 +245,7 @@ SweepPlan PlanSweep(const std::string& path, const std::vector<std::string>& set
       run_sets.push_back(fmt::format("run.seed={}", seed));
       if (plan.seeds.size() > 1) run.axes["run.seed"] = std::to_string(seed);
       RunConfig config;
-      std::vector<config::Section> sections = RunSections(config);
+      std::vector<config::Section> sections = RunSections(config, rates);
       try {
         config::LoadConfig(path, run_sets, sections, {"sweep"});
       } catch (const ConfigError& e) {

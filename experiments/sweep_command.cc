@@ -32,6 +32,7 @@ struct SweepCommandOptions {
   SlurmSettings slurm_flags;
   bool list = false;
   std::string log_level = "info";
+  double commit_interval_s = 2.0;
 };
 
 std::string ShellQuote(const std::string& s) {
@@ -130,6 +131,7 @@ int RunSweepCommand(const SweepCommandOptions& o, const CLI::App& cmd) {
   options.resume = o.resume;
   if (!o.shard.empty()) options.shard = ParseShard(o.shard);
   options.log_level = o.log_level;
+  options.commit_interval_s = o.commit_interval_s;
   // The output check comes first, so that a refused sweep leaves no log file behind either.
   if (!o.resume && (fs::exists(o.out) || fs::exists(PartsFolder(o.out)))) {
     throw std::invalid_argument(o.out + " exists (or its .parts folder): pass --resume to continue "
@@ -178,6 +180,10 @@ void RegisterSweepCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--max-parallel", options->slurm_flags.max_parallel,
                   "with --emit-slurm: array tasks running at once (0: no limit)")
       ->check(CLI::Range(0, 1000000));
+  cmd->add_option("--commit-interval", options->commit_interval_s,
+                  "seconds between rewrites of the results file with the runs finished since "
+                  "(also at most every 20 x the cost of a rewrite)")
+      ->check(CLI::Range(0.0, 86400.0));
   cmd->add_flag("--list", options->list, "print the expanded runs and their ids, run nothing");
   cmd->add_option("--log-level", options->log_level, "trace, debug, info, warn, error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));

@@ -361,9 +361,9 @@ SweepOutcome RunSweep(const SweepPlan& plan, const SweepOptions& o, SweepProgres
       finish_child(it->second, status);
       running.erase(it);
     }
-    // Replacing the file costs a copy of it: commit at most every 20 x that cost (>= 2 s).
+    // Replacing the file costs a copy of it: commit at most every 20 x that cost.
     const double since = std::chrono::duration<double>(std::chrono::steady_clock::now() - last_commit).count();
-    if (since >= std::max(2.0, 20 * commit_cost_s)) commit();
+    if (since >= std::max(o.commit_interval_s, 20 * commit_cost_s)) commit();
     progress.Draw();
   }
   commit();

@@ -25,6 +25,9 @@ struct SweepOptions {
   std::optional<std::pair<int, int>> shard;  // (i, N): runs with index % N == i
   std::string airpilot_binary;              // the child command; empty = this executable
   std::string log_level = "info";           // passed to the children
+  // The results file is rewritten (a copy of it plus the new runs) at most this often, and at
+  // most every 20 x the cost of one rewrite, so that rewriting stays a small share of the time.
+  double commit_interval_s = 2.0;
 };
 
 struct SweepOutcome {

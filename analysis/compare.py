@@ -1,0 +1,67 @@
+#!/usr/bin/env python3
+"""Compares two airpilot results files group by group, dataset by dataset, attribute by attribute.
+
+    python3 analysis/compare.py a.h5 b.h5 [--ignore wall_s ...]
+
+Exit 0 if they hold the same data, 1 (listing the differences) if not. Attributes named by
+--ignore (default: wall_s, the only field that differs between identical runs) are skipped.
+"""
+import argparse
+import sys
+
+import h5py
+import numpy as np
+
+
+def same_value(a, b):
+    a, b = np.asarray(a), np.asarray(b)
+    if a.shape != b.shape or a.dtype.kind != b.dtype.kind:
+        return False
+    if a.dtype.kind in "fc":
+        return bool(np.array_equal(a, b, equal_nan=True))
+    return bool(np.array_equal(a, b))
+
+
+def compare(a, b, ignore, path="/", out=None):
+    out = [] if out is None else out
+    for name in sorted(set(a.attrs) | set(b.attrs)):
+        if name in ignore:
+            continue
+        if name not in a.attrs or name not in b.attrs:
+            out.append(f"{path}@{name}: only in {'the first' if name in a.attrs else 'the second'}")
+        elif not same_value(a.attrs[name], b.attrs[name]):
+            out.append(f"{path}@{name}: {a.attrs[name]!r} != {b.attrs[name]!r}")
+    if isinstance(a, h5py.Dataset) or isinstance(b, h5py.Dataset):
+        if not (isinstance(a, h5py.Dataset) and isinstance(b, h5py.Dataset)):
+            out.append(f"{path}: a dataset in one file only")
+        elif not same_value(a[()], b[()]):
+            out.append(f"{path}: values differ")
+        return out
+    for name in sorted(set(a) | set(b)):
+        child = f"{path.rstrip('/')}/{name}"
+        if name not in a or name not in b:
+            out.append(f"{child}: only in {'the first' if name in a else 'the second'}")
+            continue
+        compare(a[name], b[name], ignore, child, out)
+    return out
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("first")
+    p.add_argument("second")
+    p.add_argument("--ignore", nargs="*", default=["wall_s"], help="attribute names to skip")
+    args = p.parse_args(argv)
+    with h5py.File(args.first, "r") as a, h5py.File(args.second, "r") as b:
+        differences = compare(a, b, set(args.ignore))
+    for d in differences[:50]:
+        print(d)
+    if differences:
+        print(f"{len(differences)} difference(s)")
+        return 1
+    print("same data")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
