@@ -121,6 +121,18 @@ if(AIRPILOT_BUILD_TESTS)
   airpilot_tests(planning_test agents/planning airpilot_planning)
   airpilot_tests(render_test envs/render airpilot_render)
   airpilot_tests(hdf5_test experiments/hdf5 airpilot_hdf5)
+  # The Python side (Debian's python3, not a virtualenv's): the analysis scripts, the HDF5 schema
+  # from h5py and pandas, sweeps under kills, and the Slurm array (which starts a local Slurm and
+  # needs root). Once, in the plain build: they test the command, not the sanitizers.
+  if(NOT AIRPILOT_SANITIZE)
+    foreach(suite analysis experiments)
+      add_test(NAME pytest_${suite}
+               COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests/${suite}
+               WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+      set_tests_properties(pytest_${suite} PROPERTIES TIMEOUT 1200
+                           ENVIRONMENT "AIRPILOT_BIN=${CMAKE_BINARY_DIR}/bin/airpilot")
+    endforeach()
+  endif()
 endif()
 
 if(AIRPILOT_BUILD_BENCHMARKS)

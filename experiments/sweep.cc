@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <set>
 #include <sstream>
@@ -18,10 +19,11 @@ namespace fs = std::filesystem;
 using config::ConfigError;
 using config::ConfigIssue;
 
-std::string Where(const toml::node& node) {
-  const toml::source_region& s = node.source();
+std::string Where(const toml::source_region& s) {
   return fmt::format("{}:{}:{}", s.path ? *s.path : "?", s.begin.line, s.begin.column);
 }
+std::string Where(const toml::node& node) { return Where(node.source()); }
+std::string Where(const toml::key& key) { return Where(key.source()); }
 
 // TOML text of a value, as --set takes it (strings bare).
 std::string ValueText(const toml::node& node) {
@@ -54,8 +56,11 @@ std::vector<std::pair<std::string, toml::table>> BaseChain(const std::string& pa
   return chain;
 }
 
+// toml++ iterates keys sorted; axes keep the order they are written in (line, column).
+using AxisOrder = std::vector<std::pair<std::pair<uint32_t, uint32_t>, std::string>>;
+
 void CollectAxes(const toml::table& table, const std::string& prefix,
-                 std::map<std::string, SweepAxis>& axes, std::vector<std::string>& order) {
+                 std::map<std::string, SweepAxis>& axes, AxisOrder& order) {
   for (const auto& [k, node] : table) {
     const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
     if (const toml::table* sub = node.as_table()) {
@@ -72,7 +77,7 @@ void CollectAxes(const toml::table& table, const std::string& prefix,
       axis.values.push_back(ValueText(v));
       axis.where.push_back(Where(v));
     }
-    if (!axes.count(key)) order.push_back(key);
+    if (!axes.count(key)) order.push_back({{k.source().begin.line, k.source().begin.column}, key});
     axes[key] = std::move(axis);
   }
 }
@@ -118,15 +123,16 @@ void ReadSlurm(const toml::table& t, SlurmSettings& s) {
     else if (key == "account") text(s.account);
     else if (key == "cpus_per_task") number(s.cpus_per_task, 1, 4096);
     else if (key == "max_parallel") number(s.max_parallel, 0, 1000000);
-    else throw ConfigError(Where(*t.get(key)), "unknown key '" + key + "' in [sweep.slurm]; valid keys: 'partition', 'time', 'cpus_per_task', 'mem', 'account', 'max_parallel'");
+    else throw ConfigError(Where(k), "unknown key '" + key + "' in [sweep.slurm]; valid keys: 'partition', 'time', 'cpus_per_task', 'mem', 'account', 'max_parallel'");
   }
 }
 
 // The [sweep] tables of the chain, later files overriding earlier ones key by key.
 void ReadSweepTables(const std::vector<std::pair<std::string, toml::table>>& chain, SweepPlan& plan) {
   std::map<std::string, SweepAxis> axes;
-  std::vector<std::string> order;
+  std::vector<std::string> order;  // axes of the bases first, each file's in its own order
   for (const auto& [file, root] : chain) {
+    AxisOrder file_order;
     const toml::node* node = root.get("sweep");
     if (!node) continue;
     const toml::table* sweep = node->as_table();
@@ -140,15 +146,17 @@ void ReadSweepTables(const std::vector<std::pair<std::string, toml::table>>& cha
         plan.seeds = ReadSeeds(v);
       } else if (key == "axes") {
         if (!v.is_table()) throw ConfigError(Where(v), "sweep.axes must be a table [sweep.axes]");
-        CollectAxes(*v.as_table(), "", axes, order);
+        CollectAxes(*v.as_table(), "", axes, file_order);
       } else if (key == "slurm") {
         if (!v.is_table()) throw ConfigError(Where(v), "sweep.slurm must be a table [sweep.slurm]");
         ReadSlurm(*v.as_table(), plan.slurm);
       } else {
-        throw ConfigError(Where(*sweep->get(key)),
+        throw ConfigError(Where(k),
                           "unknown key '" + key + "' in [sweep]; valid keys: 'name', 'seeds', 'axes', 'slurm'");
       }
     }
+    std::sort(file_order.begin(), file_order.end());
+    for (auto& [at, key] : file_order) order.push_back(key);
   }
   for (const std::string& key : order) {
     if (key == "run.seed") {

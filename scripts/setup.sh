@@ -10,7 +10,8 @@ packages=(
   libeigen3-dev libosmesa6-dev libgl-dev libhdf5-dev
   libspdlog-dev libfmt-dev libtomlplusplus-dev libcli11-dev
   libgtest-dev libbenchmark-dev
-  ffmpeg python3 python3-h5py python3-numpy python3-matplotlib python3-pytest
+  ffmpeg python3 python3-h5py python3-numpy python3-matplotlib python3-pandas python3-pytest
+  slurmctld slurmd slurm-client munge
 )
 missing=()
 for p in "${packages[@]}"; do
