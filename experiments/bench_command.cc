@@ -8,14 +8,40 @@
 #include "experiments/cli_common.h"
 #include "experiments/env_setup.h"
 #include "experiments/json_writer.h"
+#include "experiments/sweep_bench.h"
 
 namespace airpilot {
 namespace {
 struct BenchCommandOptions {
   CommonOptions common;
   std::string model;
+  std::string sweep;
   BenchOptions bench;
 };
+
+int BenchSweepCommand(const BenchCommandOptions& o) {
+  const SweepBenchResult r = BenchSweep(o.sweep, o.common.sets, o.bench.repeats);
+  if (o.common.json) {
+    JsonWriter j;
+    j.BeginObject().Value("sweep", o.sweep).Value("runs", r.runs).Value("repeats", o.bench.repeats)
+        .Value("median_in_process_s", r.median_in_process_s).Value("median_sweep_s", r.median_sweep_s)
+        .Value("overhead", r.overhead).BeginArray("in_process_s");
+    for (double t : r.in_process_s) j.Value(nullptr, t);
+    j.EndArray().BeginArray("sweep_s");
+    for (double t : r.sweep_s) j.Value(nullptr, t);
+    j.EndArray().EndObject();
+    fmt::print("{}\n", j.str());
+    return kExitOk;
+  }
+  fmt::print("{} runs, {} alternating rounds\n", r.runs, o.bench.repeats);
+  for (size_t k = 0; k < r.sweep_s.size(); ++k) {
+    fmt::print("round {}: in process {:.2f} s, airpilot sweep --jobs 1 {:.2f} s\n", k,
+               r.in_process_s[k], r.sweep_s[k]);
+  }
+  fmt::print("median: in process {:.2f} s, sweep {:.2f} s, overhead {:+.1f} %\n", r.median_in_process_s,
+             r.median_sweep_s, 100 * r.overhead);
+  return kExitOk;
+}
 }  // namespace
 
 void RegisterBenchCommand(CLI::App& app, int* exit_code) {
@@ -32,8 +58,12 @@ void RegisterBenchCommand(CLI::App& app, int* exit_code) {
       ->check(CLI::Range(0.01, 3600.0));
   cmd->add_option("--repeats", options->bench.repeats, "alternating rounds (median reported)")
       ->check(CLI::Range(1, 100));
+  cmd->add_option("--sweep", options->sweep,
+                  "instead: time a sweep file's runs back to back in one process against "
+                  "`airpilot sweep FILE --jobs 1` (the sweep overhead)");
   cmd->callback([options, exit_code] {
     *exit_code = RunGuarded("bench", [&] {
+      if (!options->sweep.empty()) return BenchSweepCommand(*options);
       std::vector<std::string> sets = options->common.sets;
       if (!options->model.empty()) sets.push_back("model.path=\"" + options->model + "\"");
       const EnvConfig config = LoadEnvConfig(options->common.config, sets);

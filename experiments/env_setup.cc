@@ -26,18 +26,24 @@ std::string ResolveModelPath(const std::string& path) {
   return (std::filesystem::path(AIRPILOT_SOURCE_DIR) / p).string();
 }
 
-double PhysicsRateCache::RateOf(const std::string& path) {
-  const auto it = rates_.find(path);
-  if (it != rates_.end()) return it->second;
-  const CloverModel model(path);
-  return rates_[path] = model.physics_rate_hz();
+std::shared_ptr<const CloverModel> ModelCache::Get(const std::string& path) {
+  std::shared_ptr<const CloverModel>& model = models_[path];
+  if (!model) {
+    try {
+      model = std::make_shared<const CloverModel>(path);
+    } catch (...) {
+      models_.erase(path);
+      throw;
+    }
+  }
+  return model;
 }
 
-std::vector<config::Section> EnvSections(EnvConfig& c, std::shared_ptr<PhysicsRateCache> cache) {
-  if (!cache) cache = std::make_shared<PhysicsRateCache>();
+std::vector<config::Section> EnvSections(EnvConfig& c, std::shared_ptr<ModelCache> cache) {
+  if (!cache) cache = std::make_shared<ModelCache>();
   // The rate checks need the physics rate, which lives in the model file the config names.
   auto PhysicsRateOf = [cache](const EnvConfig& config) {
-    return cache->RateOf(ResolveModelPath(config.model.path));
+    return cache->Get(ResolveModelPath(config.model.path))->physics_rate_hz();
   };
   std::vector<config::Section> sections;
   sections.push_back(MakeSection("model", c.model, [&c, PhysicsRateOf]() -> std::vector<ParamError> {
@@ -79,7 +85,7 @@ std::vector<config::Section> EnvSections(EnvConfig& c, std::shared_ptr<PhysicsRa
   return sections;
 }
 
-std::vector<config::Section> RunSections(RunConfig& c, std::shared_ptr<PhysicsRateCache> cache) {
+std::vector<config::Section> RunSections(RunConfig& c, std::shared_ptr<ModelCache> cache) {
   std::vector<config::Section> sections = EnvSections(c.env, std::move(cache));
   sections.push_back(
       MakeSection("baselines", c.baselines, [&c] { return c.baselines.Validate(); }));
@@ -103,7 +109,9 @@ RunConfig LoadRunConfig(const std::string& config_path, const std::vector<std::s
   return config;
 }
 
-std::shared_ptr<const CloverModel> LoadModel(const EnvConfig& config) {
+std::shared_ptr<const CloverModel> LoadModel(const EnvConfig& config,
+                                             const std::shared_ptr<ModelCache>& cache) {
+  if (cache) return cache->Get(ResolveModelPath(config.model.path));
   return std::make_shared<const CloverModel>(ResolveModelPath(config.model.path));
 }
 

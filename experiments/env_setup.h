@@ -18,21 +18,22 @@
 
 namespace airpilot {
 
-// The physics rate of each model file validated so far: rate checks need it, and loading a model
-// (textures included) costs tens of milliseconds, so a sweep of many runs shares one cache.
-class PhysicsRateCache {
+// Each model file loaded so far, by resolved path: rate checks need the model's physics rate and
+// the run needs the model, and a load (textures included) costs tens of milliseconds, so one
+// validation, one run or a sweep's many plans share one load.
+class ModelCache {
  public:
-  double RateOf(const std::string& resolved_path);  // throws ModelError
+  std::shared_ptr<const CloverModel> Get(const std::string& resolved_path);  // throws ModelError
 
  private:
-  std::map<std::string, double> rates_;
+  std::map<std::string, std::shared_ptr<const CloverModel>> models_;
 };
 
 // Sections of the schema bound to the fields of `config`; `config` must outlive them. Rate checks
 // that need the model load the model named by model.path while validating (once per path and
 // cache; a fresh cache when none is given).
 std::vector<config::Section> EnvSections(EnvConfig& config,
-                                         std::shared_ptr<PhysicsRateCache> cache = nullptr);
+                                         std::shared_ptr<ModelCache> cache = nullptr);
 
 // Relative model paths are resolved against the project root (the source tree).
 std::string ResolveModelPath(const std::string& path);
@@ -50,11 +51,12 @@ struct RunConfig {
   int num_envs() const { return train.env == "pendulum" ? pendulum.num_envs : env.vec_env.num_envs; }
 };
 std::vector<config::Section> RunSections(RunConfig& config,
-                                         std::shared_ptr<PhysicsRateCache> cache = nullptr);
+                                         std::shared_ptr<ModelCache> cache = nullptr);
 
 // Throws config::ConfigError (bad input, names file:line or --set) or ModelError.
 EnvConfig LoadEnvConfig(const std::string& config_path, const std::vector<std::string>& sets);
 RunConfig LoadRunConfig(const std::string& config_path, const std::vector<std::string>& sets);
-std::shared_ptr<const CloverModel> LoadModel(const EnvConfig& config);
+std::shared_ptr<const CloverModel> LoadModel(const EnvConfig& config,
+                                             const std::shared_ptr<ModelCache>& cache = nullptr);
 
 }  // namespace airpilot

@@ -35,7 +35,8 @@ int RunOne(const RunCommandOptions& o) {
     if (getppid() == 1) return kExitFailure;
   }
   RunConfig config;
-  std::vector<config::Section> sections = RunSections(config);
+  auto models = std::make_shared<ModelCache>();
+  std::vector<config::Section> sections = RunSections(config, models);
   config::LoadConfig(o.file, o.common.sets, sections, {"sweep"});
   DeriveRunConfig(config);
   const std::string toml = config::ToToml(sections);
@@ -55,7 +56,7 @@ int RunOne(const RunCommandOptions& o) {
       std::fflush(stdout);
     };
   }
-  RunRecord record = ExecuteRun(toml, o.file.empty() ? "(defaults)" : o.file, options);
+  RunRecord record = ExecuteRun(config, toml, options, models);
   ResultsHeader header;
   header.sweep_id = StableId(id);
   header.sweep_name = "run " + id;

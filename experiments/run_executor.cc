@@ -16,8 +16,14 @@ bool ControllerTrains(const std::string& controller) {
 
 RunRecord ExecuteRun(const std::string& config_toml, const std::string& source,
                      const RunOptions& options) {
+  auto models = std::make_shared<ModelCache>();
+  return ExecuteRun(LoadResolvedRunConfig(config_toml, source, models), config_toml, options, models);
+}
+
+RunRecord ExecuteRun(RunConfig config, const std::string& config_toml, const RunOptions& options,
+                     std::shared_ptr<ModelCache> models) {
   const auto start = std::chrono::steady_clock::now();
-  RunConfig config = LoadResolvedRunConfig(config_toml, source);
+  if (!models) models = std::make_shared<ModelCache>();
   if (options.threads > 0) config.env.vec_env.threads = options.threads;
   const auto progress = [&](const char* phase, int64_t done, int64_t total) {
     if (options.on_progress) options.on_progress({phase, done, total});
@@ -30,12 +36,13 @@ RunRecord ExecuteRun(const std::string& config_toml, const std::string& source,
   record.seed = config.run.seed;
   record.config_toml = config_toml;
 
-  std::shared_ptr<const CloverModel> model = LoadModel(config.env);
+  std::shared_ptr<const CloverModel> model = LoadModel(config.env, models);
   ControllerFactory factory;
   if (ControllerTrains(config.run.controller)) {
     TrainOptions train;
     train.out_dir = options.work_dir;
     train.resume = std::filesystem::exists(std::filesystem::path(options.work_dir) / "checkpoint.ckpt");
+    train.models = models;
     train.on_update = [&](const agents::PpoStats& s) {
       progress("train", s.timesteps, config.train.timesteps);
     };

@@ -7,6 +7,7 @@
 #include <functional>
 #include <string>
 
+#include "experiments/env_setup.h"
 #include "experiments/results_file.h"
 
 namespace airpilot {
@@ -25,7 +26,13 @@ struct RunOptions {
 
 bool ControllerTrains(const std::string& controller);
 
-// Throws what training and evaluation throw; config errors as config::ConfigError.
+// `config` must be what config_toml loads to (the id is the hash of config_toml); `models`
+// holds the model its validation loaded, so that a run loads it once. Throws what training and
+// evaluation throw.
+RunRecord ExecuteRun(RunConfig config, const std::string& config_toml, const RunOptions& options,
+                     std::shared_ptr<ModelCache> models = nullptr);
+
+// The same from the resolved config text alone (config errors as config::ConfigError).
 RunRecord ExecuteRun(const std::string& config_toml, const std::string& source,
                      const RunOptions& options);
 

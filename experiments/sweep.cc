@@ -202,9 +202,10 @@ void DeriveRunConfig(RunConfig& c) {
   c.env.task.action_mode = ActionModeOf(c.run.controller);
 }
 
-RunConfig LoadResolvedRunConfig(const std::string& toml, const std::string& source) {
+RunConfig LoadResolvedRunConfig(const std::string& toml, const std::string& source,
+                                std::shared_ptr<ModelCache> models) {
   RunConfig config;
-  std::vector<config::Section> sections = RunSections(config);
+  std::vector<config::Section> sections = RunSections(config, std::move(models));
   config::LoadConfigText(toml, source, {}, sections);
   return config;
 }
@@ -227,7 +228,7 @@ SweepPlan PlanSweep(const std::string& path, const std::vector<std::string>& set
   ReadSweepTables(chain, plan);
 
   // The base config alone: the stored sweep config starts from it.
-  auto rates = std::make_shared<PhysicsRateCache>();  // one model load for all runs
+  auto rates = std::make_shared<ModelCache>();  // one model load for all runs
   RunConfig base;
   std::vector<config::Section> base_sections = RunSections(base, rates);
   config::LoadConfig(path, sets, base_sections, {"sweep"});

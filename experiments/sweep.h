@@ -57,7 +57,8 @@ SweepPlan PlanSweep(const std::string& path, const std::vector<std::string>& set
 void DeriveRunConfig(RunConfig& config);
 
 // Loads a run's resolved config (from a sweep's plan or an HDF5 file); source names it in errors.
-RunConfig LoadResolvedRunConfig(const std::string& toml, const std::string& source);
+RunConfig LoadResolvedRunConfig(const std::string& toml, const std::string& source,
+                                std::shared_ptr<ModelCache> models = nullptr);
 
 // 16 hex digits of FNV-1a 64 of text: the run and sweep ids.
 std::string StableId(const std::string& text);

@@ -5,6 +5,7 @@
 #include <sched.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -59,6 +60,7 @@ struct Child {
   const PlannedRun* run = nullptr;
   pid_t pid = -1;
   int stdout_fd = -1;
+  int exit_fd = -1;     // a pidfd: readable when the child has exited (-1 where unsupported)
   std::string pending;  // a partial progress line
   std::string part, log, toml, work;
 };
@@ -281,6 +283,8 @@ SweepOutcome RunSweep(const SweepPlan& plan, const SweepOptions& o, SweepProgres
       throw std::runtime_error(fmt::format("cannot start {}: {}", binary, std::strerror(err)));
     }
     c.stdout_fd = pipe_fds[0];
+    // Without it, an exit would be seen only at the next poll timeout: 100 ms per run.
+    c.exit_fd = static_cast<int>(syscall(SYS_pidfd_open, c.pid, 0));
     progress.RunStarted(run->id, fmt::format("{} {}", run->id.substr(0, 8), run->controller +
                                              (plan.seeds.size() > 1 ? fmt::format(" s{}", run->seed) : "")));
     log.debug("run {} (index {}) started as pid {}", run->id, run->index, c.pid);
@@ -289,6 +293,7 @@ SweepOutcome RunSweep(const SweepPlan& plan, const SweepOptions& o, SweepProgres
 
   const auto finish_child = [&](Child& c, int status) {
     if (c.stdout_fd >= 0) close(c.stdout_fd);
+    if (c.exit_fd >= 0) close(c.exit_fd);
     const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0 && PartRunId(c.part) == c.run->id;
     progress.Clear();
     if (ok) {
@@ -328,6 +333,7 @@ SweepOutcome RunSweep(const SweepPlan& plan, const SweepOptions& o, SweepProgres
     std::vector<pollfd> fds;
     for (auto& [pid, c] : running) {
       if (c.stdout_fd >= 0) fds.push_back({c.stdout_fd, POLLIN, 0});
+      if (c.exit_fd >= 0) fds.push_back({c.exit_fd, POLLIN, 0});
     }
     poll(fds.data(), fds.size(), 100);
     for (auto& [pid, c] : running) {

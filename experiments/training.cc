@@ -83,7 +83,7 @@ TrainResult RunTraining(const RunConfig& config, const std::string& config_toml,
 
   TrainResult result;
   const bool pendulum = config.train.env == "pendulum";
-  std::shared_ptr<const CloverModel> model = pendulum ? nullptr : LoadModel(config.env);
+  std::shared_ptr<const CloverModel> model = pendulum ? nullptr : LoadModel(config.env, options.models);
   std::unique_ptr<CloverVectorEnv> clover;
   std::unique_ptr<pendulum::PendulumVecEnv> pend;
   agents::VectorEnvironment* env;

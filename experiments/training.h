@@ -19,6 +19,7 @@ struct TrainOptions {
   std::string out_dir = "out";
   bool resume = false;
   std::function<void(const agents::PpoStats&)> on_update;  // progress, after every update
+  std::shared_ptr<ModelCache> models;  // where the model is loaded from (a fresh load if empty)
 };
 
 struct TrainResult {

@@ -1,7 +1,14 @@
 #!/usr/bin/env bash
-# The main job: set up, build, then fly the default PX4 controller to the paper's (5, 5, 1.5)
-# and print the paper's metrics.
+# The main job: set up and build, then the small version of the paper's experiments
+# (experiments/configs/quick.toml: PX4 default, tuned PID, steady-state PID and AirPilot, 3 seeds)
+# into one HDF5 file, its report with the paper's comparisons, and the paper's figures.
+# Rerunning continues (--resume) rather than starting over; delete out/quick to start afresh.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
-build/bin/airpilot eval --controller px4-default --target 5,5,1.5 --episodes 1
+out=out/quick
+mkdir -p "$out"
+build/bin/airpilot sweep experiments/configs/quick.toml --out "$out/quick.h5" --jobs "$(nproc)" --resume
+build/bin/airpilot report "$out/quick.h5" | tee "$out/report.md"
+/usr/bin/python3 analysis/figures.py "$out/quick.h5" --out "$out/figures"
+echo "main: results in $out/quick.h5, report in $out/report.md, figures in $out/figures/"
