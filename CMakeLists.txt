@@ -100,7 +100,12 @@ if(AIRPILOT_BUILD_TESTS)
     target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest)
     target_compile_definitions(${name} PRIVATE AIRPILOT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
                                                  AIRPILOT_BINARY_DIR="${CMAKE_BINARY_DIR}")
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+    set(env "")
+    if(AIRPILOT_SANITIZE AND name STREQUAL "render_test")
+      # Mesa's OSMesa never frees its per-context buffers (tests/data/render/lsan_osmesa.supp).
+      set(env ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/tests/data/render/lsan_osmesa.supp")
+    endif()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 ${env})
   endfunction()
   # Counts heap allocations for the "a stepping env allocates nothing" tests.
   add_library(airpilot_allocation_counter STATIC tests/support/allocation_counter.cc)

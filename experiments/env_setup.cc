@@ -1,5 +1,6 @@
 #include "experiments/env_setup.h"
 
+#include <algorithm>
 #include <filesystem>
 
 #include "experiments/config/config_loader.h"
@@ -95,6 +96,9 @@ std::vector<config::Section> RunSections(RunConfig& c, std::shared_ptr<ModelCach
   sections.push_back(MakeSection("run", c.run, [&c] { return c.run.Validate(); }));
   sections.push_back(
       MakeSection("evaluation", c.evaluation, [&c] { return c.evaluation.Validate(); }));
+  sections.push_back(MakeSection("render", c.render, [&c] {
+    return c.render.Validate(std::min(c.evaluation.trajectories, c.evaluation.episodes));
+  }));
   return sections;
 }
 

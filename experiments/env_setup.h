@@ -13,6 +13,7 @@
 #include "envs/pendulum/pendulum_env.h"
 #include "experiments/baseline_params.h"
 #include "experiments/run_params.h"
+#include "experiments/run_render_params.h"
 #include "experiments/train_params.h"
 #include "experiments/config/section.h"
 
@@ -47,6 +48,7 @@ struct RunConfig {
   pendulum::PendulumParams pendulum;
   RunParams run;
   EvaluationParams evaluation;
+  RunRenderParams render;
 
   int num_envs() const { return train.env == "pendulum" ? pendulum.num_envs : env.vec_env.num_envs; }
 };

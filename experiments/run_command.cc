@@ -23,6 +23,7 @@ struct RunCommandOptions {
   std::string file;
   std::string out;
   std::string work_dir;
+  std::string videos_dir;
   int threads = 0;
   bool progress = false;
 };
@@ -50,6 +51,7 @@ int RunOne(const RunCommandOptions& o) {
   RunOptions options;
   options.work_dir = o.work_dir.empty() ? o.out + ".work" : o.work_dir;
   options.threads = o.threads;
+  options.videos_dir = o.videos_dir.empty() ? o.out + ".videos" : o.videos_dir;
   if (o.progress) {
     options.on_progress = [](const RunProgress& p) {
       fmt::print("progress {} {} {}\n", p.phase, p.done, p.total);
@@ -90,6 +92,8 @@ void RegisterRunCommand(CLI::App& app, int* exit_code) {
   AddCommonOptions(cmd, options->common);
   cmd->add_option("--out", options->out, "results file to write (HDF5)")->required();
   cmd->add_option("--work-dir", options->work_dir, "folder for training checkpoints (kept)");
+  cmd->add_option("--videos-dir", options->videos_dir,
+                  "folder for the [render] videos (default: beside --out, OUT.videos)");
   cmd->add_option("--threads", options->threads, "VecEnv threads")->check(CLI::Range(1, 1024));
   cmd->add_flag("--progress", options->progress, "print progress lines on stdout");
   cmd->callback([options, exit_code] {

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <filesystem>
 
+#include "envs/render/render_trajectory.h"
 #include "experiments/baselines.h"
 #include "experiments/policy_baselines.h"
 #include "experiments/sweep.h"
@@ -75,6 +76,17 @@ RunRecord ExecuteRun(RunConfig config, const std::string& config_toml, const Run
         if (k < stored) record.trajectories[k].samples.push_back(SampleOf(env));
       });
   progress("evaluate", e.episodes, e.episodes);
+  const int videos = std::min<int>(config.render.videos, record.trajectories.size());
+  if (videos > 0 && !options.videos_dir.empty()) {
+    std::filesystem::create_directories(options.videos_dir);
+    for (int k = 0; k < videos; ++k) {
+      progress("render", k, videos);
+      render::RenderOutputs out;
+      out.mp4_path = (std::filesystem::path(options.videos_dir) /
+                      (record.id + "_leg" + std::to_string(k) + ".mp4")).string();
+      render::RenderTrajectory(*model, record.trajectories[k], config.render.video, out);
+    }
+  }
   record.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return record;
 }

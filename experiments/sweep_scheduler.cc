@@ -271,7 +271,8 @@ SweepOutcome RunSweep(const SweepPlan& plan, const SweepOptions& o, SweepProgres
     posix_spawn_file_actions_adddup2(&actions, pipe_fds[1], 1);
     posix_spawn_file_actions_addopen(&actions, 2, c.log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     std::vector<std::string> args = {binary, "run", c.toml, "--out", c.part, "--work-dir", c.work,
-                                     "--threads", std::to_string(threads), "--progress"};
+                                     "--threads", std::to_string(threads), "--progress",
+                                     "--videos-dir", o.out + ".videos"};
     std::vector<char*> argv;
     for (std::string& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);

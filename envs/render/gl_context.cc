@@ -1,0 +1,253 @@
+#include "envs/render/gl_context.h"
+
+#include <GL/osmesa.h>
+#include <dlfcn.h>
+
+#define EGL_EGL_PROTOTYPES 0  // libEGL is opened with dlopen: no link-time dependency on it
+#include <EGL/egl.h>
+#include <EGL/eglext.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <mutex>
+#include <stdexcept>
+#include <vector>
+
+namespace airpilot::render {
+namespace {
+
+// MuJoCo 2.2's GL loader runs once per process and takes eglGetProcAddress when libEGL's symbols
+// are global, else OSMesaGetProcAddress; so once one backend has made a context, the other would
+// get the first one's function pointers and crash. This records that process-wide fact (it
+// mirrors MuJoCo's own static state; it is not state of ours) and turns the crash into an error.
+// `release` gives an unused claim back (libEGL could not be loaded, so nothing changed).
+class BackendClaim {
+ public:
+  static void Claim(const std::string& backend) { Change(backend, false); }
+  static void Release(const std::string& backend) { Change(backend, true); }
+
+ private:
+  static void Change(const std::string& backend, bool release) {
+    static std::mutex mutex;
+    static std::string claimed;
+    static int holders = 0;
+    std::lock_guard<std::mutex> lock(mutex);
+    if (release) {
+      if (--holders == 0 && backend == "egl") claimed.clear();
+      return;
+    }
+    if (claimed.empty()) claimed = backend;
+    if (claimed != backend) {
+      throw std::runtime_error("render backend " + backend +
+                               ": this process already rendered "
+                               "with " +
+                               claimed +
+                               ", and MuJoCo 2.2 loads OpenGL functions once "
+                               "per process; render with one backend per process");
+    }
+    ++holders;
+  }
+};
+
+std::runtime_error BackendError(const std::string& backend, const std::string& what) {
+  return std::runtime_error("render backend " + backend + ": " + what);
+}
+
+class OsmesaContext : public GlContext {
+ public:
+  OsmesaContext() : GlContext("osmesa") {
+    const int attribs[] = {OSMESA_FORMAT,
+                           OSMESA_RGBA,
+                           OSMESA_DEPTH_BITS,
+                           24,
+                           OSMESA_STENCIL_BITS,
+                           8,
+                           OSMESA_PROFILE,
+                           OSMESA_COMPAT_PROFILE,
+                           0};
+    context_ = OSMesaCreateContextAttribs(attribs, nullptr);
+    if (context_ == nullptr) throw BackendError(backend(), "OSMesaCreateContextAttribs failed");
+    MakeCurrent();
+    QueryLimits(
+        [](const char* name) { return reinterpret_cast<void*>(OSMesaGetProcAddress(name)); });
+  }
+  ~OsmesaContext() override { OSMesaDestroyContext(context_); }
+
+  void MakeCurrent() override {
+    if (OSMesaGetCurrentContext() == context_) return;
+    // MuJoCo renders into its own offscreen framebuffer; OSMesa's window buffer only has to exist.
+    if (!OSMesaMakeCurrent(context_, window_.data(), GL_UNSIGNED_BYTE, kWindow, kWindow)) {
+      throw BackendError(backend(), "OSMesaMakeCurrent failed");
+    }
+  }
+
+ private:
+  static constexpr int kWindow = 16;
+  OSMesaContext context_ = nullptr;
+  std::vector<unsigned char> window_ = std::vector<unsigned char>(kWindow * kWindow * 4);
+};
+
+// EGL on the first device that initialises (EGL_EXT_platform_device, what headless GPU servers
+// offer), else the default display; a surfaceless context, or a 16x16 pbuffer without
+// EGL_KHR_surfaceless_context.
+class EglContext : public GlContext {
+ public:
+  EglContext() : GlContext("egl") {
+    // RTLD_GLOBAL so that MuJoCo's loader finds eglGetProcAddress; never closed, since GL
+    // libraries keep thread state that must outlive every context.
+    library_ = dlopen("libEGL.so.1", RTLD_NOW | RTLD_GLOBAL);
+    if (library_ == nullptr) {
+      BackendClaim::Release(backend());
+      throw BackendError(backend(),
+                         std::string("cannot load libEGL.so.1 (") + dlerror() +
+                             "); install a GPU driver's EGL or use render.backend=osmesa");
+    }
+    Load(get_proc_address_, "eglGetProcAddress");
+    Load(get_display_, "eglGetDisplay");
+    Load(initialize_, "eglInitialize");
+    Load(bind_api_, "eglBindAPI");
+    Load(choose_config_, "eglChooseConfig");
+    Load(create_context_, "eglCreateContext");
+    Load(create_pbuffer_, "eglCreatePbufferSurface");
+    Load(make_current_, "eglMakeCurrent");
+    Load(get_current_context_, "eglGetCurrentContext");
+    Load(destroy_context_, "eglDestroyContext");
+    Load(destroy_surface_, "eglDestroySurface");
+    Load(query_string_, "eglQueryString");
+    Load(get_error_, "eglGetError");
+
+    display_ = OpenDisplay();
+    if (!bind_api_(EGL_OPENGL_API)) throw Failure("eglBindAPI(EGL_OPENGL_API)");
+    const EGLint config_attribs[] = {EGL_RED_SIZE,
+                                     8,
+                                     EGL_GREEN_SIZE,
+                                     8,
+                                     EGL_BLUE_SIZE,
+                                     8,
+                                     EGL_ALPHA_SIZE,
+                                     8,
+                                     EGL_DEPTH_SIZE,
+                                     24,
+                                     EGL_STENCIL_SIZE,
+                                     8,
+                                     EGL_SURFACE_TYPE,
+                                     EGL_PBUFFER_BIT,
+                                     EGL_RENDERABLE_TYPE,
+                                     EGL_OPENGL_BIT,
+                                     EGL_NONE};
+    EGLConfig config = nullptr;
+    EGLint count = 0;
+    if (!choose_config_(display_, config_attribs, &config, 1, &count) || count < 1) {
+      throw Failure("no RGBA8 / depth 24 / stencil 8 OpenGL config (eglChooseConfig)");
+    }
+    context_ = create_context_(display_, config, EGL_NO_CONTEXT, nullptr);
+    if (context_ == EGL_NO_CONTEXT) throw Failure("eglCreateContext");
+    const char* extensions = query_string_(display_, EGL_EXTENSIONS);
+    if (extensions == nullptr ||
+        std::string(extensions).find("EGL_KHR_surfaceless_context") == std::string::npos) {
+      const EGLint pbuffer_attribs[] = {EGL_WIDTH, 16, EGL_HEIGHT, 16, EGL_NONE};
+      surface_ = create_pbuffer_(display_, config, pbuffer_attribs);
+      if (surface_ == EGL_NO_SURFACE) throw Failure("eglCreatePbufferSurface");
+    }
+    MakeCurrent();
+    QueryLimits(
+        [this](const char* name) { return reinterpret_cast<void*>(get_proc_address_(name)); });
+  }
+  ~EglContext() override {
+    if (display_ == EGL_NO_DISPLAY) return;
+    if (get_current_context_() == context_) {
+      make_current_(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+    }
+    if (surface_ != EGL_NO_SURFACE) destroy_surface_(display_, surface_);
+    if (context_ != EGL_NO_CONTEXT) destroy_context_(display_, context_);
+    // No eglTerminate: the display is shared by every context of the process.
+  }
+
+  void MakeCurrent() override {
+    if (get_current_context_() == context_) return;
+    if (!make_current_(display_, surface_, surface_, context_)) throw Failure("eglMakeCurrent");
+  }
+
+ private:
+  template <class F>
+  void Load(F& f, const char* name) {
+    f = reinterpret_cast<F>(dlsym(library_, name));
+    if (f == nullptr) throw BackendError(backend(), std::string("libEGL has no ") + name);
+  }
+  std::runtime_error Failure(const std::string& what) {
+    char code[16];
+    std::snprintf(code, sizeof(code), "0x%04x", static_cast<unsigned>(get_error_()));
+    return BackendError(backend(), what + " failed (EGL error " + code + ")");
+  }
+  EGLDisplay OpenDisplay() {
+    auto query_devices =
+        reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(get_proc_address_("eglQueryDevicesEXT"));
+    auto platform_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
+        get_proc_address_("eglGetPlatformDisplayEXT"));
+    EGLint major = 0, minor = 0;
+    if (query_devices != nullptr && platform_display != nullptr) {
+      EGLDeviceEXT devices[16];
+      EGLint count = 0;
+      if (query_devices(16, devices, &count)) {
+        for (EGLint i = 0; i < count; ++i) {
+          EGLDisplay d = platform_display(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr);
+          if (d != EGL_NO_DISPLAY && initialize_(d, &major, &minor)) return d;
+        }
+      }
+    }
+    EGLDisplay d = get_display_(EGL_DEFAULT_DISPLAY);
+    if (d != EGL_NO_DISPLAY && initialize_(d, &major, &minor)) return d;
+    throw Failure("no EGL device or default display could be initialised");
+  }
+
+  void* library_ = nullptr;
+  PFNEGLGETPROCADDRESSPROC get_proc_address_ = nullptr;
+  PFNEGLGETDISPLAYPROC get_display_ = nullptr;
+  PFNEGLINITIALIZEPROC initialize_ = nullptr;
+  PFNEGLBINDAPIPROC bind_api_ = nullptr;
+  PFNEGLCHOOSECONFIGPROC choose_config_ = nullptr;
+  PFNEGLCREATECONTEXTPROC create_context_ = nullptr;
+  PFNEGLCREATEPBUFFERSURFACEPROC create_pbuffer_ = nullptr;
+  PFNEGLMAKECURRENTPROC make_current_ = nullptr;
+  PFNEGLGETCURRENTCONTEXTPROC get_current_context_ = nullptr;
+  PFNEGLDESTROYCONTEXTPROC destroy_context_ = nullptr;
+  PFNEGLDESTROYSURFACEPROC destroy_surface_ = nullptr;
+  PFNEGLQUERYSTRINGPROC query_string_ = nullptr;
+  PFNEGLGETERRORPROC get_error_ = nullptr;
+  EGLDisplay display_ = EGL_NO_DISPLAY;
+  EGLContext context_ = EGL_NO_CONTEXT;
+  EGLSurface surface_ = EGL_NO_SURFACE;
+};
+
+}  // namespace
+
+int GlLimits::max_size() const {
+  return std::min({max_renderbuffer_size, max_texture_size, max_viewport[0], max_viewport[1]});
+}
+
+void GlContext::QueryLimits(const std::function<void*(const char*)>& get_proc) {
+  using GetIntegerv = void (*)(unsigned, int*);
+  using GetString = const unsigned char* (*)(unsigned);
+  auto get_integer = reinterpret_cast<GetIntegerv>(get_proc("glGetIntegerv"));
+  auto get_string = reinterpret_cast<GetString>(get_proc("glGetString"));
+  if (get_integer == nullptr || get_string == nullptr) {
+    throw BackendError(backend_, "the context has no glGetIntegerv / glGetString");
+  }
+  get_integer(GL_MAX_RENDERBUFFER_SIZE, &limits_.max_renderbuffer_size);
+  get_integer(GL_MAX_TEXTURE_SIZE, &limits_.max_texture_size);
+  get_integer(GL_MAX_VIEWPORT_DIMS, limits_.max_viewport);
+  get_integer(GL_MAX_SAMPLES, &limits_.max_samples);
+  const unsigned char* name = get_string(GL_RENDERER);
+  renderer_ = name != nullptr ? reinterpret_cast<const char*>(name) : "";
+}
+
+std::unique_ptr<GlContext> GlContext::Create(const std::string& backend) {
+  if (backend != "osmesa" && backend != "egl") {
+    throw std::invalid_argument("unknown render backend '" + backend + "'; one of: osmesa, egl");
+  }
+  BackendClaim::Claim(backend);
+  if (backend == "egl") return std::make_unique<EglContext>();
+  return std::make_unique<OsmesaContext>();
+}
+
+}  // namespace airpilot::render
