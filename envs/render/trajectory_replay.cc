@@ -144,9 +144,15 @@ void TrajectoryReplay::Seek(double time_s) {
       std::upper_bound(trail_samples_.begin(), trail_samples_.end(), state_.sample) -
       trail_samples_.begin());
   const double error = (state_.position - state_.target).norm();
-  std::snprintf(values_, sizeof(values_), "%.2f s\n%.3f m\n%.2f m/s\n%.2f %.3f %.2f\n%.60s",
-                state_.time_s, error, state_.velocity.norm(), state_.gains.x(), state_.gains.y(),
-                state_.gains.z(), run_.controller.empty() ? "(unnamed)" : run_.controller.c_str());
+  // Controllers that fly position or velocity setpoints (PX4's default, pure DRL) record no gains.
+  char gains[48] = "-";
+  if (!state_.gains.isZero()) {
+    std::snprintf(gains, sizeof(gains), "%.2f %.3f %.2f", state_.gains.x(), state_.gains.y(),
+                  state_.gains.z());
+  }
+  std::snprintf(values_, sizeof(values_), "%.2f s\n%.3f m\n%.2f m/s\n%s\n%.60s", state_.time_s,
+                error, state_.velocity.norm(), gains,
+                run_.controller.empty() ? "(unnamed)" : run_.controller.c_str());
 }
 
 std::span<const Eigen::Vector3d> TrajectoryReplay::trail() const {
