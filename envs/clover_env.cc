@@ -268,13 +268,20 @@ void CloverEnv::PhysicsStep(double& energy_j, double& min_cos_tilt) {
   mj_step2(m_, data_);
 }
 
-bool CloverEnv::TouchesWorld() const {
+int CloverEnv::TouchedWorldGeom() const {
   const int body = model_->ids().body;
   for (int i = 0; i < data_->ncon; ++i) {
     const mjContact& c = data_->contact[i];
-    if (m_->geom_bodyid[c.geom1] == body || m_->geom_bodyid[c.geom2] == body) return true;
+    if (m_->geom_bodyid[c.geom1] == body) return c.geom2;
+    if (m_->geom_bodyid[c.geom2] == body) return c.geom1;
   }
-  return false;
+  return -1;
+}
+
+void CloverEnv::SetTarget(const Eigen::Vector3d& target, float* observation) {
+  ++state_.leg_index;
+  StartLeg(target);
+  WriteObservation(observation);
 }
 
 bool CloverEnv::OutsideArena(const Eigen::Vector3d& p) const {
@@ -289,14 +296,14 @@ StepResult CloverEnv::Step(const float* action, float* observation) {
   ApplyAction(action);
   const double distance_before = state_.leg.distance_to_target();
   double energy = 0.0, min_cos_tilt = 1.0;
-  bool touched = false;
+  last_contact_geom_ = -1;
   for (int k = 0; k < physics_per_agent_ && !state_.diverged; ++k) {
     if (!StateIsFinite()) {
       state_.diverged = true;
       break;
     }
     PhysicsStep(energy, min_cos_tilt);
-    touched = touched || (data_->ncon > 0 && TouchesWorld());
+    if (last_contact_geom_ < 0 && data_->ncon > 0) last_contact_geom_ = TouchedWorldGeom();
   }
   // MuJoCo's warning counters only grow: one look per agent step sees any of its steps'.
   for (int w = 0; w < mjNWARNING; ++w) {
@@ -309,6 +316,7 @@ StepResult CloverEnv::Step(const float* action, float* observation) {
 
   StepResult result;
   const Eigen::Vector3d p = position();
+  const bool touched = last_contact_geom_ >= 0;
   const bool crashed = !state_.diverged && (touched || tilt_deg() > task_.crash_tilt);
   const bool out = !state_.diverged && OutsideArena(p);
   bool settled = false;

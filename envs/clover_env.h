@@ -102,6 +102,11 @@ class CloverEnv {
   // One agent step: `action` has action_size() values, `observation` receives the next one.
   StepResult Step(const float* action, float* observation);
   const StepInfo& info() const { return info_; }
+  // Starts a new leg toward `target` from where the drone is now, without a reset (missions
+  // steer through waypoints this way), and rewrites `observation` for it.
+  void SetTarget(const Eigen::Vector3d& target, float* observation);
+  // A geom of the world that the drone touched during the last Step (the first seen), or -1.
+  int last_contact_geom() const { return last_contact_geom_; }
 
   void Save(EnvSnapshot& snapshot) const;
   void Restore(const EnvSnapshot& snapshot);
@@ -136,7 +141,7 @@ class CloverEnv {
   void UpdateErrorIntegral();
   void WriteObservation(float* observation) const;
   bool StateIsFinite() const;
-  bool TouchesWorld() const;
+  int TouchedWorldGeom() const;  // -1 if none
   bool OutsideArena(const Eigen::Vector3d& p) const;
 
   std::shared_ptr<const CloverModel> model_;
@@ -157,6 +162,7 @@ class CloverEnv {
   control::RotorParams nominal_rotor_;
   bool use_tanh_ = false;
   int action_mode_ = 0;  // 0 gains, 1 velocity, 2 position
+  int last_contact_geom_ = -1;  // of the last Step only: not part of the saved state
 };
 
 }  // namespace airpilot

@@ -2,7 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <unistd.h>
+
 #include <cstdio>
+#include <filesystem>
 #include <stdexcept>
 
 #include "envs/clover_model.h"
@@ -16,6 +19,14 @@ void AddCommonOptions(CLI::App* command, CommonOptions& options) {
                       "override one key, e.g. --set cascade.MPC_XY_P=1.2 (repeatable)")
       ->take_all();
   command->add_flag("--json", options.json, "print one JSON object on stdout");
+}
+
+void CheckNewOutputFile(const std::string& path) {
+  namespace fs = std::filesystem;
+  if (fs::exists(path)) throw std::invalid_argument(path + " exists (nothing was overwritten); choose another name");
+  const fs::path folder = fs::absolute(path).parent_path();
+  if (!fs::is_directory(folder)) throw std::invalid_argument(path + ": no such folder " + folder.string());
+  if (access(folder.c_str(), W_OK) != 0) throw std::invalid_argument(path + ": folder " + folder.string() + " is not writable");
 }
 
 int RunGuarded(const std::string& command, const std::function<int()>& body) {

@@ -25,11 +25,17 @@ void AddCommonOptions(CLI::App* command, CommonOptions& options);
 // exception -> message + kExitFailure.
 int RunGuarded(const std::string& command, const std::function<int()>& body);
 
+// A file a command is about to create: std::invalid_argument if it exists (nothing is ever
+// overwritten) or its folder is missing or not writable.
+void CheckNewOutputFile(const std::string& path);
+
 // Each subcommand registers itself and writes its exit code to *exit_code when it runs.
 void RegisterBenchCommand(CLI::App& app, int* exit_code);
 void RegisterEvalCommand(CLI::App& app, int* exit_code);
 void RegisterConfigCommand(CLI::App& app, int* exit_code);
 void RegisterTrainCommand(CLI::App& app, int* exit_code);
+void RegisterPlanCommand(CLI::App& app, int* exit_code);
+void RegisterMissionCommand(CLI::App& app, int* exit_code);
 void RegisterRunCommand(CLI::App& app, int* exit_code);
 void RegisterSweepCommand(CLI::App& app, int* exit_code);
 void RegisterMergeCommand(CLI::App& app, int* exit_code);

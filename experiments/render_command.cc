@@ -139,7 +139,9 @@ int RunRender(const RenderCommandOptions& o) {
   // The run's own [render] settings, then --config and --set on top.
   RunConfig config;
   std::vector<config::Section> sections = RunSections(config);
-  config::LoadConfigText(main.config_toml, o.file + ":/runs/" + main.id + "/config_toml", {}, sections);
+  // A mission's config also holds its [planner] and [mission] tables, which rendering ignores.
+  config::LoadConfigText(main.config_toml, o.file + ":/runs/" + main.id + "/config_toml", {}, sections,
+                         {"planner", "mission"});
   config::LoadConfig(o.common.config, o.common.sets, sections);
   std::shared_ptr<const CloverModel> model = LoadModel(config.env);
   render::RenderOutputs outputs{o.out, o.frames};

@@ -3,6 +3,7 @@
 // pandas with no code of ours: tables are groups of equal-length columns with units.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -59,8 +60,10 @@ Trajectory ReadTrajectory(const h5::Group& group);
 
 // Writes a complete results file through a temporary name and a rename: the file at `path`
 // is always either absent, the previous complete file, or the new complete one.
+// `extra`, if set, adds to the file before it is renamed (a mission's own group, say).
 void WriteResultsFileAtomically(const std::string& path, const ResultsHeader& header,
-                                const std::vector<RunRecord>& runs);
+                                const std::vector<RunRecord>& runs,
+                                const std::function<void(h5::Group& root)>& extra = {});
 
 // The software version and commit this binary was built from.
 std::string SoftwareVersion();

@@ -43,11 +43,7 @@ int RunOne(const RunCommandOptions& o) {
   const std::string toml = config::ToToml(sections);
   const std::string id = StableId(toml);
   namespace fs = std::filesystem;
-  if (fs::exists(o.out)) {
-    throw std::invalid_argument(o.out + " exists (nothing was overwritten); choose another --out");
-  }
-  const fs::path parent = fs::absolute(o.out).parent_path();
-  if (!fs::is_directory(parent)) throw std::invalid_argument(o.out + ": no such folder " + parent.string());
+  CheckNewOutputFile(o.out);
   RunOptions options;
   options.work_dir = o.work_dir.empty() ? o.out + ".work" : o.work_dir;
   options.threads = o.threads;

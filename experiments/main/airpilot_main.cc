@@ -11,6 +11,8 @@ int main(int argc, char** argv) {
   airpilot::RegisterEvalCommand(app, &exit_code);
   airpilot::RegisterConfigCommand(app, &exit_code);
   airpilot::RegisterTrainCommand(app, &exit_code);
+  airpilot::RegisterPlanCommand(app, &exit_code);
+  airpilot::RegisterMissionCommand(app, &exit_code);
   airpilot::RegisterRunCommand(app, &exit_code);
   airpilot::RegisterSweepCommand(app, &exit_code);
   airpilot::RegisterMergeCommand(app, &exit_code);
