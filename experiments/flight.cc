@@ -5,6 +5,17 @@
 
 namespace airpilot {
 
+StepResult StepWithController(CloverEnv& env, agents::Controller& controller, std::vector<float>& obs,
+                              float* action) {
+  agents::ControllerInput input;
+  input.observation = obs.data();
+  input.observation_size = env.observation_size();
+  input.target = env.target();
+  input.position = env.state().measurement.position;
+  controller.Act(input, action);
+  return env.Step(action, obs.data());
+}
+
 FlightResult FlyEpisode(CloverEnv& env, agents::Controller& controller, bool stop_at_first_leg,
                         const StepObserver& on_step) {
   if (controller.action_mode() != env.config().task.action_mode) {
@@ -17,13 +28,7 @@ FlightResult FlyEpisode(CloverEnv& env, agents::Controller& controller, bool sto
   env.Reset(obs.data());
   FlightResult result;
   for (;;) {
-    agents::ControllerInput input;
-    input.observation = obs.data();
-    input.observation_size = env.observation_size();
-    input.target = env.target();
-    input.position = env.state().measurement.position;
-    controller.Act(input, action);
-    const StepResult r = env.Step(action, obs.data());
+    const StepResult r = StepWithController(env, controller, obs, action);
     ++result.steps;
     if (on_step) on_step(env);
     const StepInfo& info = env.info();

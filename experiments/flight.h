@@ -23,6 +23,11 @@ struct FlightResult {
 // with stop_at_first_leg, as soon as the first leg is done (settled or cut short).
 // on_step, if set, sees the env after every agent step (for gain schedules and trajectories).
 using StepObserver = std::function<void(const CloverEnv&)>;
+
+// One agent step: the controller acts on the env's observation, target and measured position,
+// and the env steps; obs holds the next observation after it.
+StepResult StepWithController(CloverEnv& env, agents::Controller& controller, std::vector<float>& obs,
+                              float* action);
 FlightResult FlyEpisode(CloverEnv& env, agents::Controller& controller,
                         bool stop_at_first_leg = false, const StepObserver& on_step = {});
 

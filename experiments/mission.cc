@@ -1,5 +1,7 @@
 #include "experiments/mission.h"
 
+#include "experiments/flight.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -103,13 +105,7 @@ MissionResult FlyMission(std::shared_ptr<const CloverModel> model, EnvConfig con
   int steps = 0;
   const mjModel* m = env.mj_model();
   for (;;) {
-    agents::ControllerInput input;
-    input.observation = obs.data();
-    input.observation_size = env.observation_size();
-    input.target = env.target();
-    input.position = env.state().measurement.position;
-    controller.Act(input, action);
-    const StepResult step = env.Step(action, obs.data());
+    const StepResult step = StepWithController(env, controller, obs, action);
     const StepInfo& info = env.info();
     ++steps;
     const Eigen::Vector3d p = env.position();

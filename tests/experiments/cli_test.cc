@@ -1,6 +1,8 @@
 // The airpilot command as a user runs it: exit codes and messages of the contract.
 #include <gtest/gtest.h>
 
+#include "tests/support/airpilot_command.h"
+
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -9,20 +11,9 @@
 
 namespace {
 
-struct CommandRun {
-  int exit_code;
-  std::string output;  // stdout and stderr
-};
-
-CommandRun Airpilot(const std::string& args) {
-  const std::string cmd = std::string(AIRPILOT_BINARY_DIR) + "/bin/airpilot " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  while (size_t n = fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
-  const int status = pclose(pipe);
-  return {WEXITSTATUS(status), out};
-}
+using airpilot::testing::Airpilot;
+using airpilot::testing::CommandRun;
+using airpilot::testing::Sh;
 
 TEST(CliTest, HelpSucceeds) {
   const CommandRun r = Airpilot("--help");

@@ -3,6 +3,8 @@
 // nothing flown.
 #include <gtest/gtest.h>
 
+#include "tests/support/airpilot_command.h"
+
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -11,19 +13,9 @@
 
 namespace {
 
-struct CommandRun {
-  int exit_code;
-  std::string output;  // stdout and stderr
-};
-
-CommandRun Airpilot(const std::string& args) {
-  const std::string cmd = std::string(AIRPILOT_BINARY_DIR) + "/bin/airpilot " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  while (size_t n = fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
-  return {WEXITSTATUS(pclose(pipe)), out};
-}
+using airpilot::testing::Airpilot;
+using airpilot::testing::CommandRun;
+using airpilot::testing::Sh;
 
 const std::string kForest = std::string(AIRPILOT_SOURCE_DIR) + "/models/scenes/forest.xml";
 

@@ -2,6 +2,8 @@
 // resume after a kill, and the bad inputs that must exit with 2 and lose nothing.
 #include <gtest/gtest.h>
 
+#include "tests/support/airpilot_command.h"
+
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -11,21 +13,11 @@
 
 namespace {
 
+using airpilot::testing::Airpilot;
+using airpilot::testing::CommandRun;
+using airpilot::testing::Sh;
+
 namespace fs = std::filesystem;
-
-struct CommandRun {
-  int exit_code;
-  std::string output;
-};
-
-CommandRun Sh(const std::string& cmd) {
-  FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  while (size_t n = fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
-  const int status = pclose(pipe);
-  return {WEXITSTATUS(status), out};
-}
 
 std::string Bin() { return std::string(AIRPILOT_BINARY_DIR) + "/bin/airpilot "; }
 
