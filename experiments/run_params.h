@@ -19,7 +19,8 @@ struct RunParams {
                 "the controller a run evaluates; airpilot, steady-state and pure-drl train a "
                 "policy first ([train], [ppo]); task.action_mode follows the controller");
     p.Add("seed", seed, "", 0, 2147483647,
-          "sets ppo.seed, vec_env.seed and pendulum.seed, and offsets evaluation.seed");
+          "sets ppo.seed, vec_env.seed, pendulum.seed and baselines.tune_seed, and offsets "
+          "evaluation.seed");
   }
   std::vector<ParamError> Validate() const { return {}; }
 };

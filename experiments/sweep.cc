@@ -199,6 +199,7 @@ void DeriveRunConfig(RunConfig& c) {
   c.ppo.seed = c.run.seed;
   c.env.vec_env.seed = c.run.seed;
   c.pendulum.seed = c.run.seed;
+  c.baselines.tune_seed = c.run.seed;  // tuned-pid's search and training targets
   c.env.task.action_mode = ActionModeOf(c.run.controller);
 }
 
