@@ -14,6 +14,8 @@ SLURM = os.path.join(ROOT, "scripts/slurm_local.sh")
 
 @pytest.fixture
 def slurm(tmp_path):
+    if os.geteuid() != 0:
+        pytest.skip("starting munge and the Slurm daemons needs root (the CI runs as root)")
     state = str(tmp_path / "slurm")
     subprocess.run(["bash", SLURM, "start", state], check=True, capture_output=True, timeout=120)
     env = dict(os.environ, SLURM_CONF=os.path.join(state, "slurm.conf"))
