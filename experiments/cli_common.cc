@@ -21,6 +21,15 @@ void AddCommonOptions(CLI::App* command, CommonOptions& options) {
   command->add_flag("--json", options.json, "print one JSON object on stdout");
 }
 
+void AddControllerOptions(CLI::App* cmd, std::string& controller, std::string& checkpoint) {
+  cmd->add_option("--controller", controller,
+                  "px4-default, fixed-pid, tuned-pid, or with --checkpoint: airpilot, pure-drl, "
+                  "steady-state")
+      ->check(CLI::IsMember({"px4-default", "fixed-pid", "tuned-pid", "airpilot", "pure-drl",
+                             "steady-state"}));
+  cmd->add_option("--checkpoint", checkpoint, "a trained policy (a training run's OUT/final.ckpt)");
+}
+
 void CheckNewOutputFile(const std::string& path) {
   namespace fs = std::filesystem;
   if (fs::exists(path)) throw std::invalid_argument(path + " exists (nothing was overwritten); choose another name");

@@ -25,6 +25,10 @@ void AddCommonOptions(CLI::App* command, CommonOptions& options);
 // exception -> message + kExitFailure.
 int RunGuarded(const std::string& command, const std::function<int()>& body);
 
+// --controller NAME (the controllers of `airpilot eval`) and --checkpoint FILE (a trained policy,
+// for the controllers that fly one).
+void AddControllerOptions(CLI::App* command, std::string& controller, std::string& checkpoint);
+
 // A file a command is about to create: std::invalid_argument if it exists (nothing is ever
 // overwritten) or its folder is missing or not writable.
 void CheckNewOutputFile(const std::string& path);

@@ -132,13 +132,7 @@ void RegisterEvalCommand(CLI::App& app, int* exit_code) {
   CLI::App* cmd = app.add_subcommand(
       "eval", "fly one controller over the seeded evaluation targets and print the metrics");
   AddCommonOptions(cmd, options->common);
-  cmd->add_option("--controller", options->controller,
-                  "px4-default, fixed-pid, tuned-pid, or with --checkpoint: airpilot, pure-drl, "
-                  "steady-state")
-      ->check(CLI::IsMember({"px4-default", "fixed-pid", "tuned-pid", "airpilot", "pure-drl",
-                             "steady-state"}));
-  cmd->add_option("--checkpoint", options->checkpoint,
-                  "a trained policy (a training run's OUT/final.ckpt)");
+  AddControllerOptions(cmd, options->controller, options->checkpoint);
   cmd->add_option("--target", options->target, "one target x,y,z in m (ENU) for every episode")
       ->delimiter(',')->expected(3);
   cmd->add_option("--episodes", options->episodes, "episodes (one leg each)")

@@ -149,13 +149,7 @@ void RegisterMissionCommand(CLI::App& app, int* exit_code) {
                   "room numerics (models/scenes/*.xml)")->required();
   cmd->add_option("--start", options->start, "start x,y,z in m (ENU)")->delimiter(',')->expected(3);
   cmd->add_option("--goal", options->goal, "goal x,y,z in m (ENU)")->delimiter(',')->expected(3);
-  cmd->add_option("--controller", options->controller,
-                  "px4-default, fixed-pid, tuned-pid, or with --checkpoint: airpilot, pure-drl, "
-                  "steady-state")
-      ->check(CLI::IsMember({"px4-default", "fixed-pid", "tuned-pid", "airpilot", "pure-drl",
-                             "steady-state"}));
-  cmd->add_option("--checkpoint", options->checkpoint,
-                  "a trained policy (a training run's OUT/final.ckpt)");
+  AddControllerOptions(cmd, options->controller, options->checkpoint);
   cmd->add_option("--seed", options->seed, "env seed (sensor noise, wind, randomisation)");
   cmd->add_option("--out", options->out,
                   "write the flight (with the planned path) to this HDF5 file, for airpilot render");
