@@ -3,6 +3,7 @@
 Every function takes an open h5py.File; nothing here depends on the C++ code.
 """
 import math
+import warnings
 
 import numpy as np
 
@@ -26,7 +27,9 @@ def mean_ci95(values, axis=0):
     a = np.asarray(values, dtype=float)
     a = np.where(np.isfinite(a), a, np.nan)
     n = np.sum(np.isfinite(a), axis=axis)
-    with np.errstate(invalid="ignore", divide="ignore"):
+    # One seed has no spread: its half-width is NaN, said by the value rather than a warning.
+    with np.errstate(invalid="ignore", divide="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
         mean = np.nanmean(a, axis=axis) if a.size else np.nan
         sd = np.nanstd(a, axis=axis, ddof=1) if a.size else np.nan
         tq = np.vectorize(lambda k: t975(int(k) - 1) if k >= 2 else float("nan"))(n)
