@@ -15,8 +15,8 @@
 #include "agents/ppo/ppo_loss.h"
 #include "agents/ppo/ppo_params.h"
 #include "agents/ppo/ppo_trainer.h"
-#include "envs/pendulum/pendulum_env.h"
 #include "common/rng.h"
+#include "envs/pendulum/pendulum_env.h"
 
 namespace airpilot::agents {
 namespace {

@@ -10,9 +10,9 @@
 namespace airpilot {
 
 struct AeroInput {
-  Eigen::Matrix3d rotation;         // body FLU -> world ENU
-  Eigen::Vector3d air_velocity;     // m/s, ENU: drone velocity minus wind
-  Eigen::Vector4d rot_velocity;     // rad/s per rotor
+  Eigen::Matrix3d rotation;      // body FLU -> world ENU
+  Eigen::Vector3d air_velocity;  // m/s, ENU: drone velocity minus wind
+  Eigen::Vector4d rot_velocity;  // rad/s per rotor
 };
 
 struct AeroOutput {

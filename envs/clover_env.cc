@@ -256,8 +256,8 @@ void CloverEnv::PhysicsStep(double& energy_j, double& min_cos_tilt) {
   const double km = state_.motors.params().moment_constant;
   for (int i = 0; i < 4; ++i) {
     const int a = ids.actuator[i];
-    data_->ctrl[a] = std::clamp(thrust[i], m_->actuator_ctrlrange[2 * a],
-                                m_->actuator_ctrlrange[2 * a + 1]);
+    data_->ctrl[a] =
+        std::clamp(thrust[i], m_->actuator_ctrlrange[2 * a], m_->actuator_ctrlrange[2 * a + 1]);
     energy_j += km * data_->ctrl[a] * std::abs(w[i]) * physics_dt_;
   }
   // The free joint's translational dofs take a world-frame force at the body origin, which is
@@ -331,8 +331,8 @@ StepResult CloverEnv::Step(const float* action, float* observation) {
   summary.dt = agent_dt_;
   summary.crashed = crashed;
   result.terminated = crashed || out;
-  result.truncated = !result.terminated &&
-                     (state_.diverged || state_.episode_step >= task_.episode_steps);
+  result.truncated =
+      !result.terminated && (state_.diverged || state_.episode_step >= task_.episode_steps);
 
   bool new_leg = false;
   if (settled) {
@@ -367,8 +367,8 @@ void CloverEnv::UpdateErrorIntegral() {
   state_.error_integral += error * agent_dt_;
   const double norm = state_.error_integral.norm();
   if (norm > task_.integral_limit) state_.error_integral *= task_.integral_limit / norm;
-  state_.pe_integral = std::min(state_.pe_integral + error.norm() * agent_dt_,
-                                task_.integral_limit);
+  state_.pe_integral =
+      std::min(state_.pe_integral + error.norm() * agent_dt_, task_.integral_limit);
 }
 
 void CloverEnv::WriteObservation(float* observation) const {

@@ -11,6 +11,7 @@
 #include <optional>
 #include <vector>
 
+#include "common/rng.h"
 #include "envs/clover_model.h"
 #include "envs/control/cascade.h"
 #include "envs/control/motor_model.h"
@@ -21,7 +22,6 @@
 #include "envs/env_config.h"
 #include "envs/gain_law.h"
 #include "envs/leg_metrics.h"
-#include "common/rng.h"
 
 namespace airpilot {
 
@@ -52,8 +52,7 @@ struct StepResult {
 // Everything of an env that changes while it runs, apart from mjData: copied to save and
 // restore, which is what makes replay exact.
 struct CloverEnvState {
-  CloverEnvState(const control::Cascade& c, const control::MotorModel& m)
-      : cascade(c), motors(m) {}
+  CloverEnvState(const control::Cascade& c, const control::MotorModel& m) : cascade(c), motors(m) {}
   control::Cascade cascade;
   control::MotorModel motors;
   disturbances::WindModel wind;
@@ -64,10 +63,10 @@ struct CloverEnvState {
   // One stream per source of randomness (targets and randomisation, wind, sensors, motors).
   Rng rng, wind_rng, sensor_rng, motor_rng;
   LegTracker leg;
-  Eigen::Vector3d error_integral = Eigen::Vector3d::Zero();  // m s, ENU
-  double pe_integral = 0.0;                                  // m s, of the scalar PE
-  Eigen::Vector3d wind_velocity = Eigen::Vector3d::Zero();   // m/s, ENU, last physics step
-  PidGains gains;             // the gains in use (gains mode)
+  Eigen::Vector3d error_integral = Eigen::Vector3d::Zero();     // m s, ENU
+  double pe_integral = 0.0;                                     // m s, of the scalar PE
+  Eigen::Vector3d wind_velocity = Eigen::Vector3d::Zero();      // m/s, ENU, last physics step
+  PidGains gains;                                               // the gains in use (gains mode)
   Eigen::Vector3d velocity_setpoint = Eigen::Vector3d::Zero();  // m/s, ENU
   Eigen::Vector3d position_setpoint = Eigen::Vector3d::Zero();  // m, ENU (position mode)
   int episode_step = 0;
@@ -80,7 +79,7 @@ struct CloverEnvState {
 
 struct EnvSnapshot {
   std::optional<CloverEnvState> state;  // empty until the first Save
-  std::vector<mjtNum> mj;  // time, qpos, qvel, act, qacc_warmstart, ctrl
+  std::vector<mjtNum> mj;               // time, qpos, qvel, act, qacc_warmstart, ctrl
 };
 
 class CloverEnv {
@@ -161,7 +160,7 @@ class CloverEnv {
   Eigen::Vector3d nominal_inertia_ = Eigen::Vector3d::Zero();
   control::RotorParams nominal_rotor_;
   bool use_tanh_ = false;
-  int action_mode_ = 0;  // 0 gains, 1 velocity, 2 position
+  int action_mode_ = 0;         // 0 gains, 1 velocity, 2 position
   int last_contact_geom_ = -1;  // of the last Step only: not part of the saved state
 };
 

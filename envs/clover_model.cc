@@ -92,9 +92,8 @@ CloverModel::CloverModel(const std::string& path) : path_(path) {
   const mjtNum* drag = RequireNumeric(m, "body_drag", 3, path);
   body_drag_ = {drag[0], drag[1], drag[2]};
   const mjtNum* spin = RequireNumeric(m, "rotor_spin", 4, path);
-  if (rotor_.motor_constant <= 0 || rotor_.moment_constant < 0 ||
-      rotor_.time_constant_up <= 0 || rotor_.time_constant_down <= 0 ||
-      rotor_.max_rot_velocity <= 0) {
+  if (rotor_.motor_constant <= 0 || rotor_.moment_constant < 0 || rotor_.time_constant_up <= 0 ||
+      rotor_.time_constant_down <= 0 || rotor_.max_rot_velocity <= 0) {
     throw ModelError(path + ": rotor constants must be positive");
   }
 

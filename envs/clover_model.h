@@ -25,9 +25,9 @@ struct CloverIds {
   int qpos_adr = -1, qvel_adr = -1;  // of its free joint
   int imu_site = -1;
   std::array<int, 4> rotor_site{};
-  std::array<int, 4> actuator{};   // rotor1..rotor4, PX4 motor order
+  std::array<int, 4> actuator{};  // rotor1..rotor4, PX4 motor order
   int sensor_position = -1, sensor_attitude = -1, sensor_linear_velocity = -1,
-      sensor_body_rates = -1;      // sensordata addresses
+      sensor_body_rates = -1;  // sensordata addresses
   int hover_key = -1;
 };
 

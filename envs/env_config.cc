@@ -15,7 +15,8 @@ void ModelParams::Describe(ParamList& p) {
 
 void VecEnvParams::Describe(ParamList& p) {
   p.Add("num_envs", num_envs, "", 1, 1 << 20, "number of environments");
-  p.Add("threads", threads, "", 1, 1024, "worker threads stepping them (results do not depend on it)");
+  p.Add("threads", threads, "", 1, 1024,
+        "worker threads stepping them (results do not depend on it)");
   p.Add("seed", seed, "", 0, 2147483647, "env i is seeded seed + i");
 }
 
@@ -32,8 +33,7 @@ std::vector<ParamError> ValidateTaskRates(const EnvConfig& config, double physic
   return errors;
 }
 
-std::vector<ParamError> ValidateDisturbanceRates(const EnvConfig& config,
-                                                 double physics_rate_hz) {
+std::vector<ParamError> ValidateDisturbanceRates(const EnvConfig& config, double physics_rate_hz) {
   std::vector<ParamError> errors;
   for (ParamError& e : config.disturbances.ValidateForStep(1.0 / physics_rate_hz)) {
     errors.push_back(e);

@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
+#include "common/params.h"
 #include "envs/control/cascade_params.h"
 #include "envs/disturbances/disturbance_params.h"
-#include "common/params.h"
 #include "envs/reward.h"
 #include "envs/task_params.h"
 

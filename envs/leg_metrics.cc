@@ -12,8 +12,7 @@ void LegTracker::Configure(int settle_steps, double tolerance, double agent_dt) 
   window_.assign(settle_steps, 0.0);
 }
 
-void LegTracker::Begin(int leg_index, const Eigen::Vector3d& start,
-                       const Eigen::Vector3d& target) {
+void LegTracker::Begin(int leg_index, const Eigen::Vector3d& start, const Eigen::Vector3d& target) {
   metrics_ = LegMetrics{};
   metrics_.leg_index = leg_index;
   metrics_.start = start;
@@ -28,8 +27,7 @@ void LegTracker::Begin(int leg_index, const Eigen::Vector3d& start,
   window_sum_ = 0.0;
 }
 
-bool LegTracker::Update(const Eigen::Vector3d& position, double max_tilt_deg,
-                        double energy_j) {
+bool LegTracker::Update(const Eigen::Vector3d& position, double max_tilt_deg, double energy_j) {
   ++steps_;
   const double d = (metrics_.target - position).norm();
   last_distance_ = d;
@@ -42,8 +40,10 @@ bool LegTracker::Update(const Eigen::Vector3d& position, double max_tilt_deg,
   }
   // Ring of the last settle_steps distances: the navigation error is their mean.
   const int slot = (steps_ - 1) % settle_steps_;
-  if (window_count_ == settle_steps_) window_sum_ -= window_[slot];
-  else ++window_count_;
+  if (window_count_ == settle_steps_)
+    window_sum_ -= window_[slot];
+  else
+    ++window_count_;
   window_[slot] = d;
   window_sum_ += d;
 

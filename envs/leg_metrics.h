@@ -11,11 +11,11 @@
 namespace airpilot {
 
 struct LegMetrics {
-  int leg_index = 0;  // 0 for the first leg of an episode
+  int leg_index = 0;                                 // 0 for the first leg of an episode
   Eigen::Vector3d start = Eigen::Vector3d::Zero();   // m, ENU
   Eigen::Vector3d target = Eigen::Vector3d::Zero();  // m, ENU
-  double distance_m = 0.0;           // Eq. 8
-  bool settled = false;              // stayed settle_steps in tolerance
+  double distance_m = 0.0;                           // Eq. 8
+  bool settled = false;                              // stayed settle_steps in tolerance
   double settling_time_s = std::numeric_limits<double>::infinity();  // final entry into tolerance
   double effective_speed_mps = 0.0;  // Eq. 9; 0 when not settled (as the paper plots it)
   double nav_error_m = 0.0;          // mean distance over the leg's last settle_steps steps

@@ -10,29 +10,29 @@
 namespace airpilot {
 
 struct TaskParams {
-  double agent_rate_hz = 25.0;  // the paper's 0.04 s step
-  int episode_steps = 1000;     // agent steps; the paper ends every episode after 1000
+  double agent_rate_hz = 25.0;               // the paper's 0.04 s step
+  int episode_steps = 1000;                  // agent steps; the paper ends every episode after 1000
   Vec3Param start = {0.0, 0.0, 1.0};         // m, ENU, hovering at reset
   Vec3Param first_target = {5.0, 5.0, 1.5};  // m, ENU, the paper's target
   bool random_targets = true;                // after a settle, a new target in the box
   Vec3Param target_box_min = {0.0, 0.0, 1.0};
   Vec3Param target_box_max = {6.0, 6.0, 2.5};
-  double min_target_distance = 1.0;  // m, from the drone to the next random target
-  double tolerance = 0.1;            // m, "at the target"
-  int settle_steps = 50;             // agent steps inside tolerance that make a settle
+  double min_target_distance = 1.0;         // m, from the drone to the next random target
+  double tolerance = 0.1;                   // m, "at the target"
+  int settle_steps = 50;                    // agent steps inside tolerance that make a settle
   Vec3Param arena_min = {-5.0, -5.0, 0.0};  // m, leaving it terminates the episode
   Vec3Param arena_max = {15.0, 15.0, 6.0};
   double crash_tilt = 90.0;  // deg, tilt that terminates the episode
   double yaw = 0.0;          // rad, ENU yaw setpoint held during the task
 
-  std::string observation = "paper";  // paper: (PE, dPE/dt, int PE); rich: vectors + attitude
-  std::string action_mode = "gains";  // gains | velocity | position
-  std::string action_squash = "clip"; // clip | tanh: how a raw action maps into [-1, 1]
-  double kp_min = 0.1, kp_max = 3.0;  // 1/s
-  double ki_min = 0.0, ki_max = 0.2;  // 1/s^2
-  double kd_min = 0.0, kd_max = 2.0;  // dimensionless (multiplies dPE/dt)
-  double velocity_limit = 1.0;        // m/s, magnitude limit of Eq. 7
-  double integral_limit = 1.0;        // m s, magnitude limit of the error integral (anti-windup)
+  std::string observation = "paper";   // paper: (PE, dPE/dt, int PE); rich: vectors + attitude
+  std::string action_mode = "gains";   // gains | velocity | position
+  std::string action_squash = "clip";  // clip | tanh: how a raw action maps into [-1, 1]
+  double kp_min = 0.1, kp_max = 3.0;   // 1/s
+  double ki_min = 0.0, ki_max = 0.2;   // 1/s^2
+  double kd_min = 0.0, kd_max = 2.0;   // dimensionless (multiplies dPE/dt)
+  double velocity_limit = 1.0;         // m/s, magnitude limit of Eq. 7
+  double integral_limit = 1.0;         // m s, magnitude limit of the error integral (anti-windup)
 
   void Describe(ParamList& p);
   std::vector<ParamError> Validate() const;

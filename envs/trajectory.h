@@ -14,18 +14,18 @@ class CloverEnv;
 
 struct TrajectorySample {
   double time_s = 0.0;
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();     // m, world ENU
-  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();     // m/s, world ENU
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();            // m, world ENU
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();            // m/s, world ENU
   Eigen::Quaterniond attitude = Eigen::Quaterniond::Identity();  // body FLU -> world ENU
-  Eigen::Vector3d target = Eigen::Vector3d::Zero();       // m, world ENU
-  Eigen::Vector3d gains = Eigen::Vector3d::Zero();        // Kp (1/s), Ki (1/s^2), Kd (1)
-  Eigen::Vector4d motors = Eigen::Vector4d::Zero();       // commands in [0, 1], PX4 order
-  Eigen::Vector3d wind = Eigen::Vector3d::Zero();         // m/s, world ENU
+  Eigen::Vector3d target = Eigen::Vector3d::Zero();              // m, world ENU
+  Eigen::Vector3d gains = Eigen::Vector3d::Zero();               // Kp (1/s), Ki (1/s^2), Kd (1)
+  Eigen::Vector4d motors = Eigen::Vector4d::Zero();              // commands in [0, 1], PX4 order
+  Eigen::Vector3d wind = Eigen::Vector3d::Zero();                // m/s, world ENU
 };
 
 struct Trajectory {
-  std::string controller;                  // who flew it (for overlays and tables)
-  std::vector<TrajectorySample> samples;   // one per agent step, the first after Reset
+  std::string controller;                     // who flew it (for overlays and tables)
+  std::vector<TrajectorySample> samples;      // one per agent step, the first after Reset
   std::vector<Eigen::Vector3d> planned_path;  // m, ENU; empty unless a planner gave one
 
   bool empty() const { return samples.empty(); }

@@ -9,8 +9,8 @@ VecEnv::VecEnv(std::shared_ptr<const CloverModel> model, const EnvConfig& config
   const int n = config.vec_env.num_envs;
   envs_.reserve(n);
   for (int i = 0; i < n; ++i) {
-    envs_.push_back(std::make_unique<CloverEnv>(model, config,
-                                                static_cast<uint64_t>(config.vec_env.seed) + i));
+    envs_.push_back(
+        std::make_unique<CloverEnv>(model, config, static_cast<uint64_t>(config.vec_env.seed) + i));
   }
   const int obs = envs_.front()->observation_size();
   observations_.setZero(n, obs);

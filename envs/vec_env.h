@@ -26,8 +26,8 @@ class VecEnv {
   int action_size() const { return CloverEnv::action_size(); }
   int threads() const { return pool_.threads(); }
 
-  void Reset();                            // resets every env
-  void Step(const BatchMatrix& actions);   // N x action_size
+  void Reset();                           // resets every env
+  void Step(const BatchMatrix& actions);  // N x action_size
 
   const BatchMatrix& observations() const { return observations_; }
   const BatchMatrix& final_observations() const { return final_observations_; }

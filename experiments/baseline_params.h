@@ -12,11 +12,11 @@ struct BaselineParams {
   double kp = 1.0;  // fixed-pid gains (1/s, 1/s^2, -): Kp at 1 m from the target asks 1 m/s
   double ki = 0.0;
   double kd = 0.2;
-  int tune_budget = 64;      // tuned-pid: score evaluations of the cross-entropy search
+  int tune_budget = 64;  // tuned-pid: score evaluations of the cross-entropy search
   int tune_population = 16;
   int tune_elites = 4;
-  int tune_targets = 4;      // training targets each candidate is flown to
-  int tune_seed = 0;         // training targets and search draws
+  int tune_targets = 4;  // training targets each candidate is flown to
+  int tune_seed = 0;     // training targets and search draws
 
   void Describe(ParamList& p) {
     p.Add("kp", kp, "1/s", 0, 100, "fixed-pid Kp (also the tuner's start)");

@@ -16,7 +16,9 @@ ControllerFactory FixedPid(const agents::Gains& g, const TaskParams& task) {
   const agents::GainRanges ranges = RangesOf(task);
   // Constructed once here so that gains outside the env's range fail before any flight.
   agents::FixedPidController check(g[0], g[1], g[2], ranges);
-  return [g, ranges] { return std::make_unique<agents::FixedPidController>(g[0], g[1], g[2], ranges); };
+  return [g, ranges] {
+    return std::make_unique<agents::FixedPidController>(g[0], g[1], g[2], ranges);
+  };
 }
 
 }  // namespace
@@ -38,8 +40,8 @@ agents::GainTunerResult TunePidGains(std::shared_ptr<const CloverModel> model,
   c.task.action_mode = "gains";
   const TaskParams& t = c.task;
   const auto score = [&](const agents::Gains& g) {
-    const EvaluationResult r = Evaluate(model, c, FixedPid(g, t), p.tune_targets,
-                                        static_cast<uint64_t>(p.tune_seed));
+    const EvaluationResult r =
+        Evaluate(model, c, FixedPid(g, t), p.tune_targets, static_cast<uint64_t>(p.tune_seed));
     return r.summary.effective_speed_mps - 0.1 * r.summary.nav_error_m;
   };
   agents::GainTunerParams tp;

@@ -7,7 +7,6 @@
 #include <thread>
 
 #include "envs/thread_pool.h"
-
 #include "envs/vec_env.h"
 #include "experiments/env_setup.h"
 
@@ -80,11 +79,13 @@ class EnvStepper {
     actions_ = BatchMatrix::Zero(envs, vec_.action_size());
     if (config.task.action_mode == "position") {
       for (int i = 0; i < envs; ++i) {
-        for (int k = 0; k < 3; ++k) actions_(i, k) = static_cast<float>(config.task.first_target[k]);
+        for (int k = 0; k < 3; ++k)
+          actions_(i, k) = static_cast<float>(config.task.first_target[k]);
       }
     }
     // About as many physics steps per slice as the raw stepper takes.
-    steps_per_slice_ = std::max(1, 4000 * threads / (envs * vec_.env(0).physics_steps_per_agent_step()));
+    steps_per_slice_ =
+        std::max(1, 4000 * threads / (envs * vec_.env(0).physics_steps_per_agent_step()));
   }
   long Slice() {  // env (agent) steps taken
     for (int k = 0; k < steps_per_slice_; ++k) vec_.Step(actions_);
@@ -101,8 +102,8 @@ class EnvStepper {
 
 std::vector<BenchResult> RunBench(const EnvConfig& config, const BenchOptions& options) {
   std::shared_ptr<const CloverModel> model = LoadModel(config);
-  const int per_agent_step = static_cast<int>(
-      std::lround(model->physics_rate_hz() / config.task.agent_rate_hz));
+  const int per_agent_step =
+      static_cast<int>(std::lround(model->physics_rate_hz() / config.task.agent_rate_hz));
   std::vector<BenchResult> results;
   for (int threads = 1; threads <= options.max_threads; ++threads) {
     RawStepper raw(*model, threads);

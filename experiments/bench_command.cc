@@ -23,9 +23,14 @@ int BenchSweepCommand(const BenchCommandOptions& o) {
   const SweepBenchResult r = BenchSweep(o.sweep, o.common.sets, o.bench.repeats);
   if (o.common.json) {
     JsonWriter j;
-    j.BeginObject().Value("sweep", o.sweep).Value("runs", r.runs).Value("repeats", o.bench.repeats)
-        .Value("median_in_process_s", r.median_in_process_s).Value("median_sweep_s", r.median_sweep_s)
-        .Value("overhead", r.overhead).BeginArray("in_process_s");
+    j.BeginObject()
+        .Value("sweep", o.sweep)
+        .Value("runs", r.runs)
+        .Value("repeats", o.bench.repeats)
+        .Value("median_in_process_s", r.median_in_process_s)
+        .Value("median_sweep_s", r.median_sweep_s)
+        .Value("overhead", r.overhead)
+        .BeginArray("in_process_s");
     for (double t : r.in_process_s) j.Value(nullptr, t);
     j.EndArray().BeginArray("sweep_s");
     for (double t : r.sweep_s) j.Value(nullptr, t);
@@ -38,8 +43,8 @@ int BenchSweepCommand(const BenchCommandOptions& o) {
     fmt::print("round {}: in process {:.2f} s, airpilot sweep --jobs 1 {:.2f} s\n", k,
                r.in_process_s[k], r.sweep_s[k]);
   }
-  fmt::print("median: in process {:.2f} s, sweep {:.2f} s, overhead {:+.1f} %\n", r.median_in_process_s,
-             r.median_sweep_s, 100 * r.overhead);
+  fmt::print("median: in process {:.2f} s, sweep {:.2f} s, overhead {:+.1f} %\n",
+             r.median_in_process_s, r.median_sweep_s, 100 * r.overhead);
   return kExitOk;
 }
 }  // namespace
@@ -70,13 +75,19 @@ void RegisterBenchCommand(CLI::App& app, int* exit_code) {
       const std::vector<BenchResult> results = RunBench(config, options->bench);
       if (options->common.json) {
         JsonWriter j;
-        j.BeginObject().Value("model", ResolveModelPath(config.model.path))
-            .Value("envs", options->bench.envs).Value("seconds", options->bench.seconds)
-            .Value("repeats", options->bench.repeats).BeginArray("results");
+        j.BeginObject()
+            .Value("model", ResolveModelPath(config.model.path))
+            .Value("envs", options->bench.envs)
+            .Value("seconds", options->bench.seconds)
+            .Value("repeats", options->bench.repeats)
+            .BeginArray("results");
         for (const BenchResult& r : results) {
-          j.BeginObject().Value("threads", r.threads).Value("env_steps_per_s", r.env_steps_per_s)
+          j.BeginObject()
+              .Value("threads", r.threads)
+              .Value("env_steps_per_s", r.env_steps_per_s)
               .Value("physics_steps_per_s", r.physics_steps_per_s)
-              .Value("raw_mj_step_per_s", r.raw_mj_step_per_s).Value("ratio", r.ratio);
+              .Value("raw_mj_step_per_s", r.raw_mj_step_per_s)
+              .Value("ratio", r.ratio);
           if (r.threads > 1) {
             j.Value("physics_scaling", r.physics_steps_per_s / results[0].physics_steps_per_s)
                 .Value("raw_scaling", r.raw_mj_step_per_s / results[0].raw_mj_step_per_s);
@@ -89,8 +100,8 @@ void RegisterBenchCommand(CLI::App& app, int* exit_code) {
         fmt::print("{:>7} {:>15} {:>19} {:>17} {:>7}\n", "threads", "env_steps/s",
                    "physics_steps/s", "raw_mj_step/s", "ratio");
         for (const BenchResult& r : results) {
-          fmt::print("{:>7} {:>15.0f} {:>19.0f} {:>17.0f} {:>7.3f}\n", r.threads,
-                     r.env_steps_per_s, r.physics_steps_per_s, r.raw_mj_step_per_s, r.ratio);
+          fmt::print("{:>7} {:>15.0f} {:>19.0f} {:>17.0f} {:>7.3f}\n", r.threads, r.env_steps_per_s,
+                     r.physics_steps_per_s, r.raw_mj_step_per_s, r.ratio);
         }
       }
       return kExitOk;

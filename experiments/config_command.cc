@@ -27,8 +27,7 @@ void RegisterConfigCommand(CLI::App& app, int* exit_code) {
     *exit_code = RunGuarded("config", [&] {
       RunConfig config = LoadRunConfig(options->common.config, options->common.sets);
       std::vector<config::Section> sections = RunSections(config);
-      fmt::print("{}", options->markdown ? config::ToMarkdown(sections)
-                                         : config::ToToml(sections));
+      fmt::print("{}", options->markdown ? config::ToMarkdown(sections) : config::ToToml(sections));
       return kExitOk;
     });
   });

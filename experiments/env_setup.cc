@@ -8,7 +8,6 @@
 namespace airpilot {
 namespace {
 
-
 template <class Params>
 config::Section MakeSection(const std::string& name, Params& params,
                             std::function<std::vector<ParamError>()> validate) {
@@ -47,14 +46,15 @@ std::vector<config::Section> EnvSections(EnvConfig& c, std::shared_ptr<ModelCach
     return cache->Get(ResolveModelPath(config.model.path))->physics_rate_hz();
   };
   std::vector<config::Section> sections;
-  sections.push_back(MakeSection("model", c.model, [&c, PhysicsRateOf]() -> std::vector<ParamError> {
-    try {
-      PhysicsRateOf(c);
-    } catch (const ModelError& e) {
-      return {{"path", e.what()}};
-    }
-    return c.model.Validate();
-  }));
+  sections.push_back(
+      MakeSection("model", c.model, [&c, PhysicsRateOf]() -> std::vector<ParamError> {
+        try {
+          PhysicsRateOf(c);
+        } catch (const ModelError& e) {
+          return {{"path", e.what()}};
+        }
+        return c.model.Validate();
+      }));
   // A model that fails to load is reported once, under model.path; rate checks then wait.
   auto rate_checked = [&c, PhysicsRateOf](auto own, auto with_rate) {
     return [&c, own, with_rate, PhysicsRateOf]() {
@@ -69,19 +69,19 @@ std::vector<config::Section> EnvSections(EnvConfig& c, std::shared_ptr<ModelCach
       return with_rate(rate);
     };
   };
-  sections.push_back(MakeSection(
-      "cascade", c.cascade,
-      rate_checked([] { return std::vector<ParamError>{}; },
-                   [&c](double rate) { return c.cascade.Validate(rate); })));
-  sections.push_back(MakeSection(
-      "task", c.task,
-      rate_checked([&c] { return c.task.Validate(); },
-                   [&c](double rate) { return ValidateTaskRates(c, rate); })));
+  sections.push_back(
+      MakeSection("cascade", c.cascade,
+                  rate_checked([] { return std::vector<ParamError>{}; },
+                               [&c](double rate) { return c.cascade.Validate(rate); })));
+  sections.push_back(
+      MakeSection("task", c.task,
+                  rate_checked([&c] { return c.task.Validate(); },
+                               [&c](double rate) { return ValidateTaskRates(c, rate); })));
   sections.push_back(MakeSection("reward", c.reward, [&c] { return c.reward.Validate(); }));
-  sections.push_back(MakeSection(
-      "disturbances", c.disturbances,
-      rate_checked([&c] { return c.disturbances.Validate(); },
-                   [&c](double rate) { return ValidateDisturbanceRates(c, rate); })));
+  sections.push_back(
+      MakeSection("disturbances", c.disturbances,
+                  rate_checked([&c] { return c.disturbances.Validate(); },
+                               [&c](double rate) { return ValidateDisturbanceRates(c, rate); })));
   sections.push_back(MakeSection("vec_env", c.vec_env, [&c] { return c.vec_env.Validate(); }));
   return sections;
 }

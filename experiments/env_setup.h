@@ -7,15 +7,15 @@
 #include <string>
 #include <vector>
 
+#include "agents/ppo/ppo_params.h"
 #include "envs/clover_model.h"
 #include "envs/env_config.h"
-#include "agents/ppo/ppo_params.h"
 #include "envs/pendulum/pendulum_env.h"
 #include "experiments/baseline_params.h"
+#include "experiments/config/section.h"
 #include "experiments/run_params.h"
 #include "experiments/run_render_params.h"
 #include "experiments/train_params.h"
-#include "experiments/config/section.h"
 
 namespace airpilot {
 
@@ -50,7 +50,9 @@ struct RunConfig {
   EvaluationParams evaluation;
   RunRenderParams render;
 
-  int num_envs() const { return train.env == "pendulum" ? pendulum.num_envs : env.vec_env.num_envs; }
+  int num_envs() const {
+    return train.env == "pendulum" ? pendulum.num_envs : env.vec_env.num_envs;
+  }
 };
 std::vector<config::Section> RunSections(RunConfig& config,
                                          std::shared_ptr<ModelCache> cache = nullptr);

@@ -7,14 +7,14 @@
 #include <optional>
 
 #include "experiments/baselines.h"
-#include "experiments/config/config_loader.h"
-#include "experiments/policy_baselines.h"
-#include "experiments/training.h"
 #include "experiments/cli_common.h"
+#include "experiments/config/config_loader.h"
 #include "experiments/env_setup.h"
 #include "experiments/evaluation.h"
 #include "experiments/json_writer.h"
 #include "experiments/metrics_report.h"
+#include "experiments/policy_baselines.h"
+#include "experiments/training.h"
 
 namespace airpilot {
 namespace {
@@ -25,7 +25,7 @@ struct EvalOptions {
   std::string checkpoint;      // for airpilot, pure-drl and steady-state
   std::vector<double> target;  // empty: the seeded evaluation targets
   int episodes = 10;
-  double wind = 0.0;           // m/s, mean wind from a random heading per episode
+  double wind = 0.0;  // m/s, mean wind from a random heading per episode
   uint64_t seed = 1000;
 };
 
@@ -90,16 +90,22 @@ int RunEval(const EvalOptions& o) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (o.common.json) {
     JsonWriter j;
-    j.BeginObject().Value("controller", o.controller).Value("episodes", o.episodes)
-        .Value("seed", static_cast<long>(o.seed)).Value("wind_mps", o.wind);
+    j.BeginObject()
+        .Value("controller", o.controller)
+        .Value("episodes", o.episodes)
+        .Value("seed", static_cast<long>(o.seed))
+        .Value("wind_mps", o.wind);
     WriteSummary(j, r.summary);
     j.Value("wall_s", wall_s).BeginObject("gain_schedule");
     for (const char* key : {"time_s", "pe_m", "kp", "ki", "kd"}) {
       j.BeginArray(key);
       for (const GainSample& g : schedule) {
         const std::string k = key;
-        j.Value(nullptr, k == "time_s" ? g.time_s : k == "pe_m" ? g.pe_m : k == "kp" ? g.kp
-                                                                : k == "ki" ? g.ki : g.kd);
+        j.Value(nullptr, k == "time_s" ? g.time_s
+                         : k == "pe_m" ? g.pe_m
+                         : k == "kp"   ? g.kp
+                         : k == "ki"   ? g.ki
+                                       : g.kd);
       }
       j.EndArray();
     }
@@ -118,10 +124,11 @@ int RunEval(const EvalOptions& o) {
              config.env.task.start[2], o.wind, o.seed, wall_s);
   fmt::print("{}", LegTable(r.legs));
   const EvaluationSummary& s = r.summary;
-  fmt::print("mean: nav_error {:.3f} m, effective_speed {:.3f} m/s, settling {:.2f} s (settled "
-             "{:.0f} %), overshoot {:.3f} m, energy {:.0f} J, max_tilt {:.1f} deg, crashes {:.0f} %\n",
-             s.nav_error_m, s.effective_speed_mps, s.settling_time_s, 100 * s.success_rate,
-             s.overshoot_m, s.energy_j, s.max_tilt_deg, 100 * s.crash_rate);
+  fmt::print(
+      "mean: nav_error {:.3f} m, effective_speed {:.3f} m/s, settling {:.2f} s (settled "
+      "{:.0f} %), overshoot {:.3f} m, energy {:.0f} J, max_tilt {:.1f} deg, crashes {:.0f} %\n",
+      s.nav_error_m, s.effective_speed_mps, s.settling_time_s, 100 * s.success_rate, s.overshoot_m,
+      s.energy_j, s.max_tilt_deg, 100 * s.crash_rate);
   return kExitOk;
 }
 
@@ -134,15 +141,15 @@ void RegisterEvalCommand(CLI::App& app, int* exit_code) {
   AddCommonOptions(cmd, options->common);
   AddControllerOptions(cmd, options->controller, options->checkpoint);
   cmd->add_option("--target", options->target, "one target x,y,z in m (ENU) for every episode")
-      ->delimiter(',')->expected(3);
+      ->delimiter(',')
+      ->expected(3);
   cmd->add_option("--episodes", options->episodes, "episodes (one leg each)")
       ->check(CLI::Range(1, 1000000));
   cmd->add_option("--wind", options->wind, "mean wind in m/s from a random heading per episode")
       ->check(CLI::Range(0.0, 30.0));
   cmd->add_option("--seed", options->seed, "evaluation seed: targets and env seeds");
-  cmd->callback([options, exit_code] {
-    *exit_code = RunGuarded("eval", [&] { return RunEval(*options); });
-  });
+  cmd->callback(
+      [options, exit_code] { *exit_code = RunGuarded("eval", [&] { return RunEval(*options); }); });
 }
 
 }  // namespace airpilot

@@ -18,10 +18,11 @@ Eigen::Vector3d EvaluationTarget(const TaskParams& task, uint64_t seed, int k) {
   return t;
 }
 
-EvaluationResult Evaluate(std::shared_ptr<const CloverModel> model, EnvConfig config,
-                          const std::function<std::unique_ptr<agents::Controller>()>& make_controller,
-                          int episodes, uint64_t seed, const std::optional<Eigen::Vector3d>& target,
-                          const std::function<void(int, const CloverEnv&)>& on_step) {
+EvaluationResult Evaluate(
+    std::shared_ptr<const CloverModel> model, EnvConfig config,
+    const std::function<std::unique_ptr<agents::Controller>()>& make_controller, int episodes,
+    uint64_t seed, const std::optional<Eigen::Vector3d>& target,
+    const std::function<void(int, const CloverEnv&)>& on_step) {
   config.task.random_targets = false;
   EvaluationResult result;
   for (int k = 0; k < episodes; ++k) {

@@ -16,15 +16,15 @@ namespace airpilot {
 
 struct EvaluationSummary {
   int legs = 0;
-  double success_rate = 0.0;        // share of legs that settled
-  double nav_error_m = 0.0;         // means over all legs
-  double effective_speed_mps = 0.0; // unsettled legs count as 0, as in the paper's plots
-  double settling_time_s = 0.0;     // mean over settled legs; infinite when none settled
+  double success_rate = 0.0;         // share of legs that settled
+  double nav_error_m = 0.0;          // means over all legs
+  double effective_speed_mps = 0.0;  // unsettled legs count as 0, as in the paper's plots
+  double settling_time_s = 0.0;      // mean over settled legs; infinite when none settled
   double overshoot_m = 0.0;
   double energy_j = 0.0;
   double max_tilt_deg = 0.0;
   double crash_rate = 0.0;
-  double mean_return = 0.0;         // per episode, the config's reward
+  double mean_return = 0.0;  // per episode, the config's reward
 };
 
 struct EvaluationResult {
@@ -37,16 +37,17 @@ struct EvaluationResult {
 // least min_target_distance from the start.
 Eigen::Vector3d EvaluationTarget(const TaskParams& task, uint64_t seed, int k);
 
-// Flies `episodes` one-leg episodes, each ending when its leg settles or its time runs out; episode k goes to `target` if given, else to
-// EvaluationTarget(seed, k), with the env seeded seed + k (wind, noise, randomisation).
-// make_controller is called once per episode, so stateful controllers start fresh.
-// on_step(k, env) sees episode k's env after every agent step.
-EvaluationResult Evaluate(std::shared_ptr<const CloverModel> model, EnvConfig config,
-                          const std::function<std::unique_ptr<agents::Controller>()>& make_controller,
-                          int episodes, uint64_t seed,
-                          const std::optional<Eigen::Vector3d>& target = std::nullopt,
-                          const std::function<void(int, const CloverEnv&)>& on_step = {});
+// Flies `episodes` one-leg episodes, each ending when its leg settles or its time runs out; episode
+// k goes to `target` if given, else to EvaluationTarget(seed, k), with the env seeded seed + k
+// (wind, noise, randomisation). make_controller is called once per episode, so stateful controllers
+// start fresh. on_step(k, env) sees episode k's env after every agent step.
+EvaluationResult Evaluate(
+    std::shared_ptr<const CloverModel> model, EnvConfig config,
+    const std::function<std::unique_ptr<agents::Controller>()>& make_controller, int episodes,
+    uint64_t seed, const std::optional<Eigen::Vector3d>& target = std::nullopt,
+    const std::function<void(int, const CloverEnv&)>& on_step = {});
 
-EvaluationSummary Summarise(const std::vector<LegMetrics>& legs, const std::vector<double>& returns);
+EvaluationSummary Summarise(const std::vector<LegMetrics>& legs,
+                            const std::vector<double>& returns);
 
 }  // namespace airpilot

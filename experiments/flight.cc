@@ -5,8 +5,8 @@
 
 namespace airpilot {
 
-StepResult StepWithController(CloverEnv& env, agents::Controller& controller, std::vector<float>& obs,
-                              float* action) {
+StepResult StepWithController(CloverEnv& env, agents::Controller& controller,
+                              std::vector<float>& obs, float* action) {
   agents::ControllerInput input;
   input.observation = obs.data();
   input.observation_size = env.observation_size();
@@ -19,9 +19,9 @@ StepResult StepWithController(CloverEnv& env, agents::Controller& controller, st
 FlightResult FlyEpisode(CloverEnv& env, agents::Controller& controller, bool stop_at_first_leg,
                         const StepObserver& on_step) {
   if (controller.action_mode() != env.config().task.action_mode) {
-    throw std::invalid_argument("controller '" + controller.name() + "' needs task.action_mode = " +
-                                controller.action_mode() + ", the env has " +
-                                env.config().task.action_mode);
+    throw std::invalid_argument("controller '" + controller.name() +
+                                "' needs task.action_mode = " + controller.action_mode() +
+                                ", the env has " + env.config().task.action_mode);
   }
   std::vector<float> obs(env.observation_size());
   float action[CloverEnv::action_size()];

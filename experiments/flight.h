@@ -26,8 +26,8 @@ using StepObserver = std::function<void(const CloverEnv&)>;
 
 // One agent step: the controller acts on the env's observation, target and measured position,
 // and the env steps; obs holds the next observation after it.
-StepResult StepWithController(CloverEnv& env, agents::Controller& controller, std::vector<float>& obs,
-                              float* action);
+StepResult StepWithController(CloverEnv& env, agents::Controller& controller,
+                              std::vector<float>& obs, float* action);
 FlightResult FlyEpisode(CloverEnv& env, agents::Controller& controller,
                         bool stop_at_first_leg = false, const StepObserver& on_step = {});
 

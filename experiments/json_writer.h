@@ -40,13 +40,23 @@ class JsonWriter {
     std::string q = "\"";
     for (char c : s) {
       switch (c) {
-        case '"': q += "\\\""; break;
-        case '\\': q += "\\\\"; break;
-        case '\n': q += "\\n"; break;
-        case '\t': q += "\\t"; break;
+        case '"':
+          q += "\\\"";
+          break;
+        case '\\':
+          q += "\\\\";
+          break;
+        case '\n':
+          q += "\\n";
+          break;
+        case '\t':
+          q += "\\t";
+          break;
         default:
-          if (static_cast<unsigned char>(c) < 0x20) q += fmt::format("\\u{:04x}", c);
-          else q += c;
+          if (static_cast<unsigned char>(c) < 0x20)
+            q += fmt::format("\\u{:04x}", c);
+          else
+            q += c;
       }
     }
     return q + "\"";

@@ -27,7 +27,8 @@ int RunMerge(const MergeOptions& o) {
   std::vector<ResultsHeader> headers;
   for (const std::string& path : o.inputs) {
     if (!fs::exists(path)) throw std::invalid_argument(path + ": no such file");
-    if (!h5::IsReadableHdf5(path)) throw std::invalid_argument(path + " is not a readable HDF5 file");
+    if (!h5::IsReadableHdf5(path))
+      throw std::invalid_argument(path + " is not a readable HDF5 file");
     files.push_back(h5::File::OpenReadOnly(path));
     try {
       headers.push_back(ReadHeader(files.back().root()));
@@ -74,14 +75,16 @@ int RunMerge(const MergeOptions& o) {
   }
   size_t complete = 0;
   for (const auto& [id, f] : source) {
-    complete += files[f].root().OpenGroup("runs").OpenGroup(id).StringAttribute("status") == "complete";
+    complete +=
+        files[f].root().OpenGroup("runs").OpenGroup(id).StringAttribute("status") == "complete";
   }
   fmt::print("merged {} shard file(s) of sweep '{}' into {}: {} runs ({} complete) of {} planned\n",
              files.size(), header.sweep_name, o.out, source.size(), complete, header.runs_planned);
   if (static_cast<int64_t>(complete) < header.runs_planned) {
-    fmt::print(stderr, "airpilot merge: {} of {} runs are missing or failed; rerun their shards with "
-               "--resume and merge again\n", header.runs_planned - static_cast<int64_t>(complete),
-               header.runs_planned);
+    fmt::print(stderr,
+               "airpilot merge: {} of {} runs are missing or failed; rerun their shards with "
+               "--resume and merge again\n",
+               header.runs_planned - static_cast<int64_t>(complete), header.runs_planned);
   }
   return kExitOk;
 }

@@ -24,12 +24,13 @@ void WriteLegFields(JsonWriter& j, const LegMetrics& leg) {
 
 std::string LegTable(const std::vector<LegMetrics>& legs) {
   std::string out = fmt::format("{:>3} {:>22} {:>8} {:>7} {:>11} {:>10} {:>10} {:>9} {:>9} {:>8}\n",
-                                "#", "target (m)", "settled", "nav_err", "eff_speed",
-                                "settling", "overshoot", "energy", "max_tilt", "crashed");
+                                "#", "target (m)", "settled", "nav_err", "eff_speed", "settling",
+                                "overshoot", "energy", "max_tilt", "crashed");
   for (size_t row = 0; row < legs.size(); ++row) {
     const LegMetrics& l = legs[row];
     out += fmt::format(
-        "{:>3} {:>22} {:>8} {:>6.3f}m {:>7.3f}m/s {:>9.2f}s {:>9.3f}m {:>8.0f}J {:>7.1f}deg {:>8}\n",
+        "{:>3} {:>22} {:>8} {:>6.3f}m {:>7.3f}m/s {:>9.2f}s {:>9.3f}m {:>8.0f}J {:>7.1f}deg "
+        "{:>8}\n",
         row, fmt::format("({:.2f}, {:.2f}, {:.2f})", l.target.x(), l.target.y(), l.target.z()),
         l.settled ? "yes" : "no", l.nav_error_m, l.effective_speed_mps, l.settling_time_s,
         l.overshoot_m, l.energy_j, l.max_tilt_deg, l.crashed ? "yes" : "no");

@@ -1,7 +1,5 @@
 #include "experiments/mission.h"
 
-#include "experiments/flight.h"
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -9,6 +7,7 @@
 #include <stdexcept>
 
 #include "envs/clover_env.h"
+#include "experiments/flight.h"
 
 namespace airpilot {
 namespace {
@@ -78,8 +77,8 @@ MissionResult FlyMission(std::shared_ptr<const CloverModel> model, EnvConfig con
   const std::vector<Eigen::Vector3d>& waypoints = plan.waypoints;
   if (waypoints.size() < 2) throw std::invalid_argument("mission: the plan has no waypoints");
   if (controller.action_mode() != config.task.action_mode) {
-    throw std::invalid_argument("controller '" + controller.name() + "' needs task.action_mode = " +
-                                controller.action_mode());
+    throw std::invalid_argument("controller '" + controller.name() +
+                                "' needs task.action_mode = " + controller.action_mode());
   }
   TaskParams& task = config.task;
   CopyTo(waypoints.front(), task.start);
@@ -87,8 +86,8 @@ MissionResult FlyMission(std::shared_ptr<const CloverModel> model, EnvConfig con
   CopyTo(scene.room.min, task.arena_min);
   CopyTo(scene.room.max, task.arena_max);
   task.random_targets = false;
-  task.episode_steps =
-      std::max(task.settle_steps + 1, static_cast<int>(std::ceil(params.time_limit * task.agent_rate_hz)));
+  task.episode_steps = std::max(
+      task.settle_steps + 1, static_cast<int>(std::ceil(params.time_limit * task.agent_rate_hz)));
 
   CloverEnv env(std::move(model), config, seed);
   std::vector<float> obs(env.observation_size());

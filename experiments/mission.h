@@ -63,18 +63,18 @@ ScenePlan PlanInScene(const mjModel* model, const std::string& source,
                       const Eigen::Vector3d& goal);
 
 struct MissionResult {
-  Trajectory trajectory;   // one sample per agent step (the first after reset), planned_path set
+  Trajectory trajectory;      // one sample per agent step (the first after reset), planned_path set
   bool reached_goal = false;  // settled at the goal (task.settle_steps within task.tolerance)
-  double time_s = 0.0;     // until the drone settled at the goal (or the flight's end)
-  double flight_s = 0.0;   // simulated time flown
+  double time_s = 0.0;        // until the drone settled at the goal (or the flight's end)
+  double flight_s = 0.0;      // simulated time flown
   int setpoints_sent = 0;     // waypoints after the start sent as the target
   int obstacle_contacts = 0;  // agent steps in which the drone touched an obstacle geom
   std::vector<std::string> obstacles_touched;  // their names, in order of first contact
-  bool crashed = false;       // any contact (floor included) or tilt past task.crash_tilt
+  bool crashed = false;  // any contact (floor included) or tilt past task.crash_tilt
   bool out_of_bounds = false;
   double mean_path_error_m = 0.0;  // distance from the drone to the planned polyline
   double max_path_error_m = 0.0;
-  double flown_m = 0.0;            // length of the flown trajectory
+  double flown_m = 0.0;  // length of the flown trajectory
 };
 
 // Flies `plan` in the scene of `model` (which must be the scene the plan was made in). The env

@@ -11,10 +11,10 @@
 #include "experiments/config/config_loader.h"
 #include "experiments/config/toml_writer.h"
 #include "experiments/json_writer.h"
-#include "experiments/results_file.h"
-#include "experiments/sweep.h"
 #include "experiments/mission.h"
 #include "experiments/policy_baselines.h"
+#include "experiments/results_file.h"
+#include "experiments/sweep.h"
 #include "experiments/training.h"
 
 namespace airpilot {
@@ -36,8 +36,9 @@ struct MissionOptions {
 void WriteMissionFile(const std::string& out, const std::string& config_toml,
                       const MissionOptions& o, const ScenePlan& plan, const MissionResult& r) {
   RunRecord record;
-  record.id = StableId(config_toml + fmt::format("start={}\ngoal={}\nseed={}\n", fmt::join(o.start, ","),
-                                                  fmt::join(o.goal, ","), o.seed));
+  record.id =
+      StableId(config_toml + fmt::format("start={}\ngoal={}\nseed={}\n", fmt::join(o.start, ","),
+                                         fmt::join(o.goal, ","), o.seed));
   record.status = "complete";
   record.controller = o.controller;
   record.seed = static_cast<int64_t>(o.seed);
@@ -102,21 +103,31 @@ int RunMission(const MissionOptions& o) {
       loaded.policy ? MakePolicyBaseline(o.controller, loaded.policy, config.run, model)
                     : MakeBaseline(o.controller, model, config.run.env, config.run.baselines);
   const std::unique_ptr<agents::Controller> controller = factory();
-  const MissionResult r = FlyMission(model, config.run.env, config.mission, plan.scene, plan.plan,
-                                     *controller, o.seed);
+  const MissionResult r =
+      FlyMission(model, config.run.env, config.mission, plan.scene, plan.plan, *controller, o.seed);
   if (!o.out.empty()) WriteMissionFile(o.out, config::ToToml(sections), o, plan, r);
   if (o.common.json) {
     JsonWriter j;
-    j.BeginObject().Value("scene", path).Value("controller", o.controller)
-        .Value("setpoints", config.mission.setpoints).Vector3("start", start).Vector3("goal", goal)
-        .Value("reached_goal", r.reached_goal).Value("time_s", r.time_s)
-        .Value("flight_s", r.flight_s).Value("collisions", r.obstacle_contacts)
+    j.BeginObject()
+        .Value("scene", path)
+        .Value("controller", o.controller)
+        .Value("setpoints", config.mission.setpoints)
+        .Vector3("start", start)
+        .Vector3("goal", goal)
+        .Value("reached_goal", r.reached_goal)
+        .Value("time_s", r.time_s)
+        .Value("flight_s", r.flight_s)
+        .Value("collisions", r.obstacle_contacts)
         .BeginArray("obstacles_touched");
     for (const std::string& name : r.obstacles_touched) j.Value(nullptr, name);
-    j.EndArray().Value("crashed", r.crashed).Value("out_of_bounds", r.out_of_bounds)
+    j.EndArray()
+        .Value("crashed", r.crashed)
+        .Value("out_of_bounds", r.out_of_bounds)
         .Value("mean_path_error_m", r.mean_path_error_m)
-        .Value("max_path_error_m", r.max_path_error_m).Value("flown_m", r.flown_m)
-        .Value("length_m", plan.plan.length_m).Value("plan_ms", plan.plan_ms)
+        .Value("max_path_error_m", r.max_path_error_m)
+        .Value("flown_m", r.flown_m)
+        .Value("length_m", plan.plan.length_m)
+        .Value("plan_ms", plan.plan_ms)
         .Value("expanded", static_cast<long>(plan.plan.expanded))
         .Value("waypoints", static_cast<int>(plan.plan.waypoints.size()))
         .Value("setpoints_sent", r.setpoints_sent)
@@ -128,13 +139,16 @@ int RunMission(const MissionOptions& o) {
   fmt::print("planned {:.2f} m through {} obstacles of {} in {:.1f} ms ({} waypoints)\n",
              plan.plan.length_m, plan.scene.shapes.size(), path, plan.plan_ms,
              plan.plan.waypoints.size());
-  fmt::print("{} flew it ({} setpoints): {} after {:.2f} s; {} collision(s){}{}; path error "
-             "mean {:.3f} m, max {:.3f} m; flown {:.2f} m\n",
-             o.controller, config.mission.setpoints,
-             r.reached_goal ? "settled at the goal" : "did NOT reach the goal", r.time_s,
-             r.obstacle_contacts,
-             r.obstacles_touched.empty() ? "" : " with " + fmt::format("{}", fmt::join(r.obstacles_touched, ", ")),
-             r.crashed ? ", crashed" : "", r.mean_path_error_m, r.max_path_error_m, r.flown_m);
+  fmt::print(
+      "{} flew it ({} setpoints): {} after {:.2f} s; {} collision(s){}{}; path error "
+      "mean {:.3f} m, max {:.3f} m; flown {:.2f} m\n",
+      o.controller, config.mission.setpoints,
+      r.reached_goal ? "settled at the goal" : "did NOT reach the goal", r.time_s,
+      r.obstacle_contacts,
+      r.obstacles_touched.empty()
+          ? ""
+          : " with " + fmt::format("{}", fmt::join(r.obstacles_touched, ", ")),
+      r.crashed ? ", crashed" : "", r.mean_path_error_m, r.max_path_error_m, r.flown_m);
   return kExitOk;
 }
 
@@ -145,14 +159,17 @@ void RegisterMissionCommand(CLI::App& app, int* exit_code) {
   CLI::App* cmd = app.add_subcommand(
       "mission", "plan a path through a scene and fly its waypoints with a controller");
   AddCommonOptions(cmd, options->common);
-  cmd->add_option("--scene", options->scene, "MJCF scene with the Clover, obstacle_* geoms and "
-                  "room numerics (models/scenes/*.xml)")->required();
+  cmd->add_option("--scene", options->scene,
+                  "MJCF scene with the Clover, obstacle_* geoms and "
+                  "room numerics (models/scenes/*.xml)")
+      ->required();
   cmd->add_option("--start", options->start, "start x,y,z in m (ENU)")->delimiter(',')->expected(3);
   cmd->add_option("--goal", options->goal, "goal x,y,z in m (ENU)")->delimiter(',')->expected(3);
   AddControllerOptions(cmd, options->controller, options->checkpoint);
   cmd->add_option("--seed", options->seed, "env seed (sensor noise, wind, randomisation)");
-  cmd->add_option("--out", options->out,
-                  "write the flight (with the planned path) to this HDF5 file, for airpilot render");
+  cmd->add_option(
+      "--out", options->out,
+      "write the flight (with the planned path) to this HDF5 file, for airpilot render");
   cmd->callback([options, exit_code] {
     *exit_code = RunGuarded("mission", [&] { return RunMission(*options); });
   });

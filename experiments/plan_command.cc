@@ -41,12 +41,18 @@ int RunPlan(const PlanOptions& o) {
     JsonWriter j;
     j.BeginObject().Value("scene", path).Vector3("start", start).Vector3("goal", goal);
     WritePoints(j, "path", r.path);
-    j.Value("length_m", r.length_m).Value("plan_ms", p.plan_ms)
+    j.Value("length_m", r.length_m)
+        .Value("plan_ms", p.plan_ms)
         .Value("expanded", static_cast<long>(r.expanded))
-        .Value("grid_path_length_m", r.grid_length_m).Value("cost_cells", r.cost_cells)
-        .Value("step_cost", config.planner.step_cost).Value("grid_ms", p.grid_ms)
-        .BeginArray("grid").Value(nullptr, p.dims.nx).Value(nullptr, p.dims.ny)
-        .Value(nullptr, p.dims.nz).EndArray()
+        .Value("grid_path_length_m", r.grid_length_m)
+        .Value("cost_cells", r.cost_cells)
+        .Value("step_cost", config.planner.step_cost)
+        .Value("grid_ms", p.grid_ms)
+        .BeginArray("grid")
+        .Value(nullptr, p.dims.nx)
+        .Value(nullptr, p.dims.ny)
+        .Value(nullptr, p.dims.nz)
+        .EndArray()
         .Value("resolution_m", config.planner.resolution)
         .Value("inflation_m", config.planner.inflation())
         .Value("memory_mb", p.memory_bytes / 1e6)
@@ -56,16 +62,18 @@ int RunPlan(const PlanOptions& o) {
     fmt::print("{}\n", j.str());
     return kExitOk;
   }
-  fmt::print("scene {}: {} obstacles; grid {} x {} x {} at {} m, drone inflated by {} m "
-             "(about {:.1f} MB, built in {:.1f} ms)\n",
-             path, p.scene.shapes.size(), p.dims.nx, p.dims.ny, p.dims.nz,
-             config.planner.resolution, config.planner.inflation(), p.memory_bytes / 1e6,
-             p.grid_ms);
-  fmt::print("path ({}, {}, {}) -> ({}, {}, {}): {:.3f} m ({:.3f} m before shortcutting), "
-             "{} cells expanded, planned in {:.2f} ms\n",
-             start.x(), start.y(), start.z(), goal.x(), goal.y(), goal.z(), r.length_m,
-             r.grid_length_m, r.expanded, p.plan_ms);
-  for (const Eigen::Vector3d& v : r.path) fmt::print("  {:.3f} {:.3f} {:.3f}\n", v.x(), v.y(), v.z());
+  fmt::print(
+      "scene {}: {} obstacles; grid {} x {} x {} at {} m, drone inflated by {} m "
+      "(about {:.1f} MB, built in {:.1f} ms)\n",
+      path, p.scene.shapes.size(), p.dims.nx, p.dims.ny, p.dims.nz, config.planner.resolution,
+      config.planner.inflation(), p.memory_bytes / 1e6, p.grid_ms);
+  fmt::print(
+      "path ({}, {}, {}) -> ({}, {}, {}): {:.3f} m ({:.3f} m before shortcutting), "
+      "{} cells expanded, planned in {:.2f} ms\n",
+      start.x(), start.y(), start.z(), goal.x(), goal.y(), goal.z(), r.length_m, r.grid_length_m,
+      r.expanded, p.plan_ms);
+  for (const Eigen::Vector3d& v : r.path)
+    fmt::print("  {:.3f} {:.3f} {:.3f}\n", v.x(), v.y(), v.z());
   fmt::print("{} waypoints, at most {} m apart\n", r.waypoints.size(), config.planner.spacing());
   return kExitOk;
 }
@@ -83,9 +91,8 @@ void RegisterPlanCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--goal", options->goal, "goal x,y,z in m (ENU)")->delimiter(',')->expected(3);
   cmd->add_option("--resolution", options->resolution, "grid cell in m (planner.resolution)")
       ->check(CLI::PositiveNumber);
-  cmd->callback([options, exit_code] {
-    *exit_code = RunGuarded("plan", [&] { return RunPlan(*options); });
-  });
+  cmd->callback(
+      [options, exit_code] { *exit_code = RunGuarded("plan", [&] { return RunPlan(*options); }); });
 }
 
 }  // namespace airpilot

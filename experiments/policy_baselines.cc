@@ -45,17 +45,20 @@ ControllerFactory MakePolicyBaseline(const std::string& name,
   const agents::ActorCriticShape& shape = policy->layout().shape;
   if (shape.observation_size != config.env.task.ObservationSize() ||
       shape.action_size != TaskParams::kActionSize) {
-    throw std::invalid_argument(
-        "the policy takes " + std::to_string(shape.observation_size) + " observations and gives " +
-        std::to_string(shape.action_size) + " actions; the config's task has " +
-        std::to_string(config.env.task.ObservationSize()) + " (task.observation = " +
-        config.env.task.observation + "): evaluate with the config it was trained with");
+    throw std::invalid_argument("the policy takes " + std::to_string(shape.observation_size) +
+                                " observations and gives " + std::to_string(shape.action_size) +
+                                " actions; the config's task has " +
+                                std::to_string(config.env.task.ObservationSize()) +
+                                " (task.observation = " + config.env.task.observation +
+                                "): evaluate with the config it was trained with");
   }
   const std::string& mode = config.env.task.action_mode;
   const std::string needed = name == "pure-drl" ? "velocity" : "gains";
   if (mode != needed) {
-    throw std::invalid_argument("controller '" + name + "' needs a policy trained with "
-                                "task.action_mode = " + needed + "; this one has " + mode);
+    throw std::invalid_argument("controller '" + name +
+                                "' needs a policy trained with "
+                                "task.action_mode = " +
+                                needed + "; this one has " + mode);
   }
   if (name == "airpilot" || name == "pure-drl") {
     return [policy, name, mode] { return std::make_unique<PolicyController>(policy, name, mode); };

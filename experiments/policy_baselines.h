@@ -16,8 +16,8 @@ namespace airpilot {
 
 // One agent step of a leg as the policy flew it.
 struct GainSample {
-  double time_s = 0.0;   // since the leg began
-  double pe_m = 0.0;     // position error |target - position|
+  double time_s = 0.0;  // since the leg began
+  double pe_m = 0.0;    // position error |target - position|
   double kp = 0.0, ki = 0.0, kd = 0.0;
 };
 

@@ -16,8 +16,13 @@ double Since(std::chrono::steady_clock::time_point t) {
 
 SweepProgress::SweepProgress(std::FILE* out, bool terminal, int runs_total, int runs_done,
                              double interval_s)
-    : out_(out), terminal_(terminal), total_(runs_total), done_at_start_(runs_done),
-      interval_s_(interval_s), started_(std::chrono::steady_clock::now()), last_draw_(started_) {}
+    : out_(out),
+      terminal_(terminal),
+      total_(runs_total),
+      done_at_start_(runs_done),
+      interval_s_(interval_s),
+      started_(std::chrono::steady_clock::now()),
+      last_draw_(started_) {}
 
 std::string SweepProgress::Bar(double fraction, int width) {
   const int filled = static_cast<int>(std::lround(std::clamp(fraction, 0.0, 1.0) * width));
@@ -40,7 +45,8 @@ void SweepProgress::RunStarted(const std::string& id, const std::string& label) 
   Draw();
 }
 
-void SweepProgress::RunProgress(const std::string& id, const std::string& phase, long done, long total) {
+void SweepProgress::RunProgress(const std::string& id, const std::string& phase, long done,
+                                long total) {
   auto it = active_.find(id);
   if (it == active_.end()) return;
   if (it->second.phase != phase) {
@@ -64,9 +70,10 @@ std::string SweepProgress::SweepLine() const {
   const double elapsed = Since(started_);
   const double rate = done_ > 0 ? done_ / elapsed : 0.0;  // runs per second, this session
   const double eta = rate > 0 ? (total_ - finished) / rate : NAN;
-  return fmt::format("sweep {} {}/{} runs ({} failed, {} running)  {:.2f} runs/min  elapsed {}  ETA {}",
-                     Bar(total_ ? double(finished) / total_ : 1.0, 24), finished, total_, failed_,
-                     active_.size(), 60 * rate, Duration(elapsed), Duration(eta));
+  return fmt::format(
+      "sweep {} {}/{} runs ({} failed, {} running)  {:.2f} runs/min  elapsed {}  ETA {}",
+      Bar(total_ ? double(finished) / total_ : 1.0, 24), finished, total_, failed_, active_.size(),
+      60 * rate, Duration(elapsed), Duration(eta));
 }
 
 std::string SweepProgress::RunLine(const Active& a) const {
@@ -74,8 +81,8 @@ std::string SweepProgress::RunLine(const Active& a) const {
   const double fraction = a.total > 0 ? double(a.done) / a.total : 0.0;
   const double rate = t > 0 ? a.done / t : 0.0;
   const double eta = rate > 0 ? (a.total - a.done) / rate : NAN;
-  return fmt::format("  {:<40} {:<8} {} {}/{}  {:.0f}/s  ETA {}", a.label, a.phase, Bar(fraction, 16),
-                     a.done, a.total, rate, Duration(eta));
+  return fmt::format("  {:<40} {:<8} {} {}/{}  {:.0f}/s  ETA {}", a.label, a.phase,
+                     Bar(fraction, 16), a.done, a.total, rate, Duration(eta));
 }
 
 void SweepProgress::Clear() {

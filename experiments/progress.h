@@ -12,7 +12,8 @@ namespace airpilot {
 
 class SweepProgress {
  public:
-  SweepProgress(std::FILE* out, bool terminal, int runs_total, int runs_done, double interval_s = 10.0);
+  SweepProgress(std::FILE* out, bool terminal, int runs_total, int runs_done,
+                double interval_s = 10.0);
 
   void RunStarted(const std::string& id, const std::string& label);
   void RunProgress(const std::string& id, const std::string& phase, long done, long total);

@@ -1,15 +1,15 @@
 #include "experiments/record_fields.h"
 
 // Accessors are captureless lambdas, so each row of a table stays one line.
-#define AIRPILOT_FIELD(T, member, units, doc)                                  \
-  Field<T> {                                                                   \
-    #member, units, doc, [](const T& r) { return static_cast<double>(r.member); }, \
-        [](T& r, double v) { r.member = static_cast<decltype(r.member)>(v); }  \
+#define AIRPILOT_FIELD(T, member, units, doc)                                    \
+  Field<T> {                                                                     \
+#member, units, doc, [](const T& r) { return static_cast<double>(r.member); }, \
+        [](T& r, double v) { r.member = static_cast<decltype(r.member)>(v); } \
   }
-#define AIRPILOT_VECTOR_FIELD(T, member, axis, i, units, doc)                      \
-  Field<T> {                                                                       \
-    #member "_" axis, units, doc, [](const T& r) { return r.member[i]; },          \
-        [](T& r, double v) { r.member[i] = v; }                                    \
+#define AIRPILOT_VECTOR_FIELD(T, member, axis, i, units, doc)                            \
+  Field<T> {                                                                             \
+#member "_" axis, units, doc,                                                        \
+        [](const T& r) { return r.member[i]; }, [](T & r, double v) { r.member[i] = v; } \
   }
 
 namespace airpilot {

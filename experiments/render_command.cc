@@ -50,14 +50,16 @@ std::string FindRun(const h5::Group& root, const std::string& selector, const st
   std::vector<std::string> hits;
   if (selector.find('=') == std::string::npos) {
     for (const std::string& id : ids) {
-      if (id == selector || (selector.size() >= 4 && id.rfind(selector, 0) == 0)) hits.push_back(id);
+      if (id == selector || (selector.size() >= 4 && id.rfind(selector, 0) == 0))
+        hits.push_back(id);
     }
   } else {
     std::vector<std::pair<std::string, std::string>> want;
     std::stringstream parts(selector);
     for (std::string part; std::getline(parts, part, ',');) {
       const size_t eq = part.find('=');
-      if (eq == std::string::npos) throw std::invalid_argument("--run '" + selector + "': expected key=value[,key=value]");
+      if (eq == std::string::npos)
+        throw std::invalid_argument("--run '" + selector + "': expected key=value[,key=value]");
       std::string value = part.substr(eq + 1);
       want.emplace_back(part.substr(0, eq), value);
     }
@@ -85,8 +87,9 @@ std::string FindRun(const h5::Group& root, const std::string& selector, const st
     listing += fmt::format("\n  {}{}", shown[i], axes);
   }
   if (shown.size() > 12) listing += fmt::format("\n  ... ({} runs)", shown.size());
-  throw std::invalid_argument(fmt::format("{}: --run '{}' matches {} runs; it must match one. {}:{}", file,
-                                          selector, hits.size(), hits.empty() ? "Runs" : "Matches", listing));
+  throw std::invalid_argument(
+      fmt::format("{}: --run '{}' matches {} runs; it must match one. {}:{}", file, selector,
+                  hits.size(), hits.empty() ? "Runs" : "Matches", listing));
 }
 
 struct LoadedFlight {
@@ -95,7 +98,8 @@ struct LoadedFlight {
   Trajectory trajectory;
 };
 
-LoadedFlight LoadFlight(const h5::Group& root, const std::string& selector, int leg, const std::string& file) {
+LoadedFlight LoadFlight(const h5::Group& root, const std::string& selector, int leg,
+                        const std::string& file) {
   LoadedFlight f;
   f.id = FindRun(root, selector, file);
   const h5::Group run = root.OpenGroup("runs").OpenGroup(f.id);
@@ -107,11 +111,13 @@ LoadedFlight LoadFlight(const h5::Group& root, const std::string& selector, int 
   if (!run.Has("trajectories") || !run.OpenGroup("trajectories").Has(name)) {
     std::string stored;
     if (run.Has("trajectories")) {
-      for (const std::string& n : run.OpenGroup("trajectories").Children()) stored += " " + n.substr(4);
+      for (const std::string& n : run.OpenGroup("trajectories").Children())
+        stored += " " + n.substr(4);
     }
-    throw std::invalid_argument(fmt::format("{}: run {} has no stored flight of leg {} (stored legs:{}); "
-                                            "evaluation.trajectories sets how many are kept",
-                                            file, f.id, leg, stored.empty() ? " none" : stored));
+    throw std::invalid_argument(
+        fmt::format("{}: run {} has no stored flight of leg {} (stored legs:{}); "
+                    "evaluation.trajectories sets how many are kept",
+                    file, f.id, leg, stored.empty() ? " none" : stored));
   }
   f.config_toml = run.ReadString("config_toml");
   try {
@@ -123,9 +129,11 @@ LoadedFlight LoadFlight(const h5::Group& root, const std::string& selector, int 
 }
 
 int RunRender(const RenderCommandOptions& o) {
-  if (o.out.empty() && o.frames.empty()) throw std::invalid_argument("give --out FILE.mp4, --frames DIR, or both");
+  if (o.out.empty() && o.frames.empty())
+    throw std::invalid_argument("give --out FILE.mp4, --frames DIR, or both");
   if (!fs::exists(o.file)) throw std::invalid_argument(o.file + ": no such file");
-  if (!h5::IsReadableHdf5(o.file)) throw std::invalid_argument(o.file + " is not a readable HDF5 file");
+  if (!h5::IsReadableHdf5(o.file))
+    throw std::invalid_argument(o.file + " is not a readable HDF5 file");
   h5::File file = h5::File::OpenReadOnly(o.file);
   const h5::Group root = file.root();
   try {
@@ -135,29 +143,35 @@ int RunRender(const RenderCommandOptions& o) {
   }
   const LoadedFlight main = LoadFlight(root, o.run, o.leg, o.file);
   std::optional<LoadedFlight> other;
-  if (!o.versus.empty()) other = LoadFlight(root, o.versus, o.versus_leg >= 0 ? o.versus_leg : o.leg, o.file);
+  if (!o.versus.empty())
+    other = LoadFlight(root, o.versus, o.versus_leg >= 0 ? o.versus_leg : o.leg, o.file);
   // The run's own [render] settings, then --config and --set on top.
   RunConfig config;
   std::vector<config::Section> sections = RunSections(config);
   // A mission's config also holds its [planner] and [mission] tables, which rendering ignores.
-  config::LoadConfigText(main.config_toml, o.file + ":/runs/" + main.id + "/config_toml", {}, sections,
-                         {"planner", "mission"});
+  config::LoadConfigText(main.config_toml, o.file + ":/runs/" + main.id + "/config_toml", {},
+                         sections, {"planner", "mission"});
   config::LoadConfig(o.common.config, o.common.sets, sections);
   std::shared_ptr<const CloverModel> model = LoadModel(config.env);
   render::RenderOutputs outputs{o.out, o.frames};
   const render::RenderReport r =
-      other ? render::RenderSideBySide(*model, main.trajectory, other->trajectory, config.render.video, outputs)
+      other ? render::RenderSideBySide(*model, main.trajectory, other->trajectory,
+                                       config.render.video, outputs)
             : render::RenderTrajectory(*model, main.trajectory, config.render.video, outputs);
   if (o.common.json) {
-    fmt::print("{{\"run\": \"{}\", \"leg\": {}, \"frames\": {}, \"video_seconds\": {}, \"wall_s\": {}, "
-               "\"frames_per_second\": {}, \"out\": \"{}\", \"frames_dir\": \"{}\", \"gl_renderer\": \"{}\"}}\n",
-               main.id, o.leg, r.frames, r.video_seconds, r.wall_seconds, r.frames_per_second, o.out,
-               o.frames, r.gl_renderer);
+    fmt::print(
+        "{{\"run\": \"{}\", \"leg\": {}, \"frames\": {}, \"video_seconds\": {}, \"wall_s\": {}, "
+        "\"frames_per_second\": {}, \"out\": \"{}\", \"frames_dir\": \"{}\", \"gl_renderer\": "
+        "\"{}\"}}\n",
+        main.id, o.leg, r.frames, r.video_seconds, r.wall_seconds, r.frames_per_second, o.out,
+        o.frames, r.gl_renderer);
   } else {
-    fmt::print("rendered run {} leg {}{}: {} frames ({:.1f} s of flight) in {:.1f} s ({:.1f} frames/s, {}){}{}\n",
-               main.id, o.leg, other ? " beside run " + other->id : "", r.frames, r.video_seconds,
-               r.wall_seconds, r.frames_per_second, r.gl_renderer, o.out.empty() ? "" : " -> " + o.out,
-               o.frames.empty() ? "" : " + frames in " + o.frames);
+    fmt::print(
+        "rendered run {} leg {}{}: {} frames ({:.1f} s of flight) in {:.1f} s ({:.1f} frames/s, "
+        "{}){}{}\n",
+        main.id, o.leg, other ? " beside run " + other->id : "", r.frames, r.video_seconds,
+        r.wall_seconds, r.frames_per_second, r.gl_renderer, o.out.empty() ? "" : " -> " + o.out,
+        o.frames.empty() ? "" : " + frames in " + o.frames);
   }
   return kExitOk;
 }
@@ -166,19 +180,23 @@ int RunRender(const RenderCommandOptions& o) {
 
 void RegisterRenderCommand(CLI::App& app, int* exit_code) {
   auto o = std::make_shared<RenderCommandOptions>();
-  CLI::App* cmd = app.add_subcommand("render", "render a stored flight (replayed, not re-simulated) to MP4 / PNG");
+  CLI::App* cmd = app.add_subcommand(
+      "render", "render a stored flight (replayed, not re-simulated) to MP4 / PNG");
   cmd->add_option("file", o->file, "results file (HDF5)")->required();
   AddCommonOptions(cmd, o->common);
-  cmd->add_option("--run", o->run, "run id, a unique id prefix, or key=value[,key=value] "
-                                   "(e.g. controller=airpilot,seed=0,targets=fixed)")->required();
-  cmd->add_option("--leg", o->leg, "stored evaluation flight (leg) of the run")->check(CLI::Range(0, 1000000));
+  cmd->add_option("--run", o->run,
+                  "run id, a unique id prefix, or key=value[,key=value] "
+                  "(e.g. controller=airpilot,seed=0,targets=fixed)")
+      ->required();
+  cmd->add_option("--leg", o->leg, "stored evaluation flight (leg) of the run")
+      ->check(CLI::Range(0, 1000000));
   cmd->add_option("--versus", o->versus, "a second run, rendered beside the first (side by side)");
-  cmd->add_option("--versus-leg", o->versus_leg, "its leg (default: --leg)")->check(CLI::Range(0, 1000000));
+  cmd->add_option("--versus-leg", o->versus_leg, "its leg (default: --leg)")
+      ->check(CLI::Range(0, 1000000));
   cmd->add_option("--out", o->out, "MP4 to write (H.264, yuv420p)");
   cmd->add_option("--frames", o->frames, "folder for PNG frames");
-  cmd->callback([o, exit_code] {
-    *exit_code = RunGuarded("render", [&] { return RunRender(*o); });
-  });
+  cmd->callback(
+      [o, exit_code] { *exit_code = RunGuarded("render", [&] { return RunRender(*o); }); });
 }
 
 }  // namespace airpilot

@@ -24,12 +24,9 @@ struct Claim {
   double paper_pct;
 };
 constexpr Claim kClaims[] = {
-    {"nav_error_m", "px4-default", -90.0},
-    {"effective_speed_mps", "steady-state", 21.0},
-    {"settling_time_s", "steady-state", -17.0},
-    {"overshoot_m", "steady-state", -16.0},
-    {"effective_speed_mps", "tuned-pid", 21.0},
-    {"settling_time_s", "tuned-pid", -17.0},
+    {"nav_error_m", "px4-default", -90.0},      {"effective_speed_mps", "steady-state", 21.0},
+    {"settling_time_s", "steady-state", -17.0}, {"overshoot_m", "steady-state", -16.0},
+    {"effective_speed_mps", "tuned-pid", 21.0}, {"settling_time_s", "tuned-pid", -17.0},
     {"overshoot_m", "tuned-pid", -16.0},
 };
 
@@ -181,12 +178,14 @@ std::string ReportMarkdown(const Report& r) {
   }
   out += "\n## The paper's comparisons (AirPilot against each comparator, change of the mean)\n\n";
   if (r.comparisons.empty()) {
-    out += "No comparison: the file has no airpilot group with a px4-default, steady-state or "
-           "tuned-pid group of the same other keys.\n";
+    out +=
+        "No comparison: the file has no airpilot group with a px4-default, steady-state or "
+        "tuned-pid group of the same other keys.\n";
     return out;
   }
-  out += "| metric | versus | group | airpilot | versus mean | change | paper |\n"
-         "|---|---|---|---|---|---|---|\n";
+  out +=
+      "| metric | versus | group | airpilot | versus mean | change | paper |\n"
+      "|---|---|---|---|---|---|---|\n";
   for (const Comparison& c : r.comparisons) {
     out += fmt::format("| {} | {} | {} | {:.3f} (n={}) | {:.3f} (n={}) | {:+.1f} % | {:+.0f} % |\n",
                        c.metric, c.versus, Context(c.context), c.ours, c.n_ours, c.theirs,
@@ -210,15 +209,24 @@ std::string ReportCsv(const Report& r) {
 
 std::string ReportJson(const Report& r) {
   JsonWriter j;
-  j.BeginObject().Value("file", r.file).Value("sweep", r.sweep_name).Value("sweep_id", r.sweep_id)
-      .Value("runs_complete", r.runs_complete).Value("runs_failed", r.runs_failed)
-      .Value("runs_planned", static_cast<long>(r.runs_planned)).BeginArray("groups");
+  j.BeginObject()
+      .Value("file", r.file)
+      .Value("sweep", r.sweep_name)
+      .Value("sweep_id", r.sweep_id)
+      .Value("runs_complete", r.runs_complete)
+      .Value("runs_failed", r.runs_failed)
+      .Value("runs_planned", static_cast<long>(r.runs_planned))
+      .BeginArray("groups");
   for (const GroupStats& g : r.groups) {
     j.BeginObject().BeginObject("keys");
     for (const auto& [k, v] : g.keys) j.Value(k.c_str(), v);
     j.EndObject().BeginObject("metrics");
     for (const auto& [name, m] : g.metrics) {
-      j.BeginObject(name.c_str()).Value("mean", m.mean).Value("ci95", m.ci95).Value("n", m.n).EndObject();
+      j.BeginObject(name.c_str())
+          .Value("mean", m.mean)
+          .Value("ci95", m.ci95)
+          .Value("n", m.n)
+          .EndObject();
     }
     j.EndObject().EndObject();
   }
@@ -226,9 +234,14 @@ std::string ReportJson(const Report& r) {
   for (const Comparison& c : r.comparisons) {
     j.BeginObject().Value("metric", c.metric).Value("versus", c.versus).BeginObject("keys");
     for (const auto& [k, v] : c.context) j.Value(k.c_str(), v);
-    j.EndObject().Value("airpilot", c.ours).Value("versus_mean", c.theirs)
-        .Value("change_pct", c.change_pct).Value("paper_pct", c.paper_pct)
-        .Value("n_airpilot", c.n_ours).Value("n_versus", c.n_theirs).EndObject();
+    j.EndObject()
+        .Value("airpilot", c.ours)
+        .Value("versus_mean", c.theirs)
+        .Value("change_pct", c.change_pct)
+        .Value("paper_pct", c.paper_pct)
+        .Value("n_airpilot", c.n_ours)
+        .Value("n_versus", c.n_theirs)
+        .EndObject();
   }
   j.EndArray().EndObject();
   return j.str();

@@ -12,7 +12,7 @@
 namespace airpilot {
 
 struct GroupStats {
-  std::map<std::string, std::string> keys;  // key name -> value
+  std::map<std::string, std::string> keys;                     // key name -> value
   std::vector<std::pair<std::string, stats::MeanCi>> metrics;  // in SummaryFields order
   const stats::MeanCi* Find(const std::string& metric) const;
 };

@@ -20,14 +20,18 @@ void RegisterReportCommand(CLI::App& app, int* exit_code) {
   auto o = std::make_shared<ReportOptions>();
   CLI::App* cmd = app.add_subcommand("report", "statistics over seeds of a results file");
   cmd->add_option("file", o->file, "results file (HDF5) of a sweep, shard or merge")->required();
-  cmd->add_option("--format", o->format, "markdown or csv")->check(CLI::IsMember({"markdown", "csv"}));
+  cmd->add_option("--format", o->format, "markdown or csv")
+      ->check(CLI::IsMember({"markdown", "csv"}));
   cmd->add_flag("--json", o->json, "print one JSON object on stdout");
   cmd->callback([o, exit_code] {
     *exit_code = RunGuarded("report", [&] {
       const Report r = BuildReport(o->file);
-      if (o->json) fmt::print("{}\n", ReportJson(r));
-      else if (o->format == "csv") fmt::print("{}", ReportCsv(r));
-      else fmt::print("{}", ReportMarkdown(r));
+      if (o->json)
+        fmt::print("{}\n", ReportJson(r));
+      else if (o->format == "csv")
+        fmt::print("{}", ReportCsv(r));
+      else
+        fmt::print("{}", ReportMarkdown(r));
       return kExitOk;
     });
   });

@@ -29,7 +29,8 @@ class TableWriter {
 
   void Column(const std::string& name, const std::vector<double>& values, const std::string& units,
               const std::string& doc) {
-    if (values.size() != rows_) throw std::logic_error("table column " + name + " has a wrong length");
+    if (values.size() != rows_)
+      throw std::logic_error("table column " + name + " has a wrong length");
     group_.WriteDoubles(name, values, {rows_}, units, doc);
     columns_ += (columns_.empty() ? "" : ",") + name;
   }
@@ -52,7 +53,9 @@ class TableWriter {
 };
 
 template <class T>
-const T& Self(const T& r) { return r; }
+const T& Self(const T& r) {
+  return r;
+}
 const LegMetrics& LegOf(const LegRecord& r) { return r.leg; }
 const EvaluationSummary& SummaryOf(const EvalRecord& r) { return r.summary; }
 
@@ -81,7 +84,9 @@ void ReadFields(const h5::Group& table, const std::vector<Field<Record>>& fields
 }
 
 template <class T>
-T& MutableSelf(T& r) { return r; }
+T& MutableSelf(T& r) {
+  return r;
+}
 LegMetrics& MutableLegOf(LegRecord& r) { return r.leg; }
 EvaluationSummary& MutableSummaryOf(EvalRecord& r) { return r.summary; }
 
@@ -103,10 +108,11 @@ void WriteTraining(h5::Group& run, const TrainingCurves& c) {
   }
   {
     TableWriter t(g, "legs", c.legs.size(), "every training leg as it ended, with its mean gains");
-    t.Column("timestep", ColumnOf<LegRecord>(c.legs, [](const LegRecord& r) { return double(r.timestep); }),
+    t.Column("timestep",
+             ColumnOf<LegRecord>(c.legs, [](const LegRecord& r) { return double(r.timestep); }),
              "steps", "env steps of the run when the leg ended");
-    t.Column("env", ColumnOf<LegRecord>(c.legs, [](const LegRecord& r) { return double(r.env); }), "",
-             "index of the env in the VecEnv");
+    t.Column("env", ColumnOf<LegRecord>(c.legs, [](const LegRecord& r) { return double(r.env); }),
+             "", "index of the env in the VecEnv");
     t.Fields(LegFields(), c.legs, &LegOf);
     t.Column("mean_kp", ColumnOf<LegRecord>(c.legs, [](const LegRecord& r) { return r.mean_kp; }),
              "1/s", "Kp flown, mean over the leg");
@@ -116,10 +122,13 @@ void WriteTraining(h5::Group& run, const TrainingCurves& c) {
              "", "Kd flown, mean over the leg");
   }
   {
-    TableWriter t(g, "evaluations", c.evaluations.size(),
-                  "the deterministic policy on train.eval_episodes targets every train.eval_interval steps");
-    t.Column("timestep", ColumnOf<EvalRecord>(c.evaluations, [](const EvalRecord& r) { return double(r.timestep); }),
-             "steps", "env steps of the run at the evaluation");
+    TableWriter t(
+        g, "evaluations", c.evaluations.size(),
+        "the deterministic policy on train.eval_episodes targets every train.eval_interval steps");
+    t.Column(
+        "timestep",
+        ColumnOf<EvalRecord>(c.evaluations, [](const EvalRecord& r) { return double(r.timestep); }),
+        "steps", "env steps of the run at the evaluation");
     t.Fields(SummaryFields(), c.evaluations, &SummaryOf);
   }
   {
@@ -134,7 +143,9 @@ TrainingCurves ReadTraining(const h5::Group& run) {
   ReadFields(g.OpenGroup("episodes"), EpisodeFields(), c.episodes, &MutableSelf<EpisodeRecord>);
   const h5::Group legs = g.OpenGroup("legs");
   ReadFields(legs, LegFields(), c.legs, &MutableLegOf);
-  const auto column = [&](const h5::Group& t, const char* name) { return t.ReadDoubles(name).values; };
+  const auto column = [&](const h5::Group& t, const char* name) {
+    return t.ReadDoubles(name).values;
+  };
   const std::vector<double> ts = column(legs, "timestep"), env = column(legs, "env"),
                             kp = column(legs, "mean_kp"), ki = column(legs, "mean_ki"),
                             kd = column(legs, "mean_kd");
@@ -148,7 +159,8 @@ TrainingCurves ReadTraining(const h5::Group& run) {
   const h5::Group evals = g.OpenGroup("evaluations");
   ReadFields(evals, SummaryFields(), c.evaluations, &MutableSummaryOf);
   const std::vector<double> ets = column(evals, "timestep");
-  for (size_t i = 0; i < c.evaluations.size(); ++i) c.evaluations[i].timestep = static_cast<int64_t>(ets[i]);
+  for (size_t i = 0; i < c.evaluations.size(); ++i)
+    c.evaluations[i].timestep = static_cast<int64_t>(ets[i]);
   ReadFields(g.OpenGroup("updates"), UpdateFields(), c.updates, &MutableSelf<agents::PpoStats>);
   return c;
 }
@@ -170,8 +182,8 @@ std::vector<double> CheckedRows(const h5::Group& g, const std::string& name, siz
   const bool ok = (k == 1 && a.shape.size() == 1 && a.shape[0] == n) ||
                   (a.shape.size() == 2 && a.shape[0] == n && a.shape[1] == k);
   if (!ok) {
-    throw std::runtime_error(fmt::format("{}:{}/{}: expected {} x {} values", g.file(), g.path(),
-                                         name, n, k));
+    throw std::runtime_error(
+        fmt::format("{}:{}/{}: expected {} x {} values", g.file(), g.path(), name, n, k));
   }
   return std::move(a.values);
 }
@@ -198,7 +210,8 @@ void WriteHeader(h5::Group& root, const ResultsHeader& h) {
 
 ResultsHeader ReadHeader(const h5::Group& root) {
   if (!root.HasAttribute("format") || root.StringAttribute("format") != kFormat) {
-    throw std::runtime_error(root.file() + " is not an airpilot results file (no format attribute '" +
+    throw std::runtime_error(root.file() +
+                             " is not an airpilot results file (no format attribute '" +
                              std::string(kFormat) + "')");
   }
   const int64_t version = root.IntAttribute("format_version");
@@ -223,23 +236,28 @@ void WriteTrajectory(h5::Group& parent, const std::string& name, const Trajector
   const auto& s = t.samples;
   const hsize_t n = s.size();
   g.SetAttribute("samples", static_cast<int64_t>(n));
-  g.WriteDoubles("time", Rows(s, 1, [](const TrajectorySample& x) { return std::array<double, 1>{x.time_s}; }),
-                 {n}, "s", "simulation time after each agent step");
-  g.WriteDoubles("position", Rows(s, 3, [](const TrajectorySample& x) { return x.position; }), {n, 3},
-                 "m", "true position, world ENU (x east, y north, z up)");
-  g.WriteDoubles("velocity", Rows(s, 3, [](const TrajectorySample& x) { return x.velocity; }), {n, 3},
-                 "m/s", "true velocity, world ENU");
-  g.WriteDoubles("attitude", Rows(s, 4, [](const TrajectorySample& x) {
-                   return Eigen::Vector4d(x.attitude.w(), x.attitude.x(), x.attitude.y(), x.attitude.z());
-                 }), {n, 4}, "1", "unit quaternion (w, x, y, z), body FLU -> world ENU");
-  g.WriteDoubles("target", Rows(s, 3, [](const TrajectorySample& x) { return x.target; }), {n, 3}, "m",
-                 "the leg's target, world ENU");
+  g.WriteDoubles(
+      "time", Rows(s, 1, [](const TrajectorySample& x) { return std::array<double, 1>{x.time_s}; }),
+      {n}, "s", "simulation time after each agent step");
+  g.WriteDoubles("position", Rows(s, 3, [](const TrajectorySample& x) { return x.position; }),
+                 {n, 3}, "m", "true position, world ENU (x east, y north, z up)");
+  g.WriteDoubles("velocity", Rows(s, 3, [](const TrajectorySample& x) { return x.velocity; }),
+                 {n, 3}, "m/s", "true velocity, world ENU");
+  g.WriteDoubles("attitude",
+                 Rows(s, 4,
+                      [](const TrajectorySample& x) {
+                        return Eigen::Vector4d(x.attitude.w(), x.attitude.x(), x.attitude.y(),
+                                               x.attitude.z());
+                      }),
+                 {n, 4}, "1", "unit quaternion (w, x, y, z), body FLU -> world ENU");
+  g.WriteDoubles("target", Rows(s, 3, [](const TrajectorySample& x) { return x.target; }), {n, 3},
+                 "m", "the leg's target, world ENU");
   g.WriteDoubles("gains", Rows(s, 3, [](const TrajectorySample& x) { return x.gains; }), {n, 3},
                  "1/s, 1/s^2, 1", "Kp, Ki, Kd in use (gains action mode)");
-  g.WriteDoubles("motors", Rows(s, 4, [](const TrajectorySample& x) { return x.motors; }), {n, 4}, "1",
-                 "motor commands in [0, 1], PX4 order");
-  g.WriteDoubles("wind", Rows(s, 3, [](const TrajectorySample& x) { return x.wind; }), {n, 3}, "m/s",
-                 "wind velocity at the drone (mean + gusts), world ENU");
+  g.WriteDoubles("motors", Rows(s, 4, [](const TrajectorySample& x) { return x.motors; }), {n, 4},
+                 "1", "motor commands in [0, 1], PX4 order");
+  g.WriteDoubles("wind", Rows(s, 3, [](const TrajectorySample& x) { return x.wind; }), {n, 3},
+                 "m/s", "wind velocity at the drone (mean + gusts), world ENU");
   std::vector<double> path;
   for (const Eigen::Vector3d& p : t.planned_path) path.insert(path.end(), {p.x(), p.y(), p.z()});
   g.WriteDoubles("planned_path", path, {t.planned_path.size(), 3}, "m",
@@ -248,7 +266,8 @@ void WriteTrajectory(h5::Group& parent, const std::string& name, const Trajector
 
 Trajectory ReadTrajectory(const h5::Group& g) {
   Trajectory t;
-  for (const char* name : {"time", "position", "velocity", "attitude", "target", "gains", "motors", "wind"}) {
+  for (const char* name :
+       {"time", "position", "velocity", "attitude", "target", "gains", "motors", "wind"}) {
     if (!g.Has(name)) {
       throw std::runtime_error(g.file() + ":" + g.path() + ": the trajectory has no '" + name +
                                "' dataset");

@@ -20,25 +20,25 @@ inline constexpr int kResultsFormatVersion = 1;
 
 // What the root of a results file says about the sweep it holds.
 struct ResultsHeader {
-  std::string sweep_id;           // hash of every run's resolved config, in order
+  std::string sweep_id;  // hash of every run's resolved config, in order
   std::string sweep_name;
   std::string sweep_config_toml;  // the resolved sweep (base config + [sweep] table)
   std::string software_version;
   std::string git_commit;
-  std::string shard;              // "i/N" for a shard file, "" for a whole sweep
-  int64_t runs_planned = 0;       // runs of the whole sweep
+  std::string shard;         // "i/N" for a shard file, "" for a whole sweep
+  int64_t runs_planned = 0;  // runs of the whole sweep
 };
 
 struct RunRecord {
-  std::string id;              // stable: a hash of config_toml
-  int64_t index = 0;           // position in the sweep's expansion
-  std::string status;          // "complete" or "failed"
-  std::string error;           // why it failed
+  std::string id;      // stable: a hash of config_toml
+  int64_t index = 0;   // position in the sweep's expansion
+  std::string status;  // "complete" or "failed"
+  std::string error;   // why it failed
   std::string controller;
   int64_t seed = 0;
   std::map<std::string, std::string> axes;  // swept key -> its value (TOML text)
-  std::string config_toml;     // fully resolved: rerunnable with `airpilot run`
-  double wall_s = 0.0;         // the one field that differs between identical runs
+  std::string config_toml;                  // fully resolved: rerunnable with `airpilot run`
+  double wall_s = 0.0;                      // the one field that differs between identical runs
   EvaluationResult evaluation;
   std::optional<TrainingCurves> training;  // for controllers that train a policy
   std::vector<Trajectory> trajectories;    // stored evaluation flights, by leg (episode) number

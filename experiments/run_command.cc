@@ -66,14 +66,16 @@ int RunOne(const RunCommandOptions& o) {
   if (o.work_dir.empty()) fs::remove_all(options.work_dir);
   const EvaluationSummary& s = record.evaluation.summary;
   if (o.common.json) {
-    fmt::print("{{\"id\": \"{}\", \"out\": \"{}\", \"wall_s\": {}, \"effective_speed_mps\": {}, "
-               "\"nav_error_m\": {}, \"success_rate\": {}}}\n",
-               id, o.out, record.wall_s, s.effective_speed_mps, s.nav_error_m, s.success_rate);
+    fmt::print(
+        "{{\"id\": \"{}\", \"out\": \"{}\", \"wall_s\": {}, \"effective_speed_mps\": {}, "
+        "\"nav_error_m\": {}, \"success_rate\": {}}}\n",
+        id, o.out, record.wall_s, s.effective_speed_mps, s.nav_error_m, s.success_rate);
   } else if (!o.progress) {
-    fmt::print("run {} ({}, seed {}) in {:.2f} s -> {}: settled {:.0f} %, nav_error {:.3f} m, "
-               "effective_speed {:.3f} m/s\n",
-               id, record.controller, record.seed, record.wall_s, o.out, 100 * s.success_rate,
-               s.nav_error_m, s.effective_speed_mps);
+    fmt::print(
+        "run {} ({}, seed {}) in {:.2f} s -> {}: settled {:.0f} %, nav_error {:.3f} m, "
+        "effective_speed {:.3f} m/s\n",
+        id, record.controller, record.seed, record.wall_s, o.out, 100 * s.success_rate,
+        s.nav_error_m, s.effective_speed_mps);
   }
   return kExitOk;
 }
@@ -92,9 +94,8 @@ void RegisterRunCommand(CLI::App& app, int* exit_code) {
                   "folder for the [render] videos (default: beside --out, OUT.videos)");
   cmd->add_option("--threads", options->threads, "VecEnv threads")->check(CLI::Range(1, 1024));
   cmd->add_flag("--progress", options->progress, "print progress lines on stdout");
-  cmd->callback([options, exit_code] {
-    *exit_code = RunGuarded("run", [&] { return RunOne(*options); });
-  });
+  cmd->callback(
+      [options, exit_code] { *exit_code = RunGuarded("run", [&] { return RunOne(*options); }); });
 }
 
 }  // namespace airpilot

@@ -18,7 +18,8 @@ bool ControllerTrains(const std::string& controller) {
 RunRecord ExecuteRun(const std::string& config_toml, const std::string& source,
                      const RunOptions& options) {
   auto models = std::make_shared<ModelCache>();
-  return ExecuteRun(LoadResolvedRunConfig(config_toml, source, models), config_toml, options, models);
+  return ExecuteRun(LoadResolvedRunConfig(config_toml, source, models), config_toml, options,
+                    models);
 }
 
 RunRecord ExecuteRun(RunConfig config, const std::string& config_toml, const RunOptions& options,
@@ -42,7 +43,8 @@ RunRecord ExecuteRun(RunConfig config, const std::string& config_toml, const Run
   if (ControllerTrains(config.run.controller)) {
     TrainOptions train;
     train.out_dir = options.work_dir;
-    train.resume = std::filesystem::exists(std::filesystem::path(options.work_dir) / "checkpoint.ckpt");
+    train.resume =
+        std::filesystem::exists(std::filesystem::path(options.work_dir) / "checkpoint.ckpt");
     train.models = models;
     train.on_update = [&](const agents::PpoStats& s) {
       progress("train", s.timesteps, config.train.timesteps);
@@ -66,15 +68,16 @@ RunRecord ExecuteRun(RunConfig config, const std::string& config_toml, const Run
     record.trajectory_legs.push_back(k);
   }
   int last_episode = -1;
-  record.evaluation = Evaluate(
-      model, config.env, factory, e.episodes, static_cast<uint64_t>(e.seed) + config.run.seed, target,
-      [&](int k, const CloverEnv& env) {
-        if (k != last_episode) {
-          progress("evaluate", k, e.episodes);
-          last_episode = k;
-        }
-        if (k < stored) record.trajectories[k].samples.push_back(SampleOf(env));
-      });
+  record.evaluation = Evaluate(model, config.env, factory, e.episodes,
+                               static_cast<uint64_t>(e.seed) + config.run.seed, target,
+                               [&](int k, const CloverEnv& env) {
+                                 if (k != last_episode) {
+                                   progress("evaluate", k, e.episodes);
+                                   last_episode = k;
+                                 }
+                                 if (k < stored)
+                                   record.trajectories[k].samples.push_back(SampleOf(env));
+                               });
   progress("evaluate", e.episodes, e.episodes);
   const int videos = std::min<int>(config.render.videos, record.trajectories.size());
   if (videos > 0 && !options.videos_dir.empty()) {
@@ -83,7 +86,8 @@ RunRecord ExecuteRun(RunConfig config, const std::string& config_toml, const Run
       progress("render", k, videos);
       render::RenderOutputs out;
       out.mp4_path = (std::filesystem::path(options.videos_dir) /
-                      (record.id + "_leg" + std::to_string(k) + ".mp4")).string();
+                      (record.id + "_leg" + std::to_string(k) + ".mp4"))
+                         .string();
       render::RenderTrajectory(*model, record.trajectories[k], config.render.video, out);
     }
   }

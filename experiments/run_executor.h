@@ -19,8 +19,8 @@ struct RunProgress {
 };
 
 struct RunOptions {
-  std::string work_dir;  // training checkpoints go to work_dir (resumed from there if present)
-  int threads = 0;       // VecEnv threads; 0 keeps the config's
+  std::string work_dir;    // training checkpoints go to work_dir (resumed from there if present)
+  int threads = 0;         // VecEnv threads; 0 keeps the config's
   std::string videos_dir;  // where render.videos MP4s go ("" renders none)
   std::function<void(const RunProgress&)> on_progress;
 };

@@ -26,11 +26,11 @@ struct RunParams {
 };
 
 struct EvaluationParams {
-  int episodes = 10;        // one leg each, from task.start
-  int seed = 1000;          // targets of episode k drawn from (seed + run.seed, k)
+  int episodes = 10;  // one leg each, from task.start
+  int seed = 1000;    // targets of episode k drawn from (seed + run.seed, k)
   std::string targets = "random";
   Vec3Param target = {5.0, 5.0, 1.5};  // the paper's, for targets = "fixed"
-  int trajectories = 2;     // evaluation episodes whose flights are stored (the first ones)
+  int trajectories = 2;  // evaluation episodes whose flights are stored (the first ones)
 
   void Describe(ParamList& p) {
     p.Add("episodes", episodes, "", 1, 1e6, "evaluation episodes of a run, one leg each");

@@ -55,10 +55,18 @@ SceneObstacles ReadSceneObstacles(const mjModel* m, const std::string& source) {
     const mjtNum* size = m->geom_size + 3 * g;
     planning::Shape s;
     switch (m->geom_type[g]) {
-      case mjGEOM_BOX: s = planning::MakeBox(name, pos, {size[0], size[1], size[2]}, rot); break;
-      case mjGEOM_CYLINDER: s = planning::MakeCylinder(name, pos, size[0], size[1], rot); break;
-      case mjGEOM_SPHERE: s = planning::MakeSphere(name, pos, size[0]); break;
-      case mjGEOM_CAPSULE: s = planning::MakeCapsule(name, pos, size[0], size[1], rot); break;
+      case mjGEOM_BOX:
+        s = planning::MakeBox(name, pos, {size[0], size[1], size[2]}, rot);
+        break;
+      case mjGEOM_CYLINDER:
+        s = planning::MakeCylinder(name, pos, size[0], size[1], rot);
+        break;
+      case mjGEOM_SPHERE:
+        s = planning::MakeSphere(name, pos, size[0]);
+        break;
+      case mjGEOM_CAPSULE:
+        s = planning::MakeCapsule(name, pos, size[0], size[1], rot);
+        break;
       default:
         throw ModelError(source + ": obstacle geom '" + name +
                          "' must be a box, cylinder, sphere or capsule (the shapes the planner "

@@ -9,7 +9,7 @@ namespace airpilot::stats {
 struct MeanCi {
   double mean = 0.0;
   double ci95 = 0.0;  // half-width; NaN with fewer than 2 values
-  int n = 0;          // finite values used (non-finite ones, e.g. an infinite settling time, are left out)
+  int n = 0;  // finite values used (non-finite ones, e.g. an infinite settling time, are left out)
 };
 
 MeanCi MeanWithCi95(const std::vector<double>& values);

@@ -42,8 +42,9 @@ std::vector<std::pair<std::string, toml::table>> BaseChain(const std::string& pa
     try {
       root = toml::parse(config::ReadConfigFile(file), file);
     } catch (const toml::parse_error& e) {
-      throw ConfigError(fmt::format("{}:{}:{}", file, e.source().begin.line, e.source().begin.column),
-                        std::string(e.description()));
+      throw ConfigError(
+          fmt::format("{}:{}:{}", file, e.source().begin.line, e.source().begin.column),
+          std::string(e.description()));
     }
     const toml::node* base = root.get("base");
     chain.insert(chain.begin(), {file, std::move(root)});
@@ -62,14 +63,16 @@ using AxisOrder = std::vector<std::pair<std::pair<uint32_t, uint32_t>, std::stri
 void CollectAxes(const toml::table& table, const std::string& prefix,
                  std::map<std::string, SweepAxis>& axes, AxisOrder& order) {
   for (const auto& [k, node] : table) {
-    const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+    const std::string key =
+        prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
     if (const toml::table* sub = node.as_table()) {
       CollectAxes(*sub, key, axes, order);
       continue;
     }
     const toml::array* values = node.as_array();
     if (!values || values->empty()) {
-      throw ConfigError(Where(node), fmt::format("sweep axis '{}' must be a non-empty array of values", key));
+      throw ConfigError(Where(node),
+                        fmt::format("sweep axis '{}' must be a non-empty array of values", key));
     }
     SweepAxis axis;
     axis.key = key;
@@ -85,19 +88,24 @@ void CollectAxes(const toml::table& table, const std::string& prefix,
 std::vector<int> ReadSeeds(const toml::node& node) {
   std::vector<int> seeds;
   if (const auto* n = node.as_integer()) {
-    if (n->get() < 1 || n->get() > 100000) throw ConfigError(Where(node), "sweep.seeds: a count must be in [1, 100000]");
+    if (n->get() < 1 || n->get() > 100000)
+      throw ConfigError(Where(node), "sweep.seeds: a count must be in [1, 100000]");
     for (int i = 0; i < n->get(); ++i) seeds.push_back(i);
     return seeds;
   }
   const toml::array* list = node.as_array();
   if (!list || list->empty()) {
-    throw ConfigError(Where(node), "sweep.seeds must be a count (10 -> seeds 0..9) or a non-empty array of seeds");
+    throw ConfigError(
+        Where(node),
+        "sweep.seeds must be a count (10 -> seeds 0..9) or a non-empty array of seeds");
   }
   std::set<int64_t> seen;
   for (const toml::node& v : *list) {
     const auto* i = v.as_integer();
-    if (!i || i->get() < 0 || i->get() > 2147483647) throw ConfigError(Where(v), "sweep.seeds: a seed must be an integer in [0, 2147483647]");
-    if (!seen.insert(i->get()).second) throw ConfigError(Where(v), fmt::format("sweep.seeds: seed {} appears twice", i->get()));
+    if (!i || i->get() < 0 || i->get() > 2147483647)
+      throw ConfigError(Where(v), "sweep.seeds: a seed must be an integer in [0, 2147483647]");
+    if (!seen.insert(i->get()).second)
+      throw ConfigError(Where(v), fmt::format("sweep.seeds: seed {} appears twice", i->get()));
     seeds.push_back(static_cast<int>(i->get()));
   }
   return seeds;
@@ -107,28 +115,40 @@ void ReadSlurm(const toml::table& t, SlurmSettings& s) {
   for (const auto& [k, node] : t) {
     const std::string key(k.str());
     auto text = [&](std::string& out) {
-      if (!node.is_string()) throw ConfigError(Where(node), "sweep.slurm." + key + " must be a string");
+      if (!node.is_string())
+        throw ConfigError(Where(node), "sweep.slurm." + key + " must be a string");
       out = node.as_string()->get();
     };
     auto number = [&](int& out, int lo, int hi) {
       const auto* i = node.as_integer();
       if (!i || i->get() < lo || i->get() > hi) {
-        throw ConfigError(Where(node), fmt::format("sweep.slurm.{} must be an integer in [{}, {}]", key, lo, hi));
+        throw ConfigError(
+            Where(node), fmt::format("sweep.slurm.{} must be an integer in [{}, {}]", key, lo, hi));
       }
       out = static_cast<int>(i->get());
     };
-    if (key == "partition") text(s.partition);
-    else if (key == "time") text(s.time);
-    else if (key == "mem") text(s.mem);
-    else if (key == "account") text(s.account);
-    else if (key == "cpus_per_task") number(s.cpus_per_task, 1, 4096);
-    else if (key == "max_parallel") number(s.max_parallel, 0, 1000000);
-    else throw ConfigError(Where(k), "unknown key '" + key + "' in [sweep.slurm]; valid keys: 'partition', 'time', 'cpus_per_task', 'mem', 'account', 'max_parallel'");
+    if (key == "partition")
+      text(s.partition);
+    else if (key == "time")
+      text(s.time);
+    else if (key == "mem")
+      text(s.mem);
+    else if (key == "account")
+      text(s.account);
+    else if (key == "cpus_per_task")
+      number(s.cpus_per_task, 1, 4096);
+    else if (key == "max_parallel")
+      number(s.max_parallel, 0, 1000000);
+    else
+      throw ConfigError(Where(k), "unknown key '" + key +
+                                      "' in [sweep.slurm]; valid keys: 'partition', 'time', "
+                                      "'cpus_per_task', 'mem', 'account', 'max_parallel'");
   }
 }
 
 // The [sweep] tables of the chain, later files overriding earlier ones key by key.
-void ReadSweepTables(const std::vector<std::pair<std::string, toml::table>>& chain, SweepPlan& plan) {
+void ReadSweepTables(const std::vector<std::pair<std::string, toml::table>>& chain,
+                     SweepPlan& plan) {
   std::map<std::string, SweepAxis> axes;
   std::vector<std::string> order;  // axes of the bases first, each file's in its own order
   for (const auto& [file, root] : chain) {
@@ -151,8 +171,9 @@ void ReadSweepTables(const std::vector<std::pair<std::string, toml::table>>& cha
         if (!v.is_table()) throw ConfigError(Where(v), "sweep.slurm must be a table [sweep.slurm]");
         ReadSlurm(*v.as_table(), plan.slurm);
       } else {
-        throw ConfigError(Where(k),
-                          "unknown key '" + key + "' in [sweep]; valid keys: 'name', 'seeds', 'axes', 'slurm'");
+        throw ConfigError(
+            Where(k),
+            "unknown key '" + key + "' in [sweep]; valid keys: 'name', 'seeds', 'axes', 'slurm'");
       }
     }
     std::sort(file_order.begin(), file_order.end());
@@ -160,7 +181,8 @@ void ReadSweepTables(const std::vector<std::pair<std::string, toml::table>>& cha
   }
   for (const std::string& key : order) {
     if (key == "run.seed") {
-      throw ConfigError(axes[key].where.front(), "sweep over seeds with sweep.seeds, not an axis 'run.seed'");
+      throw ConfigError(axes[key].where.front(),
+                        "sweep over seeds with sweep.seeds, not an axis 'run.seed'");
     }
     plan.axes.push_back(axes[key]);
   }
@@ -175,8 +197,8 @@ std::string SweepTable(const SweepPlan& plan) {
   for (const SweepAxis& a : plan.axes) {
     std::string values;
     for (const std::string& v : a.values) {
-      const bool bare = !v.empty() && (std::isdigit(static_cast<unsigned char>(v[0])) || v[0] == '-' ||
-                                       v[0] == '[' || v == "true" || v == "false");
+      const bool bare = !v.empty() && (std::isdigit(static_cast<unsigned char>(v[0])) ||
+                                       v[0] == '-' || v[0] == '[' || v == "true" || v == "false");
       values += (values.empty() ? "" : ", ") + (bare ? v : "\"" + v + "\"");
     }
     t += fmt::format("\"{}\" = [{}]\n", a.key, values);
@@ -273,8 +295,10 @@ SweepPlan PlanSweep(const std::string& path, const std::vector<std::string>& set
       run.config_toml = config::ToToml(sections);
       run.id = StableId(run.config_toml);
       if (!ids.insert(run.id).second) {
-        throw ConfigError(path, fmt::format("sweep: run {} repeats an earlier run (the same resolved "
-                                            "config twice: a repeated axis value?)", run.index));
+        throw ConfigError(path,
+                          fmt::format("sweep: run {} repeats an earlier run (the same resolved "
+                                      "config twice: a repeated axis value?)",
+                                      run.index));
       }
       all_ids += run.id;
       plan.runs.push_back(std::move(run));

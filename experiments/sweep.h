@@ -19,12 +19,12 @@ struct SweepAxis {
 
 // Settings of `--emit-slurm`, from [sweep.slurm] (flags override them).
 struct SlurmSettings {
-  std::string partition;        // empty: the cluster's default
+  std::string partition;  // empty: the cluster's default
   std::string time = "01:00:00";
   int cpus_per_task = 2;
   std::string mem = "4G";
   std::string account;
-  int max_parallel = 0;         // the array's %limit, 0 for none
+  int max_parallel = 0;  // the array's %limit, 0 for none
 };
 
 struct PlannedRun {

@@ -33,11 +33,13 @@ double Median(std::vector<double> v) {
 
 }  // namespace
 
-SweepBenchResult BenchSweep(const std::string& file, const std::vector<std::string>& sets, int repeats) {
+SweepBenchResult BenchSweep(const std::string& file, const std::vector<std::string>& sets,
+                            int repeats) {
   const SweepPlan plan = PlanSweep(file, sets);
   SweepBenchResult r;
   r.runs = static_cast<int>(plan.runs.size());
-  const fs::path dir = fs::temp_directory_path() / ("airpilot_sweep_bench_" + std::to_string(getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("airpilot_sweep_bench_" + std::to_string(getpid()));
   fs::create_directories(dir);
   const std::string binary = fs::read_symlink("/proc/self/exe").string();
   try {
@@ -54,7 +56,8 @@ SweepBenchResult BenchSweep(const std::string& file, const std::vector<std::stri
       r.in_process_s.push_back(Seconds(t0));
       // (b) The sweep command: planning, children, progress, HDF5 commits, the log.
       const std::string out = (dir / "bench.h5").string();
-      std::vector<std::string> args = {binary, "sweep", file, "--out", out, "--jobs", "1", "--log-level", "warn"};
+      std::vector<std::string> args = {binary,   "sweep", file,          "--out", out,
+                                       "--jobs", "1",     "--log-level", "warn"};
       for (const std::string& s : sets) args.insert(args.end(), {"--set", s});
       std::vector<char*> argv;
       for (std::string& a : args) argv.push_back(a.data());
@@ -72,7 +75,8 @@ SweepBenchResult BenchSweep(const std::string& file, const std::vector<std::stri
       int status = 0;
       waitpid(pid, &status, 0);
       r.sweep_s.push_back(Seconds(t0));
-      if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) throw std::runtime_error("the benchmark's sweep failed");
+      if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+        throw std::runtime_error("the benchmark's sweep failed");
       fs::remove(out);
       fs::remove(out + ".log");
     }

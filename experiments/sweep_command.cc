@@ -56,11 +56,15 @@ std::string EmitSlurm(const SweepPlan& plan, const SweepCommandOptions& o, const
   const fs::path dir = out.parent_path();
   const std::string binary = fs::read_symlink("/proc/self/exe").string();
   std::string script = "#!/bin/bash\n";
-  script += fmt::format("# airpilot sweep '{}' ({}): {} runs in {} shards; merge the shards with\n", plan.name, plan.id, runs, shards);
-  script += fmt::format("#   {} merge {}/{}.shard*.h5 --out {}\n", binary, dir.string(), stem, out.string());
+  script += fmt::format("# airpilot sweep '{}' ({}): {} runs in {} shards; merge the shards with\n",
+                        plan.name, plan.id, runs, shards);
+  script += fmt::format("#   {} merge {}/{}.shard*.h5 --out {}\n", binary, dir.string(), stem,
+                        out.string());
   script += fmt::format("#SBATCH --job-name=airpilot-{}\n", plan.name);
-  script += fmt::format("#SBATCH --array=0-{}{}\n", shards - 1, s.max_parallel > 0 ? fmt::format("%{}", s.max_parallel) : "");
-  script += fmt::format("#SBATCH --cpus-per-task={}\n#SBATCH --mem={}\n#SBATCH --time={}\n", s.cpus_per_task, s.mem, s.time);
+  script += fmt::format("#SBATCH --array=0-{}{}\n", shards - 1,
+                        s.max_parallel > 0 ? fmt::format("%{}", s.max_parallel) : "");
+  script += fmt::format("#SBATCH --cpus-per-task={}\n#SBATCH --mem={}\n#SBATCH --time={}\n",
+                        s.cpus_per_task, s.mem, s.time);
   if (!s.partition.empty()) script += fmt::format("#SBATCH --partition={}\n", s.partition);
   if (!s.account.empty()) script += fmt::format("#SBATCH --account={}\n", s.account);
   script += fmt::format("#SBATCH --output={}/{}.slurm-%A_%a.out\n", dir.string(), stem);
@@ -68,10 +72,12 @@ std::string EmitSlurm(const SweepPlan& plan, const SweepCommandOptions& o, const
   std::string sets;
   for (const std::string& set : o.common.sets) sets += " --set " + ShellQuote(set);
   // --resume: a requeued or restarted task continues its shard instead of refusing.
-  script += fmt::format("exec {} sweep {} --shard \"${{SLURM_ARRAY_TASK_ID}}/{}\" --out \"{}/{}.shard${{SLURM_ARRAY_TASK_ID}}.h5\" "
-                        "--jobs 1 --resume --log-level {}{}\n",
-                        ShellQuote(binary), ShellQuote(fs::absolute(o.file).string()), shards,
-                        dir.string(), stem, o.log_level, sets);
+  script += fmt::format(
+      "exec {} sweep {} --shard \"${{SLURM_ARRAY_TASK_ID}}/{}\" --out "
+      "\"{}/{}.shard${{SLURM_ARRAY_TASK_ID}}.h5\" "
+      "--jobs 1 --resume --log-level {}{}\n",
+      ShellQuote(binary), ShellQuote(fs::absolute(o.file).string()), shards, dir.string(), stem,
+      o.log_level, sets);
   const std::string path = o.emit_slurm;
   const std::string tmp = path + ".tmp";
   {
@@ -101,8 +107,12 @@ int RunSweepCommand(const SweepCommandOptions& o, const CLI::App& cmd) {
       JsonWriter j;
       j.BeginObject().Value("sweep", plan.name).Value("id", plan.id).BeginArray("runs");
       for (const PlannedRun& r : plan.runs) {
-        j.BeginObject().Value("index", r.index).Value("id", r.id).Value("controller", r.controller)
-            .Value("seed", r.seed).EndObject();
+        j.BeginObject()
+            .Value("index", r.index)
+            .Value("id", r.id)
+            .Value("controller", r.controller)
+            .Value("seed", r.seed)
+            .EndObject();
       }
       j.EndArray().EndObject();
       fmt::print("{}\n", j.str());
@@ -116,15 +126,19 @@ int RunSweepCommand(const SweepCommandOptions& o, const CLI::App& cmd) {
     }
     return kExitOk;
   }
-  if (o.out.empty()) throw std::invalid_argument("--out FILE is required (the results file, or the shards' name with --emit-slurm)");
+  if (o.out.empty())
+    throw std::invalid_argument(
+        "--out FILE is required (the results file, or the shards' name with --emit-slurm)");
   if (!o.emit_slurm.empty()) {
     const std::string path = EmitSlurm(plan, o, cmd);
     fmt::print("wrote {} (submit with: sbatch {})\n", path, path);
     return kExitOk;
   }
   const fs::path parent = fs::absolute(o.out).parent_path();
-  if (!fs::is_directory(parent)) throw std::invalid_argument(o.out + ": no such folder " + parent.string());
-  if (access(parent.c_str(), W_OK) != 0) throw std::invalid_argument(o.out + ": folder " + parent.string() + " is not writable");
+  if (!fs::is_directory(parent))
+    throw std::invalid_argument(o.out + ": no such folder " + parent.string());
+  if (access(parent.c_str(), W_OK) != 0)
+    throw std::invalid_argument(o.out + ": folder " + parent.string() + " is not writable");
   SweepOptions options;
   options.out = o.out;
   options.jobs = o.jobs;
@@ -134,19 +148,28 @@ int RunSweepCommand(const SweepCommandOptions& o, const CLI::App& cmd) {
   options.commit_interval_s = o.commit_interval_s;
   // The output check comes first, so that a refused sweep leaves no log file behind either.
   if (!o.resume && (fs::exists(o.out) || fs::exists(PartsFolder(o.out)))) {
-    throw std::invalid_argument(o.out + " exists (or its .parts folder): pass --resume to continue "
+    throw std::invalid_argument(o.out +
+                                " exists (or its .parts folder): pass --resume to continue "
                                 "that sweep, or choose another --out (nothing was overwritten)");
   }
   auto log = MakeLogger(o.out, o.log_level);
   int selected = 0;
-  for (const PlannedRun& r : plan.runs) selected += !options.shard || r.index % options.shard->second == options.shard->first;
+  for (const PlannedRun& r : plan.runs)
+    selected += !options.shard || r.index % options.shard->second == options.shard->first;
   SweepProgress progress(stderr, isatty(STDERR_FILENO), selected, 0);
   const SweepOutcome r = RunSweep(plan, options, progress, *log);
   if (o.common.json) {
     JsonWriter j;
-    j.BeginObject().Value("sweep", plan.name).Value("id", plan.id).Value("out", o.out)
-        .Value("runs", r.selected).Value("complete", r.complete).Value("failed", r.failed)
-        .Value("skipped", r.skipped).Value("interrupted", r.interrupted).EndObject();
+    j.BeginObject()
+        .Value("sweep", plan.name)
+        .Value("id", plan.id)
+        .Value("out", o.out)
+        .Value("runs", r.selected)
+        .Value("complete", r.complete)
+        .Value("failed", r.failed)
+        .Value("skipped", r.skipped)
+        .Value("interrupted", r.interrupted)
+        .EndObject();
     fmt::print("{}\n", j.str());
   }
   log->info("{}: {} of {} runs complete, {} failed{}", o.out, r.complete, r.selected, r.failed,
@@ -169,9 +192,11 @@ void RegisterSweepCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--shard", options->shard, "i/N: run only the runs with index % N == i");
   cmd->add_option("--emit-slurm", options->emit_slurm,
                   "write an sbatch job-array script to this path instead of running");
-  cmd->add_option("--shards", options->shards, "with --emit-slurm: array tasks (default: one per run)")
+  cmd->add_option("--shards", options->shards,
+                  "with --emit-slurm: array tasks (default: one per run)")
       ->check(CLI::Range(1, 1000000));
-  cmd->add_option("--partition", options->slurm_flags.partition, "with --emit-slurm: Slurm partition");
+  cmd->add_option("--partition", options->slurm_flags.partition,
+                  "with --emit-slurm: Slurm partition");
   cmd->add_option("--time", options->slurm_flags.time, "with --emit-slurm: time limit per task");
   cmd->add_option("--cpus-per-task", options->slurm_flags.cpus_per_task, "with --emit-slurm")
       ->check(CLI::Range(1, 4096));

@@ -1,6 +1,7 @@
 #include "experiments/sweep_scheduler.h"
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <poll.h>
 #include <sched.h>
 #include <signal.h>
@@ -8,8 +9,6 @@
 #include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
-
-#include <fmt/format.h>
 
 #include <algorithm>
 #include <atomic>
@@ -53,7 +52,8 @@ class StopSignals {
   }
 
  private:
-  struct sigaction old_int_ {}, old_term_ {};
+  struct sigaction old_int_ {
+  }, old_term_{};
 };
 
 struct Child {
@@ -80,7 +80,8 @@ std::string TailOf(const std::string& path, size_t max_lines) {
 
 std::string ExitText(int status) {
   if (WIFEXITED(status)) return fmt::format("exit code {}", WEXITSTATUS(status));
-  if (WIFSIGNALED(status)) return fmt::format("killed by signal {} ({})", WTERMSIG(status), strsignal(WTERMSIG(status)));
+  if (WIFSIGNALED(status))
+    return fmt::format("killed by signal {} ({})", WTERMSIG(status), strsignal(WTERMSIG(status)));
   return "ended abnormally";
 }
 
@@ -187,12 +188,14 @@ SweepOutcome RunSweep(const SweepPlan& plan, const SweepOptions& o, SweepProgres
     if (!o.resume) {
       throw std::invalid_argument(fmt::format(
           "{} exists (or its {} folder): pass --resume to continue that sweep, or choose another "
-          "--out (nothing was overwritten)", o.out, fs::path(parts_dir).filename().string()));
+          "--out (nothing was overwritten)",
+          o.out, fs::path(parts_dir).filename().string()));
     }
   }
   if (fs::exists(o.out)) {
     if (!h5::IsReadableHdf5(o.out)) {
-      throw std::invalid_argument(o.out + " is not a readable HDF5 file; move it away to start over");
+      throw std::invalid_argument(o.out +
+                                  " is not a readable HDF5 file; move it away to start over");
     }
     h5::File f = h5::File::OpenReadOnly(o.out);
     const h5::Group root = f.root();
@@ -200,8 +203,8 @@ SweepOutcome RunSweep(const SweepPlan& plan, const SweepOptions& o, SweepProgres
     if (existing.sweep_id != header.sweep_id || existing.shard != header.shard) {
       throw std::invalid_argument(fmt::format(
           "{} holds another sweep (id {}, shard '{}'; this one is {}, shard '{}'): its runs or "
-          "config differ; choose another --out", o.out, existing.sweep_id, existing.shard,
-          header.sweep_id, header.shard));
+          "config differ; choose another --out",
+          o.out, existing.sweep_id, existing.shard, header.sweep_id, header.shard));
     }
     const h5::Group runs = root.OpenGroup("runs");
     for (const std::string& id : runs.Children()) {
@@ -226,13 +229,15 @@ SweepOutcome RunSweep(const SweepPlan& plan, const SweepOptions& o, SweepProgres
     queue.push_back(r);
   }
   outcome.complete = outcome.skipped;
-  if (outcome.skipped) log.info("resuming: {} of {} runs already complete", outcome.skipped, selected.size());
+  if (outcome.skipped)
+    log.info("resuming: {} of {} runs already complete", outcome.skipped, selected.size());
 
   const int cores = o.cores > 0 ? o.cores : UsableCores();
-  const int jobs = std::max(1, std::min(o.jobs, static_cast<int>(std::max<size_t>(queue.size(), 1))));
+  const int jobs =
+      std::max(1, std::min(o.jobs, static_cast<int>(std::max<size_t>(queue.size(), 1))));
   const int threads = std::max(1, cores / jobs);
-  const std::string binary = o.airpilot_binary.empty() ? fs::read_symlink("/proc/self/exe").string()
-                                                       : o.airpilot_binary;
+  const std::string binary =
+      o.airpilot_binary.empty() ? fs::read_symlink("/proc/self/exe").string() : o.airpilot_binary;
   log.info("sweep '{}' ({}): {} runs to do, {} at a time, {} VecEnv thread(s) each; output {}",
            plan.name, plan.id, queue.size(), jobs, threads, o.out);
 
@@ -264,15 +269,18 @@ SweepOutcome RunSweep(const SweepPlan& plan, const SweepOptions& o, SweepProgres
     c.work = (fs::path(parts_dir) / run->id).string();
     std::ofstream(c.toml) << run->config_toml;
     int pipe_fds[2];
-    if (pipe2(pipe_fds, O_CLOEXEC) != 0) throw std::runtime_error("cannot make a pipe for a child run");
+    if (pipe2(pipe_fds, O_CLOEXEC) != 0)
+      throw std::runtime_error("cannot make a pipe for a child run");
     posix_spawn_file_actions_t actions;
     posix_spawn_file_actions_init(&actions);
     posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
     posix_spawn_file_actions_adddup2(&actions, pipe_fds[1], 1);
-    posix_spawn_file_actions_addopen(&actions, 2, c.log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    std::vector<std::string> args = {binary, "run", c.toml, "--out", c.part, "--work-dir", c.work,
-                                     "--threads", std::to_string(threads), "--progress",
-                                     "--videos-dir", o.out + ".videos"};
+    posix_spawn_file_actions_addopen(&actions, 2, c.log.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
+                                     0644);
+    std::vector<std::string> args = {binary,       "run",          c.toml,
+                                     "--out",      c.part,         "--work-dir",
+                                     c.work,       "--threads",    std::to_string(threads),
+                                     "--progress", "--videos-dir", o.out + ".videos"};
     std::vector<char*> argv;
     for (std::string& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
@@ -286,8 +294,10 @@ SweepOutcome RunSweep(const SweepPlan& plan, const SweepOptions& o, SweepProgres
     c.stdout_fd = pipe_fds[0];
     // Without it, an exit would be seen only at the next poll timeout: 100 ms per run.
     c.exit_fd = static_cast<int>(syscall(SYS_pidfd_open, c.pid, 0));
-    progress.RunStarted(run->id, fmt::format("{} {}", run->id.substr(0, 8), run->controller +
-                                             (plan.seeds.size() > 1 ? fmt::format(" s{}", run->seed) : "")));
+    progress.RunStarted(
+        run->id, fmt::format("{} {}", run->id.substr(0, 8),
+                             run->controller +
+                                 (plan.seeds.size() > 1 ? fmt::format(" s{}", run->seed) : "")));
     log.debug("run {} (index {}) started as pid {}", run->id, run->index, c.pid);
     running.emplace(c.pid, std::move(c));
   };
@@ -369,7 +379,8 @@ SweepOutcome RunSweep(const SweepPlan& plan, const SweepOptions& o, SweepProgres
       running.erase(it);
     }
     // Replacing the file costs a copy of it: commit at most every 20 x that cost.
-    const double since = std::chrono::duration<double>(std::chrono::steady_clock::now() - last_commit).count();
+    const double since =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - last_commit).count();
     if (since >= std::max(o.commit_interval_s, 20 * commit_cost_s)) commit();
     progress.Draw();
   }

@@ -18,22 +18,22 @@
 namespace airpilot {
 
 struct SweepOptions {
-  std::string out;                          // the results file
-  int jobs = 1;                             // runs at a time
-  int cores = 0;                            // to share; 0 = the CPUs this process may use
+  std::string out;  // the results file
+  int jobs = 1;     // runs at a time
+  int cores = 0;    // to share; 0 = the CPUs this process may use
   bool resume = false;
   std::optional<std::pair<int, int>> shard;  // (i, N): runs with index % N == i
-  std::string airpilot_binary;              // the child command; empty = this executable
-  std::string log_level = "info";           // passed to the children
+  std::string airpilot_binary;               // the child command; empty = this executable
+  std::string log_level = "info";            // passed to the children
   // The results file is rewritten (a copy of it plus the new runs) at most this often, and at
   // most every 20 x the cost of one rewrite, so that rewriting stays a small share of the time.
   double commit_interval_s = 2.0;
 };
 
 struct SweepOutcome {
-  int selected = 0;   // runs of this sweep (or shard)
-  int skipped = 0;    // complete before this call (--resume)
-  int complete = 0;   // complete now, skipped ones included
+  int selected = 0;  // runs of this sweep (or shard)
+  int skipped = 0;   // complete before this call (--resume)
+  int complete = 0;  // complete now, skipped ones included
   int failed = 0;
   bool interrupted = false;
 };

@@ -52,7 +52,8 @@ int RunTrain(const TrainCommandOptions& o) {
   if (o.train.resume && o.common.config.empty()) {
     // Resuming without --config: the run's own config, as its checkpoint stored it.
     const std::string path = o.train.out_dir + "/checkpoint.ckpt";
-    const std::string stored = ReadCheckpointFile(path, [](std::istream&) {}, false);
+    const std::string stored = ReadCheckpointFile(
+        path, [](std::istream&) {}, false);
     config::LoadConfigText(stored, path, sets, sections);
   } else {
     config::LoadConfig(o.common.config, sets, sections);
@@ -61,9 +62,13 @@ int RunTrain(const TrainCommandOptions& o) {
   const bool pendulum = config.train.env == "pendulum";
   if (o.common.json) {
     JsonWriter j;
-    j.BeginObject().Value("env", config.train.env).Value("timesteps", static_cast<long>(r.timesteps))
-        .Value("wall_s", r.wall_s).Value("final_checkpoint", r.final_checkpoint)
-        .Value("episodes", static_cast<long>(r.curves.updates.empty() ? 0 : r.curves.updates.back().episodes))
+    j.BeginObject()
+        .Value("env", config.train.env)
+        .Value("timesteps", static_cast<long>(r.timesteps))
+        .Value("wall_s", r.wall_s)
+        .Value("final_checkpoint", r.final_checkpoint)
+        .Value("episodes",
+               static_cast<long>(r.curves.updates.empty() ? 0 : r.curves.updates.back().episodes))
         .Value("updates", static_cast<long>(r.curves.updates.size()));
     WriteEvaluation(j, r.final_evaluation, pendulum);
     j.EndObject();
@@ -78,10 +83,11 @@ int RunTrain(const TrainCommandOptions& o) {
     fmt::print("evaluation: mean return {:.1f} over {} episodes\n", s.mean_return,
                config.train.eval_episodes);
   } else {
-    fmt::print("evaluation over {} targets: settled {:.0f} %, nav_error {:.3f} m, effective_speed "
-               "{:.3f} m/s, settling {:.2f} s, overshoot {:.3f} m, crashes {:.0f} %\n",
-               s.legs, 100 * s.success_rate, s.nav_error_m, s.effective_speed_mps,
-               s.settling_time_s, s.overshoot_m, 100 * s.crash_rate);
+    fmt::print(
+        "evaluation over {} targets: settled {:.0f} %, nav_error {:.3f} m, effective_speed "
+        "{:.3f} m/s, settling {:.2f} s, overshoot {:.3f} m, crashes {:.0f} %\n",
+        s.legs, 100 * s.success_rate, s.nav_error_m, s.effective_speed_mps, s.settling_time_s,
+        s.overshoot_m, 100 * s.crash_rate);
   }
   return kExitOk;
 }
@@ -94,9 +100,12 @@ void RegisterTrainCommand(CLI::App& app, int* exit_code) {
   AddCommonOptions(cmd, options->common);
   cmd->add_option("--env", options->env, "clover or pendulum")
       ->check(CLI::IsMember({"clover", "pendulum"}));
-  cmd->add_option("--timesteps", options->timesteps, "env steps in all")->check(CLI::Range(1L, 2000000000L));
-  cmd->add_option("--seed", options->seed, "seed of the policy and the envs")->check(CLI::Range(0L, 2147483647L));
-  cmd->add_option("--threads", options->threads, "threads stepping the envs")->check(CLI::Range(1, 1024));
+  cmd->add_option("--timesteps", options->timesteps, "env steps in all")
+      ->check(CLI::Range(1L, 2000000000L));
+  cmd->add_option("--seed", options->seed, "seed of the policy and the envs")
+      ->check(CLI::Range(0L, 2147483647L));
+  cmd->add_option("--threads", options->threads, "threads stepping the envs")
+      ->check(CLI::Range(1, 1024));
   cmd->add_option("--out", options->train.out_dir, "output folder (checkpoints, final.ckpt)");
   cmd->add_flag("--resume", options->train.resume, "continue the run in --out from its checkpoint");
   cmd->callback([options, exit_code] {

@@ -10,12 +10,12 @@
 namespace airpilot {
 
 struct TrainParams {
-  std::string env = "clover";    // clover | pendulum
-  int timesteps = 20000;         // env steps in all (the paper's budget)
+  std::string env = "clover";       // clover | pendulum
+  int timesteps = 20000;            // env steps in all (the paper's budget)
   int checkpoint_interval = 10240;  // env steps between checkpoints (0: only at the end)
-  int eval_interval = 10240;     // env steps between evaluations (0: only the final one)
-  int eval_episodes = 10;        // per evaluation (the pendulum's mean_return is over these)
-  int eval_seed = 1000;          // the fixed, seeded evaluation targets
+  int eval_interval = 10240;        // env steps between evaluations (0: only the final one)
+  int eval_episodes = 10;           // per evaluation (the pendulum's mean_return is over these)
+  int eval_seed = 1000;             // the fixed, seeded evaluation targets
 
   void Describe(ParamList& p) {
     p.AddChoice("env", env, {"clover", "pendulum"}, "environment to train on");

@@ -57,9 +57,13 @@ EvaluationResult EvaluatePolicy(std::shared_ptr<agents::PpoTrainer> policy, cons
 
 LoadedPolicy LoadPolicy(const std::string& path) {
   LoadedPolicy loaded;
-  loaded.config_toml = ReadCheckpointFile(path, [&](std::istream& in) {
-    loaded.policy = std::make_shared<agents::PpoTrainer>(agents::PpoTrainer::FromCheckpoint(in));
-  }, /*whole_file=*/false);  // the env state and curves follow; a policy needs neither
+  loaded.config_toml = ReadCheckpointFile(
+      path,
+      [&](std::istream& in) {
+        loaded.policy =
+            std::make_shared<agents::PpoTrainer>(agents::PpoTrainer::FromCheckpoint(in));
+      },
+      /*whole_file=*/false);  // the env state and curves follow; a policy needs neither
   return loaded;
 }
 
@@ -74,7 +78,8 @@ TrainResult RunTraining(const RunConfig& config, const std::string& config_toml,
   const std::string checkpoint = (fs::path(options.out_dir) / "checkpoint.ckpt").string();
   const std::string final_path = (fs::path(options.out_dir) / "final.ckpt").string();
   if (!options.resume && fs::exists(checkpoint)) {
-    throw std::invalid_argument(checkpoint + " exists: pass --resume to continue that run, or "
+    throw std::invalid_argument(checkpoint +
+                                " exists: pass --resume to continue that run, or "
                                 "choose another --out (nothing was overwritten)");
   }
   if (options.resume && !fs::exists(checkpoint)) {
@@ -83,7 +88,8 @@ TrainResult RunTraining(const RunConfig& config, const std::string& config_toml,
 
   TrainResult result;
   const bool pendulum = config.train.env == "pendulum";
-  std::shared_ptr<const CloverModel> model = pendulum ? nullptr : LoadModel(config.env, options.models);
+  std::shared_ptr<const CloverModel> model =
+      pendulum ? nullptr : LoadModel(config.env, options.models);
   std::unique_ptr<CloverVectorEnv> clover;
   std::unique_ptr<pendulum::PendulumVecEnv> pend;
   agents::VectorEnvironment* env;
@@ -95,21 +101,26 @@ TrainResult RunTraining(const RunConfig& config, const std::string& config_toml,
     env = clover.get();
   }
   auto write_env = [&](std::ostream& out) {
-    if (pend) pend->Save(out);
-    else clover->WriteState(out);
+    if (pend)
+      pend->Save(out);
+    else
+      clover->WriteState(out);
   };
 
   std::shared_ptr<agents::PpoTrainer> trainer;
   if (options.resume) {
     const std::string stored = ReadCheckpointFile(checkpoint, [&](std::istream& in) {
       trainer = std::make_shared<agents::PpoTrainer>(agents::PpoTrainer::FromCheckpoint(in));
-      if (pend) pend->Load(in);
-      else clover->ReadState(in);
+      if (pend)
+        pend->Load(in);
+      else
+        clover->ReadState(in);
       BinaryReader reader(in);
       result.curves.Read(reader);
     });
     if (WithoutTrainTable(stored) != WithoutTrainTable(config_toml)) {
-      throw std::invalid_argument(checkpoint + " was written with another configuration (outside "
+      throw std::invalid_argument(checkpoint +
+                                  " was written with another configuration (outside "
                                   "[train]); resume with the run's own config");
     }
   } else {

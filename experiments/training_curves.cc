@@ -14,7 +14,8 @@ void WriteRecords(BinaryWriter& out, const std::vector<T>& records) {
 template <class T>
 void ReadRecords(BinaryReader& in, std::vector<T>& records, const char* what) {
   const int64_t n = in.Scalar<int64_t>(what);
-  if (n < 0 || n > (int64_t{1} << 32)) throw std::runtime_error("checkpoint corrupt: " + std::string(what));
+  if (n < 0 || n > (int64_t{1} << 32))
+    throw std::runtime_error("checkpoint corrupt: " + std::string(what));
   records.resize(static_cast<size_t>(n));
   for (T& r : records) in.Pod(r, what);
 }

@@ -12,8 +12,9 @@ namespace airpilot::agents {
 GainTunerResult TuneGains(const std::function<double(const Gains&)>& score, const Gains& lo,
                           const Gains& hi, const Gains& start, const GainTunerParams& p) {
   if (p.population < 2 || p.elites < 1 || p.elites > p.population || p.budget < 1) {
-    throw std::invalid_argument("gain tuner: need population >= 2, 1 <= elites <= population, "
-                                "budget >= 1");
+    throw std::invalid_argument(
+        "gain tuner: need population >= 2, 1 <= elites <= population, "
+        "budget >= 1");
   }
   Rng rng(p.seed);
   GainTunerResult result;

@@ -13,11 +13,11 @@ namespace airpilot::agents {
 using Gains = std::array<double, 3>;  // Kp, Ki, Kd
 
 struct GainTunerParams {
-  int population = 16;         // candidates per generation
-  int elites = 4;              // best candidates the next distribution is fitted to
-  int budget = 160;            // score evaluations in all (each is the caller's set of episodes)
-  double initial_std = 0.25;   // as a fraction of each bound's width
-  double min_std = 0.01;       // floor, as a fraction of the width, so the search never freezes
+  int population = 16;        // candidates per generation
+  int elites = 4;             // best candidates the next distribution is fitted to
+  int budget = 160;           // score evaluations in all (each is the caller's set of episodes)
+  double initial_std = 0.25;  // as a fraction of each bound's width
+  double min_std = 0.01;      // floor, as a fraction of the width, so the search never freezes
   uint64_t seed = 0;
 };
 

@@ -22,8 +22,8 @@ uint64_t CostOf(const StepCosts& c, int axes) {
 }
 
 std::string CellText(const Eigen::Vector3i& c) {
-  return "(" + std::to_string(c.x()) + ", " + std::to_string(c.y()) + ", " +
-         std::to_string(c.z()) + ")";
+  return "(" + std::to_string(c.x()) + ", " + std::to_string(c.y()) + ", " + std::to_string(c.z()) +
+         ")";
 }
 
 }  // namespace
@@ -153,8 +153,7 @@ SearchResult GridAStar::Search(const Eigen::Vector3i& start, const Eigen::Vector
   const int tx = goal.x() + 1, ty = goal.y() + 1, tz = goal.z() + 1;
 
   SearchResult result;
-  f_min_ = OctileHeuristic(costs, start.x() - goal.x(), start.y() - goal.y(),
-                           start.z() - goal.z());
+  f_min_ = OctileHeuristic(costs, start.x() - goal.x(), start.y() - goal.y(), start.z() - goal.z());
   nodes[s].g_parent = 0;
   SetBit(open, s);
   Queue(static_cast<uint32_t>(s), f_min_);

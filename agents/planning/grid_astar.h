@@ -65,7 +65,7 @@ class GridAStar {
   // per cell.
   static constexpr uint32_t kNil = 0xffffffffu;
   struct Node {
-    uint64_t g_parent;  // direction 0..25 of the move that reached the cell << 56 | g
+    uint64_t g_parent;    // direction 0..25 of the move that reached the cell << 56 | g
     uint32_t prev, next;  // neighbours in the cell's bucket while it is open
   };
   void Queue(uint32_t cell, uint64_t f);

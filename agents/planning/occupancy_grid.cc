@@ -12,7 +12,8 @@ GridDims DimsOf(const Room& room, double resolution) {
   }
   if (!room.min.allFinite() || !room.max.allFinite() ||
       !(room.max.array() > room.min.array()).all()) {
-    throw std::invalid_argument("planner: the room's maximum must exceed its minimum on every axis");
+    throw std::invalid_argument(
+        "planner: the room's maximum must exceed its minimum on every axis");
   }
   int n[3];
   for (int a = 0; a < 3; ++a) {
@@ -24,10 +25,9 @@ GridDims DimsOf(const Room& room, double resolution) {
   return {n[0], n[1], n[2]};
 }
 
-OccupancyGrid::OccupancyGrid(const Room& room, const std::vector<Shape>& shapes,
-                             double resolution, double inflation)
-    : room_(room), dims_(DimsOf(room, resolution)), resolution_(resolution),
-      inflation_(inflation) {
+OccupancyGrid::OccupancyGrid(const Room& room, const std::vector<Shape>& shapes, double resolution,
+                             double inflation)
+    : room_(room), dims_(DimsOf(room, resolution)), resolution_(resolution), inflation_(inflation) {
   if (!(inflation >= 0.0) || !std::isfinite(inflation)) {
     throw std::invalid_argument("planner: inflation must be >= 0 and finite");
   }

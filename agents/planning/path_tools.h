@@ -19,8 +19,8 @@ using Polyline = std::vector<Eigen::Vector3d>;
 bool SegmentFree(const OccupancyGrid& grid, const Eigen::Vector3d& a, const Eigen::Vector3d& b);
 
 // Greedy line of sight: from each kept vertex, the next one kept is the last of the following
-// vertices that are all visible from it (SegmentFree). Never longer than the input (triangle inequality), and
-// every output segment passes SegmentFree. The first and last vertices are kept.
+// vertices that are all visible from it (SegmentFree). Never longer than the input (triangle
+// inequality), and every output segment passes SegmentFree. The first and last vertices are kept.
 Polyline Shortcut(const OccupancyGrid& grid, const Polyline& path);
 
 // Every vertex of the path, with each segment split into equal pieces no longer than spacing.

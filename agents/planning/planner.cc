@@ -50,8 +50,7 @@ Planner::Planner(const Room& room, std::vector<Shape> shapes, const PlannerParam
   }
   memory_bytes_ = PlanningMemoryBytes(room, params_.resolution);
   const double limit = params_.max_memory_mb * 1e6;
-  if (static_cast<double>(memory_bytes_) > limit ||
-      dims.padded_cells() >= int64_t{0xffffffff}) {
+  if (static_cast<double>(memory_bytes_) > limit || dims.padded_cells() >= int64_t{0xffffffff}) {
     std::ostringstream s;
     s << "planner: a grid of " << dims.nx << " x " << dims.ny << " x " << dims.nz
       << " cells (resolution " << Metres(params_.resolution) << ") needs about "
@@ -90,10 +89,11 @@ void Planner::CheckClear(const char* what, const Eigen::Vector3d& p) const {
   for (const Shape& s : shapes_) {
     const double d = SignedDistance(s, p);
     if (d <= inflation) {
-      throw PlanningError(std::string("planner: ") + what + " " + Point(p) +
-                          (d < 0 ? " is inside obstacle '" : " is inside the inflation of obstacle '") +
-                          s.name + "' (" + ShapeTypeName(s.type) + ", " + Metres(d) +
-                          " from its surface; inflated by " + inflated + ")");
+      throw PlanningError(
+          std::string("planner: ") + what + " " + Point(p) +
+          (d < 0 ? " is inside obstacle '" : " is inside the inflation of obstacle '") + s.name +
+          "' (" + ShapeTypeName(s.type) + ", " + Metres(d) + " from its surface; inflated by " +
+          inflated + ")");
     }
   }
 }
@@ -106,8 +106,7 @@ PlanResult Planner::Plan(const Eigen::Vector3d& start, const Eigen::Vector3d& go
   for (int e = 0; e < 2; ++e) {
     if (grid_->Blocked(cells[e])) {
       // Clear of every inflated obstacle itself, but its cell's centre is not.
-      throw PlanningError(std::string("planner: ") + names[e] + " " +
-                          Point(e == 0 ? start : goal) +
+      throw PlanningError(std::string("planner: ") + names[e] + " " + Point(e == 0 ? start : goal) +
                           " lies in a blocked grid cell, within half a cell of an inflated "
                           "obstacle or wall; move it or refine planner.resolution");
     }
@@ -117,10 +116,9 @@ PlanResult Planner::Plan(const Eigen::Vector3d& start, const Eigen::Vector3d& go
   PlanResult r;
   r.expanded = found.expanded;
   if (!found.found) {
-    throw PlanningError("planner: no collision-free path from start " + Point(start) +
-                        " to goal " + Point(goal) + " with the drone inflated by " +
-                        Metres(params_.inflation()) + " (searched " +
-                        std::to_string(found.expanded) + " reachable cells)");
+    throw PlanningError("planner: no collision-free path from start " + Point(start) + " to goal " +
+                        Point(goal) + " with the drone inflated by " + Metres(params_.inflation()) +
+                        " (searched " + std::to_string(found.expanded) + " reachable cells)");
   }
   r.cost_cells = static_cast<double>(found.cost) / kCostUnit;
   r.grid_path.push_back(start);

@@ -26,9 +26,9 @@ std::vector<ParamError> PlannerParams::Validate() const {
   // diagonal of blocked space: the margin must absorb that for the radius to hold everywhere.
   const double half_diagonal = std::sqrt(3.0) / 2.0 * resolution;
   if (safety_margin < half_diagonal) {
-    return {{"safety_margin", "must be at least sqrt(3)/2 x resolution = " +
-                                  std::to_string(half_diagonal) +
-                                  " m, or paths may pass closer than drone_radius"}};
+    return {{"safety_margin",
+             "must be at least sqrt(3)/2 x resolution = " + std::to_string(half_diagonal) +
+                 " m, or paths may pass closer than drone_radius"}};
   }
   return {};
 }

@@ -13,14 +13,14 @@ namespace airpilot::planning {
 inline constexpr double kSetpointRateHz = 1.0;
 
 struct PlannerParams {
-  double resolution = 0.05;     // m, voxel edge
-  double drone_radius = 0.26;   // m: holds the Clover's collision box (corners at 0.259 m)
-  double safety_margin = 0.1;   // m, added to the radius when inflating obstacles and walls
+  double resolution = 0.05;        // m, voxel edge
+  double drone_radius = 0.26;      // m: holds the Clover's collision box (corners at 0.259 m)
+  double safety_margin = 0.1;      // m, added to the radius when inflating obstacles and walls
   std::string step_cost = "true";  // true: 1, sqrt 2, sqrt 3 cells; uniform: 1 (the paper's Fig. 8)
-  bool shortcut = true;         // line-of-sight shortcutting of the grid path
-  double waypoint_spacing = 0.0;  // m; 0: cruise_speed / kSetpointRateHz (the paper's 1 Hz)
-  double cruise_speed = 0.5;    // m/s, for the 1 Hz waypoints
-  double max_memory_mb = 512;   // refuse grids whose estimated memory is larger
+  bool shortcut = true;            // line-of-sight shortcutting of the grid path
+  double waypoint_spacing = 0.0;   // m; 0: cruise_speed / kSetpointRateHz (the paper's 1 Hz)
+  double cruise_speed = 0.5;       // m/s, for the 1 Hz waypoints
+  double max_memory_mb = 512;      // refuse grids whose estimated memory is larger
 
   void Describe(ParamList& p);
   std::vector<ParamError> Validate() const;

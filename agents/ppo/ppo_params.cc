@@ -4,11 +4,7 @@
 #include <string>
 
 namespace airpilot::agents {
-namespace {
-
-
-
-}  // namespace
+namespace {}  // namespace
 
 void PpoParams::Describe(ParamList& p) {
   p.Add("learning_rate", learning_rate, "", 0.0, 1.0,

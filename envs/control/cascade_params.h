@@ -17,9 +17,9 @@ struct CascadeParams {
   // Position P (mc_pos_control).
   double MPC_XY_P = 0.95;
   double MPC_Z_P = 1.0;
-  double MPC_XY_VEL_MAX = 12.0;    // m/s
-  double MPC_Z_VEL_MAX_UP = 3.0;   // m/s
-  double MPC_Z_VEL_MAX_DN = 1.5;   // m/s
+  double MPC_XY_VEL_MAX = 12.0;   // m/s
+  double MPC_Z_VEL_MAX_UP = 3.0;  // m/s
+  double MPC_Z_VEL_MAX_DN = 1.5;  // m/s
 
   // Velocity PID.
   double MPC_XY_VEL_P_ACC = 1.8;
@@ -33,7 +33,7 @@ struct CascadeParams {
   // Acceleration to thrust and attitude.
   double MPC_TILTMAX_AIR = 45.0;  // deg
   double MPC_THR_HOVER = 0.5;     // normalised collective thrust at hover
-  bool MPC_USE_HTE = true;        // hover-thrust estimator: ideal, uses the model's true hover thrust
+  bool MPC_USE_HTE = true;  // hover-thrust estimator: ideal, uses the model's true hover thrust
   double MPC_THR_MIN = 0.12;
   double MPC_THR_MAX = 1.0;
   double MPC_THR_XY_MARG = 0.3;
@@ -52,8 +52,7 @@ struct CascadeParams {
   // Rate PID (rate_control).
   double MC_ROLLRATE_P = 0.15, MC_ROLLRATE_I = 0.2, MC_ROLLRATE_D = 0.003, MC_ROLLRATE_FF = 0.0;
   double MC_ROLLRATE_K = 1.0, MC_RR_INT_LIM = 0.3;
-  double MC_PITCHRATE_P = 0.15, MC_PITCHRATE_I = 0.2, MC_PITCHRATE_D = 0.003,
-         MC_PITCHRATE_FF = 0.0;
+  double MC_PITCHRATE_P = 0.15, MC_PITCHRATE_I = 0.2, MC_PITCHRATE_D = 0.003, MC_PITCHRATE_FF = 0.0;
   double MC_PITCHRATE_K = 1.0, MC_PR_INT_LIM = 0.3;
   double MC_YAWRATE_P = 0.2, MC_YAWRATE_I = 0.1, MC_YAWRATE_D = 0.0, MC_YAWRATE_FF = 0.0;
   double MC_YAWRATE_K = 1.0, MC_YR_INT_LIM = 0.3;
@@ -61,8 +60,8 @@ struct CascadeParams {
   double IMU_DGYRO_CUTOFF = 30.0;  // Hz, low-pass on the angular acceleration for the D term
 
   // Control allocation (quad X, PX4 rotor model).
-  double CA_ROTOR_CT = 6.5;  // thrust coefficient of every rotor
-  double CA_ROTOR_KM = 0.05; // moment coefficient magnitude; the sign comes from the spin
+  double CA_ROTOR_CT = 6.5;   // thrust coefficient of every rotor
+  double CA_ROTOR_KM = 0.05;  // moment coefficient magnitude; the sign comes from the spin
 
   void Describe(ParamList& p);
   std::vector<ParamError> Validate(double physics_rate_hz) const;

@@ -11,8 +11,6 @@ namespace {
 // 1.9999999999999998 steps in binary, and nobody means a 1e-9-step latency.
 constexpr double kStepTolerance = 1e-6;
 
-
-
 }  // namespace
 
 void DisturbanceParams::Describe(ParamList& p) {

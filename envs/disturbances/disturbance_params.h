@@ -48,7 +48,8 @@ struct DisturbanceParams {
   double rate_noise_std = 0.0;      // rad/s  ("custom" only)
   bool noise_randomize = false;     // per episode: every std scaled by U[0, 1]
   double latency_s = 0.0;
-  bool latency_randomize = false;   // per episode: latency uniform in whole steps [0, latency_s]           // s; must be a whole number of physics steps
+  bool latency_randomize = false;  // per episode: latency uniform in whole steps [0, latency_s] //
+                                   // s; must be a whole number of physics steps
   // Actuators and plant.
   double motor_noise_std = 0.0;           // relative thrust noise per rotor per physics step
   double randomize_mass = 0.0;            // relative half-width, per episode (0 = off)

@@ -2,8 +2,8 @@
 // the env multiplies into the model's mass, inertia and rotor thrust coefficient.
 #pragma once
 
-#include "envs/disturbances/disturbance_params.h"
 #include "common/rng.h"
+#include "envs/disturbances/disturbance_params.h"
 
 namespace airpilot::disturbances {
 

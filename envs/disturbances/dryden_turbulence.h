@@ -23,8 +23,8 @@
 
 #include <Eigen/Core>
 
-#include "envs/disturbances/disturbance_params.h"
 #include "common/rng.h"
+#include "envs/disturbances/disturbance_params.h"
 
 namespace airpilot::disturbances {
 

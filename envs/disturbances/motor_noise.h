@@ -5,8 +5,8 @@
 
 #include <Eigen/Core>
 
-#include "envs/disturbances/disturbance_params.h"
 #include "common/rng.h"
+#include "envs/disturbances/disturbance_params.h"
 
 namespace airpilot::disturbances {
 

@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "common/binary_io.h"
-#include "envs/disturbances/disturbance_params.h"
 #include "common/rng.h"
+#include "envs/disturbances/disturbance_params.h"
 
 namespace airpilot::disturbances {
 

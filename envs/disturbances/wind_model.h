@@ -6,9 +6,9 @@
 
 #include <Eigen/Core>
 
+#include "common/rng.h"
 #include "envs/disturbances/disturbance_params.h"
 #include "envs/disturbances/dryden_turbulence.h"
-#include "common/rng.h"
 
 namespace airpilot::disturbances {
 

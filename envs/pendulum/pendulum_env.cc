@@ -15,7 +15,6 @@ namespace {
 constexpr char kMagic[9] = "AIRPEND1";
 static_assert(std::is_trivially_copyable_v<Rng>);
 
-
 void Write(std::ostream& out, const void* data, size_t n) {
   out.write(static_cast<const char*>(data), static_cast<std::streamsize>(n));
   if (!out) throw std::runtime_error("pendulum state: writing to the stream failed");

@@ -244,17 +244,18 @@ void WriteNumeric(hid_t group, const std::string& name, hid_t type, const void* 
   }
   std::vector<hsize_t> max_shape(shape);
   max_shape[0] = H5S_UNLIMITED;
-  Handle space(Check(H5Screate_simple(static_cast<int>(shape.size()), shape.data(), max_shape.data()),
-                     "cannot make the dataspace of " + where));
+  Handle space(
+      Check(H5Screate_simple(static_cast<int>(shape.size()), shape.data(), max_shape.data()),
+            "cannot make the dataspace of " + where));
   Handle props(H5Pcreate(H5P_DATASET_CREATE));
   const std::vector<hsize_t> chunk = ChunkShape(shape, element_size);
   CheckStatus(H5Pset_chunk(props.get(), static_cast<int>(chunk.size()), chunk.data()),
               "cannot chunk " + where);
   H5Pset_shuffle(props.get());
   H5Pset_deflate(props.get(), 4);
-  Handle set(Check(H5Dcreate2(group, name.c_str(), type, space.get(), H5P_DEFAULT, props.get(),
-                              H5P_DEFAULT),
-                   "cannot create dataset " + where));
+  Handle set(Check(
+      H5Dcreate2(group, name.c_str(), type, space.get(), H5P_DEFAULT, props.get(), H5P_DEFAULT),
+      "cannot create dataset " + where));
   if (count > 0) {
     CheckStatus(H5Dwrite(set.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data),
                 "cannot write dataset " + where);
@@ -307,8 +308,8 @@ void Group::WriteString(const std::string& name, const std::string& text, const 
   Silence();
   Handle type = StringType();
   Handle space(H5Screate(H5S_SCALAR));
-  Handle set(Check(H5Dcreate2(id(), name.c_str(), type.get(), space.get(), H5P_DEFAULT,
-                              H5P_DEFAULT, H5P_DEFAULT),
+  Handle set(Check(H5Dcreate2(id(), name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT,
+                              H5P_DEFAULT),
                    "cannot create dataset " + Where(name)));
   const char* data = text.c_str();
   CheckStatus(H5Dwrite(set.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &data),
@@ -319,7 +320,8 @@ void Group::WriteString(const std::string& name, const std::string& text, const 
 Handle Group::OpenDataset(const std::string& name) const {
   Silence();
   if (!Has(name)) throw std::runtime_error("no dataset " + Where(name));
-  return Handle(Check(H5Dopen2(id(), name.c_str(), H5P_DEFAULT), "cannot open dataset " + Where(name)));
+  return Handle(
+      Check(H5Dopen2(id(), name.c_str(), H5P_DEFAULT), "cannot open dataset " + Where(name)));
 }
 
 Array<double> Group::ReadDoubles(const std::string& name) const {
@@ -347,7 +349,8 @@ std::string Group::ReadString(const std::string& name) const {
   return value;
 }
 
-std::string Group::DatasetStringAttribute(const std::string& dataset, const std::string& name) const {
+std::string Group::DatasetStringAttribute(const std::string& dataset,
+                                          const std::string& name) const {
   Handle set = OpenDataset(dataset);
   if (H5Aexists(set.get(), name.c_str()) <= 0) return "";
   return ReadStringAttributeOf(set.get(), name, Where(dataset + "@" + name));
@@ -392,9 +395,13 @@ Handle OpenFile(const std::string& path, unsigned flags) {
 
 }  // namespace
 
-File File::OpenReadOnly(const std::string& path) { return File(OpenFile(path, H5F_ACC_RDONLY), path); }
+File File::OpenReadOnly(const std::string& path) {
+  return File(OpenFile(path, H5F_ACC_RDONLY), path);
+}
 
-File File::OpenReadWrite(const std::string& path) { return File(OpenFile(path, H5F_ACC_RDWR), path); }
+File File::OpenReadWrite(const std::string& path) {
+  return File(OpenFile(path, H5F_ACC_RDWR), path);
+}
 
 Group File::root() const {
   Silence();

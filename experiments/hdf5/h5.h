@@ -55,7 +55,7 @@ class Group {
   const std::string& file() const { return file_; }
   hid_t id() const { return id_.get(); }
 
-  bool Has(const std::string& name) const;  // a direct child link
+  bool Has(const std::string& name) const;    // a direct child link
   std::vector<std::string> Children() const;  // names of direct children, sorted
   bool IsGroup(const std::string& name) const;
   Group CreateGroup(const std::string& name);
@@ -64,7 +64,9 @@ class Group {
 
   // Attributes on this group (replaced if present).
   void SetAttribute(const std::string& name, const std::string& value);
-  void SetAttribute(const std::string& name, const char* value) { SetAttribute(name, std::string(value)); }
+  void SetAttribute(const std::string& name, const char* value) {
+    SetAttribute(name, std::string(value));
+  }
   void SetAttribute(const std::string& name, double value);
   void SetAttribute(const std::string& name, int64_t value);
   void SetAttribute(const std::string& name, int value) { SetAttribute(name, int64_t{value}); }

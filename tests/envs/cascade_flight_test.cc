@@ -54,8 +54,8 @@ TEST_F(CascadeFlightTest, OneMetreStepSettlesWithBoundedOvershoot) {
   CloverEnv env(SharedScene(), PositionConfig(), 1);
   std::vector<float> obs(env.observation_size());
   env.Reset(obs.data());
-  const double max_x = Fly(env, {1.0f, 0.0f, 1.0f}, 8.0,
-                           [](const CloverEnv& e) { return e.position().x(); });
+  const double max_x =
+      Fly(env, {1.0f, 0.0f, 1.0f}, 8.0, [](const CloverEnv& e) { return e.position().x(); });
   EXPECT_LT(max_x - 1.0, 0.25) << "overshoot of a 1 m step";
   EXPECT_GT(max_x, 0.97);
   EXPECT_LT((env.position() - Vector3d(1, 0, 1)).norm(), 0.03);
@@ -92,8 +92,8 @@ TEST_F(CascadeFlightTest, RecoversFromSixtyDegreeTilt) {
     return 0.0;
   });
   EXPECT_LT(min_tilt, 5.0);
-  const double lowest = -Fly(env, {0.0f, 0.0f, 2.0f}, 15.0,
-                             [](const CloverEnv& e) { return -e.position().z(); });
+  const double lowest =
+      -Fly(env, {0.0f, 0.0f, 2.0f}, 15.0, [](const CloverEnv& e) { return -e.position().z(); });
   EXPECT_GT(lowest, 1.9) << "altitude held while recovering";
   EXPECT_LT(env.tilt_deg(), 1.0);
   EXPECT_LT((env.position() - Vector3d(0, 0, 2)).norm(), 0.05);
@@ -118,8 +118,8 @@ TEST_F(CascadeFlightTest, WindPushesTheDroneDownwindAndItLeansIntoIt) {
   CloverEnv env(SharedScene(), c, 1);
   std::vector<float> obs(env.observation_size());
   env.Reset(obs.data());
-  const double max_east = Fly(env, {0.0f, 0.0f, 1.0f}, 25.0,
-                              [](const CloverEnv& e) { return e.position().x(); });
+  const double max_east =
+      Fly(env, {0.0f, 0.0f, 1.0f}, 25.0, [](const CloverEnv& e) { return e.position().x(); });
   EXPECT_GT(max_east, 0.3) << "pushed downwind";
   EXPECT_LT(std::abs(env.position().y()), 0.02);
   // Holding against an east wind needs thrust pointing west: body z leans to -x.

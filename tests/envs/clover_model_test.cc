@@ -74,12 +74,11 @@ TEST_F(CloverModelTest, MalformedXmlNamesTheFile) {
 
 TEST_F(CloverModelTest, MissingElementsAreNamed) {
   // Every sensor and actuator renamed along with the site: only the env's own check can object.
-  EXPECT_NE(ThrowsFor("\"rotor3\"", "\"rotor_c\"").find("site named 'rotor3'"),
-            std::string::npos);
+  EXPECT_NE(ThrowsFor("\"rotor3\"", "\"rotor_c\"").find("site named 'rotor3'"), std::string::npos);
   EXPECT_NE(ThrowsFor("\"imu\"", "\"marker\"").find("site named 'imu'"), std::string::npos);
-  EXPECT_NE(ThrowsFor("<motor name=\"rotor2\"", "<motor name=\"prop2\"")
-                .find("actuator named 'rotor2'"),
-            std::string::npos);
+  EXPECT_NE(
+      ThrowsFor("<motor name=\"rotor2\"", "<motor name=\"prop2\"").find("actuator named 'rotor2'"),
+      std::string::npos);
   EXPECT_NE(ThrowsFor("<gyro name=\"body_rates\"", "<gyro name=\"gyro\"")
                 .find("sensor named 'body_rates'"),
             std::string::npos);
@@ -112,7 +111,7 @@ TEST_F(CloverModelTest, EachRotorLiftsTiltsAndYawsWithTheRightSign) {
     EXPECT_EQ(d->qacc[v + 4] > 0, site.x() < 0) << "pitch of rotor " << i + 1;
     // Spin +1 = counter-clockwise from above: the body reacts clockwise, negative about z-up.
     const double yaw_acc = d->qacc[v + 5];
-    EXPECT_EQ(yaw_acc < 0, model.geometry().spin[i] > 0) << "yaw of rotor " << i + 1;
+    EXPECT_EQ(yaw_acc<0, model.geometry().spin[i]> 0) << "yaw of rotor " << i + 1;
     mj_deleteData(d);
   }
 }

@@ -34,7 +34,8 @@ std::vector<float> Fly(VecEnv& vec, Rng& rng, int steps) {
   BatchMatrix actions(vec.num_envs(), vec.action_size());
   std::vector<float> trace;
   for (int k = 0; k < steps; ++k) {
-    for (int i = 0; i < actions.size(); ++i) actions.data()[i] = static_cast<float>(rng.Uniform(-1, 1));
+    for (int i = 0; i < actions.size(); ++i)
+      actions.data()[i] = static_cast<float>(rng.Uniform(-1, 1));
     vec.Step(actions);
     trace.insert(trace.end(), vec.observations().data(),
                  vec.observations().data() + vec.observations().size());

@@ -24,8 +24,8 @@ TEST(FramesTest, LevelDroneFacingEastHasNedYawOfNinetyDegrees) {
   // MuJoCo's identity attitude: nose (body x) east. In NED that is yaw +90 deg.
   const Quaterniond q = frames::EnuFluToNedFrd(Quaterniond::Identity());
   const Eigen::Matrix3d r = q.toRotationMatrix();
-  EXPECT_TRUE((r * Vector3d::UnitX()).isApprox(Vector3d(0, 1, 0), 1e-12));   // forward = east
-  EXPECT_TRUE((r * Vector3d::UnitZ()).isApprox(Vector3d(0, 0, 1), 1e-12));   // down = down
+  EXPECT_TRUE((r * Vector3d::UnitX()).isApprox(Vector3d(0, 1, 0), 1e-12));  // forward = east
+  EXPECT_TRUE((r * Vector3d::UnitZ()).isApprox(Vector3d(0, 0, 1), 1e-12));  // down = down
   EXPECT_NEAR(std::atan2(r(1, 0), r(0, 0)), M_PI_2, 1e-12);
   EXPECT_NEAR(frames::EnuYawToNed(0.0), M_PI_2, 1e-15);
   EXPECT_NEAR(frames::NedYawToEnu(frames::EnuYawToNed(0.3)), 0.3, 1e-15);

@@ -32,9 +32,9 @@ inline std::string ReadFile(const std::string& path) {
 // Writes text to a fresh file in a per-test temporary directory and returns its path.
 inline std::string WriteTemp(const std::string& name, const std::string& text) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    (std::string("airpilot_") + info->test_suite_name() + "_" +
-                                     info->name());
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() /
+      (std::string("airpilot_") + info->test_suite_name() + "_" + info->name());
   std::filesystem::create_directories(dir);
   const std::filesystem::path p = dir / name;
   std::ofstream(p) << text;

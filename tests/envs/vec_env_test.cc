@@ -134,7 +134,7 @@ TEST_F(VecEnvTest, SteppingAllocatesNothingAfterReset) {
   EnvConfig c = TestConfig();
   c.task.episode_steps = 40;  // auto-resets inside the counted window too
   c.task.settle_steps = 2;
-  c.task.tolerance = 10.0;    // legs settle and new targets are drawn
+  c.task.tolerance = 10.0;  // legs settle and new targets are drawn
   c.disturbances.gusts = "dryden";
   c.disturbances.noise_level = "onboard";
   c.disturbances.latency_s = 0.02;

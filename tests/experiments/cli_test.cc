@@ -1,13 +1,13 @@
 // The airpilot command as a user runs it: exit codes and messages of the contract.
 #include <gtest/gtest.h>
 
-#include "tests/support/airpilot_command.h"
-
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
+
+#include "tests/support/airpilot_command.h"
 
 namespace {
 
@@ -51,9 +51,9 @@ TEST(CliTest, ModelWithoutTheNeededElementsIsBadInput) {
 }
 
 TEST(CliTest, EvalPrintsThePaperMetricsAsJson) {
-  const CommandRun r =
-      Airpilot("eval --controller px4-default --target 2,0,1 --episodes 2 --json "
-               "--set task.episode_steps=300");
+  const CommandRun r = Airpilot(
+      "eval --controller px4-default --target 2,0,1 --episodes 2 --json "
+      "--set task.episode_steps=300");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   for (const char* key : {"\"nav_error_m\"", "\"effective_speed_mps\"", "\"settling_time_s\"",
                           "\"overshoot_m\"", "\"energy_j\"", "\"max_tilt_deg\"", "\"crashed\""}) {
@@ -67,8 +67,8 @@ TEST(CliTest, EvalPrintsThePaperMetricsAsJson) {
 TEST(CliTest, BenchJsonHasTheRatesPerThreadCount) {
   const CommandRun r = Airpilot("bench --envs 2 --threads 2 --seconds 0.05 --repeats 1 --json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  for (const char* key : {"\"env_steps_per_s\"", "\"physics_steps_per_s\"",
-                          "\"raw_mj_step_per_s\"", "\"ratio\"", "\"threads\":2"}) {
+  for (const char* key : {"\"env_steps_per_s\"", "\"physics_steps_per_s\"", "\"raw_mj_step_per_s\"",
+                          "\"ratio\"", "\"threads\":2"}) {
     EXPECT_NE(r.output.find(key), std::string::npos) << key << " in " << r.output;
   }
 }

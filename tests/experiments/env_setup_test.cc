@@ -38,8 +38,8 @@ TEST(EnvSetupTest, DefaultsAreThePaperSetup) {
 }
 
 TEST(EnvSetupTest, FileAndSetValuesLand) {
-  const std::string path = WriteToml("ok.toml",
-                                     "[cascade]\nMPC_XY_P = 1.2\n[task]\nfirst_target = [1, 2, 3]\n");
+  const std::string path =
+      WriteToml("ok.toml", "[cascade]\nMPC_XY_P = 1.2\n[task]\nfirst_target = [1, 2, 3]\n");
   const EnvConfig c = LoadEnvConfig(path, {"reward.variant=dense", "cascade.MPC_Z_P=1.5"});
   EXPECT_EQ(c.cascade.MPC_XY_P, 1.2);
   EXPECT_EQ(c.cascade.MPC_Z_P, 1.5);
@@ -66,8 +66,7 @@ TEST(EnvSetupTest, RateThatDoesNotDivideIsBlamedOnItsLine) {
 TEST(EnvSetupTest, NegativeGainAndWrongTypeAreErrors) {
   EXPECT_NE(ErrorOf("", {"cascade.MPC_XY_VEL_P_ACC=-1"}).find("MPC_XY_VEL_P_ACC"),
             std::string::npos);
-  EXPECT_NE(ErrorOf("", {"task.episode_steps=1.5"}).find("task.episode_steps"),
-            std::string::npos);
+  EXPECT_NE(ErrorOf("", {"task.episode_steps=1.5"}).find("task.episode_steps"), std::string::npos);
   EXPECT_NE(ErrorOf("", {"task.action_mode=thrust"}).find("gains"), std::string::npos);
 }
 
@@ -78,8 +77,8 @@ TEST(EnvSetupTest, UnusableModelIsAnErrorOnModelPath) {
 }
 
 TEST(EnvSetupTest, ResolvedTomlLoadsBackToTheSameConfig) {
-  EnvConfig c = LoadEnvConfig("", {"cascade.MPC_XY_P=0.7", "disturbances.wind_mode=random",
-                                   "task.tolerance=0.05"});
+  EnvConfig c = LoadEnvConfig(
+      "", {"cascade.MPC_XY_P=0.7", "disturbances.wind_mode=random", "task.tolerance=0.05"});
   std::vector<config::Section> sections = EnvSections(c);
   const std::string toml = config::ToToml(sections);
   const EnvConfig back = LoadEnvConfig(WriteToml("resolved.toml", toml), {});

@@ -20,7 +20,7 @@ struct MissionSetup {
 };
 
 MissionSetup Load(const std::string& scene, const std::string& controller,
-           std::vector<std::string> sets = {}) {
+                  std::vector<std::string> sets = {}) {
   MissionSetup s;
   s.path = ResolveScenePath("models/scenes/" + scene + ".xml");
   sets.push_back("model.path=\"" + s.path + "\"");
@@ -49,7 +49,8 @@ class MissionTest : public ::testing::TestWithParam<Case> {};
 
 TEST_P(MissionTest, ReachesTheGoalWithoutObstacleContacts) {
   const Case c = GetParam();
-  const MissionSetup s = Load(c.scene, c.controller, {std::string("mission.setpoints=") + c.setpoints});
+  const MissionSetup s =
+      Load(c.scene, c.controller, {std::string("mission.setpoints=") + c.setpoints});
   const ScenePlan plan = PlanInScene(s.model->model(), s.path, s.config.planner, kStart, kGoal);
   const MissionResult r = Fly(s, c.controller, plan);
   EXPECT_TRUE(r.reached_goal);
@@ -72,16 +73,15 @@ TEST_P(MissionTest, ReachesTheGoalWithoutObstacleContacts) {
   EXPECT_NEAR(t.samples.back().time_s, r.flight_s, 1e-9);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Scenes, MissionTest,
-    ::testing::Values(Case{"empty_lab", "fixed-pid", "reach"},
-                      Case{"pillars_boxes", "px4-default", "reach"},
-                      Case{"narrow_gap", "fixed-pid", "reach"},
-                      Case{"forest", "px4-default", "reach"},
-                      Case{"narrow_gap", "px4-default", "timed"}),
-    [](const ::testing::TestParamInfo<Case>& info) {
-      return std::string(info.param.scene) + "_" + info.param.setpoints;
-    });
+INSTANTIATE_TEST_SUITE_P(Scenes, MissionTest,
+                         ::testing::Values(Case{"empty_lab", "fixed-pid", "reach"},
+                                           Case{"pillars_boxes", "px4-default", "reach"},
+                                           Case{"narrow_gap", "fixed-pid", "reach"},
+                                           Case{"forest", "px4-default", "reach"},
+                                           Case{"narrow_gap", "px4-default", "timed"}),
+                         [](const ::testing::TestParamInfo<Case>& info) {
+                           return std::string(info.param.scene) + "_" + info.param.setpoints;
+                         });
 
 TEST(MissionContactTest, AFlightThroughAnObstacleIsReportedAsItsContact) {
   const MissionSetup s = Load("pillars_boxes", "px4-default");

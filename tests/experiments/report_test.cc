@@ -29,15 +29,16 @@ RunRecord MakeRun(int index, const std::string& controller, int seed, double spe
 }
 
 TEST(ReportTest, GroupsMeansIntervalsAndComparisons) {
-  const std::string path =
-      (std::filesystem::temp_directory_path() / ("report_test_" + std::to_string(::getpid()) + ".h5")).string();
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("report_test_" + std::to_string(::getpid()) + ".h5"))
+                               .string();
   ResultsHeader h;
   h.sweep_id = "s";
   h.sweep_name = "hand-made";
   h.runs_planned = 7;
   std::vector<RunRecord> runs = {
-      MakeRun(0, "px4-default", 0, 0.9, 1.0), MakeRun(1, "px4-default", 1, 1.1, 2.0),
-      MakeRun(2, "airpilot", 0, 1.0, 0.1),    MakeRun(3, "airpilot", 1, 1.4, 0.2),
+      MakeRun(0, "px4-default", 0, 0.9, 1.0),  MakeRun(1, "px4-default", 1, 1.1, 2.0),
+      MakeRun(2, "airpilot", 0, 1.0, 0.1),     MakeRun(3, "airpilot", 1, 1.4, 0.2),
       MakeRun(4, "steady-state", 0, 1.0, 0.3), MakeRun(5, "steady-state", 1, 1.0, 0.3),
   };
   RunRecord failed = MakeRun(6, "airpilot", 2, 0, 0);
@@ -83,7 +84,8 @@ TEST(ReportTest, GroupsMeansIntervalsAndComparisons) {
   EXPECT_NE(csv.find("run.controller,metric,mean,ci95,n\n"), std::string::npos);
   EXPECT_NE(csv.find("airpilot,effective_speed_mps,1.2,"), std::string::npos) << csv;
   const std::string json = ReportJson(r);
-  EXPECT_NE(json.find("\"effective_speed_mps\":{\"mean\":1.2,\"ci95\":2.54"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"effective_speed_mps\":{\"mean\":1.2,\"ci95\":2.54"), std::string::npos)
+      << json;
 }
 
 TEST(ReportTest, BadInput) {

@@ -70,7 +70,8 @@ RunRecord FullRecord() {
 class ResultsFileTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    path_ = (fs::temp_directory_path() / ("results_test_" + std::to_string(::getpid()) + ".h5")).string();
+    path_ = (fs::temp_directory_path() / ("results_test_" + std::to_string(::getpid()) + ".h5"))
+                .string();
   }
   void TearDown() override { fs::remove(path_); }
   std::string path_;
@@ -101,7 +102,8 @@ TEST_F(ResultsFileTest, EveryPartOfARunRoundTrips) {
   EXPECT_EQ(back.sweep_id, h.sweep_id);
   EXPECT_EQ(back.runs_planned, 4);
   EXPECT_FALSE(back.git_commit.empty());
-  EXPECT_EQ(RunIds(root), (std::vector<std::string>{"ffffffffffffffff", "00112233aabbccdd"}));  // by index
+  EXPECT_EQ(RunIds(root),
+            (std::vector<std::string>{"ffffffffffffffff", "00112233aabbccdd"}));  // by index
 
   const RunRecord r = ReadRun(root.OpenGroup("runs").OpenGroup("00112233aabbccdd"));
   const RunRecord w = FullRecord();

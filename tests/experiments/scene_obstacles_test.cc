@@ -20,8 +20,9 @@ std::string ScenePath(const std::string& name) {
 }
 
 std::string WriteScene(const std::string& name, const std::string& worldbody,
-                       const std::string& custom = "<numeric name=\"room_min\" data=\"0 0 0\"/>"
-                                                   "<numeric name=\"room_max\" data=\"4 4 2\"/>") {
+                       const std::string& custom =
+                           "<numeric name=\"room_min\" data=\"0 0 0\"/>"
+                           "<numeric name=\"room_max\" data=\"4 4 2\"/>") {
   const auto path = std::filesystem::temp_directory_path() / ("airpilot_scene_" + name + ".xml");
   std::ofstream(path) << "<mujoco><custom>" << custom << "</custom><worldbody>" << worldbody
                       << "</worldbody></mujoco>";
@@ -98,24 +99,28 @@ TEST(SceneObstaclesTest, ShapesCarryMujocoPosesAndSizes) {
 }
 
 TEST(SceneObstaclesTest, MalformedScenesAreRefusedByName) {
-  std::string path = WriteScene("ellipsoid",
-                                "<geom name=\"obstacle_egg\" type=\"ellipsoid\" size=\"1 1 2\"/>");
-  EXPECT_NE(ModelErrorOf([&] { ReadSceneObstacles(LoadSceneModel(path).get(), path); })
-                .find("obstacle geom 'obstacle_egg' must be a box, cylinder, sphere or capsule"),
+  std::string path =
+      WriteScene("ellipsoid", "<geom name=\"obstacle_egg\" type=\"ellipsoid\" size=\"1 1 2\"/>");
+  EXPECT_NE(ModelErrorOf([&] {
+              ReadSceneObstacles(LoadSceneModel(path).get(), path);
+            }).find("obstacle geom 'obstacle_egg' must be a box, cylinder, sphere or capsule"),
             std::string::npos);
   path = WriteScene("moving",
                     "<body><freejoint/><geom name=\"obstacle_crate\" type=\"box\" "
                     "size=\"0.1 0.1 0.1\"/></body>");
-  EXPECT_NE(ModelErrorOf([&] { ReadSceneObstacles(LoadSceneModel(path).get(), path); })
-                .find("'obstacle_crate' must be fixed to the world"),
+  EXPECT_NE(ModelErrorOf([&] {
+              ReadSceneObstacles(LoadSceneModel(path).get(), path);
+            }).find("'obstacle_crate' must be fixed to the world"),
             std::string::npos);
   path = WriteScene("no_room", "<geom name=\"obstacle_a\" type=\"sphere\" size=\"1\"/>",
                     "<numeric name=\"room_min\" data=\"0 0 0\"/>");
-  EXPECT_NE(ModelErrorOf([&] { ReadSceneObstacles(LoadSceneModel(path).get(), path); })
-                .find("numeric name=\"room_max\""),
+  EXPECT_NE(ModelErrorOf([&] {
+              ReadSceneObstacles(LoadSceneModel(path).get(), path);
+            }).find("numeric name=\"room_max\""),
             std::string::npos);
-  EXPECT_NE(ModelErrorOf([] { LoadSceneModel("/nonexistent/room.xml"); })
-                .find("/nonexistent/room.xml: no such scene file"),
+  EXPECT_NE(ModelErrorOf([] {
+              LoadSceneModel("/nonexistent/room.xml");
+            }).find("/nonexistent/room.xml: no such scene file"),
             std::string::npos);
 }
 

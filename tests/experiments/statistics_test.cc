@@ -21,9 +21,9 @@ TEST(StatisticsTest, StudentTQuantilesMatchTables) {
 }
 
 TEST(StatisticsTest, IncompleteBetaKnownValues) {
-  EXPECT_NEAR(IncompleteBeta(1, 1, 0.3), 0.3, 1e-12);             // uniform
-  EXPECT_NEAR(IncompleteBeta(2, 1, 0.5), 0.25, 1e-12);            // x^2
-  EXPECT_NEAR(IncompleteBeta(0.5, 0.5, 0.5), 0.5, 1e-12);         // symmetric
+  EXPECT_NEAR(IncompleteBeta(1, 1, 0.3), 0.3, 1e-12);      // uniform
+  EXPECT_NEAR(IncompleteBeta(2, 1, 0.5), 0.25, 1e-12);     // x^2
+  EXPECT_NEAR(IncompleteBeta(0.5, 0.5, 0.5), 0.5, 1e-12);  // symmetric
   EXPECT_NEAR(IncompleteBeta(3, 5, 0.2) + IncompleteBeta(5, 3, 0.8), 1.0, 1e-12);
 }
 

@@ -111,7 +111,7 @@ seeds = [4, 9]
 "reward.variant" = ["precision"]
 )");
   const SweepPlan plan = PlanSweep(path, {});
-  EXPECT_EQ(plan.name, "two");  // from the base
+  EXPECT_EQ(plan.name, "two");      // from the base
   ASSERT_EQ(plan.runs.size(), 4u);  // 2 controllers x 1 reward x 2 seeds
   EXPECT_EQ(plan.runs[1].seed, 9);
   const RunConfig c = LoadResolvedRunConfig(plan.runs[1].config_toml, "r1");
@@ -127,7 +127,8 @@ seeds = [4, 9]
 }
 
 TEST_F(SweepTest, ConfigErrorsNameTheLine) {
-  EXPECT_NE(ErrorOf(Write("a.toml", "[evaluation]\nepisodez = 3\n")).find("a.toml:2:1"), std::string::npos);
+  EXPECT_NE(ErrorOf(Write("a.toml", "[evaluation]\nepisodez = 3\n")).find("a.toml:2:1"),
+            std::string::npos);
   const std::string wrong_type = ErrorOf(Write("b.toml", "[evaluation]\n\nepisodes = \"three\"\n"));
   EXPECT_NE(wrong_type.find("b.toml:3:"), std::string::npos) << wrong_type;
   const std::string range = ErrorOf(Write("c.toml", "[evaluation]\nepisodes = -1\n"));
@@ -144,7 +145,8 @@ TEST_F(SweepTest, ConfigErrorsNameTheLine) {
   EXPECT_NE(key.find("e.toml:2:"), std::string::npos) << key;
   EXPECT_NE(key.find("unknown key 'flavour'"), std::string::npos) << key;
   EXPECT_NE(ErrorOf(Write("f.toml", "[sweep]\nseeds = 0\n")).find("f.toml:2:9"), std::string::npos);
-  EXPECT_NE(ErrorOf(Write("g.toml", "[sweep]\nseeds = [1, 1]\n")).find("appears twice"), std::string::npos);
+  EXPECT_NE(ErrorOf(Write("g.toml", "[sweep]\nseeds = [1, 1]\n")).find("appears twice"),
+            std::string::npos);
   EXPECT_NE(ErrorOf(Write("h.toml", "[sweep]\nsedes = 3\n")).find("h.toml:2:1"), std::string::npos);
   EXPECT_NE(ErrorOf(Write("i.toml", "[sweep.axes]\n\"run.seed\" = [1, 2]\n")).find("sweep.seeds"),
             std::string::npos);
@@ -157,7 +159,8 @@ TEST_F(SweepTest, ConfigErrorsNameTheLine) {
   EXPECT_NE(base.find("l.toml:1:"), std::string::npos) << base;
   Write("m.toml", "base = \"n.toml\"\n");
   EXPECT_NE(ErrorOf(Write("n.toml", "base = \"m.toml\"\n")).find("cycle"), std::string::npos);
-  EXPECT_NE(ErrorOf(Write("o.toml", "[sweep.slurm]\ncpus_per_task = 0\n")).find("o.toml:2:"), std::string::npos);
+  EXPECT_NE(ErrorOf(Write("o.toml", "[sweep.slurm]\ncpus_per_task = 0\n")).find("o.toml:2:"),
+            std::string::npos);
 }
 
 TEST_F(SweepTest, ShardArguments) {

@@ -2,14 +2,14 @@
 // resume after a kill, and the bad inputs that must exit with 2 and lose nothing.
 #include <gtest/gtest.h>
 
-#include "tests/support/airpilot_command.h"
-
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+
+#include "tests/support/airpilot_command.h"
 
 namespace {
 
@@ -39,9 +39,9 @@ const std::string kSmall = " --timesteps 2048 --set ppo.n_steps=1024 --set train
 
 TEST(TrainCliTest, PendulumTrainsAndReportsItsReturn) {
   const std::string out = Fresh("pendulum");
-  const CommandRun r = Sh(Bin() + "train --config " + AIRPILOT_SOURCE_DIR +
-                          "/experiments/configs/pendulum.toml --timesteps 4096 --out " + out +
-                          " --json");
+  const CommandRun r =
+      Sh(Bin() + "train --config " + AIRPILOT_SOURCE_DIR +
+         "/experiments/configs/pendulum.toml --timesteps 4096 --out " + out + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("\"mean_return\":-"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("\"wall_s\""), std::string::npos);
@@ -60,14 +60,16 @@ TEST(TrainCliTest, CloverPolicyIsEvaluatedWithItsGainSchedule) {
   ASSERT_EQ(e.exit_code, 0) << e.output;
   EXPECT_NE(e.output.find("\"gain_schedule\":{\"time_s\":[0.04,"), std::string::npos) << e.output;
   EXPECT_NE(e.output.find("\"kp\":["), std::string::npos);
-  EXPECT_NE(e.output.find("\"success_rate\":1,"), std::string::npos) << "airpilot reaches its targets";
+  EXPECT_NE(e.output.find("\"success_rate\":1,"), std::string::npos)
+      << "airpilot reaches its targets";
   const CommandRun s = Sh(Bin() + "eval --controller steady-state --checkpoint " + out +
                           "/final.ckpt --episodes 2 --json --set train.eval_episodes=3");
   EXPECT_EQ(s.exit_code, 0) << s.output;
-  EXPECT_NE(s.output.find("\"success_rate\":1,"), std::string::npos) << "steady-state reaches its targets";
+  EXPECT_NE(s.output.find("\"success_rate\":1,"), std::string::npos)
+      << "steady-state reaches its targets";
   // A gains policy cannot fly pure-drl, which needs velocity actions.
-  const CommandRun p = Sh(Bin() + "eval --controller pure-drl --checkpoint " + out +
-                          "/final.ckpt --episodes 1");
+  const CommandRun p =
+      Sh(Bin() + "eval --controller pure-drl --checkpoint " + out + "/final.ckpt --episodes 1");
   EXPECT_EQ(p.exit_code, 2) << p.output;
   EXPECT_NE(p.output.find("velocity"), std::string::npos) << p.output;
 }
@@ -77,9 +79,11 @@ TEST(TrainCliTest, CloverPolicyIsEvaluatedWithItsGainSchedule) {
 // reward; 40,960 steps reach every evaluation target for seeds 0-3 (measured).
 TEST(TrainCliTest, PureDrlReachesATargetInCalmAir) {
   const std::string out = Fresh("pure_drl");
-  const CommandRun t = Sh(Bin() + "train --timesteps 40960 --seed 0 --set task.action_mode=velocity "
+  const CommandRun t = Sh(Bin() +
+                          "train --timesteps 40960 --seed 0 --set task.action_mode=velocity "
                           "--set task.observation=rich --set reward.variant=dense "
-                          "--set train.eval_interval=0 --set train.eval_episodes=4 --out " + out);
+                          "--set train.eval_interval=0 --set train.eval_episodes=4 --out " +
+                          out);
   ASSERT_EQ(t.exit_code, 0) << t.output;
   const CommandRun e = Sh(Bin() + "eval --controller pure-drl --checkpoint " + out +
                           "/final.ckpt --episodes 4 --json");
@@ -100,8 +104,9 @@ std::string WithoutWallTime(std::string json) {
 // uninterrupted one ends: the same final evaluation, and the same policy flying the same
 // evaluation numbers to the last bit (doubles are printed shortest-round-trip).
 TEST(TrainCliTest, ResumeAfterAKillEndsWhereAnUninterruptedRunEnds) {
-  const std::string args = " --timesteps 8192 --set ppo.n_steps=1024 --set train.checkpoint_interval=1024"
-                           " --set train.eval_episodes=2 --set vec_env.num_envs=2 --threads 2 --json";
+  const std::string args =
+      " --timesteps 8192 --set ppo.n_steps=1024 --set train.checkpoint_interval=1024"
+      " --set train.eval_episodes=2 --set vec_env.num_envs=2 --threads 2 --json";
   const std::string whole = Fresh("whole");
   const CommandRun w = Sh(Bin() + "train" + args + " --out " + whole);
   ASSERT_EQ(w.exit_code, 0) << w.output;

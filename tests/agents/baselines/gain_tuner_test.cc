@@ -51,7 +51,8 @@ TEST(GainTunerTest, SameSeedSameAnswer) {
   GainTunerParams p;
   p.budget = 100;
   p.seed = 3;
-  EXPECT_EQ(TuneGains(Bowl, kLo, kHi, {1, 0, 0}, p).best, TuneGains(Bowl, kLo, kHi, {1, 0, 0}, p).best);
+  EXPECT_EQ(TuneGains(Bowl, kLo, kHi, {1, 0, 0}, p).best,
+            TuneGains(Bowl, kLo, kHi, {1, 0, 0}, p).best);
 }
 
 TEST(GainTunerTest, RejectsBadSettings) {

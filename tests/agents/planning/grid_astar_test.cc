@@ -88,10 +88,11 @@ TEST(GridAStarTest, HeuristicIsTheFreeSpaceCost) {
   const OccupancyGrid grid(kSmallRoom, {}, 1.0, 0.0);
   const Eigen::Vector3i start(2, 3, 1);
   const std::vector<uint64_t> dist = Dijkstra(grid, start, StepCosts::True());
-  for (const Eigen::Vector3i& c : {Eigen::Vector3i(11, 4, 5), Eigen::Vector3i(0, 11, 3),
-                                   Eigen::Vector3i(7, 7, 0)}) {
+  for (const Eigen::Vector3i& c :
+       {Eigen::Vector3i(11, 4, 5), Eigen::Vector3i(0, 11, 3), Eigen::Vector3i(7, 7, 0)}) {
     const Eigen::Vector3i e = c - start;
-    EXPECT_EQ(OctileHeuristic(StepCosts::True(), e.x(), e.y(), e.z()), dist[Linear(grid.dims(), c)]);
+    EXPECT_EQ(OctileHeuristic(StepCosts::True(), e.x(), e.y(), e.z()),
+              dist[Linear(grid.dims(), c)]);
   }
   // sqrt 3 for a cube diagonal, to the unit's rounding.
   EXPECT_NEAR(OctileHeuristic(StepCosts::True(), 1, 1, 1) / double(kCostUnit), std::sqrt(3.0),
@@ -116,7 +117,8 @@ TEST(GridAStarTest, WalledOffGoalIsNotFound) {
   // A full wall of unit boxes across y = 5.
   std::vector<Shape> wall;
   for (int k = 0; k < 6; ++k) {
-    for (int i = 0; i < 12; ++i) wall.push_back(MakeBox("w", {i + 0.5, 5.5, k + 0.5}, {0.4, 0.4, 0.4}));
+    for (int i = 0; i < 12; ++i)
+      wall.push_back(MakeBox("w", {i + 0.5, 5.5, k + 0.5}, {0.4, 0.4, 0.4}));
   }
   const OccupancyGrid grid(kSmallRoom, wall, 1.0, 0.0);
   GridAStar astar(grid);

@@ -41,9 +41,9 @@ TEST(ShapesTest, WorldBoundsHoldTheShape) {
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(-1, 1);
   const Eigen::Matrix3d r = Rotation(0.7, {1, 2, 3});
-  for (const Shape& s : {MakeBox("b", {1, 1, 1}, {0.3, 0.2, 0.5}, r),
-                         MakeCylinder("c", {1, 1, 1}, 0.3, 0.6, r),
-                         MakeCapsule("p", {1, 1, 1}, 0.2, 0.5, r), MakeSphere("s", {1, 1, 1}, 0.4)}) {
+  for (const Shape& s :
+       {MakeBox("b", {1, 1, 1}, {0.3, 0.2, 0.5}, r), MakeCylinder("c", {1, 1, 1}, 0.3, 0.6, r),
+        MakeCapsule("p", {1, 1, 1}, 0.2, 0.5, r), MakeSphere("s", {1, 1, 1}, 0.4)}) {
     const Eigen::AlignedBox3d box = WorldBounds(s);
     for (int n = 0; n < 20000; ++n) {
       const Eigen::Vector3d p = Eigen::Vector3d(1, 1, 1) + Eigen::Vector3d(u(rng), u(rng), u(rng));
@@ -79,8 +79,7 @@ TEST(OccupancyGridTest, InflationKeepsTheDroneRadiusFromEveryObstacleAndFace) {
   const Room room{{0, 0, 0}, {4, 3, 2}};
   const std::vector<Shape> shapes = {
       MakeBox("box", {1, 1, 1}, {0.3, 0.2, 0.4}, Rotation(0.5, {0, 0, 1})),
-      MakeCylinder("pillar", {3, 2, 1}, 0.15, 1.0),
-      MakeSphere("ball", {2, 1.5, 1.5}, 0.25),
+      MakeCylinder("pillar", {3, 2, 1}, 0.15, 1.0), MakeSphere("ball", {2, 1.5, 1.5}, 0.25),
       MakeCapsule("beam", {2, 2.2, 0.6}, 0.1, 0.8, Rotation(M_PI / 2, {0, 1, 0}))};
   const double inflation = 0.3;
   const OccupancyGrid grid(room, shapes, 0.05, inflation);

@@ -39,7 +39,8 @@ double Clearance(const Planner& planner, const Polyline& path) {
     for (int s = 0; s <= samples; ++s) {
       const Eigen::Vector3d p = path[i - 1] + (path[i] - path[i - 1]) * (double(s) / samples);
       for (const Shape& shape : planner.shapes()) least = std::min(least, SignedDistance(shape, p));
-      for (int a = 0; a < 3; ++a) least = std::min({least, p[a] - kRoom.min[a], kRoom.max[a] - p[a]});
+      for (int a = 0; a < 3; ++a)
+        least = std::min({least, p[a] - kRoom.min[a], kRoom.max[a] - p[a]});
     }
   }
   return least;
@@ -133,17 +134,25 @@ TEST(PlannerTest, UniformCostsMinimiseSteps) {
 
 TEST(PlannerTest, EndpointsInObstaclesOrOutsideTheRoomAreRefusedByName) {
   Planner planner(kRoom, Obstacles(), PlannerParams{});
-  EXPECT_NE(ErrorOf([&] { planner.Plan({3, 3, 1}, kGoal); }).find(
-                "start (3, 3, 1) is inside obstacle 'obstacle_pillar_a'"),
+  EXPECT_NE(ErrorOf([&] {
+              planner.Plan({3, 3, 1}, kGoal);
+            }).find("start (3, 3, 1) is inside obstacle 'obstacle_pillar_a'"),
             std::string::npos);
-  EXPECT_NE(ErrorOf([&] { planner.Plan(kStart, {3.5, 3, 1}); }).find(
-                "goal (3.5, 3, 1) is inside the inflation of obstacle 'obstacle_pillar_a'"),
+  EXPECT_NE(ErrorOf([&] {
+              planner.Plan(kStart, {3.5, 3, 1});
+            }).find("goal (3.5, 3, 1) is inside the inflation of obstacle 'obstacle_pillar_a'"),
             std::string::npos);
-  EXPECT_NE(ErrorOf([&] { planner.Plan({-1, 0.5, 1}, kGoal); }).find("outside the room"),
+  EXPECT_NE(ErrorOf([&] {
+              planner.Plan({-1, 0.5, 1}, kGoal);
+            }).find("outside the room"),
             std::string::npos);
-  EXPECT_NE(ErrorOf([&] { planner.Plan(kStart, {9.5, 9.5, 2.8}); }).find("from the ceiling"),
+  EXPECT_NE(ErrorOf([&] {
+              planner.Plan(kStart, {9.5, 9.5, 2.8});
+            }).find("from the ceiling"),
             std::string::npos);
-  EXPECT_NE(ErrorOf([&] { planner.Plan({0.1, 5, 1}, kGoal); }).find("minimum x"),
+  EXPECT_NE(ErrorOf([&] {
+              planner.Plan({0.1, 5, 1}, kGoal);
+            }).find("minimum x"),
             std::string::npos);
 }
 

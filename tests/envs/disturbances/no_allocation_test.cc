@@ -1,5 +1,6 @@
-// Checks the contract that the per-step updates never touch the heap: tests/support/allocation_counter
-// counts calls of operator new, and each Update runs between two readings of the count.
+// Checks the contract that the per-step updates never touch the heap:
+// tests/support/allocation_counter counts calls of operator new, and each Update runs between two
+// readings of the count.
 #include <gtest/gtest.h>
 
 #include <cstdlib>

@@ -17,8 +17,9 @@ namespace fs = std::filesystem;
 class H5Test : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("h5_test_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() /
+           ("h5_test_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::create_directories(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
@@ -63,7 +64,8 @@ TEST_F(H5Test, DatasetsAndAttributesRoundTrip) {
   EXPECT_TRUE(std::isinf(s.values[0]));
   EXPECT_TRUE(std::isnan(s.values[1]));
   EXPECT_EQ(r.ReadString("config_toml"), "[run]\nseed = 7\n");
-  EXPECT_EQ(r.Children(), (std::vector<std::string>{"config_toml", "empty", "position", "special", "steps"}));
+  EXPECT_EQ(r.Children(),
+            (std::vector<std::string>{"config_toml", "empty", "position", "special", "steps"}));
   EXPECT_FALSE(r.IsGroup("position"));
 }
 
