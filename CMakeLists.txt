@@ -34,124 +34,71 @@ find_package(spdlog REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(PNG REQUIRED)
 
-# Every library folder globs its own sources so that adding a file needs no CMake edit.
-function(airpilot_library name dir)
-  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cc)
-  if(srcs)
-    add_library(${name} STATIC ${srcs})
-    target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-    target_link_libraries(${name} PUBLIC ${ARGN})
+# A library per folder, with its sources and headers listed in that folder's CMakeLists.txt.
+# The dependency rule is enforced by the include paths: a library's headers are staged (as
+# symlinks, under their repository paths) into a folder of its own, and a target sees only its
+# own folder and those of the libraries it links. An include of a library the target does not
+# link therefore fails to compile. tests/layering_test.py checks the rule's table as well.
+set(AIRPILOT_STAGE ${PROJECT_BINARY_DIR}/include)
+file(REMOVE_RECURSE ${AIRPILOT_STAGE})  # a header removed from a list must not linger
+function(airpilot_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;HEADERS;DEPS" ${ARGN})
+  file(RELATIVE_PATH rel ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+  set(stage ${AIRPILOT_STAGE}/${name})
+  foreach(h ${ARG_HEADERS})
+    get_filename_component(dir ${stage}/${rel}/${h} DIRECTORY)
+    file(MAKE_DIRECTORY ${dir})
+    file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/${h} ${stage}/${rel}/${h} SYMBOLIC)
+  endforeach()
+  if(ARG_SOURCES)
+    add_library(${name} STATIC ${ARG_SOURCES})
+    set(scope PUBLIC)
   else()  # headers only
     add_library(${name} INTERFACE)
-    target_include_directories(${name} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
-    target_link_libraries(${name} INTERFACE ${ARGN})
+    set(scope INTERFACE)
   endif()
+  target_include_directories(${name} ${scope} ${stage})
+  target_link_libraries(${name} ${scope} ${ARG_DEPS})
 endfunction()
 
-# The dependency rule: control laws know Eigen only; envs add MuJoCo; experiments add files/CLI.
-# Dependency-free headers (RNG, params schema, binary I/O) and their few sources.
-airpilot_library(airpilot_common common)
-airpilot_library(airpilot_control envs/control airpilot_common Eigen3::Eigen)
-airpilot_library(airpilot_disturbances envs/disturbances airpilot_common Eigen3::Eigen)
-airpilot_library(airpilot_envs envs airpilot_control airpilot_disturbances mujoco::mujoco Threads::Threads)
-airpilot_library(airpilot_agents agents/baselines airpilot_common Eigen3::Eigen)
-# PPO: the network and optimiser, the PPO agent on them, and a pendulum to test it on.
-airpilot_library(airpilot_nn agents/nn airpilot_common Eigen3::Eigen)
-airpilot_library(airpilot_ppo agents/ppo airpilot_nn)
-airpilot_library(airpilot_pendulum envs/pendulum airpilot_common Eigen3::Eigen)
-# The 3D A* planner: Eigen only, the scene handed over as plain shapes.
-airpilot_library(airpilot_planning agents/planning airpilot_common Eigen3::Eigen)
-# Offscreen rendering: OSMesa by default (link -lOSMesa, not -lGL: MuJoCo 2.2 then finds
-# OSMesa's GL functions itself); EGL is opened at run time with dlopen where a GPU exists.
-airpilot_library(airpilot_render envs/render airpilot_envs OSMesa PNG::PNG ${CMAKE_DL_LIBS})
-airpilot_library(airpilot_config experiments/config airpilot_envs tomlplusplus::tomlplusplus fmt::fmt)
-airpilot_library(airpilot_hdf5 experiments/hdf5 HDF5::HDF5)
-airpilot_library(airpilot_experiments experiments airpilot_config airpilot_agents airpilot_ppo
-                 airpilot_pendulum airpilot_planning airpilot_render airpilot_hdf5
-                 CLI11::CLI11 fmt::fmt spdlog::spdlog)
+# The layers, bottom up: common; control, disturbances, nn, ppo, baselines, planning (Eigen
+# only); envs, pendulum (+ MuJoCo); render (+ OSMesa); experiments' rooms (+ files, CLI).
+add_subdirectory(common)
+add_subdirectory(envs/control)
+add_subdirectory(envs/disturbances)
+add_subdirectory(agents/nn)
+add_subdirectory(agents/ppo)
+add_subdirectory(agents/baselines)
+add_subdirectory(agents/planning)
+add_subdirectory(envs)
+add_subdirectory(envs/pendulum)
+add_subdirectory(envs/render)
+add_subdirectory(experiments/config)
+add_subdirectory(experiments/hdf5)
+add_subdirectory(experiments/run)
+add_subdirectory(experiments/results)
+add_subdirectory(experiments/sweep)
+add_subdirectory(experiments/cli)
 
 # The commit the binary is built from, stored in every results file.
 add_custom_target(airpilot_git_commit
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
           -DOUT=${CMAKE_BINARY_DIR}/generated/airpilot_git_commit.h -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/git_commit.cmake
   BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/airpilot_git_commit.h)
-add_dependencies(airpilot_experiments airpilot_git_commit)
-target_include_directories(airpilot_experiments PRIVATE ${CMAKE_BINARY_DIR}/generated)
-target_compile_definitions(airpilot_experiments PRIVATE AIRPILOT_VERSION="${PROJECT_VERSION}")
-
-add_executable(airpilot experiments/main/airpilot_main.cc)
-target_link_libraries(airpilot PRIVATE airpilot_experiments)
-
+add_dependencies(airpilot_results airpilot_git_commit)
+target_include_directories(airpilot_results PRIVATE ${CMAKE_BINARY_DIR}/generated)
+target_compile_definitions(airpilot_results PRIVATE AIRPILOT_VERSION="${PROJECT_VERSION}")
 # Where the shipped models live, for the command's defaults and the tests.
-target_compile_definitions(airpilot_experiments PUBLIC AIRPILOT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+target_compile_definitions(airpilot_config PUBLIC AIRPILOT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
+add_executable(airpilot experiments/cli/airpilot_main.cc)
+target_link_libraries(airpilot PRIVATE airpilot_cli)
 
 if(AIRPILOT_BUILD_TESTS)
   enable_testing()
-  find_package(GTest REQUIRED)
-  include(GoogleTest)
-  # One test binary per source folder; tests/<folder>/*_test.cc mirror <folder>/.
-  function(airpilot_tests name dir)
-    file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/${dir}/*_test.cc)
-    if(NOT srcs)
-      return()
-    endif()
-    add_executable(${name} ${srcs} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_main.cc)
-    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-    target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest)
-    target_compile_definitions(${name} PRIVATE AIRPILOT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
-                                                 AIRPILOT_BINARY_DIR="${CMAKE_BINARY_DIR}")
-    set(env "")
-    if(AIRPILOT_SANITIZE AND name STREQUAL "render_test")
-      # Mesa's OSMesa never frees its per-context buffers (tests/data/render/lsan_osmesa.supp).
-      set(env ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/tests/data/render/lsan_osmesa.supp")
-    endif()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 ${env})
-  endfunction()
-  # Counts heap allocations for the "a stepping env allocates nothing" tests.
-  add_library(airpilot_allocation_counter STATIC tests/support/allocation_counter.cc)
-  target_include_directories(airpilot_allocation_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-  airpilot_tests(common_test common airpilot_common)
-  airpilot_tests(control_test envs/control airpilot_control)
-  airpilot_tests(disturbances_test envs/disturbances airpilot_disturbances
-                 -Wl,--whole-archive airpilot_allocation_counter -Wl,--no-whole-archive)
-  airpilot_tests(envs_test envs airpilot_envs
-                 -Wl,--whole-archive airpilot_allocation_counter -Wl,--no-whole-archive)
-  airpilot_tests(config_test experiments/config airpilot_config)
-  airpilot_tests(experiments_test experiments airpilot_experiments)
-  airpilot_tests(baselines_test agents/baselines airpilot_agents)
-  airpilot_tests(nn_test agents/nn airpilot_nn)
-  airpilot_tests(ppo_test agents/ppo airpilot_ppo airpilot_pendulum
-                 -Wl,--whole-archive airpilot_allocation_counter -Wl,--no-whole-archive)
-  airpilot_tests(pendulum_test envs/pendulum airpilot_pendulum)
-  airpilot_tests(planning_test agents/planning airpilot_planning)
-  airpilot_tests(render_test envs/render airpilot_render)
-  airpilot_tests(hdf5_test experiments/hdf5 airpilot_hdf5)
-  # The Python side (Debian's python3, not a virtualenv's): the analysis scripts, the HDF5 schema
-  # from h5py and pandas, sweeps under kills, and the Slurm array (which starts a local Slurm and
-  # needs root). Once, in the plain build: they test the command, not the sanitizers.
-  if(NOT AIRPILOT_SANITIZE)
-    foreach(suite analysis experiments)
-      add_test(NAME pytest_${suite}
-               COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests/${suite}
-               WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
-      set_tests_properties(pytest_${suite} PROPERTIES TIMEOUT 1200
-                           ENVIRONMENT "AIRPILOT_BIN=${CMAKE_BINARY_DIR}/bin/airpilot")
-    endforeach()
-  endif()
+  add_subdirectory(tests)
 endif()
 
 if(AIRPILOT_BUILD_BENCHMARKS)
-  find_package(benchmark REQUIRED)
-  add_executable(control_bench bench/control_laws_bench.cc)
-  target_link_libraries(control_bench PRIVATE airpilot_control benchmark::benchmark_main)
-  add_executable(ppo_bench bench/ppo_bench.cc)
-  target_link_libraries(ppo_bench PRIVATE airpilot_ppo airpilot_pendulum benchmark::benchmark_main)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/planning_bench.cc)
-    add_executable(planning_bench bench/planning_bench.cc)
-    target_link_libraries(planning_bench PRIVATE airpilot_planning benchmark::benchmark_main)
-  endif()
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/render_bench.cc)
-    add_executable(render_bench bench/render_bench.cc)
-    target_link_libraries(render_bench PRIVATE airpilot_render)
-  endif()
+  add_subdirectory(bench)
 endif()

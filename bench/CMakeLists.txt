@@ -1,0 +1,10 @@
+# Google Benchmark microbenchmarks and the rendering benchmark (docs/performance.md).
+find_package(benchmark REQUIRED)
+add_executable(control_bench control_laws_bench.cc)
+target_link_libraries(control_bench PRIVATE airpilot_control benchmark::benchmark_main)
+add_executable(ppo_bench ppo_bench.cc)
+target_link_libraries(ppo_bench PRIVATE airpilot_ppo airpilot_pendulum benchmark::benchmark_main)
+add_executable(planning_bench planning_bench.cc)
+target_link_libraries(planning_bench PRIVATE airpilot_planning benchmark::benchmark_main)
+add_executable(render_bench render_bench.cc)
+target_link_libraries(render_bench PRIVATE airpilot_render)

@@ -1,0 +1,32 @@
+// The airpilot command: parses the subcommand and its flags, runs it, returns its exit code.
+#include <CLI/CLI.hpp>
+
+#include "experiments/cli/cli_common.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"airpilot: a C++ gym for learned drone control (the AirPilot paper on MuJoCo)"};
+  app.require_subcommand(1);
+  int exit_code = airpilot::kExitOk;
+  airpilot::RegisterBenchCommand(app, &exit_code);
+  airpilot::RegisterEvalCommand(app, &exit_code);
+  airpilot::RegisterConfigCommand(app, &exit_code);
+  airpilot::RegisterTrainCommand(app, &exit_code);
+  airpilot::RegisterPlanCommand(app, &exit_code);
+  airpilot::RegisterMissionCommand(app, &exit_code);
+  airpilot::RegisterRunCommand(app, &exit_code);
+  airpilot::RegisterSweepCommand(app, &exit_code);
+  airpilot::RegisterMergeCommand(app, &exit_code);
+  airpilot::RegisterReportCommand(app, &exit_code);
+  airpilot::RegisterRenderCommand(app, &exit_code);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return airpilot::kExitBadInput;
+  }
+  return exit_code;
+}

@@ -1,0 +1,112 @@
+// `airpilot bench`: model + env count + thread counts + time budget -> env, physics and bare
+// mj_step rates per thread count, as a table or one JSON object.
+#include <fmt/format.h>
+
+#include <memory>
+
+#include "experiments/run/bench.h"
+#include "experiments/cli/cli_common.h"
+#include "experiments/config/env_setup.h"
+#include "experiments/results/json_writer.h"
+#include "experiments/sweep/sweep_bench.h"
+
+namespace airpilot {
+namespace {
+struct BenchCommandOptions {
+  CommonOptions common;
+  std::string model;
+  std::string sweep;
+  BenchOptions bench;
+};
+
+int BenchSweepCommand(const BenchCommandOptions& o) {
+  const SweepBenchResult r = BenchSweep(o.sweep, o.common.sets, o.bench.repeats);
+  if (o.common.json) {
+    JsonWriter j;
+    j.BeginObject()
+        .Value("sweep", o.sweep)
+        .Value("runs", r.runs)
+        .Value("repeats", o.bench.repeats)
+        .Value("median_in_process_s", r.median_in_process_s)
+        .Value("median_sweep_s", r.median_sweep_s)
+        .Value("overhead", r.overhead)
+        .BeginArray("in_process_s");
+    for (double t : r.in_process_s) j.Value(nullptr, t);
+    j.EndArray().BeginArray("sweep_s");
+    for (double t : r.sweep_s) j.Value(nullptr, t);
+    j.EndArray().EndObject();
+    fmt::print("{}\n", j.str());
+    return kExitOk;
+  }
+  fmt::print("{} runs, {} alternating rounds\n", r.runs, o.bench.repeats);
+  for (size_t k = 0; k < r.sweep_s.size(); ++k) {
+    fmt::print("round {}: in process {:.2f} s, airpilot sweep --jobs 1 {:.2f} s\n", k,
+               r.in_process_s[k], r.sweep_s[k]);
+  }
+  fmt::print("median: in process {:.2f} s, sweep {:.2f} s, overhead {:+.1f} %\n",
+             r.median_in_process_s, r.median_sweep_s, 100 * r.overhead);
+  return kExitOk;
+}
+}  // namespace
+
+void RegisterBenchCommand(CLI::App& app, int* exit_code) {
+  auto options = std::make_shared<BenchCommandOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "bench", "step a VecEnv with the full cascade and compare with bare mj_step");
+  AddCommonOptions(cmd, options->common);
+  cmd->add_option("--model", options->model, "MJCF scene (default: the config's model.path)");
+  cmd->add_option("--envs", options->bench.envs, "environments in the VecEnv")
+      ->check(CLI::Range(1, 1 << 16));
+  cmd->add_option("--threads", options->bench.max_threads, "measure 1..T threads")
+      ->check(CLI::Range(1, 256));
+  cmd->add_option("--seconds", options->bench.seconds, "seconds per measurement")
+      ->check(CLI::Range(0.01, 3600.0));
+  cmd->add_option("--repeats", options->bench.repeats, "alternating rounds (median reported)")
+      ->check(CLI::Range(1, 100));
+  cmd->add_option("--sweep", options->sweep,
+                  "instead: time a sweep file's runs back to back in one process against "
+                  "`airpilot sweep FILE --jobs 1` (the sweep overhead)");
+  cmd->callback([options, exit_code] {
+    *exit_code = RunGuarded("bench", [&] {
+      if (!options->sweep.empty()) return BenchSweepCommand(*options);
+      std::vector<std::string> sets = options->common.sets;
+      if (!options->model.empty()) sets.push_back("model.path=\"" + options->model + "\"");
+      const EnvConfig config = LoadEnvConfig(options->common.config, sets);
+      const std::vector<BenchResult> results = RunBench(config, options->bench);
+      if (options->common.json) {
+        JsonWriter j;
+        j.BeginObject()
+            .Value("model", ResolveModelPath(config.model.path))
+            .Value("envs", options->bench.envs)
+            .Value("seconds", options->bench.seconds)
+            .Value("repeats", options->bench.repeats)
+            .BeginArray("results");
+        for (const BenchResult& r : results) {
+          j.BeginObject()
+              .Value("threads", r.threads)
+              .Value("env_steps_per_s", r.env_steps_per_s)
+              .Value("physics_steps_per_s", r.physics_steps_per_s)
+              .Value("raw_mj_step_per_s", r.raw_mj_step_per_s)
+              .Value("ratio", r.ratio);
+          if (r.threads > 1) {
+            j.Value("physics_scaling", r.physics_steps_per_s / results[0].physics_steps_per_s)
+                .Value("raw_scaling", r.raw_mj_step_per_s / results[0].raw_mj_step_per_s);
+          }
+          j.EndObject();
+        }
+        j.EndArray().EndObject();
+        fmt::print("{}\n", j.str());
+      } else {
+        fmt::print("{:>7} {:>15} {:>19} {:>17} {:>7}\n", "threads", "env_steps/s",
+                   "physics_steps/s", "raw_mj_step/s", "ratio");
+        for (const BenchResult& r : results) {
+          fmt::print("{:>7} {:>15.0f} {:>19.0f} {:>17.0f} {:>7.3f}\n", r.threads, r.env_steps_per_s,
+                     r.physics_steps_per_s, r.raw_mj_step_per_s, r.ratio);
+        }
+      }
+      return kExitOk;
+    });
+  });
+}
+
+}  // namespace airpilot

@@ -1,0 +1,62 @@
+#include "experiments/cli/cli_common.h"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+
+#include "envs/clover_model.h"
+#include "experiments/config/config_error.h"
+
+namespace airpilot {
+
+void AddCommonOptions(CLI::App* command, CommonOptions& options) {
+  command->add_option("--config", options.config, "TOML config file");
+  command
+      ->add_option("--set", options.sets,
+                   "override one key, e.g. --set cascade.MPC_XY_P=1.2 (repeatable)")
+      ->take_all();
+  command->add_flag("--json", options.json, "print one JSON object on stdout");
+}
+
+void AddControllerOptions(CLI::App* cmd, std::string& controller, std::string& checkpoint) {
+  cmd->add_option("--controller", controller,
+                  "px4-default, fixed-pid, tuned-pid, or with --checkpoint: airpilot, pure-drl, "
+                  "steady-state")
+      ->check(CLI::IsMember(
+          {"px4-default", "fixed-pid", "tuned-pid", "airpilot", "pure-drl", "steady-state"}));
+  cmd->add_option("--checkpoint", checkpoint, "a trained policy (a training run's OUT/final.ckpt)");
+}
+
+void CheckNewOutputFile(const std::string& path) {
+  namespace fs = std::filesystem;
+  if (fs::exists(path))
+    throw std::invalid_argument(path + " exists (nothing was overwritten); choose another name");
+  const fs::path folder = fs::absolute(path).parent_path();
+  if (!fs::is_directory(folder))
+    throw std::invalid_argument(path + ": no such folder " + folder.string());
+  if (access(folder.c_str(), W_OK) != 0)
+    throw std::invalid_argument(path + ": folder " + folder.string() + " is not writable");
+}
+
+int RunGuarded(const std::string& command, const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const config::ConfigError& e) {
+    fmt::print(stderr, "airpilot {}: invalid configuration:\n{}\n", command, e.what());
+    return kExitBadInput;
+  } catch (const ModelError& e) {
+    fmt::print(stderr, "airpilot {}: invalid model: {}\n", command, e.what());
+    return kExitBadInput;
+  } catch (const std::invalid_argument& e) {
+    fmt::print(stderr, "airpilot {}: invalid argument: {}\n", command, e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "airpilot {}: error: {}\n", command, e.what());
+    return kExitFailure;
+  }
+}
+
+}  // namespace airpilot

@@ -1,0 +1,36 @@
+// `airpilot config`: --config + --set -> the resolved configuration printed as TOML (or the
+// parameter reference as markdown).
+#include <fmt/format.h>
+
+#include <memory>
+
+#include "experiments/cli/cli_common.h"
+#include "experiments/config/markdown_writer.h"
+#include "experiments/config/toml_writer.h"
+#include "experiments/config/env_setup.h"
+
+namespace airpilot {
+namespace {
+struct ConfigOptions {
+  CommonOptions common;
+  bool markdown = false;
+};
+}  // namespace
+
+void RegisterConfigCommand(CLI::App& app, int* exit_code) {
+  // Owned by the callback, so the option targets live as long as the app.
+  auto options = std::make_shared<ConfigOptions>();
+  CLI::App* cmd = app.add_subcommand("config", "print the resolved configuration as TOML");
+  AddCommonOptions(cmd, options->common);
+  cmd->add_flag("--markdown", options->markdown, "print the parameter reference as markdown");
+  cmd->callback([options, exit_code] {
+    *exit_code = RunGuarded("config", [&] {
+      RunConfig config = LoadRunConfig(options->common.config, options->common.sets);
+      std::vector<config::Section> sections = RunSections(config);
+      fmt::print("{}", options->markdown ? config::ToMarkdown(sections) : config::ToToml(sections));
+      return kExitOk;
+    });
+  });
+}
+
+}  // namespace airpilot

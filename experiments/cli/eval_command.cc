@@ -1,0 +1,155 @@
+// `airpilot eval`: config + controller + seeded evaluation targets (or one target) + wind ->
+// one-leg flights -> the metrics per leg and their means, as a table or one JSON object.
+#include <fmt/format.h>
+
+#include <chrono>
+#include <memory>
+#include <optional>
+
+#include "experiments/run/baselines.h"
+#include "experiments/cli/cli_common.h"
+#include "experiments/config/config_loader.h"
+#include "experiments/config/env_setup.h"
+#include "experiments/run/evaluation.h"
+#include "experiments/results/json_writer.h"
+#include "experiments/results/metrics_report.h"
+#include "experiments/run/policy_baselines.h"
+#include "experiments/run/training.h"
+
+namespace airpilot {
+namespace {
+
+struct EvalOptions {
+  CommonOptions common;
+  std::string controller = "px4-default";
+  std::string checkpoint;      // for airpilot, pure-drl and steady-state
+  std::vector<double> target;  // empty: the seeded evaluation targets
+  int episodes = 10;
+  double wind = 0.0;  // m/s, mean wind from a random heading per episode
+  uint64_t seed = 1000;
+};
+
+void WriteSummary(JsonWriter& j, const EvaluationSummary& s) {
+  j.Value("legs", s.legs)
+      .Value("success_rate", s.success_rate)
+      .Value("nav_error_m", s.nav_error_m)
+      .Value("effective_speed_mps", s.effective_speed_mps)
+      .Value("settling_time_s", s.settling_time_s)
+      .Value("overshoot_m", s.overshoot_m)
+      .Value("energy_j", s.energy_j)
+      .Value("max_tilt_deg", s.max_tilt_deg)
+      .Value("crash_rate", s.crash_rate)
+      .Value("mean_return", s.mean_return);
+}
+
+bool NeedsCheckpoint(const std::string& controller) {
+  return controller == "airpilot" || controller == "pure-drl" || controller == "steady-state";
+}
+
+int RunEval(const EvalOptions& o) {
+  std::vector<std::string> sets = o.common.sets;
+  if (o.wind > 0) {
+    sets.push_back("disturbances.wind_mode=random_heading");
+    sets.push_back(fmt::format("disturbances.wind_speed_max={}", o.wind));
+  }
+  RunConfig config;
+  std::vector<config::Section> sections = RunSections(config);
+  LoadedPolicy loaded;
+  if (NeedsCheckpoint(o.controller)) {
+    if (o.checkpoint.empty()) {
+      throw std::invalid_argument("--controller " + o.controller + " needs --checkpoint FILE");
+    }
+    loaded = LoadPolicy(o.checkpoint);
+  } else {
+    sets.push_back("task.action_mode=" + ActionModeOf(o.controller));
+  }
+  if (o.common.config.empty() && !loaded.config_toml.empty()) {
+    // The policy's own training config, so that observations and actions mean what they meant.
+    config::LoadConfigText(loaded.config_toml, o.checkpoint, sets, sections);
+  } else {
+    config::LoadConfig(o.common.config, sets, sections);
+  }
+  std::shared_ptr<const CloverModel> model = LoadModel(config.env);
+  std::optional<Eigen::Vector3d> target;
+  if (!o.target.empty()) target = Eigen::Vector3d(o.target[0], o.target[1], o.target[2]);
+  const auto start = std::chrono::steady_clock::now();
+  const ControllerFactory factory =
+      loaded.policy ? MakePolicyBaseline(o.controller, loaded.policy, config, model)
+                    : MakeBaseline(o.controller, model, config.env, config.baselines);
+  // The gains over the first leg: the data of the paper's Figure 17.
+  std::vector<GainSample> schedule;
+  const double agent_dt = 1.0 / config.env.task.agent_rate_hz;
+  const EvaluationResult r = Evaluate(
+      model, config.env, factory, o.episodes, o.seed, target, [&](int k, const CloverEnv& env) {
+        if (k != 0 || config.env.task.action_mode != "gains") return;
+        const PidGains& g = env.state().gains;
+        const double pe = (env.target() - env.position()).norm();
+        schedule.push_back({schedule.size() * agent_dt + agent_dt, pe, g.kp, g.ki, g.kd});
+      });
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (o.common.json) {
+    JsonWriter j;
+    j.BeginObject()
+        .Value("controller", o.controller)
+        .Value("episodes", o.episodes)
+        .Value("seed", static_cast<long>(o.seed))
+        .Value("wind_mps", o.wind);
+    WriteSummary(j, r.summary);
+    j.Value("wall_s", wall_s).BeginObject("gain_schedule");
+    for (const char* key : {"time_s", "pe_m", "kp", "ki", "kd"}) {
+      j.BeginArray(key);
+      for (const GainSample& g : schedule) {
+        const std::string k = key;
+        j.Value(nullptr, k == "time_s" ? g.time_s
+                         : k == "pe_m" ? g.pe_m
+                         : k == "kp"   ? g.kp
+                         : k == "ki"   ? g.ki
+                                       : g.kd);
+      }
+      j.EndArray();
+    }
+    j.EndObject().BeginArray("per_leg");
+    for (const LegMetrics& leg : r.legs) {
+      j.BeginObject();
+      WriteLegFields(j, leg);
+      j.EndObject();
+    }
+    j.EndArray().EndObject();
+    fmt::print("{}\n", j.str());
+    return kExitOk;
+  }
+  fmt::print("controller {}: {} episode(s) from ({}, {}, {}), wind {} m/s, seed {} ({:.2f} s)\n",
+             o.controller, o.episodes, config.env.task.start[0], config.env.task.start[1],
+             config.env.task.start[2], o.wind, o.seed, wall_s);
+  fmt::print("{}", LegTable(r.legs));
+  const EvaluationSummary& s = r.summary;
+  fmt::print(
+      "mean: nav_error {:.3f} m, effective_speed {:.3f} m/s, settling {:.2f} s (settled "
+      "{:.0f} %), overshoot {:.3f} m, energy {:.0f} J, max_tilt {:.1f} deg, crashes {:.0f} %\n",
+      s.nav_error_m, s.effective_speed_mps, s.settling_time_s, 100 * s.success_rate, s.overshoot_m,
+      s.energy_j, s.max_tilt_deg, 100 * s.crash_rate);
+  return kExitOk;
+}
+
+}  // namespace
+
+void RegisterEvalCommand(CLI::App& app, int* exit_code) {
+  auto options = std::make_shared<EvalOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "eval", "fly one controller over the seeded evaluation targets and print the metrics");
+  AddCommonOptions(cmd, options->common);
+  AddControllerOptions(cmd, options->controller, options->checkpoint);
+  cmd->add_option("--target", options->target, "one target x,y,z in m (ENU) for every episode")
+      ->delimiter(',')
+      ->expected(3);
+  cmd->add_option("--episodes", options->episodes, "episodes (one leg each)")
+      ->check(CLI::Range(1, 1000000));
+  cmd->add_option("--wind", options->wind, "mean wind in m/s from a random heading per episode")
+      ->check(CLI::Range(0.0, 30.0));
+  cmd->add_option("--seed", options->seed, "evaluation seed: targets and env seeds");
+  cmd->callback(
+      [options, exit_code] { *exit_code = RunGuarded("eval", [&] { return RunEval(*options); }); });
+}
+
+}  // namespace airpilot

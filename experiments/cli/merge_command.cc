@@ -1,0 +1,104 @@
+// `airpilot merge shard*.h5 --out results.h5`: shard files of one sweep -> one results file
+// with every run, as the whole sweep would have written it; shards of different sweeps are
+// refused.
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <map>
+#include <set>
+
+#include "experiments/cli/cli_common.h"
+#include "experiments/hdf5/h5.h"
+#include "experiments/results/results_file.h"
+
+namespace airpilot {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct MergeOptions {
+  std::vector<std::string> inputs;
+  std::string out;
+};
+
+int RunMerge(const MergeOptions& o) {
+  if (fs::exists(o.out)) throw std::invalid_argument(o.out + " exists (nothing was overwritten)");
+  std::vector<h5::File> files;
+  std::vector<ResultsHeader> headers;
+  for (const std::string& path : o.inputs) {
+    if (!fs::exists(path)) throw std::invalid_argument(path + ": no such file");
+    if (!h5::IsReadableHdf5(path))
+      throw std::invalid_argument(path + " is not a readable HDF5 file");
+    files.push_back(h5::File::OpenReadOnly(path));
+    try {
+      headers.push_back(ReadHeader(files.back().root()));
+    } catch (const std::runtime_error& e) {
+      throw std::invalid_argument(e.what());
+    }
+    if (headers.back().sweep_id != headers.front().sweep_id) {
+      throw std::invalid_argument(fmt::format(
+          "{} is a shard of another sweep ({} '{}') than {} ({} '{}'); nothing was merged", path,
+          headers.back().sweep_id, headers.back().sweep_name, o.inputs.front(),
+          headers.front().sweep_id, headers.front().sweep_name));
+    }
+  }
+  // Each run from the file that has it complete (a failed copy only if none is complete).
+  std::map<std::string, size_t> source;
+  for (size_t f = 0; f < files.size(); ++f) {
+    const h5::Group runs = files[f].root().OpenGroup("runs");
+    for (const std::string& id : runs.Children()) {
+      const bool complete = runs.OpenGroup(id).StringAttribute("status") == "complete";
+      auto it = source.find(id);
+      if (it == source.end()) {
+        source[id] = f;
+      } else if (complete) {
+        it->second = f;
+      }
+    }
+  }
+  ResultsHeader header = headers.front();
+  header.shard = "";
+  const std::string tmp = o.out + ".tmp";
+  try {
+    {
+      h5::File out = h5::File::Create(tmp);
+      h5::Group root = out.root();
+      WriteHeader(root, header);
+      h5::Group runs = root.OpenGroup("runs");
+      for (const auto& [id, f] : source) runs.CopyFrom(files[f].root().OpenGroup("runs"), id, id);
+    }
+    fs::rename(tmp, o.out);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw;
+  }
+  size_t complete = 0;
+  for (const auto& [id, f] : source) {
+    complete +=
+        files[f].root().OpenGroup("runs").OpenGroup(id).StringAttribute("status") == "complete";
+  }
+  fmt::print("merged {} shard file(s) of sweep '{}' into {}: {} runs ({} complete) of {} planned\n",
+             files.size(), header.sweep_name, o.out, source.size(), complete, header.runs_planned);
+  if (static_cast<int64_t>(complete) < header.runs_planned) {
+    fmt::print(stderr,
+               "airpilot merge: {} of {} runs are missing or failed; rerun their shards with "
+               "--resume and merge again\n",
+               header.runs_planned - static_cast<int64_t>(complete), header.runs_planned);
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void RegisterMergeCommand(CLI::App& app, int* exit_code) {
+  auto options = std::make_shared<MergeOptions>();
+  CLI::App* cmd = app.add_subcommand("merge", "combine the shard files of one sweep");
+  cmd->add_option("shards", options->inputs, "shard files (HDF5)")->required();
+  cmd->add_option("--out", options->out, "merged results file")->required();
+  cmd->callback([options, exit_code] {
+    *exit_code = RunGuarded("merge", [&] { return RunMerge(*options); });
+  });
+}
+
+}  // namespace airpilot

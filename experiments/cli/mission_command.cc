@@ -1,0 +1,178 @@
+// `airpilot mission`: scene + start + goal + a controller (or a trained checkpoint) -> the plan
+// (nothing is flown unless it succeeds) -> the waypoints flown in the scene -> collisions,
+// path-following error and time, as text or one JSON object.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <memory>
+
+#include "experiments/run/baselines.h"
+#include "experiments/cli/cli_common.h"
+#include "experiments/config/config_loader.h"
+#include "experiments/config/toml_writer.h"
+#include "experiments/results/json_writer.h"
+#include "experiments/run/mission.h"
+#include "experiments/run/policy_baselines.h"
+#include "experiments/results/results_file.h"
+#include "experiments/sweep/sweep.h"
+#include "experiments/run/training.h"
+
+namespace airpilot {
+namespace {
+
+struct MissionOptions {
+  CommonOptions common;
+  std::string scene;
+  std::string controller = "fixed-pid";
+  std::string checkpoint;
+  std::vector<double> start = {0.5, 0.5, 1.0};
+  std::vector<double> goal = {9.5, 9.5, 1.5};
+  uint64_t seed = 0;
+  std::string out;  // HDF5 file of the flight, for `airpilot render`
+};
+
+// The flight as a one-run results file: the run's trajectory (with the planned path) under
+// /runs/<id>/trajectories/leg_0, the mission's outcome as attributes of /runs/<id>/mission.
+void WriteMissionFile(const std::string& out, const std::string& config_toml,
+                      const MissionOptions& o, const ScenePlan& plan, const MissionResult& r) {
+  RunRecord record;
+  record.id =
+      StableId(config_toml + fmt::format("start={}\ngoal={}\nseed={}\n", fmt::join(o.start, ","),
+                                         fmt::join(o.goal, ","), o.seed));
+  record.status = "complete";
+  record.controller = o.controller;
+  record.seed = static_cast<int64_t>(o.seed);
+  record.config_toml = config_toml;
+  record.wall_s = 0.0;
+  record.trajectories = {r.trajectory};
+  record.trajectory_legs = {0};
+  ResultsHeader header;
+  header.sweep_id = StableId(record.id);
+  header.sweep_name = "mission " + o.scene;
+  header.sweep_config_toml = config_toml;
+  header.software_version = SoftwareVersion();
+  header.git_commit = GitCommit();
+  header.runs_planned = 1;
+  WriteResultsFileAtomically(out, header, {record}, [&](h5::Group& root) {
+    h5::Group m = root.OpenGroup("runs").OpenGroup(record.id).CreateGroup("mission");
+    m.SetAttribute("scene", o.scene);
+    m.SetAttribute("reached_goal", int64_t{r.reached_goal});
+    m.SetAttribute("time_s", r.time_s);
+    m.SetAttribute("flight_s", r.flight_s);
+    m.SetAttribute("collisions", int64_t{r.obstacle_contacts});
+    m.SetAttribute("obstacles_touched", fmt::format("{}", fmt::join(r.obstacles_touched, ",")));
+    m.SetAttribute("crashed", int64_t{r.crashed});
+    m.SetAttribute("mean_path_error_m", r.mean_path_error_m);
+    m.SetAttribute("max_path_error_m", r.max_path_error_m);
+    m.SetAttribute("flown_m", r.flown_m);
+    m.SetAttribute("planned_length_m", plan.plan.length_m);
+    m.SetAttribute("plan_ms", plan.plan_ms);
+  });
+}
+
+int RunMission(const MissionOptions& o) {
+  const std::string path = ResolveScenePath(o.scene);
+  if (!o.out.empty()) CheckNewOutputFile(o.out);  // before anything is flown
+  std::vector<std::string> sets = o.common.sets;
+  sets.push_back("model.path=\"" + path + "\"");
+  const std::vector<std::string>& fixed = FixedControllerNames();
+  const bool policy = std::find(fixed.begin(), fixed.end(), o.controller) == fixed.end();
+  LoadedPolicy loaded;
+  if (policy) {
+    if (o.checkpoint.empty()) {
+      throw std::invalid_argument("--controller " + o.controller + " needs --checkpoint FILE");
+    }
+    loaded = LoadPolicy(o.checkpoint);
+  } else {
+    sets.push_back("task.action_mode=" + ActionModeOf(o.controller));
+  }
+  MissionConfig config;
+  auto cache = std::make_shared<ModelCache>();
+  std::vector<config::Section> sections = MissionSections(config, cache);
+  if (o.common.config.empty() && !loaded.config_toml.empty()) {
+    // The policy's own training config, so that observations and actions mean what they meant.
+    config::LoadConfigText(loaded.config_toml, o.checkpoint, sets, sections);
+  } else {
+    config::LoadConfig(o.common.config, sets, sections);
+  }
+  const std::shared_ptr<const CloverModel> model = LoadModel(config.run.env, cache);
+  const Eigen::Vector3d start(o.start.data()), goal(o.goal.data());
+  // Planned before any controller is built or tuned: bad input stops here, nothing flown.
+  const ScenePlan plan = PlanInScene(model->model(), path, config.planner, start, goal);
+  const ControllerFactory factory =
+      loaded.policy ? MakePolicyBaseline(o.controller, loaded.policy, config.run, model)
+                    : MakeBaseline(o.controller, model, config.run.env, config.run.baselines);
+  const std::unique_ptr<agents::Controller> controller = factory();
+  const MissionResult r =
+      FlyMission(model, config.run.env, config.mission, plan.scene, plan.plan, *controller, o.seed);
+  if (!o.out.empty()) WriteMissionFile(o.out, config::ToToml(sections), o, plan, r);
+  if (o.common.json) {
+    JsonWriter j;
+    j.BeginObject()
+        .Value("scene", path)
+        .Value("controller", o.controller)
+        .Value("setpoints", config.mission.setpoints)
+        .Vector3("start", start)
+        .Vector3("goal", goal)
+        .Value("reached_goal", r.reached_goal)
+        .Value("time_s", r.time_s)
+        .Value("flight_s", r.flight_s)
+        .Value("collisions", r.obstacle_contacts)
+        .BeginArray("obstacles_touched");
+    for (const std::string& name : r.obstacles_touched) j.Value(nullptr, name);
+    j.EndArray()
+        .Value("crashed", r.crashed)
+        .Value("out_of_bounds", r.out_of_bounds)
+        .Value("mean_path_error_m", r.mean_path_error_m)
+        .Value("max_path_error_m", r.max_path_error_m)
+        .Value("flown_m", r.flown_m)
+        .Value("length_m", plan.plan.length_m)
+        .Value("plan_ms", plan.plan_ms)
+        .Value("expanded", static_cast<long>(plan.plan.expanded))
+        .Value("waypoints", static_cast<int>(plan.plan.waypoints.size()))
+        .Value("setpoints_sent", r.setpoints_sent)
+        .Value("samples", static_cast<int>(r.trajectory.samples.size()))
+        .EndObject();
+    fmt::print("{}\n", j.str());
+    return kExitOk;
+  }
+  fmt::print("planned {:.2f} m through {} obstacles of {} in {:.1f} ms ({} waypoints)\n",
+             plan.plan.length_m, plan.scene.shapes.size(), path, plan.plan_ms,
+             plan.plan.waypoints.size());
+  fmt::print(
+      "{} flew it ({} setpoints): {} after {:.2f} s; {} collision(s){}{}; path error "
+      "mean {:.3f} m, max {:.3f} m; flown {:.2f} m\n",
+      o.controller, config.mission.setpoints,
+      r.reached_goal ? "settled at the goal" : "did NOT reach the goal", r.time_s,
+      r.obstacle_contacts,
+      r.obstacles_touched.empty()
+          ? ""
+          : " with " + fmt::format("{}", fmt::join(r.obstacles_touched, ", ")),
+      r.crashed ? ", crashed" : "", r.mean_path_error_m, r.max_path_error_m, r.flown_m);
+  return kExitOk;
+}
+
+}  // namespace
+
+void RegisterMissionCommand(CLI::App& app, int* exit_code) {
+  auto options = std::make_shared<MissionOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "mission", "plan a path through a scene and fly its waypoints with a controller");
+  AddCommonOptions(cmd, options->common);
+  cmd->add_option("--scene", options->scene,
+                  "MJCF scene with the Clover, obstacle_* geoms and "
+                  "room numerics (models/scenes/*.xml)")
+      ->required();
+  cmd->add_option("--start", options->start, "start x,y,z in m (ENU)")->delimiter(',')->expected(3);
+  cmd->add_option("--goal", options->goal, "goal x,y,z in m (ENU)")->delimiter(',')->expected(3);
+  AddControllerOptions(cmd, options->controller, options->checkpoint);
+  cmd->add_option("--seed", options->seed, "env seed (sensor noise, wind, randomisation)");
+  cmd->add_option(
+      "--out", options->out,
+      "write the flight (with the planned path) to this HDF5 file, for airpilot render");
+  cmd->callback([options, exit_code] {
+    *exit_code = RunGuarded("mission", [&] { return RunMission(*options); });
+  });
+}
+
+}  // namespace airpilot

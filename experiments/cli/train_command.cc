@@ -1,0 +1,116 @@
+// `airpilot train`: config + overrides -> PPO on the Clover or the pendulum -> OUT/final.ckpt
+// and the final evaluation, as text or one JSON object (metric names of docs/metrics.md).
+#include <fmt/format.h>
+
+#include <memory>
+
+#include "experiments/run/checkpoint.h"
+#include "experiments/cli/cli_common.h"
+#include "experiments/config/config_loader.h"
+#include "experiments/config/toml_writer.h"
+#include "experiments/config/env_setup.h"
+#include "experiments/results/json_writer.h"
+#include "experiments/run/training.h"
+
+namespace airpilot {
+namespace {
+
+struct TrainCommandOptions {
+  CommonOptions common;
+  std::string env;
+  long timesteps = -1;
+  long seed = -1;
+  int threads = 0;
+  TrainOptions train;
+};
+
+void WriteEvaluation(JsonWriter& j, const EvaluationSummary& s, bool pendulum) {
+  j.Value("mean_return", s.mean_return);
+  if (pendulum) return;
+  j.Value("success_rate", s.success_rate)
+      .Value("nav_error_m", s.nav_error_m)
+      .Value("effective_speed_mps", s.effective_speed_mps)
+      .Value("settling_time_s", s.settling_time_s)
+      .Value("overshoot_m", s.overshoot_m)
+      .Value("energy_j", s.energy_j)
+      .Value("max_tilt_deg", s.max_tilt_deg)
+      .Value("crash_rate", s.crash_rate);
+}
+
+int RunTrain(const TrainCommandOptions& o) {
+  std::vector<std::string> sets = o.common.sets;
+  if (!o.env.empty()) sets.push_back("train.env=" + o.env);
+  if (o.timesteps >= 0) sets.push_back(fmt::format("train.timesteps={}", o.timesteps));
+  if (o.seed >= 0) {
+    for (const char* key : {"ppo.seed", "vec_env.seed", "pendulum.seed"}) {
+      sets.push_back(fmt::format("{}={}", key, o.seed));
+    }
+  }
+  if (o.threads > 0) sets.push_back(fmt::format("vec_env.threads={}", o.threads));
+  RunConfig config;
+  std::vector<config::Section> sections = RunSections(config);
+  if (o.train.resume && o.common.config.empty()) {
+    // Resuming without --config: the run's own config, as its checkpoint stored it.
+    const std::string path = o.train.out_dir + "/checkpoint.ckpt";
+    const std::string stored = ReadCheckpointFile(
+        path, [](std::istream&) {}, false);
+    config::LoadConfigText(stored, path, sets, sections);
+  } else {
+    config::LoadConfig(o.common.config, sets, sections);
+  }
+  const TrainResult r = RunTraining(config, config::ToToml(sections), o.train);
+  const bool pendulum = config.train.env == "pendulum";
+  if (o.common.json) {
+    JsonWriter j;
+    j.BeginObject()
+        .Value("env", config.train.env)
+        .Value("timesteps", static_cast<long>(r.timesteps))
+        .Value("wall_s", r.wall_s)
+        .Value("final_checkpoint", r.final_checkpoint)
+        .Value("episodes",
+               static_cast<long>(r.curves.updates.empty() ? 0 : r.curves.updates.back().episodes))
+        .Value("updates", static_cast<long>(r.curves.updates.size()));
+    WriteEvaluation(j, r.final_evaluation, pendulum);
+    j.EndObject();
+    fmt::print("{}\n", j.str());
+    return kExitOk;
+  }
+  const EvaluationSummary& s = r.final_evaluation;
+  fmt::print("trained {} for {} steps in {:.2f} s ({} updates, {} episodes); final policy: {}\n",
+             config.train.env, r.timesteps, r.wall_s, r.curves.updates.size(),
+             r.curves.updates.empty() ? 0 : r.curves.updates.back().episodes, r.final_checkpoint);
+  if (pendulum) {
+    fmt::print("evaluation: mean return {:.1f} over {} episodes\n", s.mean_return,
+               config.train.eval_episodes);
+  } else {
+    fmt::print(
+        "evaluation over {} targets: settled {:.0f} %, nav_error {:.3f} m, effective_speed "
+        "{:.3f} m/s, settling {:.2f} s, overshoot {:.3f} m, crashes {:.0f} %\n",
+        s.legs, 100 * s.success_rate, s.nav_error_m, s.effective_speed_mps, s.settling_time_s,
+        s.overshoot_m, 100 * s.crash_rate);
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void RegisterTrainCommand(CLI::App& app, int* exit_code) {
+  auto options = std::make_shared<TrainCommandOptions>();
+  CLI::App* cmd = app.add_subcommand("train", "train a PPO policy (the AirPilot gain policy)");
+  AddCommonOptions(cmd, options->common);
+  cmd->add_option("--env", options->env, "clover or pendulum")
+      ->check(CLI::IsMember({"clover", "pendulum"}));
+  cmd->add_option("--timesteps", options->timesteps, "env steps in all")
+      ->check(CLI::Range(1L, 2000000000L));
+  cmd->add_option("--seed", options->seed, "seed of the policy and the envs")
+      ->check(CLI::Range(0L, 2147483647L));
+  cmd->add_option("--threads", options->threads, "threads stepping the envs")
+      ->check(CLI::Range(1, 1024));
+  cmd->add_option("--out", options->train.out_dir, "output folder (checkpoints, final.ckpt)");
+  cmd->add_flag("--resume", options->train.resume, "continue the run in --out from its checkpoint");
+  cmd->callback([options, exit_code] {
+    *exit_code = RunGuarded("train", [&] { return RunTrain(*options); });
+  });
+}
+
+}  // namespace airpilot

@@ -1,0 +1,122 @@
+#include "experiments/config/env_setup.h"
+
+#include <algorithm>
+#include <filesystem>
+
+#include "experiments/config/config_loader.h"
+
+namespace airpilot {
+namespace {
+
+template <class Params>
+config::Section MakeSection(const std::string& name, Params& params,
+                            std::function<std::vector<ParamError>()> validate) {
+  config::Section s;
+  s.name = name;
+  params.Describe(s.params);
+  s.validate = std::move(validate);
+  return s;
+}
+
+}  // namespace
+
+std::string ResolveModelPath(const std::string& path) {
+  const std::filesystem::path p(path);
+  if (p.is_absolute()) return path;
+  return (std::filesystem::path(AIRPILOT_SOURCE_DIR) / p).string();
+}
+
+std::shared_ptr<const CloverModel> ModelCache::Get(const std::string& path) {
+  std::shared_ptr<const CloverModel>& model = models_[path];
+  if (!model) {
+    try {
+      model = std::make_shared<const CloverModel>(path);
+    } catch (...) {
+      models_.erase(path);
+      throw;
+    }
+  }
+  return model;
+}
+
+std::vector<config::Section> EnvSections(EnvConfig& c, std::shared_ptr<ModelCache> cache) {
+  if (!cache) cache = std::make_shared<ModelCache>();
+  // The rate checks need the physics rate, which lives in the model file the config names.
+  auto PhysicsRateOf = [cache](const EnvConfig& config) {
+    return cache->Get(ResolveModelPath(config.model.path))->physics_rate_hz();
+  };
+  std::vector<config::Section> sections;
+  sections.push_back(
+      MakeSection("model", c.model, [&c, PhysicsRateOf]() -> std::vector<ParamError> {
+        try {
+          PhysicsRateOf(c);
+        } catch (const ModelError& e) {
+          return {{"path", e.what()}};
+        }
+        return c.model.Validate();
+      }));
+  // A model that fails to load is reported once, under model.path; rate checks then wait.
+  auto rate_checked = [&c, PhysicsRateOf](auto own, auto with_rate) {
+    return [&c, own, with_rate, PhysicsRateOf]() {
+      std::vector<ParamError> errors = own();
+      if (!errors.empty()) return errors;
+      double rate;
+      try {
+        rate = PhysicsRateOf(c);
+      } catch (const ModelError&) {
+        return errors;
+      }
+      return with_rate(rate);
+    };
+  };
+  sections.push_back(
+      MakeSection("cascade", c.cascade,
+                  rate_checked([] { return std::vector<ParamError>{}; },
+                               [&c](double rate) { return c.cascade.Validate(rate); })));
+  sections.push_back(
+      MakeSection("task", c.task,
+                  rate_checked([&c] { return c.task.Validate(); },
+                               [&c](double rate) { return ValidateTaskRates(c, rate); })));
+  sections.push_back(MakeSection("reward", c.reward, [&c] { return c.reward.Validate(); }));
+  sections.push_back(
+      MakeSection("disturbances", c.disturbances,
+                  rate_checked([&c] { return c.disturbances.Validate(); },
+                               [&c](double rate) { return ValidateDisturbanceRates(c, rate); })));
+  sections.push_back(MakeSection("vec_env", c.vec_env, [&c] { return c.vec_env.Validate(); }));
+  return sections;
+}
+
+std::vector<config::Section> RunSections(RunConfig& c, std::shared_ptr<ModelCache> cache) {
+  std::vector<config::Section> sections = EnvSections(c.env, std::move(cache));
+  sections.push_back(
+      MakeSection("baselines", c.baselines, [&c] { return c.baselines.Validate(); }));
+  sections.push_back(MakeSection("ppo", c.ppo, [&c] { return c.ppo.Validate(c.num_envs()); }));
+  sections.push_back(MakeSection("train", c.train, [&c] { return c.train.Validate(); }));
+  sections.push_back(MakeSection("pendulum", c.pendulum, [&c] { return c.pendulum.Validate(); }));
+  sections.push_back(MakeSection("run", c.run, [&c] { return c.run.Validate(); }));
+  sections.push_back(
+      MakeSection("evaluation", c.evaluation, [&c] { return c.evaluation.Validate(); }));
+  sections.push_back(MakeSection("render", c.render, [&c] {
+    return c.render.Validate(std::min(c.evaluation.trajectories, c.evaluation.episodes));
+  }));
+  return sections;
+}
+
+EnvConfig LoadEnvConfig(const std::string& config_path, const std::vector<std::string>& sets) {
+  return LoadRunConfig(config_path, sets).env;
+}
+
+RunConfig LoadRunConfig(const std::string& config_path, const std::vector<std::string>& sets) {
+  RunConfig config;
+  std::vector<config::Section> sections = RunSections(config);
+  config::LoadConfig(config_path, sets, sections);
+  return config;
+}
+
+std::shared_ptr<const CloverModel> LoadModel(const EnvConfig& config,
+                                             const std::shared_ptr<ModelCache>& cache) {
+  if (cache) return cache->Get(ResolveModelPath(config.model.path));
+  return std::make_shared<const CloverModel>(ResolveModelPath(config.model.path));
+}
+
+}  // namespace airpilot

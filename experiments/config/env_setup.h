@@ -1,0 +1,66 @@
+// Env setup: --config FILE + --set overrides -> checked EnvConfig (every section of the schema)
+// -> the loaded CloverModel it names. The one path every command takes to an environment.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "agents/ppo/ppo_params.h"
+#include "envs/clover_model.h"
+#include "envs/env_config.h"
+#include "envs/pendulum/pendulum_env.h"
+#include "experiments/config/baseline_params.h"
+#include "experiments/config/section.h"
+#include "experiments/config/run_params.h"
+#include "experiments/config/run_render_params.h"
+#include "experiments/config/train_params.h"
+
+namespace airpilot {
+
+// Each model file loaded so far, by resolved path: rate checks need the model's physics rate and
+// the run needs the model, and a load (textures included) costs tens of milliseconds, so one
+// validation, one run or a sweep's many plans share one load.
+class ModelCache {
+ public:
+  std::shared_ptr<const CloverModel> Get(const std::string& resolved_path);  // throws ModelError
+
+ private:
+  std::map<std::string, std::shared_ptr<const CloverModel>> models_;
+};
+
+// Sections of the schema bound to the fields of `config`; `config` must outlive them. Rate checks
+// that need the model load the model named by model.path while validating (once per path and
+// cache; a fresh cache when none is given).
+std::vector<config::Section> EnvSections(EnvConfig& config,
+                                         std::shared_ptr<ModelCache> cache = nullptr);
+
+// Relative model paths are resolved against the project root (the source tree).
+std::string ResolveModelPath(const std::string& path);
+
+// Everything a run reads from its config: the env's sections plus the agents'.
+struct RunConfig {
+  EnvConfig env;
+  BaselineParams baselines;
+  agents::PpoParams ppo;
+  TrainParams train;
+  pendulum::PendulumParams pendulum;
+  RunParams run;
+  EvaluationParams evaluation;
+  RunRenderParams render;
+
+  int num_envs() const {
+    return train.env == "pendulum" ? pendulum.num_envs : env.vec_env.num_envs;
+  }
+};
+std::vector<config::Section> RunSections(RunConfig& config,
+                                         std::shared_ptr<ModelCache> cache = nullptr);
+
+// Throws config::ConfigError (bad input, names file:line or --set) or ModelError.
+EnvConfig LoadEnvConfig(const std::string& config_path, const std::vector<std::string>& sets);
+RunConfig LoadRunConfig(const std::string& config_path, const std::vector<std::string>& sets);
+std::shared_ptr<const CloverModel> LoadModel(const EnvConfig& config,
+                                             const std::shared_ptr<ModelCache>& cache = nullptr);
+
+}  // namespace airpilot

@@ -1,0 +1,250 @@
+#include "experiments/results/report.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <set>
+
+#include "experiments/hdf5/h5.h"
+#include "experiments/results/json_writer.h"
+#include "experiments/results/record_fields.h"
+#include "experiments/results/results_file.h"
+
+namespace airpilot {
+namespace {
+
+constexpr const char* kController = "run.controller";
+
+// The paper's claims (abstract and section V): AirPilot against each comparator.
+struct Claim {
+  const char* metric;
+  const char* versus;
+  double paper_pct;
+};
+constexpr Claim kClaims[] = {
+    {"nav_error_m", "px4-default", -90.0},      {"effective_speed_mps", "steady-state", 21.0},
+    {"settling_time_s", "steady-state", -17.0}, {"overshoot_m", "steady-state", -16.0},
+    {"effective_speed_mps", "tuned-pid", 21.0}, {"settling_time_s", "tuned-pid", -17.0},
+    {"overshoot_m", "tuned-pid", -16.0},
+};
+
+std::string Cell(const stats::MeanCi& m, int precision) {
+  if (m.n == 0) return "n/a";
+  if (!std::isfinite(m.ci95)) return fmt::format("{:.{}f}", m.mean, precision);
+  return fmt::format("{:.{}f} ± {:.{}f}", m.mean, precision, m.ci95, precision);
+}
+
+int PrecisionOf(const std::string& metric) {
+  if (metric == "energy_j" || metric == "mean_return" || metric == "max_tilt_deg") return 1;
+  if (metric == "legs") return 0;
+  return 3;
+}
+
+std::string Context(const std::map<std::string, std::string>& context) {
+  std::string text;
+  for (const auto& [k, v] : context) text += (text.empty() ? "" : ", ") + k + "=" + v;
+  return text.empty() ? "all" : text;
+}
+
+}  // namespace
+
+const stats::MeanCi* GroupStats::Find(const std::string& metric) const {
+  for (const auto& [name, m] : metrics) {
+    if (name == metric) return &m;
+  }
+  return nullptr;
+}
+
+Report BuildReport(const std::string& path) {
+  if (!std::filesystem::exists(path)) throw std::invalid_argument(path + ": no such file");
+  if (!h5::IsReadableHdf5(path)) throw std::invalid_argument(path + " is not a readable HDF5 file");
+  h5::File f = h5::File::OpenReadOnly(path);
+  const h5::Group root = f.root();
+  Report report;
+  report.file = path;
+  ResultsHeader header;
+  try {
+    header = ReadHeader(root);
+  } catch (const std::runtime_error& e) {
+    throw std::invalid_argument(e.what());
+  }
+  report.sweep_name = header.sweep_name;
+  report.sweep_id = header.sweep_id;
+  report.runs_planned = header.runs_planned;
+
+  std::vector<RunRecord> runs;
+  std::set<std::string> key_set = {kController};
+  const h5::Group run_groups = root.OpenGroup("runs");
+  for (const std::string& id : RunIds(root)) {
+    RunRecord r = ReadRun(run_groups.OpenGroup(id), /*with_data=*/false);
+    if (r.status != "complete") {
+      ++report.runs_failed;
+      continue;
+    }
+    ++report.runs_complete;
+    r.axes[kController] = r.controller;
+    r.axes.erase("run.seed");
+    for (const auto& [k, v] : r.axes) key_set.insert(k);
+    runs.push_back(std::move(r));
+  }
+  report.key_names.push_back(kController);
+  for (const std::string& k : key_set) {
+    if (k != kController) report.key_names.push_back(k);
+  }
+
+  // Groups in the order their first run appears in the sweep.
+  std::vector<std::map<std::string, std::string>> order;
+  std::map<std::map<std::string, std::string>, std::vector<const RunRecord*>> members;
+  for (const RunRecord& r : runs) {
+    std::map<std::string, std::string> keys;
+    for (const std::string& k : report.key_names) {
+      const auto it = r.axes.find(k);
+      keys[k] = it == r.axes.end() ? "" : it->second;
+    }
+    if (!members.count(keys)) order.push_back(keys);
+    members[keys].push_back(&r);
+  }
+  for (const auto& keys : order) {
+    GroupStats g;
+    g.keys = keys;
+    for (const auto& field : SummaryFields()) {
+      if (field.name == "legs") continue;
+      std::vector<double> values;
+      for (const RunRecord* r : members[keys]) values.push_back(field.get(r->evaluation.summary));
+      g.metrics.emplace_back(field.name, stats::MeanWithCi95(values));
+    }
+    report.groups.push_back(std::move(g));
+  }
+
+  for (const GroupStats& g : report.groups) {
+    if (g.keys.at(kController) != "airpilot") continue;
+    for (const Claim& claim : kClaims) {
+      std::map<std::string, std::string> want = g.keys;
+      want[kController] = claim.versus;
+      const auto other = std::find_if(report.groups.begin(), report.groups.end(),
+                                      [&](const GroupStats& o) { return o.keys == want; });
+      if (other == report.groups.end()) continue;
+      const stats::MeanCi* a = g.Find(claim.metric);
+      const stats::MeanCi* b = other->Find(claim.metric);
+      Comparison c;
+      c.metric = claim.metric;
+      c.versus = claim.versus;
+      c.context = g.keys;
+      c.context.erase(kController);
+      c.ours = a->mean;
+      c.theirs = b->mean;
+      c.change_pct = 100.0 * (a->mean - b->mean) / b->mean;
+      c.paper_pct = claim.paper_pct;
+      c.n_ours = a->n;
+      c.n_theirs = b->n;
+      report.comparisons.push_back(c);
+    }
+  }
+  return report;
+}
+
+std::string ReportMarkdown(const Report& r) {
+  std::string out = fmt::format(
+      "# Report: {}\n\nSweep '{}' ({}): {} runs complete, {} failed, {} planned. Each cell: mean ± "
+      "half-width of the 95 % confidence interval over seeds (Student t); n is the number of "
+      "seeds. Settling time is averaged over the runs in which some leg settled.\n\n",
+      r.file, r.sweep_name, r.sweep_id, r.runs_complete, r.runs_failed, r.runs_planned);
+  std::vector<std::string> metrics;
+  if (!r.groups.empty()) {
+    for (const auto& [name, m] : r.groups.front().metrics) metrics.push_back(name);
+  }
+  std::string head = "|", rule = "|";
+  for (const std::string& k : r.key_names) {
+    head += " " + k + " |";
+    rule += "---|";
+  }
+  head += " n |";
+  rule += "---|";
+  for (const std::string& m : metrics) {
+    head += " " + m + " |";
+    rule += "---|";
+  }
+  out += "## Metrics per group\n\n" + head + "\n" + rule + "\n";
+  for (const GroupStats& g : r.groups) {
+    std::string row = "|";
+    for (const std::string& k : r.key_names) row += " " + g.keys.at(k) + " |";
+    int n = 0;
+    for (const auto& [name, m] : g.metrics) n = std::max(n, m.n);
+    row += fmt::format(" {} |", n);
+    for (const auto& [name, m] : g.metrics) row += " " + Cell(m, PrecisionOf(name)) + " |";
+    out += row + "\n";
+  }
+  out += "\n## The paper's comparisons (AirPilot against each comparator, change of the mean)\n\n";
+  if (r.comparisons.empty()) {
+    out +=
+        "No comparison: the file has no airpilot group with a px4-default, steady-state or "
+        "tuned-pid group of the same other keys.\n";
+    return out;
+  }
+  out +=
+      "| metric | versus | group | airpilot | versus mean | change | paper |\n"
+      "|---|---|---|---|---|---|---|\n";
+  for (const Comparison& c : r.comparisons) {
+    out += fmt::format("| {} | {} | {} | {:.3f} (n={}) | {:.3f} (n={}) | {:+.1f} % | {:+.0f} % |\n",
+                       c.metric, c.versus, Context(c.context), c.ours, c.n_ours, c.theirs,
+                       c.n_theirs, c.change_pct, c.paper_pct);
+  }
+  return out;
+}
+
+std::string ReportCsv(const Report& r) {
+  std::string out;
+  for (const std::string& k : r.key_names) out += k + ",";
+  out += "metric,mean,ci95,n\n";
+  for (const GroupStats& g : r.groups) {
+    for (const auto& [name, m] : g.metrics) {
+      for (const std::string& k : r.key_names) out += g.keys.at(k) + ",";
+      out += fmt::format("{},{},{},{}\n", name, m.mean, m.ci95, m.n);
+    }
+  }
+  return out;
+}
+
+std::string ReportJson(const Report& r) {
+  JsonWriter j;
+  j.BeginObject()
+      .Value("file", r.file)
+      .Value("sweep", r.sweep_name)
+      .Value("sweep_id", r.sweep_id)
+      .Value("runs_complete", r.runs_complete)
+      .Value("runs_failed", r.runs_failed)
+      .Value("runs_planned", static_cast<long>(r.runs_planned))
+      .BeginArray("groups");
+  for (const GroupStats& g : r.groups) {
+    j.BeginObject().BeginObject("keys");
+    for (const auto& [k, v] : g.keys) j.Value(k.c_str(), v);
+    j.EndObject().BeginObject("metrics");
+    for (const auto& [name, m] : g.metrics) {
+      j.BeginObject(name.c_str())
+          .Value("mean", m.mean)
+          .Value("ci95", m.ci95)
+          .Value("n", m.n)
+          .EndObject();
+    }
+    j.EndObject().EndObject();
+  }
+  j.EndArray().BeginArray("comparisons");
+  for (const Comparison& c : r.comparisons) {
+    j.BeginObject().Value("metric", c.metric).Value("versus", c.versus).BeginObject("keys");
+    for (const auto& [k, v] : c.context) j.Value(k.c_str(), v);
+    j.EndObject()
+        .Value("airpilot", c.ours)
+        .Value("versus_mean", c.theirs)
+        .Value("change_pct", c.change_pct)
+        .Value("paper_pct", c.paper_pct)
+        .Value("n_airpilot", c.n_ours)
+        .Value("n_versus", c.n_theirs)
+        .EndObject();
+  }
+  j.EndArray().EndObject();
+  return j.str();
+}
+
+}  // namespace airpilot

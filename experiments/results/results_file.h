@@ -1,0 +1,72 @@
+// Results file: RunRecords (config, seed, status, evaluation legs, training curves, stored
+// flights) <-> one HDF5 file per sweep, the schema of docs/hdf5.md. Readable by h5py and
+// pandas with no code of ours: tables are groups of equal-length columns with units.
+#pragma once
+
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "envs/trajectory.h"
+#include "experiments/run/evaluation.h"
+#include "experiments/hdf5/h5.h"
+#include "experiments/run/training_curves.h"
+
+namespace airpilot {
+
+inline constexpr int kResultsFormatVersion = 1;
+
+// What the root of a results file says about the sweep it holds.
+struct ResultsHeader {
+  std::string sweep_id;  // hash of every run's resolved config, in order
+  std::string sweep_name;
+  std::string sweep_config_toml;  // the resolved sweep (base config + [sweep] table)
+  std::string software_version;
+  std::string git_commit;
+  std::string shard;         // "i/N" for a shard file, "" for a whole sweep
+  int64_t runs_planned = 0;  // runs of the whole sweep
+};
+
+struct RunRecord {
+  std::string id;      // stable: a hash of config_toml
+  int64_t index = 0;   // position in the sweep's expansion
+  std::string status;  // "complete" or "failed"
+  std::string error;   // why it failed
+  std::string controller;
+  int64_t seed = 0;
+  std::map<std::string, std::string> axes;  // swept key -> its value (TOML text)
+  std::string config_toml;                  // fully resolved: rerunnable with `airpilot run`
+  double wall_s = 0.0;                      // the one field that differs between identical runs
+  EvaluationResult evaluation;
+  std::optional<TrainingCurves> training;  // for controllers that train a policy
+  std::vector<Trajectory> trajectories;    // stored evaluation flights, by leg (episode) number
+  std::vector<int> trajectory_legs;        // the evaluation episode each trajectory flew
+};
+
+void WriteHeader(h5::Group& root, const ResultsHeader& header);
+ResultsHeader ReadHeader(const h5::Group& root);  // runtime_error if not a results file
+
+// /runs/<id>: replaces a previous group of the same id.
+void WriteRun(h5::Group& root, const RunRecord& run);
+// Reads what a run group holds; with_data false reads only its attributes and config.
+RunRecord ReadRun(const h5::Group& run_group, bool with_data = true);
+std::vector<std::string> RunIds(const h5::Group& root);  // sorted by index
+
+// One trajectory group <-> a Trajectory (also used by missions and the renderer's reader).
+void WriteTrajectory(h5::Group& parent, const std::string& name, const Trajectory& trajectory);
+Trajectory ReadTrajectory(const h5::Group& group);
+
+// Writes a complete results file through a temporary name and a rename: the file at `path`
+// is always either absent, the previous complete file, or the new complete one.
+// `extra`, if set, adds to the file before it is renamed (a mission's own group, say).
+void WriteResultsFileAtomically(const std::string& path, const ResultsHeader& header,
+                                const std::vector<RunRecord>& runs,
+                                const std::function<void(h5::Group& root)>& extra = {});
+
+// The software version and commit this binary was built from.
+std::string SoftwareVersion();
+std::string GitCommit();
+
+}  // namespace airpilot

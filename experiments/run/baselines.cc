@@ -1,0 +1,66 @@
+#include "experiments/run/baselines.h"
+
+#include <stdexcept>
+
+#include "agents/baselines/fixed_controllers.h"
+#include "experiments/run/evaluation.h"
+
+namespace airpilot {
+namespace {
+
+agents::GainRanges RangesOf(const TaskParams& t) {
+  return {t.kp_min, t.kp_max, t.ki_min, t.ki_max, t.kd_min, t.kd_max};
+}
+
+ControllerFactory FixedPid(const agents::Gains& g, const TaskParams& task) {
+  const agents::GainRanges ranges = RangesOf(task);
+  // Constructed once here so that gains outside the env's range fail before any flight.
+  agents::FixedPidController check(g[0], g[1], g[2], ranges);
+  return [g, ranges] {
+    return std::make_unique<agents::FixedPidController>(g[0], g[1], g[2], ranges);
+  };
+}
+
+}  // namespace
+
+const std::vector<std::string>& FixedControllerNames() {
+  static const std::vector<std::string> names = {"px4-default", "fixed-pid", "tuned-pid"};
+  return names;
+}
+
+std::string ActionModeOf(const std::string& controller) {
+  if (controller == "px4-default") return "position";
+  if (controller == "pure-drl") return "velocity";
+  return "gains";
+}
+
+agents::GainTunerResult TunePidGains(std::shared_ptr<const CloverModel> model,
+                                     const EnvConfig& config, const BaselineParams& p) {
+  EnvConfig c = config;
+  c.task.action_mode = "gains";
+  const TaskParams& t = c.task;
+  const auto score = [&](const agents::Gains& g) {
+    const EvaluationResult r =
+        Evaluate(model, c, FixedPid(g, t), p.tune_targets, static_cast<uint64_t>(p.tune_seed));
+    return r.summary.effective_speed_mps - 0.1 * r.summary.nav_error_m;
+  };
+  agents::GainTunerParams tp;
+  tp.budget = p.tune_budget;
+  tp.population = p.tune_population;
+  tp.elites = p.tune_elites;
+  tp.seed = static_cast<uint64_t>(p.tune_seed);
+  return agents::TuneGains(score, {t.kp_min, t.ki_min, t.kd_min}, {t.kp_max, t.ki_max, t.kd_max},
+                           {p.kp, p.ki, p.kd}, tp);
+}
+
+ControllerFactory MakeBaseline(const std::string& name, std::shared_ptr<const CloverModel> model,
+                               const EnvConfig& config, const BaselineParams& params) {
+  if (name == "px4-default") {
+    return [] { return std::make_unique<agents::Px4DefaultController>(); };
+  }
+  if (name == "fixed-pid") return FixedPid({params.kp, params.ki, params.kd}, config.task);
+  if (name == "tuned-pid") return FixedPid(TunePidGains(model, config, params).best, config.task);
+  throw std::invalid_argument("unknown controller '" + name + "'");
+}
+
+}  // namespace airpilot

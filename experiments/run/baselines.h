@@ -1,0 +1,36 @@
+// Baselines: a controller name + config -> a factory of that controller, tuning the gains first
+// for tuned-pid. The names are those of `airpilot eval --controller`.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "agents/baselines/controller.h"
+#include "agents/baselines/gain_tuner.h"
+#include "envs/clover_model.h"
+#include "envs/env_config.h"
+#include "experiments/config/baseline_params.h"
+
+namespace airpilot {
+
+using ControllerFactory = std::function<std::unique_ptr<agents::Controller>()>;
+
+// The controllers that need no checkpoint.
+const std::vector<std::string>& FixedControllerNames();
+
+// The env action mode a controller flies in.
+std::string ActionModeOf(const std::string& controller);
+
+// tuned-pid's search: the mean effective speed (0 for unsettled legs) over tune_targets training
+// targets, less 0.1 x the mean navigation error as a tie-break, maximised by the CEM.
+agents::GainTunerResult TunePidGains(std::shared_ptr<const CloverModel> model,
+                                     const EnvConfig& config, const BaselineParams& params);
+
+// For px4-default, fixed-pid and tuned-pid (which tunes here). Throws std::invalid_argument for
+// another name.
+ControllerFactory MakeBaseline(const std::string& name, std::shared_ptr<const CloverModel> model,
+                               const EnvConfig& config, const BaselineParams& params);
+
+}  // namespace airpilot

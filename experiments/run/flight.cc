@@ -1,0 +1,47 @@
+#include "experiments/run/flight.h"
+
+#include <stdexcept>
+#include <string>
+
+namespace airpilot {
+
+StepResult StepWithController(CloverEnv& env, agents::Controller& controller,
+                              std::vector<float>& obs, float* action) {
+  agents::ControllerInput input;
+  input.observation = obs.data();
+  input.observation_size = env.observation_size();
+  input.target = env.target();
+  input.position = env.state().measurement.position;
+  controller.Act(input, action);
+  return env.Step(action, obs.data());
+}
+
+FlightResult FlyEpisode(CloverEnv& env, agents::Controller& controller, bool stop_at_first_leg,
+                        const StepObserver& on_step) {
+  if (controller.action_mode() != env.config().task.action_mode) {
+    throw std::invalid_argument("controller '" + controller.name() +
+                                "' needs task.action_mode = " + controller.action_mode() +
+                                ", the env has " + env.config().task.action_mode);
+  }
+  std::vector<float> obs(env.observation_size());
+  float action[CloverEnv::action_size()];
+  env.Reset(obs.data());
+  FlightResult result;
+  for (;;) {
+    const StepResult r = StepWithController(env, controller, obs, action);
+    ++result.steps;
+    if (on_step) on_step(env);
+    const StepInfo& info = env.info();
+    result.flags |= info.flags;
+    if (info.flags & kLegDone) result.legs.push_back(info.leg);
+    result.episode_return = info.episode_return;
+    if (r.terminated || r.truncated || (stop_at_first_leg && !result.legs.empty())) {
+      result.terminated = r.terminated;
+      result.truncated = r.truncated;
+      break;
+    }
+  }
+  return result;
+}
+
+}  // namespace airpilot

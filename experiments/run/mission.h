@@ -1,0 +1,89 @@
+// Mission: a scene file + start and goal + [planner] params -> the planned path (PlanInScene);
+// then the path's waypoints flown by a controller in that scene as setpoints (FlyMission) ->
+// the flight as a Trajectory (with the planned path), obstacle contacts, path-following error
+// and time. What `airpilot plan` and `airpilot mission` run.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "agents/baselines/controller.h"
+#include "agents/planning/planner.h"
+#include "common/params.h"
+#include "envs/clover_model.h"
+#include "envs/env_config.h"
+#include "envs/trajectory.h"
+#include "experiments/config/section.h"
+#include "experiments/config/env_setup.h"
+#include "experiments/run/scene_obstacles.h"
+
+namespace airpilot {
+
+// The [mission] table: how setpoints are sent.
+struct MissionParams {
+  // reach: the next waypoint once the drone is within acceptance_radius of the current one;
+  // timed: waypoint k at k s (the paper's 1 Hz), whether or not the drone has kept up.
+  std::string setpoints = "reach";
+  double acceptance_radius = 0.15;  // m
+  double time_limit = 240;          // s of simulated flight before the mission is given up
+
+  void Describe(ParamList& p);
+  std::vector<ParamError> Validate() const { return {}; }
+};
+
+// What plan and mission read from their config: the run's sections plus [planner], [mission].
+struct MissionConfig {
+  RunConfig run;
+  planning::PlannerParams planner;
+  MissionParams mission;
+};
+std::vector<config::Section> MissionSections(MissionConfig& config,
+                                             std::shared_ptr<ModelCache> cache = nullptr);
+
+// --scene: as given when it exists from the working directory, else from the project root (as
+// model.path); std::invalid_argument naming it when neither exists.
+std::string ResolveScenePath(const std::string& scene);
+
+struct ScenePlan {
+  SceneObstacles scene;
+  planning::PlanResult plan;
+  double grid_ms = 0.0;  // building the inflated grid
+  double plan_ms = 0.0;  // search, shortcut and waypoints
+  int64_t memory_bytes = 0;
+  planning::GridDims dims;
+};
+
+// Reads the scene's room and obstacles, builds the grid and plans; PlanningError (bad input)
+// for endpoints in obstacles or outside the room, no path, or a grid over the memory limit.
+ScenePlan PlanInScene(const mjModel* model, const std::string& source,
+                      const planning::PlannerParams& params, const Eigen::Vector3d& start,
+                      const Eigen::Vector3d& goal);
+
+struct MissionResult {
+  Trajectory trajectory;      // one sample per agent step (the first after reset), planned_path set
+  bool reached_goal = false;  // settled at the goal (task.settle_steps within task.tolerance)
+  double time_s = 0.0;        // until the drone settled at the goal (or the flight's end)
+  double flight_s = 0.0;      // simulated time flown
+  int setpoints_sent = 0;     // waypoints after the start sent as the target
+  int obstacle_contacts = 0;  // agent steps in which the drone touched an obstacle geom
+  std::vector<std::string> obstacles_touched;  // their names, in order of first contact
+  bool crashed = false;  // any contact (floor included) or tilt past task.crash_tilt
+  bool out_of_bounds = false;
+  double mean_path_error_m = 0.0;  // distance from the drone to the planned polyline
+  double max_path_error_m = 0.0;
+  double flown_m = 0.0;  // length of the flown trajectory
+};
+
+// Flies `plan` in the scene of `model` (which must be the scene the plan was made in). The env
+// is configured from `config` with the mission's start, first waypoint, room as arena, no random
+// targets, and an episode as long as params.time_limit. Ends when the drone settles at the goal,
+// crashes (the env terminates on contact), leaves the room or runs out of time.
+MissionResult FlyMission(std::shared_ptr<const CloverModel> model, EnvConfig config,
+                         const MissionParams& params, const SceneObstacles& scene,
+                         const planning::PlanResult& plan, agents::Controller& controller,
+                         uint64_t seed);
+
+}  // namespace airpilot

@@ -1,0 +1,77 @@
+#include "experiments/run/policy_baselines.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "agents/baselines/fixed_controllers.h"
+#include "experiments/run/evaluation.h"
+#include "experiments/run/policy_controller.h"
+
+namespace airpilot {
+
+agents::Gains SteadyStateGains(std::shared_ptr<agents::PpoTrainer> policy, const RunConfig& config,
+                               std::shared_ptr<const CloverModel> model) {
+  const int window = config.env.task.settle_steps;
+  std::vector<std::vector<agents::Gains>> flown(config.train.eval_episodes);
+  const EvaluationResult r = Evaluate(
+      model, config.env,
+      [&] { return std::make_unique<PolicyController>(policy, "airpilot", "gains"); },
+      config.train.eval_episodes, static_cast<uint64_t>(config.train.eval_seed), std::nullopt,
+      [&](int k, const CloverEnv& env) {
+        const PidGains& g = env.state().gains;
+        flown[k].push_back({g.kp, g.ki, g.kd});
+      });
+  agents::Gains sum{0, 0, 0};
+  int legs = 0;
+  for (size_t k = 0; k < r.legs.size(); ++k) {
+    if (!r.legs[k].settled) continue;
+    const std::vector<agents::Gains>& g = flown[k];
+    // The leg ended on its settle step: its last `window` steps are the settling window.
+    const size_t n = std::min<size_t>(window, g.size());
+    for (size_t s = g.size() - n; s < g.size(); ++s) {
+      for (int i = 0; i < 3; ++i) sum[i] += g[s][i] / static_cast<double>(n);
+    }
+    ++legs;
+  }
+  if (legs == 0) throw std::runtime_error("steady-state: the policy settled on no evaluation leg");
+  for (double& v : sum) v /= legs;
+  return sum;
+}
+
+ControllerFactory MakePolicyBaseline(const std::string& name,
+                                     std::shared_ptr<agents::PpoTrainer> policy,
+                                     const RunConfig& config,
+                                     std::shared_ptr<const CloverModel> model) {
+  const agents::ActorCriticShape& shape = policy->layout().shape;
+  if (shape.observation_size != config.env.task.ObservationSize() ||
+      shape.action_size != TaskParams::kActionSize) {
+    throw std::invalid_argument("the policy takes " + std::to_string(shape.observation_size) +
+                                " observations and gives " + std::to_string(shape.action_size) +
+                                " actions; the config's task has " +
+                                std::to_string(config.env.task.ObservationSize()) +
+                                " (task.observation = " + config.env.task.observation +
+                                "): evaluate with the config it was trained with");
+  }
+  const std::string& mode = config.env.task.action_mode;
+  const std::string needed = name == "pure-drl" ? "velocity" : "gains";
+  if (mode != needed) {
+    throw std::invalid_argument("controller '" + name +
+                                "' needs a policy trained with "
+                                "task.action_mode = " +
+                                needed + "; this one has " + mode);
+  }
+  if (name == "airpilot" || name == "pure-drl") {
+    return [policy, name, mode] { return std::make_unique<PolicyController>(policy, name, mode); };
+  }
+  if (name == "steady-state") {
+    const agents::Gains g = SteadyStateGains(policy, config, model);
+    const TaskParams& t = config.env.task;
+    const agents::GainRanges ranges{t.kp_min, t.kp_max, t.ki_min, t.ki_max, t.kd_min, t.kd_max};
+    return [g, ranges] {
+      return std::make_unique<agents::FixedPidController>(g[0], g[1], g[2], ranges);
+    };
+  }
+  throw std::invalid_argument("unknown policy controller '" + name + "'");
+}
+
+}  // namespace airpilot

@@ -1,0 +1,37 @@
+// Policy baselines: a trained checkpoint -> the controllers that fly it: "airpilot" (gains),
+// "pure-drl" (velocity setpoints) and "steady-state" (the gains the AirPilot policy settles to,
+// held constant), plus the gain schedule of a leg for the paper's Figure 17.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "agents/baselines/gain_tuner.h"
+#include "agents/ppo/ppo_trainer.h"
+#include "experiments/run/baselines.h"
+#include "experiments/config/env_setup.h"
+
+namespace airpilot {
+
+// One agent step of a leg as the policy flew it.
+struct GainSample {
+  double time_s = 0.0;  // since the leg began
+  double pe_m = 0.0;    // position error |target - position|
+  double kp = 0.0, ki = 0.0, kd = 0.0;
+};
+
+// The steady-state gains: fly the policy over the evaluation targets of config.train; for each
+// leg that settled, the mean gains over its settling window (its last settle_steps agent steps);
+// their mean over those legs. Throws std::runtime_error if no leg settled.
+agents::Gains SteadyStateGains(std::shared_ptr<agents::PpoTrainer> policy, const RunConfig& config,
+                               std::shared_ptr<const CloverModel> model);
+
+// "airpilot", "pure-drl" or "steady-state" flying `policy`; the config's task.action_mode must
+// be the one the policy was trained for.
+ControllerFactory MakePolicyBaseline(const std::string& name,
+                                     std::shared_ptr<agents::PpoTrainer> policy,
+                                     const RunConfig& config,
+                                     std::shared_ptr<const CloverModel> model);
+
+}  // namespace airpilot

@@ -1,0 +1,163 @@
+#include "experiments/run/training.h"
+
+#include <chrono>
+#include <filesystem>
+#include <sstream>
+#include <stdexcept>
+
+#include "experiments/run/checkpoint.h"
+#include "experiments/run/clover_vector_env.h"
+#include "experiments/run/policy_baselines.h"
+
+namespace airpilot {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The config without its [train] table: a resumed run may change the budget and intervals, but
+// not what is trained.
+std::string WithoutTrainTable(const std::string& toml) {
+  const size_t start = toml.find("\n[train]\n");
+  if (start == std::string::npos) return toml;
+  const size_t end = toml.find("\n[", start + 1);
+  return toml.substr(0, start) + (end == std::string::npos ? "" : toml.substr(end));
+}
+
+double PendulumMeanReturn(agents::PpoTrainer& policy, const RunConfig& config) {
+  pendulum::PendulumParams p = config.pendulum;
+  p.num_envs = 1;
+  p.seed = config.train.eval_seed;
+  pendulum::PendulumVecEnv env(p);
+  env.Reset();
+  double total = 0.0;
+  agents::BatchMatrix actions;
+  for (int episode = 0; episode < config.train.eval_episodes;) {
+    policy.Act(env.observations(), /*deterministic=*/true, actions);
+    agents::ClipToActionBounds(env, actions);
+    env.Step(actions);
+    total += env.rewards()[0];
+    if (env.terminated()[0] || env.truncated()[0]) ++episode;
+  }
+  return total / config.train.eval_episodes;
+}
+
+}  // namespace
+
+EvaluationResult EvaluatePolicy(std::shared_ptr<agents::PpoTrainer> policy, const RunConfig& config,
+                                std::shared_ptr<const CloverModel> model) {
+  if (config.train.env == "pendulum") {
+    EvaluationResult r;
+    r.summary.mean_return = PendulumMeanReturn(*policy, config);
+    return r;
+  }
+  const std::string name = config.env.task.action_mode == "velocity" ? "pure-drl" : "airpilot";
+  return Evaluate(model, config.env, MakePolicyBaseline(name, policy, config, model),
+                  config.train.eval_episodes, static_cast<uint64_t>(config.train.eval_seed));
+}
+
+LoadedPolicy LoadPolicy(const std::string& path) {
+  LoadedPolicy loaded;
+  loaded.config_toml = ReadCheckpointFile(
+      path,
+      [&](std::istream& in) {
+        loaded.policy =
+            std::make_shared<agents::PpoTrainer>(agents::PpoTrainer::FromCheckpoint(in));
+      },
+      /*whole_file=*/false);  // the env state and curves follow; a policy needs neither
+  return loaded;
+}
+
+TrainResult RunTraining(const RunConfig& config, const std::string& config_toml,
+                        const TrainOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  std::error_code ec;
+  fs::create_directories(options.out_dir, ec);
+  if (ec || !fs::is_directory(options.out_dir)) {
+    throw std::invalid_argument(options.out_dir + ": cannot create the output folder");
+  }
+  const std::string checkpoint = (fs::path(options.out_dir) / "checkpoint.ckpt").string();
+  const std::string final_path = (fs::path(options.out_dir) / "final.ckpt").string();
+  if (!options.resume && fs::exists(checkpoint)) {
+    throw std::invalid_argument(checkpoint +
+                                " exists: pass --resume to continue that run, or "
+                                "choose another --out (nothing was overwritten)");
+  }
+  if (options.resume && !fs::exists(checkpoint)) {
+    throw std::invalid_argument(checkpoint + ": no checkpoint to resume from");
+  }
+
+  TrainResult result;
+  const bool pendulum = config.train.env == "pendulum";
+  std::shared_ptr<const CloverModel> model =
+      pendulum ? nullptr : LoadModel(config.env, options.models);
+  std::unique_ptr<CloverVectorEnv> clover;
+  std::unique_ptr<pendulum::PendulumVecEnv> pend;
+  agents::VectorEnvironment* env;
+  if (pendulum) {
+    pend = std::make_unique<pendulum::PendulumVecEnv>(config.pendulum);
+    env = pend.get();
+  } else {
+    clover = std::make_unique<CloverVectorEnv>(model, config.env, &result.curves);
+    env = clover.get();
+  }
+  auto write_env = [&](std::ostream& out) {
+    if (pend)
+      pend->Save(out);
+    else
+      clover->WriteState(out);
+  };
+
+  std::shared_ptr<agents::PpoTrainer> trainer;
+  if (options.resume) {
+    const std::string stored = ReadCheckpointFile(checkpoint, [&](std::istream& in) {
+      trainer = std::make_shared<agents::PpoTrainer>(agents::PpoTrainer::FromCheckpoint(in));
+      if (pend)
+        pend->Load(in);
+      else
+        clover->ReadState(in);
+      BinaryReader reader(in);
+      result.curves.Read(reader);
+    });
+    if (WithoutTrainTable(stored) != WithoutTrainTable(config_toml)) {
+      throw std::invalid_argument(checkpoint +
+                                  " was written with another configuration (outside "
+                                  "[train]); resume with the run's own config");
+    }
+  } else {
+    trainer = std::make_shared<agents::PpoTrainer>(env->observation_size(), env->action_size(),
+                                                   env->num_envs(), config.ppo);
+  }
+
+  const auto save = [&](const std::string& path) {
+    WriteCheckpointFile(path, config_toml, [&](std::ostream& out) {
+      trainer->Save(out);
+      write_env(out);
+      BinaryWriter writer(out);
+      result.curves.Write(writer);
+    });
+  };
+  const int64_t eval_every = config.train.eval_interval;
+  const int64_t ckpt_every = config.train.checkpoint_interval;
+  int64_t last = trainer->timesteps();
+  trainer->Learn(*env, config.train.timesteps, [&](const agents::PpoStats& stats) {
+    result.curves.updates.push_back(stats);
+    const int64_t now = stats.timesteps;
+    if (eval_every > 0 && now / eval_every != last / eval_every) {
+      result.curves.evaluations.push_back({now, EvaluatePolicy(trainer, config, model).summary});
+    }
+    if (ckpt_every > 0 && now / ckpt_every != last / ckpt_every) save(checkpoint);
+    last = now;
+    if (options.on_update) options.on_update(stats);
+    return true;
+  });
+  save(checkpoint);
+  save(final_path);
+  result.final_evaluation = EvaluatePolicy(trainer, config, model).summary;
+  result.timesteps = trainer->timesteps();
+  result.final_checkpoint = final_path;
+  result.policy = trainer;
+  result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace airpilot

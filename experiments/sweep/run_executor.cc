@@ -1,0 +1,98 @@
+#include "experiments/sweep/run_executor.h"
+
+#include <chrono>
+#include <filesystem>
+
+#include "envs/render/render_trajectory.h"
+#include "experiments/run/baselines.h"
+#include "experiments/run/policy_baselines.h"
+#include "experiments/sweep/sweep.h"
+#include "experiments/run/training.h"
+
+namespace airpilot {
+
+bool ControllerTrains(const std::string& controller) {
+  return controller == "airpilot" || controller == "steady-state" || controller == "pure-drl";
+}
+
+RunRecord ExecuteRun(const std::string& config_toml, const std::string& source,
+                     const RunOptions& options) {
+  auto models = std::make_shared<ModelCache>();
+  return ExecuteRun(LoadResolvedRunConfig(config_toml, source, models), config_toml, options,
+                    models);
+}
+
+RunRecord ExecuteRun(RunConfig config, const std::string& config_toml, const RunOptions& options,
+                     std::shared_ptr<ModelCache> models) {
+  const auto start = std::chrono::steady_clock::now();
+  if (!models) models = std::make_shared<ModelCache>();
+  if (options.threads > 0) config.env.vec_env.threads = options.threads;
+  const auto progress = [&](const char* phase, int64_t done, int64_t total) {
+    if (options.on_progress) options.on_progress({phase, done, total});
+  };
+
+  RunRecord record;
+  record.id = StableId(config_toml);
+  record.status = "complete";
+  record.controller = config.run.controller;
+  record.seed = config.run.seed;
+  record.config_toml = config_toml;
+
+  std::shared_ptr<const CloverModel> model = LoadModel(config.env, models);
+  ControllerFactory factory;
+  if (ControllerTrains(config.run.controller)) {
+    TrainOptions train;
+    train.out_dir = options.work_dir;
+    train.resume =
+        std::filesystem::exists(std::filesystem::path(options.work_dir) / "checkpoint.ckpt");
+    train.models = models;
+    train.on_update = [&](const agents::PpoStats& s) {
+      progress("train", s.timesteps, config.train.timesteps);
+    };
+    progress("train", 0, config.train.timesteps);
+    TrainResult trained = RunTraining(config, config_toml, train);
+    record.training = std::move(trained.curves);
+    factory = MakePolicyBaseline(config.run.controller, trained.policy, config, model);
+  } else {
+    if (config.run.controller == "tuned-pid") progress("tune", 0, 1);
+    factory = MakeBaseline(config.run.controller, model, config.env, config.baselines);
+  }
+
+  const EvaluationParams& e = config.evaluation;
+  std::optional<Eigen::Vector3d> target;
+  if (e.targets == "fixed") target = Eigen::Vector3d(e.target[0], e.target[1], e.target[2]);
+  const int stored = std::min(e.trajectories, e.episodes);
+  record.trajectories.resize(stored);
+  for (int k = 0; k < stored; ++k) {
+    record.trajectories[k].controller = config.run.controller;
+    record.trajectory_legs.push_back(k);
+  }
+  int last_episode = -1;
+  record.evaluation = Evaluate(model, config.env, factory, e.episodes,
+                               static_cast<uint64_t>(e.seed) + config.run.seed, target,
+                               [&](int k, const CloverEnv& env) {
+                                 if (k != last_episode) {
+                                   progress("evaluate", k, e.episodes);
+                                   last_episode = k;
+                                 }
+                                 if (k < stored)
+                                   record.trajectories[k].samples.push_back(SampleOf(env));
+                               });
+  progress("evaluate", e.episodes, e.episodes);
+  const int videos = std::min<int>(config.render.videos, record.trajectories.size());
+  if (videos > 0 && !options.videos_dir.empty()) {
+    std::filesystem::create_directories(options.videos_dir);
+    for (int k = 0; k < videos; ++k) {
+      progress("render", k, videos);
+      render::RenderOutputs out;
+      out.mp4_path = (std::filesystem::path(options.videos_dir) /
+                      (record.id + "_leg" + std::to_string(k) + ".mp4"))
+                         .string();
+      render::RenderTrajectory(*model, record.trajectories[k], config.render.video, out);
+    }
+  }
+  record.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return record;
+}
+
+}  // namespace airpilot

@@ -1,0 +1,314 @@
+#include "experiments/sweep/sweep.h"
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <set>
+#include <sstream>
+
+#include "experiments/run/baselines.h"
+#include "experiments/config/config_loader.h"
+#include "experiments/config/toml_writer.h"
+
+namespace airpilot {
+namespace {
+
+namespace fs = std::filesystem;
+using config::ConfigError;
+using config::ConfigIssue;
+
+std::string Where(const toml::source_region& s) {
+  return fmt::format("{}:{}:{}", s.path ? *s.path : "?", s.begin.line, s.begin.column);
+}
+std::string Where(const toml::node& node) { return Where(node.source()); }
+std::string Where(const toml::key& key) { return Where(key.source()); }
+
+// TOML text of a value, as --set takes it (strings bare).
+std::string ValueText(const toml::node& node) {
+  if (const auto* s = node.as_string()) return s->get();
+  std::ostringstream out;
+  node.visit([&](const auto& v) { out << v; });
+  return out.str();
+}
+
+// The files of the base chain, the base-most first.
+std::vector<std::pair<std::string, toml::table>> BaseChain(const std::string& path) {
+  std::vector<std::pair<std::string, toml::table>> chain;
+  std::string file = path;
+  while (true) {
+    toml::table root;
+    try {
+      root = toml::parse(config::ReadConfigFile(file), file);
+    } catch (const toml::parse_error& e) {
+      throw ConfigError(
+          fmt::format("{}:{}:{}", file, e.source().begin.line, e.source().begin.column),
+          std::string(e.description()));
+    }
+    const toml::node* base = root.get("base");
+    chain.insert(chain.begin(), {file, std::move(root)});
+    if (!base || !base->is_string() || chain.size() > 16) break;  // the loader reports bad bases
+    fs::path next(base->as_string()->get());
+    if (next.is_relative()) next = fs::path(file).parent_path() / next;
+    file = next.lexically_normal().string();
+    if (!fs::is_regular_file(file)) break;
+  }
+  return chain;
+}
+
+// toml++ iterates keys sorted; axes keep the order they are written in (line, column).
+using AxisOrder = std::vector<std::pair<std::pair<uint32_t, uint32_t>, std::string>>;
+
+void CollectAxes(const toml::table& table, const std::string& prefix,
+                 std::map<std::string, SweepAxis>& axes, AxisOrder& order) {
+  for (const auto& [k, node] : table) {
+    const std::string key =
+        prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+    if (const toml::table* sub = node.as_table()) {
+      CollectAxes(*sub, key, axes, order);
+      continue;
+    }
+    const toml::array* values = node.as_array();
+    if (!values || values->empty()) {
+      throw ConfigError(Where(node),
+                        fmt::format("sweep axis '{}' must be a non-empty array of values", key));
+    }
+    SweepAxis axis;
+    axis.key = key;
+    for (const toml::node& v : *values) {
+      axis.values.push_back(ValueText(v));
+      axis.where.push_back(Where(v));
+    }
+    if (!axes.count(key)) order.push_back({{k.source().begin.line, k.source().begin.column}, key});
+    axes[key] = std::move(axis);
+  }
+}
+
+std::vector<int> ReadSeeds(const toml::node& node) {
+  std::vector<int> seeds;
+  if (const auto* n = node.as_integer()) {
+    if (n->get() < 1 || n->get() > 100000)
+      throw ConfigError(Where(node), "sweep.seeds: a count must be in [1, 100000]");
+    for (int i = 0; i < n->get(); ++i) seeds.push_back(i);
+    return seeds;
+  }
+  const toml::array* list = node.as_array();
+  if (!list || list->empty()) {
+    throw ConfigError(
+        Where(node),
+        "sweep.seeds must be a count (10 -> seeds 0..9) or a non-empty array of seeds");
+  }
+  std::set<int64_t> seen;
+  for (const toml::node& v : *list) {
+    const auto* i = v.as_integer();
+    if (!i || i->get() < 0 || i->get() > 2147483647)
+      throw ConfigError(Where(v), "sweep.seeds: a seed must be an integer in [0, 2147483647]");
+    if (!seen.insert(i->get()).second)
+      throw ConfigError(Where(v), fmt::format("sweep.seeds: seed {} appears twice", i->get()));
+    seeds.push_back(static_cast<int>(i->get()));
+  }
+  return seeds;
+}
+
+void ReadSlurm(const toml::table& t, SlurmSettings& s) {
+  for (const auto& [k, node] : t) {
+    const std::string key(k.str());
+    auto text = [&](std::string& out) {
+      if (!node.is_string())
+        throw ConfigError(Where(node), "sweep.slurm." + key + " must be a string");
+      out = node.as_string()->get();
+    };
+    auto number = [&](int& out, int lo, int hi) {
+      const auto* i = node.as_integer();
+      if (!i || i->get() < lo || i->get() > hi) {
+        throw ConfigError(
+            Where(node), fmt::format("sweep.slurm.{} must be an integer in [{}, {}]", key, lo, hi));
+      }
+      out = static_cast<int>(i->get());
+    };
+    if (key == "partition")
+      text(s.partition);
+    else if (key == "time")
+      text(s.time);
+    else if (key == "mem")
+      text(s.mem);
+    else if (key == "account")
+      text(s.account);
+    else if (key == "cpus_per_task")
+      number(s.cpus_per_task, 1, 4096);
+    else if (key == "max_parallel")
+      number(s.max_parallel, 0, 1000000);
+    else
+      throw ConfigError(Where(k), "unknown key '" + key +
+                                      "' in [sweep.slurm]; valid keys: 'partition', 'time', "
+                                      "'cpus_per_task', 'mem', 'account', 'max_parallel'");
+  }
+}
+
+// The [sweep] tables of the chain, later files overriding earlier ones key by key.
+void ReadSweepTables(const std::vector<std::pair<std::string, toml::table>>& chain,
+                     SweepPlan& plan) {
+  std::map<std::string, SweepAxis> axes;
+  std::vector<std::string> order;  // axes of the bases first, each file's in its own order
+  for (const auto& [file, root] : chain) {
+    AxisOrder file_order;
+    const toml::node* node = root.get("sweep");
+    if (!node) continue;
+    const toml::table* sweep = node->as_table();
+    if (!sweep) throw ConfigError(Where(*node), "'sweep' must be a table [sweep]");
+    for (const auto& [k, v] : *sweep) {
+      const std::string key(k.str());
+      if (key == "name") {
+        if (!v.is_string()) throw ConfigError(Where(v), "sweep.name must be a string");
+        plan.name = v.as_string()->get();
+      } else if (key == "seeds") {
+        plan.seeds = ReadSeeds(v);
+      } else if (key == "axes") {
+        if (!v.is_table()) throw ConfigError(Where(v), "sweep.axes must be a table [sweep.axes]");
+        CollectAxes(*v.as_table(), "", axes, file_order);
+      } else if (key == "slurm") {
+        if (!v.is_table()) throw ConfigError(Where(v), "sweep.slurm must be a table [sweep.slurm]");
+        ReadSlurm(*v.as_table(), plan.slurm);
+      } else {
+        throw ConfigError(
+            Where(k),
+            "unknown key '" + key + "' in [sweep]; valid keys: 'name', 'seeds', 'axes', 'slurm'");
+      }
+    }
+    std::sort(file_order.begin(), file_order.end());
+    for (auto& [at, key] : file_order) order.push_back(key);
+  }
+  for (const std::string& key : order) {
+    if (key == "run.seed") {
+      throw ConfigError(axes[key].where.front(),
+                        "sweep over seeds with sweep.seeds, not an axis 'run.seed'");
+    }
+    plan.axes.push_back(axes[key]);
+  }
+}
+
+std::string SweepTable(const SweepPlan& plan) {
+  std::string t = "\n[sweep]\n";
+  t += fmt::format("name = \"{}\"\n", plan.name);
+  std::string seeds;
+  for (int s : plan.seeds) seeds += (seeds.empty() ? "" : ", ") + std::to_string(s);
+  t += "seeds = [" + seeds + "]\n\n[sweep.axes]\n";
+  for (const SweepAxis& a : plan.axes) {
+    std::string values;
+    for (const std::string& v : a.values) {
+      const bool bare = !v.empty() && (std::isdigit(static_cast<unsigned char>(v[0])) ||
+                                       v[0] == '-' || v[0] == '[' || v == "true" || v == "false");
+      values += (values.empty() ? "" : ", ") + (bare ? v : "\"" + v + "\"");
+    }
+    t += fmt::format("\"{}\" = [{}]\n", a.key, values);
+  }
+  return t;
+}
+
+}  // namespace
+
+std::string StableId(const std::string& text) {
+  uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return fmt::format("{:016x}", h);
+}
+
+void DeriveRunConfig(RunConfig& c) {
+  c.ppo.seed = c.run.seed;
+  c.env.vec_env.seed = c.run.seed;
+  c.pendulum.seed = c.run.seed;
+  c.baselines.tune_seed = c.run.seed;  // tuned-pid's search and training targets
+  c.env.task.action_mode = ActionModeOf(c.run.controller);
+}
+
+RunConfig LoadResolvedRunConfig(const std::string& toml, const std::string& source,
+                                std::shared_ptr<ModelCache> models) {
+  RunConfig config;
+  std::vector<config::Section> sections = RunSections(config, std::move(models));
+  config::LoadConfigText(toml, source, {}, sections);
+  return config;
+}
+
+std::pair<int, int> ParseShard(const std::string& text) {
+  int i = -1, n = -1;
+  char slash = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &i, &slash, &n, &extra) != 3 || slash != '/' || n < 1 ||
+      i < 0 || i >= n) {
+    throw std::invalid_argument("--shard '" + text + "': expected i/N with 0 <= i < N, e.g. 0/4");
+  }
+  return {i, n};
+}
+
+SweepPlan PlanSweep(const std::string& path, const std::vector<std::string>& sets) {
+  SweepPlan plan;
+  plan.file = path;
+  plan.name = fs::path(path).stem().string();
+  const auto chain = BaseChain(path);
+  ReadSweepTables(chain, plan);
+
+  // The base config alone: the stored sweep config starts from it.
+  auto rates = std::make_shared<ModelCache>();  // one model load for all runs
+  RunConfig base;
+  std::vector<config::Section> base_sections = RunSections(base, rates);
+  config::LoadConfig(path, sets, base_sections, {"sweep"});
+  if (plan.seeds.empty()) plan.seeds = {base.run.seed};
+  plan.config_toml = config::ToToml(base_sections) + SweepTable(plan);
+
+  // Cartesian product, the first axis outermost, seeds innermost.
+  std::vector<size_t> pick(plan.axes.size(), 0);
+  std::set<std::string> ids;
+  std::string all_ids;
+  while (true) {
+    for (int seed : plan.seeds) {
+      std::vector<std::string> run_sets = sets;
+      std::map<std::string, std::string> where_of;  // "--set k=v" -> the axis value in the file
+      PlannedRun run;
+      for (size_t a = 0; a < plan.axes.size(); ++a) {
+        const SweepAxis& axis = plan.axes[a];
+        const std::string arg = axis.key + "=" + axis.values[pick[a]];
+        run_sets.push_back(arg);
+        where_of["--set " + arg] = axis.where[pick[a]] + " (sweep axis '" + axis.key + "')";
+        run.axes[axis.key] = axis.values[pick[a]];
+      }
+      run_sets.push_back(fmt::format("run.seed={}", seed));
+      if (plan.seeds.size() > 1) run.axes["run.seed"] = std::to_string(seed);
+      RunConfig config;
+      std::vector<config::Section> sections = RunSections(config, rates);
+      try {
+        config::LoadConfig(path, run_sets, sections, {"sweep"});
+      } catch (const ConfigError& e) {
+        std::vector<ConfigIssue> issues = e.issues();
+        for (ConfigIssue& i : issues) {
+          const auto it = where_of.find(i.where);
+          if (it != where_of.end()) i.where = it->second;
+        }
+        throw ConfigError(issues);
+      }
+      DeriveRunConfig(config);
+      run.index = static_cast<int>(plan.runs.size());
+      run.seed = seed;
+      run.controller = config.run.controller;
+      run.config_toml = config::ToToml(sections);
+      run.id = StableId(run.config_toml);
+      if (!ids.insert(run.id).second) {
+        throw ConfigError(path,
+                          fmt::format("sweep: run {} repeats an earlier run (the same resolved "
+                                      "config twice: a repeated axis value?)",
+                                      run.index));
+      }
+      all_ids += run.id;
+      plan.runs.push_back(std::move(run));
+    }
+    size_t a = plan.axes.size();
+    while (a > 0 && ++pick[a - 1] == plan.axes[a - 1].values.size()) pick[--a] = 0;
+    if (a == 0) break;
+  }
+  plan.id = StableId(all_ids);
+  return plan;
+}
+
+}  // namespace airpilot

@@ -1,0 +1,69 @@
+// Sweep: a TOML file (base config + overrides + [sweep] axes and seeds) -> the cartesian product
+// of the axes -> one resolved RunConfig per run, each with a stable id (a hash of its resolved
+// config) -> the plan the scheduler, the shards and the Slurm script work from.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "experiments/config/env_setup.h"
+
+namespace airpilot {
+
+struct SweepAxis {
+  std::string key;                  // "section.key"
+  std::vector<std::string> values;  // TOML text of each value
+  std::vector<std::string> where;   // file:line:column of each value
+};
+
+// Settings of `--emit-slurm`, from [sweep.slurm] (flags override them).
+struct SlurmSettings {
+  std::string partition;  // empty: the cluster's default
+  std::string time = "01:00:00";
+  int cpus_per_task = 2;
+  std::string mem = "4G";
+  std::string account;
+  int max_parallel = 0;  // the array's %limit, 0 for none
+};
+
+struct PlannedRun {
+  int index = 0;
+  std::string id;
+  int seed = 0;
+  std::string controller;
+  std::map<std::string, std::string> axes;  // key -> value, "run.seed" included when swept
+  std::string config_toml;                  // fully resolved
+};
+
+struct SweepPlan {
+  std::string file;
+  std::string name;
+  std::string id;           // a hash of the runs' ids in order
+  std::string config_toml;  // resolved base config + the [sweep] table: re-expands to the same runs
+  std::vector<SweepAxis> axes;
+  std::vector<int> seeds;
+  SlurmSettings slurm;
+  std::vector<PlannedRun> runs;
+};
+
+// Reads and expands the sweep file; `sets` apply to every run (after the file, before the axes).
+// Every run is resolved and validated here, so bad input fails before anything runs:
+// config::ConfigError naming file:line:column (or the axis value) otherwise.
+SweepPlan PlanSweep(const std::string& path, const std::vector<std::string>& sets);
+
+// What every run derives from [run]: the seeds of the policy and envs, and the action mode of
+// the controller. Applied after loading, before the config is printed and hashed.
+void DeriveRunConfig(RunConfig& config);
+
+// Loads a run's resolved config (from a sweep's plan or an HDF5 file); source names it in errors.
+RunConfig LoadResolvedRunConfig(const std::string& toml, const std::string& source,
+                                std::shared_ptr<ModelCache> models = nullptr);
+
+// 16 hex digits of FNV-1a 64 of text: the run and sweep ids.
+std::string StableId(const std::string& text);
+
+// "i/N" -> (i, N); std::invalid_argument unless 0 <= i < N.
+std::pair<int, int> ParseShard(const std::string& text);
+
+}  // namespace airpilot

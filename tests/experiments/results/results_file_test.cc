@@ -1,0 +1,176 @@
+// The results file: a RunRecord with every part written and read back field by field, a
+// failed run without data, the header, and an atomic write that leaves no temporary behind.
+#include "experiments/results/results_file.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+namespace airpilot {
+namespace {
+
+namespace fs = std::filesystem;
+
+RunRecord FullRecord() {
+  RunRecord r;
+  r.id = "00112233aabbccdd";
+  r.index = 3;
+  r.status = "complete";
+  r.controller = "airpilot";
+  r.seed = 2;
+  r.axes = {{"reward.variant", "dense"}, {"run.seed", "2"}};
+  r.config_toml = "[run]\ncontroller = \"airpilot\"\n";
+  r.wall_s = 1.5;
+  LegMetrics leg;
+  leg.target = {5, 5, 1.5};
+  leg.settled = true;
+  leg.settling_time_s = 7.25;
+  leg.effective_speed_mps = 0.97;
+  leg.crashed = false;
+  LegMetrics unsettled;
+  unsettled.settled = false;  // settling time stays infinite
+  r.evaluation.legs = {leg, unsettled};
+  r.evaluation.returns = {10.5, -3.0};
+  r.evaluation.summary.legs = 2;
+  r.evaluation.summary.effective_speed_mps = 0.485;
+  TrainingCurves c;
+  c.episodes.push_back({512, 0, 42.0, 250});
+  LegRecord lr;
+  lr.timestep = 300;
+  lr.leg = leg;
+  lr.mean_kp = 1.25;
+  c.legs.push_back(lr);
+  EvalRecord er;
+  er.timestep = 2048;
+  er.summary.nav_error_m = 0.125;
+  c.evaluations.push_back(er);
+  agents::PpoStats u;
+  u.timesteps = 2048;
+  u.approx_kl = 0.01;
+  c.updates.push_back(u);
+  r.training = c;
+  Trajectory t;
+  t.controller = "airpilot";
+  for (int i = 0; i < 3; ++i) {
+    TrajectorySample s;
+    s.time_s = 0.04 * (i + 1);
+    s.position = {0.1 * i, 0.2 * i, 1.0};
+    s.attitude = Eigen::Quaterniond(Eigen::AngleAxisd(0.1 * i, Eigen::Vector3d::UnitZ()));
+    s.gains = {1.0 + i, 0.01, 0.2};
+    s.motors = {0.5, 0.5, 0.5, 0.5 + 0.01 * i};
+    s.wind = {1, 0, 0};
+    t.samples.push_back(s);
+  }
+  t.planned_path = {{0, 0, 1}, {5, 5, 1.5}};
+  r.trajectories = {t};
+  r.trajectory_legs = {0};
+  return r;
+}
+
+class ResultsFileTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    path_ = (fs::temp_directory_path() / ("results_test_" + std::to_string(::getpid()) + ".h5"))
+                .string();
+  }
+  void TearDown() override { fs::remove(path_); }
+  std::string path_;
+};
+
+TEST_F(ResultsFileTest, EveryPartOfARunRoundTrips) {
+  ResultsHeader h;
+  h.sweep_id = "feedfacefeedface";
+  h.sweep_name = "test";
+  h.sweep_config_toml = "[sweep]\n";
+  h.software_version = SoftwareVersion();
+  h.git_commit = GitCommit();
+  h.runs_planned = 4;
+  RunRecord failed;
+  failed.id = "ffffffffffffffff";
+  failed.index = 1;
+  failed.status = "failed";
+  failed.error = "exit code 1: boom";
+  failed.config_toml = "x";
+  WriteResultsFileAtomically(path_, h, {FullRecord(), failed});
+  for (const auto& entry : fs::directory_iterator(fs::path(path_).parent_path())) {
+    EXPECT_EQ(entry.path().string().find(path_ + ".tmp"), std::string::npos) << entry.path();
+  }
+
+  h5::File f = h5::File::OpenReadOnly(path_);
+  const h5::Group root = f.root();
+  const ResultsHeader back = ReadHeader(root);
+  EXPECT_EQ(back.sweep_id, h.sweep_id);
+  EXPECT_EQ(back.runs_planned, 4);
+  EXPECT_FALSE(back.git_commit.empty());
+  EXPECT_EQ(RunIds(root),
+            (std::vector<std::string>{"ffffffffffffffff", "00112233aabbccdd"}));  // by index
+
+  const RunRecord r = ReadRun(root.OpenGroup("runs").OpenGroup("00112233aabbccdd"));
+  const RunRecord w = FullRecord();
+  EXPECT_EQ(r.index, 3);
+  EXPECT_EQ(r.axes, w.axes);
+  EXPECT_EQ(r.config_toml, w.config_toml);
+  EXPECT_EQ(r.wall_s, 1.5);
+  ASSERT_EQ(r.evaluation.legs.size(), 2u);
+  EXPECT_EQ(r.evaluation.legs[0].target, w.evaluation.legs[0].target);
+  EXPECT_EQ(r.evaluation.legs[0].settling_time_s, 7.25);
+  EXPECT_TRUE(std::isinf(r.evaluation.legs[1].settling_time_s));
+  EXPECT_FALSE(r.evaluation.legs[1].settled);
+  EXPECT_EQ(r.evaluation.returns, w.evaluation.returns);
+  EXPECT_EQ(r.evaluation.summary.effective_speed_mps, 0.485);
+  ASSERT_TRUE(r.training.has_value());
+  EXPECT_EQ(r.training->episodes[0].length, 250);
+  EXPECT_EQ(r.training->legs[0].mean_kp, 1.25);
+  EXPECT_EQ(r.training->legs[0].timestep, 300);
+  EXPECT_EQ(r.training->evaluations[0].timestep, 2048);
+  EXPECT_EQ(r.training->evaluations[0].summary.nav_error_m, 0.125);
+  EXPECT_EQ(r.training->updates[0].approx_kl, 0.01);
+  ASSERT_EQ(r.trajectories.size(), 1u);
+  const Trajectory& t = r.trajectories[0];
+  ASSERT_EQ(t.samples.size(), 3u);
+  for (size_t i = 0; i < 3; ++i) {
+    const TrajectorySample& a = t.samples[i];
+    const TrajectorySample& b = w.trajectories[0].samples[i];
+    EXPECT_EQ(a.time_s, b.time_s);
+    EXPECT_EQ(a.position, b.position);  // bit for bit: the renderer replays these
+    EXPECT_EQ(a.attitude.coeffs(), b.attitude.coeffs());
+    EXPECT_EQ(a.gains, b.gains);
+    EXPECT_EQ(a.motors, b.motors);
+    EXPECT_EQ(a.wind, b.wind);
+  }
+  EXPECT_EQ(t.planned_path, w.trajectories[0].planned_path);
+
+  const RunRecord fr = ReadRun(root.OpenGroup("runs").OpenGroup("ffffffffffffffff"));
+  EXPECT_EQ(fr.status, "failed");
+  EXPECT_EQ(fr.error, "exit code 1: boom");
+  EXPECT_FALSE(root.OpenGroup("runs").OpenGroup("ffffffffffffffff").Has("evaluation"));
+}
+
+TEST_F(ResultsFileTest, AFileOfAnotherKindIsRefused) {
+  {
+    h5::File f = h5::File::Create(path_);
+    h5::Group root = f.root();
+    root.SetAttribute("format", "something-else");
+  }
+  h5::File f = h5::File::OpenReadOnly(path_);
+  EXPECT_THROW(ReadHeader(f.root()), std::runtime_error);
+}
+
+TEST_F(ResultsFileTest, ATrajectoryWithoutItsDatasetsIsRefused) {
+  {
+    h5::File f = h5::File::Create(path_);
+    h5::Group root = f.root();
+    h5::Group t = root.CreateGroup("leg_0");
+    t.WriteDoubles("time", {0.04}, {1}, "s");
+  }
+  h5::File f = h5::File::OpenReadOnly(path_);
+  try {
+    ReadTrajectory(f.root().OpenGroup("leg_0"));
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("no 'position' dataset"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace airpilot

@@ -1,0 +1,177 @@
+// Sweep expansion: the cartesian product in file order with seeds innermost, bases and their
+// overrides, stable ids, and config errors that name the file, line and column.
+#include "experiments/sweep/sweep.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "experiments/config/config_error.h"
+
+namespace airpilot {
+namespace {
+
+namespace fs = std::filesystem;
+
+class SweepTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("sweep_test_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string Write(const std::string& name, const std::string& text) {
+    const std::string path = (dir_ / name).string();
+    std::ofstream(path) << text;
+    return path;
+  }
+  // The message of the ConfigError PlanSweep throws.
+  std::string ErrorOf(const std::string& path, const std::vector<std::string>& sets = {}) {
+    try {
+      PlanSweep(path, sets);
+    } catch (const config::ConfigError& e) {
+      return e.what();
+    }
+    return "(no error)";
+  }
+  fs::path dir_;
+};
+
+constexpr const char* kTwoAxes = R"([evaluation]
+episodes = 3
+
+[sweep]
+name = "two"
+seeds = 2
+
+[sweep.axes]
+"run.controller" = ["px4-default", "fixed-pid"]
+"reward.variant" = ["paper", "dense", "energy"]
+)";
+
+TEST_F(SweepTest, CartesianProductInFileOrderWithSeedsInnermost) {
+  const SweepPlan plan = PlanSweep(Write("s.toml", kTwoAxes), {});
+  EXPECT_EQ(plan.name, "two");
+  ASSERT_EQ(plan.runs.size(), 12u);
+  ASSERT_EQ(plan.axes.size(), 2u);
+  EXPECT_EQ(plan.axes[0].key, "run.controller");  // file order, not toml++'s key order
+  const PlannedRun& r5 = plan.runs[5];
+  EXPECT_EQ(r5.index, 5);
+  EXPECT_EQ(r5.axes.at("run.controller"), "px4-default");
+  EXPECT_EQ(r5.axes.at("reward.variant"), "energy");
+  EXPECT_EQ(r5.seed, 1);
+  EXPECT_EQ(plan.runs[6].axes.at("run.controller"), "fixed-pid");
+  EXPECT_EQ(plan.runs[6].seed, 0);
+  // Every run's config is resolved, with what it derives from [run].
+  const RunConfig c = LoadResolvedRunConfig(r5.config_toml, "r5");
+  EXPECT_EQ(c.env.reward.variant, "energy");
+  EXPECT_EQ(c.evaluation.episodes, 3);
+  EXPECT_EQ(c.ppo.seed, 1);
+  EXPECT_EQ(c.env.vec_env.seed, 1);
+  EXPECT_EQ(c.env.task.action_mode, "position");  // px4-default flies position setpoints
+}
+
+TEST_F(SweepTest, IdsAreStableAndFollowTheResolvedConfig) {
+  const std::string path = Write("s.toml", kTwoAxes);
+  const SweepPlan a = PlanSweep(path, {});
+  const SweepPlan b = PlanSweep(path, {});
+  ASSERT_EQ(a.runs.size(), b.runs.size());
+  for (size_t i = 0; i < a.runs.size(); ++i) {
+    EXPECT_EQ(a.runs[i].id, b.runs[i].id);
+    EXPECT_EQ(a.runs[i].id, StableId(a.runs[i].config_toml));
+    EXPECT_EQ(a.runs[i].id.size(), 16u);
+  }
+  EXPECT_EQ(a.id, b.id);
+  // The same value spelled through --set gives the same run; another value another run and sweep.
+  const SweepPlan same = PlanSweep(path, {"evaluation.episodes=3"});
+  EXPECT_EQ(same.runs[0].id, a.runs[0].id);
+  const SweepPlan other = PlanSweep(path, {"evaluation.episodes=4"});
+  EXPECT_NE(other.runs[0].id, a.runs[0].id);
+  EXPECT_NE(other.id, a.id);
+  // Thread counts do not change results, but they are part of the config: the command line of
+  // the children overrides them without touching the id (tested in the scheduler).
+  std::set<std::string> ids;
+  for (const PlannedRun& r : a.runs) ids.insert(r.id);
+  EXPECT_EQ(ids.size(), a.runs.size());
+}
+
+TEST_F(SweepTest, ABaseIsOverriddenKeyByKey) {
+  Write("base.toml", kTwoAxes);
+  const std::string path = Write("small.toml", R"(base = "base.toml"
+[evaluation]
+trajectories = 0
+
+[sweep]
+seeds = [4, 9]
+
+[sweep.axes]
+"reward.variant" = ["precision"]
+)");
+  const SweepPlan plan = PlanSweep(path, {});
+  EXPECT_EQ(plan.name, "two");      // from the base
+  ASSERT_EQ(plan.runs.size(), 4u);  // 2 controllers x 1 reward x 2 seeds
+  EXPECT_EQ(plan.runs[1].seed, 9);
+  const RunConfig c = LoadResolvedRunConfig(plan.runs[1].config_toml, "r1");
+  EXPECT_EQ(c.evaluation.episodes, 3);      // the base's
+  EXPECT_EQ(c.evaluation.trajectories, 0);  // the override's
+  EXPECT_EQ(c.env.reward.variant, "precision");
+  // The stored sweep config expands to the same runs on its own.
+  const std::string resolved = Write("resolved.toml", plan.config_toml);
+  const SweepPlan again = PlanSweep(resolved, {});
+  ASSERT_EQ(again.runs.size(), plan.runs.size());
+  for (size_t i = 0; i < plan.runs.size(); ++i) EXPECT_EQ(again.runs[i].id, plan.runs[i].id);
+  EXPECT_EQ(again.id, plan.id);
+}
+
+TEST_F(SweepTest, ConfigErrorsNameTheLine) {
+  EXPECT_NE(ErrorOf(Write("a.toml", "[evaluation]\nepisodez = 3\n")).find("a.toml:2:1"),
+            std::string::npos);
+  const std::string wrong_type = ErrorOf(Write("b.toml", "[evaluation]\n\nepisodes = \"three\"\n"));
+  EXPECT_NE(wrong_type.find("b.toml:3:"), std::string::npos) << wrong_type;
+  const std::string range = ErrorOf(Write("c.toml", "[evaluation]\nepisodes = -1\n"));
+  EXPECT_NE(range.find("c.toml:2:"), std::string::npos) << range;
+  // An axis value is reported where it is written.
+  const std::string axis = ErrorOf(Write("d.toml", R"([sweep]
+[sweep.axes]
+"reward.variant" = ["paper",
+  "fancy"]
+)"));
+  EXPECT_NE(axis.find("d.toml:4:3"), std::string::npos) << axis;
+  EXPECT_NE(axis.find("reward.variant"), std::string::npos) << axis;
+  const std::string key = ErrorOf(Write("e.toml", "[sweep.axes]\n\"reward.flavour\" = [1]\n"));
+  EXPECT_NE(key.find("e.toml:2:"), std::string::npos) << key;
+  EXPECT_NE(key.find("unknown key 'flavour'"), std::string::npos) << key;
+  EXPECT_NE(ErrorOf(Write("f.toml", "[sweep]\nseeds = 0\n")).find("f.toml:2:9"), std::string::npos);
+  EXPECT_NE(ErrorOf(Write("g.toml", "[sweep]\nseeds = [1, 1]\n")).find("appears twice"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(Write("h.toml", "[sweep]\nsedes = 3\n")).find("h.toml:2:1"), std::string::npos);
+  EXPECT_NE(ErrorOf(Write("i.toml", "[sweep.axes]\n\"run.seed\" = [1, 2]\n")).find("sweep.seeds"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(Write("j.toml", "[sweep.axes]\n\"reward.variant\" = []\n")).find("non-empty"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(Write("k.toml", "[sweep.axes]\n\"reward.variant\" = [\"paper\", \"paper\"]\n"))
+                .find("repeats an earlier run"),
+            std::string::npos);
+  const std::string base = ErrorOf(Write("l.toml", "base = \"nowhere.toml\"\n"));
+  EXPECT_NE(base.find("l.toml:1:"), std::string::npos) << base;
+  Write("m.toml", "base = \"n.toml\"\n");
+  EXPECT_NE(ErrorOf(Write("n.toml", "base = \"m.toml\"\n")).find("cycle"), std::string::npos);
+  EXPECT_NE(ErrorOf(Write("o.toml", "[sweep.slurm]\ncpus_per_task = 0\n")).find("o.toml:2:"),
+            std::string::npos);
+}
+
+TEST_F(SweepTest, ShardArguments) {
+  EXPECT_EQ(ParseShard("0/4"), std::make_pair(0, 4));
+  EXPECT_EQ(ParseShard("3/4"), std::make_pair(3, 4));
+  EXPECT_THROW(ParseShard("4/4"), std::invalid_argument);
+  EXPECT_THROW(ParseShard("-1/4"), std::invalid_argument);
+  EXPECT_THROW(ParseShard("1/0"), std::invalid_argument);
+  EXPECT_THROW(ParseShard("1/4x"), std::invalid_argument);
+  EXPECT_THROW(ParseShard("1"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace airpilot
