@@ -32,7 +32,7 @@
 #include "envs/render/frame_writers.h"
 #include "envs/render/gl_context.h"
 #include "envs/render/render_trajectory.h"
-#include "envs/render/subprocess.h"
+#include "common/process.h"
 
 namespace airpilot::render {
 namespace {

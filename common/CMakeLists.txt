@@ -1,5 +1,6 @@
-# Dependency-free pieces every layer uses: the RNG, the parameter schema, checked binary I/O.
+# Dependency-free pieces every layer uses: the RNG, the parameter schema, checked binary I/O, the
+# process launcher.
 airpilot_library(airpilot_common
-  SOURCES params.cc
-  HEADERS binary_io.h params.h rng.h
+  SOURCES params.cc process.cc
+  HEADERS binary_io.h params.h process.h rng.h
   DEPS Eigen3::Eigen)

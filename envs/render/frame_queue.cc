@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-#include "envs/render/subprocess.h"
+#include "common/process.h"
 
 namespace airpilot::render {
 

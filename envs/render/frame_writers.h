@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "envs/render/subprocess.h"
+#include "common/process.h"
 
 namespace airpilot::render {
 

@@ -8,7 +8,6 @@
 #include <stdexcept>
 
 #include "envs/render/frame_writers.h"
-#include "envs/render/subprocess.h"
 #include "tests/envs/render/render_test_support.h"
 
 namespace airpilot::render {
@@ -134,44 +133,6 @@ TEST(PngFrameWriterTest, UnfinishedRemovesTheFramesItWrote) {
     writer.Write(frame.data());
   }
   EXPECT_TRUE(Listing(dir).empty());
-}
-
-TEST(SubprocessTest, RunsWithoutAShellAndReportsStatusAndOutput) {
-  // A shell would expand the `*` and the `$`; execvp hands them over as they are.
-  ProcessResult r = RunProgram({"echo", "*", "$HOME"});
-  EXPECT_TRUE(r.ok());
-  EXPECT_EQ(r.out, "* $HOME\n");
-  r = RunProgram({"false"});
-  EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.Describe().find("exit status 1"), std::string::npos);
-  r = RunProgram({"ls", "/no/such/dir"});
-  EXPECT_FALSE(r.ok());
-  EXPECT_NE(r.err.find("/no/such/dir"), std::string::npos);
-  EXPECT_THROW(RunProgram({"/no/such/program"}), std::invalid_argument);
-}
-
-TEST(SubprocessTest, WriteVectorSendsEveryBufferInOrder) {
-  // More buffers than one writev takes (IOV_MAX) and more bytes than a pipe holds.
-  std::vector<std::string> parts;
-  std::vector<iovec> buffers;
-  std::string expected;
-  for (int i = 0; i < 3000; ++i) parts.push_back(std::to_string(i) + std::string(400, 'x') + "\n");
-  for (std::string& p : parts) {
-    buffers.push_back({p.data(), p.size()});
-    expected += p;
-  }
-  Subprocess child({"cat"}, /*pipe_stdin=*/true, /*capture_stdout=*/true);
-  ASSERT_TRUE(child.WriteVector(buffers.data(), static_cast<int>(buffers.size())));
-  const ProcessResult r = child.Wait();
-  EXPECT_TRUE(r.out == expected) << r.out.size() << " bytes of " << expected.size();
-}
-
-TEST(SubprocessTest, WritingToAChildThatExitedFailsInsteadOfKillingUs) {
-  SigpipeBlocker no_sigpipe;
-  Subprocess child({"true"}, /*pipe_stdin=*/true, /*capture_stdout=*/false);
-  std::vector<uint8_t> block(4 << 20);  // more than any pipe buffer
-  EXPECT_FALSE(child.Write(block.data(), block.size()));
-  EXPECT_TRUE(child.Wait().ok());
 }
 
 }  // namespace

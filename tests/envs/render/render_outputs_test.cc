@@ -8,7 +8,7 @@
 
 #include "envs/render/frame_writers.h"
 #include "envs/render/render_trajectory.h"
-#include "envs/render/subprocess.h"
+#include "common/process.h"
 #include "tests/envs/render/render_test_support.h"
 
 namespace airpilot::render {

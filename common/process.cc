@@ -1,9 +1,10 @@
-#include "envs/render/subprocess.h"
+#include "common/process.h"
 
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/mman.h>
+#include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -15,7 +16,7 @@
 
 extern char** environ;
 
-namespace airpilot::render {
+namespace airpilot {
 namespace {
 
 std::runtime_error SystemError(const std::string& what, int error) {
@@ -60,41 +61,73 @@ std::string Tail(const std::string& text, int lines) {
 
 }  // namespace
 
+std::string ProcessResult::Status() const {
+  return signal != 0 ? "killed by signal " + std::to_string(signal) + " (" + strsignal(signal) + ")"
+                     : "exit status " + std::to_string(exit_code);
+}
+
 std::string ProcessResult::Describe() const {
-  std::string s = signal != 0 ? "killed by signal " + std::to_string(signal)
-                              : "exit status " + std::to_string(exit_code);
+  std::string s = Status();
   const std::string tail = Tail(err, 5);
   if (!tail.empty()) s += ": " + tail;
   return s;
 }
 
-Subprocess::Subprocess(const std::vector<std::string>& argv, bool pipe_stdin, bool capture_stdout) {
+namespace {
+
+ProcessOptions LegacyOptions(bool pipe_stdin, bool capture_stdout) {
+  ProcessOptions o;
+  o.in = pipe_stdin ? ProcessOptions::Stream::kPipe : ProcessOptions::Stream::kNull;
+  o.out = capture_stdout ? ProcessOptions::Stream::kCapture : ProcessOptions::Stream::kNull;
+  return o;
+}
+
+}  // namespace
+
+Subprocess::Subprocess(const std::vector<std::string>& argv, bool pipe_stdin, bool capture_stdout)
+    : Subprocess(argv, LegacyOptions(pipe_stdin, capture_stdout)) {}
+
+Subprocess::Subprocess(const std::vector<std::string>& argv, const ProcessOptions& options) {
+  using Stream = ProcessOptions::Stream;
   if (argv.empty() || argv[0].empty()) throw std::invalid_argument("no program to run");
   program_ = argv[0];
   std::vector<char*> args;
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
 
-  int pipe_fds[2] = {-1, -1};
-  err_fd_ = MakeMemfd("stderr");
-  if (capture_stdout) out_fd_ = MakeMemfd("stdout");
+  const bool pipe_stdin = options.in == Stream::kPipe;
+  int in_fds[2] = {-1, -1}, out_fds[2] = {-1, -1};
+  if (options.err == Stream::kCapture) err_fd_ = MakeMemfd("stderr");
+  if (options.out == Stream::kCapture) out_fd_ = MakeMemfd("stdout");
   // O_CLOEXEC everywhere: a child must hold only the ends dup2'ed to 0/1/2, or ffmpeg would never
   // see end of input while another child (or this one) kept the write end open.
-  if (pipe_stdin && pipe2(pipe_fds, O_CLOEXEC) != 0) throw SystemError("pipe2", errno);
+  if (pipe_stdin && pipe2(in_fds, O_CLOEXEC) != 0) throw SystemError("pipe2", errno);
+  if (options.out == Stream::kPipe && pipe2(out_fds, O_CLOEXEC) != 0) {
+    const int e = errno;
+    if (pipe_stdin) close(in_fds[0]), close(in_fds[1]);
+    throw SystemError("pipe2", e);
+  }
 
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   if (pipe_stdin) {
-    posix_spawn_file_actions_adddup2(&actions, pipe_fds[0], 0);
+    posix_spawn_file_actions_adddup2(&actions, in_fds[0], 0);
   } else {
     posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
   }
-  if (capture_stdout) {
+  if (options.out == Stream::kCapture) {
     posix_spawn_file_actions_adddup2(&actions, out_fd_, 1);
+  } else if (options.out == Stream::kPipe) {
+    posix_spawn_file_actions_adddup2(&actions, out_fds[1], 1);
   } else {
     posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
   }
-  posix_spawn_file_actions_adddup2(&actions, err_fd_, 2);
+  if (options.err == Stream::kFile) {
+    posix_spawn_file_actions_addopen(&actions, 2, options.err_file.c_str(),
+                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  } else {
+    posix_spawn_file_actions_adddup2(&actions, err_fd_, 2);
+  }
   // The child gets default signal handling and an empty mask whatever this thread blocks.
   posix_spawnattr_t attr;
   posix_spawnattr_init(&attr);
@@ -109,10 +142,12 @@ Subprocess::Subprocess(const std::vector<std::string>& argv, bool pipe_stdin, bo
   const int rc = posix_spawnp(&pid_, program_.c_str(), &actions, &attr, args.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   posix_spawnattr_destroy(&attr);
-  if (pipe_stdin) close(pipe_fds[0]);
+  if (pipe_stdin) close(in_fds[0]);
+  if (out_fds[1] >= 0) close(out_fds[1]);
   if (rc != 0) {
     pid_ = -1;
-    if (pipe_stdin) close(pipe_fds[1]);
+    if (pipe_stdin) close(in_fds[1]);
+    if (out_fds[0] >= 0) close(out_fds[0]);
     CloseFd(err_fd_);
     CloseFd(out_fd_);
     if (rc == ENOENT || rc == EACCES || rc == ENOEXEC || rc == ENOTDIR) {
@@ -121,7 +156,10 @@ Subprocess::Subprocess(const std::vector<std::string>& argv, bool pipe_stdin, bo
     }
     throw SystemError("posix_spawnp " + program_, rc);
   }
-  stdin_fd_ = pipe_stdin ? pipe_fds[1] : -1;
+  out_pipe_fd_ = out_fds[0];
+  // Without it, a caller watching several children would see an exit only at its next timeout.
+  exit_fd_ = static_cast<int>(syscall(SYS_pidfd_open, pid_, 0));
+  stdin_fd_ = pipe_stdin ? in_fds[1] : -1;
   if (stdin_fd_ >= 0) {
     // A larger pipe (up to the unprivileged 1 MiB limit) means fewer wake-ups per frame; a
     // failure only costs speed.
@@ -134,6 +172,8 @@ Subprocess::~Subprocess() {
   CloseFd(stdin_fd_);
   CloseFd(out_fd_);
   CloseFd(err_fd_);
+  CloseFd(out_pipe_fd_);
+  CloseFd(exit_fd_);
 }
 
 bool Subprocess::Write(const void* data, size_t size) {
@@ -191,18 +231,32 @@ int Subprocess::Reap() {
   return status;
 }
 
-ProcessResult Subprocess::Wait() {
-  CloseStdin();
+ProcessResult Subprocess::ResultOf(int status) {
   ProcessResult result;
-  if (pid_ > 0) {
-    const int status = Reap();
-    if (WIFEXITED(status)) result.exit_code = WEXITSTATUS(status);
-    if (WIFSIGNALED(status)) result.signal = WTERMSIG(status);
-  }
+  if (WIFEXITED(status)) result.exit_code = WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) result.signal = WTERMSIG(status);
   result.out = ReadAll(out_fd_);
   result.err = ReadAll(err_fd_);
   return result;
 }
+
+ProcessResult Subprocess::Wait() {
+  CloseStdin();
+  return ResultOf(pid_ > 0 ? Reap() : 0);
+}
+
+std::optional<ProcessResult> Subprocess::TryWait() {
+  if (pid_ <= 0) return ResultOf(0);
+  siginfo_t info{};
+  while (waitid(P_PID, pid_, &info, WEXITED | WNOHANG | WNOWAIT) < 0) {
+    if (errno != EINTR) throw SystemError("waitid", errno);
+  }
+  if (info.si_pid == 0) return std::nullopt;  // still running
+  CloseStdin();
+  return ResultOf(Reap());
+}
+
+void Subprocess::CloseStdout() { CloseFd(out_pipe_fd_); }
 
 void Subprocess::Kill() {
   CloseStdin();
@@ -210,9 +264,11 @@ void Subprocess::Kill() {
   Reap();
 }
 
-void Subprocess::Signal() {
+void Subprocess::Signal() { Signal(SIGKILL); }
+
+void Subprocess::Signal(int signal) {
   std::lock_guard<std::mutex> lock(pid_mutex_);
-  if (pid_ > 0) kill(pid_, SIGKILL);
+  if (pid_ > 0) kill(pid_, signal);
 }
 
 ProcessResult RunProgram(const std::vector<std::string>& argv) {
@@ -240,4 +296,4 @@ SigpipeBlocker::~SigpipeBlocker() {
   pthread_sigmask(SIG_UNBLOCK, &pipe_set, nullptr);
 }
 
-}  // namespace airpilot::render
+}  // namespace airpilot
