@@ -6,8 +6,8 @@
 #include "envs/render/render_trajectory.h"
 #include "experiments/run/baselines.h"
 #include "experiments/run/policy_baselines.h"
-#include "experiments/sweep/sweep.h"
 #include "experiments/run/training.h"
+#include "experiments/sweep/sweep.h"
 
 namespace airpilot {
 

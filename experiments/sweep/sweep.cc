@@ -8,9 +8,9 @@
 #include <set>
 #include <sstream>
 
-#include "experiments/run/baselines.h"
 #include "experiments/config/config_loader.h"
 #include "experiments/config/toml_writer.h"
+#include "experiments/run/baselines.h"
 
 namespace airpilot {
 namespace {
