@@ -6,7 +6,8 @@ import subprocess
 import h5py
 import numpy as np
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+# tests/experiments/cli/ -> the repository root
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
 
 
 def test_mission_is_recorded_and_renders(airpilot, tmp_path):

@@ -9,7 +9,8 @@ import subprocess
 import h5py
 import pytest
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+# tests/experiments/cli/ -> the repository root
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
 TINY = os.path.join(ROOT, "tests/data/sweeps/tiny.toml")
 SMALL = ["--set", "render.width=320", "--set", "render.height=240"]
 

@@ -7,7 +7,8 @@ import time
 
 import pytest
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+# tests/experiments/cli/ -> the repository root
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
 TINY = os.path.join(ROOT, "tests/data/sweeps/tiny.toml")
 SLURM = os.path.join(ROOT, "scripts/slurm_local.sh")
 

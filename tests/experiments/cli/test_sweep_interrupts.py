@@ -10,7 +10,8 @@ import time
 import h5py
 import pytest
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+# tests/experiments/cli/ -> the repository root
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
 TINY = os.path.join(ROOT, "tests/data/sweeps/tiny.toml")
 COMPARE = os.path.join(ROOT, "analysis/compare.py")
 
