@@ -89,7 +89,7 @@ add_dependencies(airpilot_results airpilot_git_commit)
 target_include_directories(airpilot_results PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_compile_definitions(airpilot_results PRIVATE AIRPILOT_VERSION="${PROJECT_VERSION}")
 # Where the shipped models live, for the command's defaults and the tests.
-target_compile_definitions(airpilot_config PUBLIC AIRPILOT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+target_compile_definitions(airpilot_config PRIVATE AIRPILOT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 add_executable(airpilot experiments/cli/airpilot_main.cc)
 target_link_libraries(airpilot PRIVATE airpilot_cli)

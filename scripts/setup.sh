@@ -5,7 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(
-  build-essential cmake ninja-build pkg-config git
+  build-essential cmake ninja-build pkg-config git clang-format
   libmujoco-dev libqhull-dev libmujoco-samples
   libeigen3-dev libosmesa6-dev libgl-dev libhdf5-dev
   libspdlog-dev libfmt-dev libtomlplusplus-dev libcli11-dev

@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
-# The whole test suite: set up, build (normal and ASan/UBSan), run every test under ctest in
-# both builds.
+# The whole test suite: set up, check the formatting, build (normal and ASan/UBSan), run every
+# test under ctest in both builds.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh --sanitize
+echo "== formatting"
+bash scripts/check_format.sh
 jobs=$(nproc)
 echo "== tests (Release)"
 ctest --test-dir build --output-on-failure -j "$jobs"
