@@ -5,7 +5,6 @@
 
 #include <filesystem>
 #include <map>
-#include <set>
 
 #include "experiments/cli/cli_common.h"
 #include "experiments/hdf5/h5.h"

@@ -14,7 +14,6 @@
 #include <tuple>
 
 #include "experiments/config/edit_distance.h"
-#include "experiments/config/param_format.h"
 #include "experiments/config/param_reader.h"
 #include "experiments/config/param_snapshot.h"
 #include "experiments/config/set_argument.h"
@@ -201,7 +200,8 @@ class Loader {
     return names;
   }
 
-  // The table names directly below path that lead to a section ("agent" for "agent.ppo").
+  // The table names directly below path that lead to a section: "ppo" below the root for the
+  // section "ppo"; "a" below the root and "b" below "a" for a nested section "a.b".
   std::vector<std::string> ChildTables(const std::string& path) const {
     const std::string prefix = path.empty() ? "" : path + ".";
     std::vector<std::string> children;

@@ -13,7 +13,7 @@ namespace airpilot::config {
 // One TOML table bound to the fields of one params struct. The ParamList holds pointers into
 // that struct, so the struct must outlive the Section.
 struct Section {
-  std::string name;  // TOML table, e.g. "cascade"; dots nest tables, e.g. "agent.ppo"
+  std::string name;  // TOML table, e.g. "cascade" or "ppo"; a dot would nest tables ("a.b")
   ParamList params;  // from the struct's Describe()
   std::function<std::vector<ParamError>()> validate;  // cross-field checks, may be empty
 };

@@ -1,10 +1,8 @@
 #include "experiments/run/bench.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <functional>
-#include <thread>
 
 #include "envs/thread_pool.h"
 #include "envs/vec_env.h"

@@ -2,7 +2,6 @@
 // the whole cascade, and of bare mj_step on the same model in the same process, per thread count.
 #pragma once
 
-#include <string>
 #include <vector>
 
 #include "envs/env_config.h"

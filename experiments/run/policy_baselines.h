@@ -5,12 +5,11 @@
 
 #include <memory>
 #include <string>
-#include <vector>
 
 #include "agents/baselines/gain_tuner.h"
 #include "agents/ppo/ppo_trainer.h"
-#include "experiments/run/baselines.h"
 #include "experiments/config/env_setup.h"
+#include "experiments/run/baselines.h"
 
 namespace airpilot {
 

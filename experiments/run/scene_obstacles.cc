@@ -1,6 +1,5 @@
 #include "experiments/run/scene_obstacles.h"
 
-#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <memory>

@@ -7,7 +7,6 @@
 
 #include <spdlog/logger.h>
 
-#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
