@@ -2,4 +2,4 @@
 airpilot_library(airpilot_results
   SOURCES metrics_report.cc record_fields.cc report.cc results_file.cc statistics.cc
   HEADERS json_writer.h metrics_report.h record_fields.h report.h results_file.h statistics.h
-  DEPS airpilot_run airpilot_hdf5 fmt::fmt)
+  DEPS airpilot_run airpilot_hdf5 fmt::fmt nlohmann_json::nlohmann_json)

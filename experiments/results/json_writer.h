@@ -1,10 +1,12 @@
-// JsonWriter: key/value calls -> one compact JSON object as text, for --json outputs. Doubles are
-// printed shortest-round-trip; non-finite numbers become null (JSON has no inf or NaN).
+// JsonWriter: key/value calls -> one compact JSON object as text, for --json outputs. nlohmann-json
+// builds the tree and writes it (escaping, shortest round-trip doubles); keys keep their insertion
+// order. Non-finite doubles become null: JSON has no inf or NaN, and readers (Python's json, jq)
+// reject the bare tokens.
 #pragma once
 
-#include <fmt/format.h>
-
 #include <cmath>
+#include <cstdint>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -12,21 +14,25 @@ namespace airpilot {
 
 class JsonWriter {
  public:
-  JsonWriter& BeginObject(const char* key = nullptr) { return Open(key, '{'); }
-  JsonWriter& EndObject() { return Close('}'); }
-  JsonWriter& BeginArray(const char* key = nullptr) { return Open(key, '['); }
-  JsonWriter& EndArray() { return Close(']'); }
+  JsonWriter& BeginObject(const char* key = nullptr) { return Open(key, Json::object()); }
+  JsonWriter& EndObject() { return Close(); }
+  JsonWriter& BeginArray(const char* key = nullptr) { return Open(key, Json::array()); }
+  JsonWriter& EndArray() { return Close(); }
 
+  // Whole numbers print as integers ("1", not "1.0"), as they did before nlohmann-json, so that
+  // text matched by scripts stays the same; the JSON value is the same either way.
   JsonWriter& Value(const char* key, double v) {
-    Key(key);
-    out_ += std::isfinite(v) ? fmt::format("{}", v) : "null";
-    return *this;
+    if (!std::isfinite(v)) return Put(key, nullptr);
+    if (v == std::trunc(v) && std::fabs(v) < kMaxExactInteger) {
+      return Put(key, static_cast<int64_t>(v));
+    }
+    return Put(key, v);
   }
-  JsonWriter& Value(const char* key, int v) { return Raw(key, std::to_string(v)); }
-  JsonWriter& Value(const char* key, long v) { return Raw(key, std::to_string(v)); }
-  JsonWriter& Value(const char* key, bool v) { return Raw(key, v ? "true" : "false"); }
-  JsonWriter& Value(const char* key, const std::string& v) { return Raw(key, Quote(v)); }
-  JsonWriter& Value(const char* key, const char* v) { return Raw(key, Quote(v)); }
+  JsonWriter& Value(const char* key, int v) { return Put(key, v); }
+  JsonWriter& Value(const char* key, long v) { return Put(key, v); }
+  JsonWriter& Value(const char* key, bool v) { return Put(key, v); }
+  JsonWriter& Value(const char* key, const std::string& v) { return Put(key, v); }
+  JsonWriter& Value(const char* key, const char* v) { return Put(key, v); }
   template <class Vec>
   JsonWriter& Vector3(const char* key, const Vec& v) {
     BeginArray(key);
@@ -34,58 +40,40 @@ class JsonWriter {
     return EndArray();
   }
 
-  const std::string& str() const { return out_; }
-
-  static std::string Quote(const std::string& s) {
-    std::string q = "\"";
-    for (char c : s) {
-      switch (c) {
-        case '"':
-          q += "\\\"";
-          break;
-        case '\\':
-          q += "\\\\";
-          break;
-        case '\n':
-          q += "\\n";
-          break;
-        case '\t':
-          q += "\\t";
-          break;
-        default:
-          if (static_cast<unsigned char>(c) < 0x20)
-            q += fmt::format("\\u{:04x}", c);
-          else
-            q += c;
-      }
-    }
-    return q + "\"";
-  }
+  // Invalid UTF-8 (a file name, say) is replaced by U+FFFD rather than thrown on.
+  std::string str() const { return root_.dump(-1, ' ', false, Json::error_handler_t::replace); }
 
  private:
-  void Key(const char* key) {
-    if (!first_.empty() && !first_.back()) out_ += ',';
-    if (!first_.empty()) first_.back() = false;
-    if (key) out_ += Quote(key) + ":";
+  using Json = nlohmann::ordered_json;
+  static constexpr double kMaxExactInteger = 9007199254740992.0;  // 2^53
+
+  // Adds v under key to the innermost open object, or to the end of the innermost open array
+  // (key is then ignored); the first value becomes the root. Returns where v now lives.
+  Json& Add(const char* key, Json v) {
+    if (open_.empty()) return root_ = std::move(v);
+    Json& parent = *open_.back();
+    if (parent.is_array()) {
+      parent.push_back(std::move(v));
+      return parent.back();
+    }
+    return parent[key] = std::move(v);
   }
-  JsonWriter& Raw(const char* key, const std::string& text) {
-    Key(key);
-    out_ += text;
+  JsonWriter& Put(const char* key, Json v) {
+    Add(key, std::move(v));
     return *this;
   }
-  JsonWriter& Open(const char* key, char bracket) {
-    Key(key);
-    out_ += bracket;
-    first_.push_back(true);
+  // Only the innermost container grows, so the pointers to those enclosing it stay valid.
+  JsonWriter& Open(const char* key, Json container) {
+    open_.push_back(&Add(key, std::move(container)));
     return *this;
   }
-  JsonWriter& Close(char bracket) {
-    out_ += bracket;
-    first_.pop_back();
+  JsonWriter& Close() {
+    open_.pop_back();
     return *this;
   }
-  std::string out_;
-  std::vector<bool> first_;
+
+  Json root_;
+  std::vector<Json*> open_;
 };
 
 }  // namespace airpilot

@@ -47,6 +47,7 @@ EXTERNAL = {
     "CLI/": ["experiments/cli"],
     "spdlog/": ["experiments"],
     "fmt/": ["experiments"],
+    "nlohmann/": ["experiments/results"],
     "pybind11/": ["python"],
 }
 # Eigen-only layers: besides the standard library, nothing but Eigen.
