@@ -9,6 +9,7 @@
 
 #include "envs/clover_model.h"
 #include "experiments/config/config_error.h"
+#include "experiments/config/controllers.h"
 
 namespace airpilot {
 
@@ -23,10 +24,9 @@ void AddCommonOptions(CLI::App* command, CommonOptions& options) {
 
 void AddControllerOptions(CLI::App* cmd, std::string& controller, std::string& checkpoint) {
   cmd->add_option("--controller", controller,
-                  "px4-default, fixed-pid, tuned-pid, or with --checkpoint: airpilot, pure-drl, "
-                  "steady-state")
-      ->check(CLI::IsMember(
-          {"px4-default", "fixed-pid", "tuned-pid", "airpilot", "pure-drl", "steady-state"}));
+                  JoinNames(ControllerNames(false), " or ") +
+                      "; with --checkpoint: " + JoinNames(ControllerNames(true), " or "))
+      ->check(CLI::IsMember(ControllerNames()));
   cmd->add_option("--checkpoint", checkpoint, "a trained policy (a training run's OUT/final.ckpt)");
 }
 

@@ -6,13 +6,14 @@
 #include <memory>
 #include <optional>
 
-#include "experiments/run/baselines.h"
 #include "experiments/cli/cli_common.h"
 #include "experiments/config/config_loader.h"
+#include "experiments/config/controllers.h"
 #include "experiments/config/env_setup.h"
-#include "experiments/run/evaluation.h"
 #include "experiments/results/json_writer.h"
 #include "experiments/results/metrics_report.h"
+#include "experiments/run/baselines.h"
+#include "experiments/run/evaluation.h"
 #include "experiments/run/policy_baselines.h"
 #include "experiments/run/training.h"
 
@@ -42,10 +43,6 @@ void WriteSummary(JsonWriter& j, const EvaluationSummary& s) {
       .Value("mean_return", s.mean_return);
 }
 
-bool NeedsCheckpoint(const std::string& controller) {
-  return controller == "airpilot" || controller == "pure-drl" || controller == "steady-state";
-}
-
 int RunEval(const EvalOptions& o) {
   std::vector<std::string> sets = o.common.sets;
   if (o.wind > 0) {
@@ -55,13 +52,14 @@ int RunEval(const EvalOptions& o) {
   RunConfig config;
   std::vector<config::Section> sections = RunSections(config);
   LoadedPolicy loaded;
-  if (NeedsCheckpoint(o.controller)) {
+  const ControllerInfo& controller = FindController(o.controller);
+  if (controller.needs_policy) {
     if (o.checkpoint.empty()) {
       throw std::invalid_argument("--controller " + o.controller + " needs --checkpoint FILE");
     }
     loaded = LoadPolicy(o.checkpoint);
   } else {
-    sets.push_back("task.action_mode=" + ActionModeOf(o.controller));
+    sets.push_back("task.action_mode=" + controller.action_mode);
   }
   if (o.common.config.empty() && !loaded.config_toml.empty()) {
     // The policy's own training config, so that observations and actions mean what they meant.

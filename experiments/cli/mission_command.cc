@@ -3,19 +3,19 @@
 // path-following error and time, as text or one JSON object.
 #include <fmt/format.h>
 
-#include <algorithm>
 #include <memory>
 
-#include "experiments/run/baselines.h"
 #include "experiments/cli/cli_common.h"
 #include "experiments/config/config_loader.h"
+#include "experiments/config/controllers.h"
 #include "experiments/config/toml_writer.h"
 #include "experiments/results/json_writer.h"
+#include "experiments/results/results_file.h"
+#include "experiments/run/baselines.h"
 #include "experiments/run/mission.h"
 #include "experiments/run/policy_baselines.h"
-#include "experiments/results/results_file.h"
-#include "experiments/sweep/sweep.h"
 #include "experiments/run/training.h"
+#include "experiments/sweep/sweep.h"
 
 namespace airpilot {
 namespace {
@@ -75,16 +75,15 @@ int RunMission(const MissionOptions& o) {
   if (!o.out.empty()) CheckNewOutputFile(o.out);  // before anything is flown
   std::vector<std::string> sets = o.common.sets;
   sets.push_back("model.path=\"" + path + "\"");
-  const std::vector<std::string>& fixed = FixedControllerNames();
-  const bool policy = std::find(fixed.begin(), fixed.end(), o.controller) == fixed.end();
+  const ControllerInfo& info = FindController(o.controller);
   LoadedPolicy loaded;
-  if (policy) {
+  if (info.needs_policy) {
     if (o.checkpoint.empty()) {
       throw std::invalid_argument("--controller " + o.controller + " needs --checkpoint FILE");
     }
     loaded = LoadPolicy(o.checkpoint);
   } else {
-    sets.push_back("task.action_mode=" + ActionModeOf(o.controller));
+    sets.push_back("task.action_mode=" + info.action_mode);
   }
   MissionConfig config;
   auto cache = std::make_shared<ModelCache>();

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "common/params.h"
+#include "experiments/config/controllers.h"
 
 namespace airpilot {
 
@@ -14,10 +15,10 @@ struct RunParams {
   int seed = 0;  // one seed for the policy, the training envs and the evaluation targets
 
   void Describe(ParamList& p) {
-    p.AddChoice("controller", controller,
-                {"px4-default", "fixed-pid", "tuned-pid", "airpilot", "steady-state", "pure-drl"},
-                "the controller a run evaluates; airpilot, steady-state and pure-drl train a "
-                "policy first ([train], [ppo]); task.action_mode follows the controller");
+    p.AddChoice("controller", controller, ControllerNames(),
+                "the controller a run evaluates; " + JoinNames(ControllerNames(true)) +
+                    " train a policy first ([train], [ppo]); task.action_mode follows the "
+                    "controller");
     p.Add("seed", seed, "", 0, 2147483647,
           "sets ppo.seed, vec_env.seed, pendulum.seed and baselines.tune_seed, and offsets "
           "evaluation.seed");

@@ -23,17 +23,6 @@ ControllerFactory FixedPid(const agents::Gains& g, const TaskParams& task) {
 
 }  // namespace
 
-const std::vector<std::string>& FixedControllerNames() {
-  static const std::vector<std::string> names = {"px4-default", "fixed-pid", "tuned-pid"};
-  return names;
-}
-
-std::string ActionModeOf(const std::string& controller) {
-  if (controller == "px4-default") return "position";
-  if (controller == "pure-drl") return "velocity";
-  return "gains";
-}
-
 agents::GainTunerResult TunePidGains(std::shared_ptr<const CloverModel> model,
                                      const EnvConfig& config, const BaselineParams& p) {
   EnvConfig c = config;

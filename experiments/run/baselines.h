@@ -1,5 +1,5 @@
 // Baselines: a controller name + config -> a factory of that controller, tuning the gains first
-// for tuned-pid. The names are those of `airpilot eval --controller`.
+// for tuned-pid. The names, and the action mode each flies, are experiments/config/controllers.h's.
 #pragma once
 
 #include <functional>
@@ -16,12 +16,6 @@
 namespace airpilot {
 
 using ControllerFactory = std::function<std::unique_ptr<agents::Controller>()>;
-
-// The controllers that need no checkpoint.
-const std::vector<std::string>& FixedControllerNames();
-
-// The env action mode a controller flies in.
-std::string ActionModeOf(const std::string& controller);
 
 // tuned-pid's search: the mean effective speed (0 for unsettled legs) over tune_targets training
 // targets, less 0.1 x the mean navigation error as a tie-break, maximised by the CEM.

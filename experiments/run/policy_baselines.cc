@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "agents/baselines/fixed_controllers.h"
+#include "experiments/config/controllers.h"
 #include "experiments/run/evaluation.h"
 #include "experiments/run/policy_controller.h"
 
@@ -53,7 +54,7 @@ ControllerFactory MakePolicyBaseline(const std::string& name,
                                 "): evaluate with the config it was trained with");
   }
   const std::string& mode = config.env.task.action_mode;
-  const std::string needed = name == "pure-drl" ? "velocity" : "gains";
+  const std::string& needed = FindController(name).action_mode;
   if (mode != needed) {
     throw std::invalid_argument("controller '" + name +
                                 "' needs a policy trained with "

@@ -4,16 +4,13 @@
 #include <filesystem>
 
 #include "envs/render/render_trajectory.h"
+#include "experiments/config/controllers.h"
 #include "experiments/run/baselines.h"
 #include "experiments/run/policy_baselines.h"
-#include "experiments/sweep/sweep.h"
 #include "experiments/run/training.h"
+#include "experiments/sweep/sweep.h"
 
 namespace airpilot {
-
-bool ControllerTrains(const std::string& controller) {
-  return controller == "airpilot" || controller == "steady-state" || controller == "pure-drl";
-}
 
 RunRecord ExecuteRun(const std::string& config_toml, const std::string& source,
                      const RunOptions& options) {
@@ -40,7 +37,7 @@ RunRecord ExecuteRun(RunConfig config, const std::string& config_toml, const Run
 
   std::shared_ptr<const CloverModel> model = LoadModel(config.env, models);
   ControllerFactory factory;
-  if (ControllerTrains(config.run.controller)) {
+  if (FindController(config.run.controller).needs_policy) {
     TrainOptions train;
     train.out_dir = options.work_dir;
     train.resume =

@@ -25,8 +25,6 @@ struct RunOptions {
   std::function<void(const RunProgress&)> on_progress;
 };
 
-bool ControllerTrains(const std::string& controller);
-
 // `config` must be what config_toml loads to (the id is the hash of config_toml); `models`
 // holds the model its validation loaded, so that a run loads it once. Throws what training and
 // evaluation throw.

@@ -8,8 +8,8 @@
 #include <set>
 #include <sstream>
 
-#include "experiments/run/baselines.h"
 #include "experiments/config/config_loader.h"
+#include "experiments/config/controllers.h"
 #include "experiments/config/toml_writer.h"
 
 namespace airpilot {
@@ -222,7 +222,7 @@ void DeriveRunConfig(RunConfig& c) {
   c.env.vec_env.seed = c.run.seed;
   c.pendulum.seed = c.run.seed;
   c.baselines.tune_seed = c.run.seed;  // tuned-pid's search and training targets
-  c.env.task.action_mode = ActionModeOf(c.run.controller);
+  c.env.task.action_mode = FindController(c.run.controller).action_mode;
 }
 
 RunConfig LoadResolvedRunConfig(const std::string& toml, const std::string& source,

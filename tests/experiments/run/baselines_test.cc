@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "experiments/config/controllers.h"
 #include "experiments/config/env_setup.h"
 #include "experiments/run/evaluation.h"
 
@@ -14,9 +15,9 @@ std::shared_ptr<const CloverModel> Model(const EnvConfig& c) { return LoadModel(
 TEST(BaselinesTest, EachFixedBaselineReachesATargetInCalmAir) {
   RunConfig config = LoadRunConfig("", {"baselines.tune_budget=8", "baselines.tune_targets=2"});
   const auto model = Model(config.env);
-  for (const std::string& name : FixedControllerNames()) {
+  for (const std::string& name : ControllerNames(/*with_policy=*/false)) {
     EnvConfig env = config.env;
-    env.task.action_mode = ActionModeOf(name);
+    env.task.action_mode = FindController(name).action_mode;
     const EvaluationResult r =
         Evaluate(model, env, MakeBaseline(name, model, env, config.baselines), 2, 7);
     EXPECT_EQ(r.summary.success_rate, 1.0) << name;

@@ -5,8 +5,9 @@
 
 #include <gtest/gtest.h>
 
-#include "experiments/run/baselines.h"
 #include "experiments/config/config_loader.h"
+#include "experiments/config/controllers.h"
+#include "experiments/run/baselines.h"
 
 namespace airpilot {
 namespace {
@@ -24,7 +25,7 @@ MissionSetup Load(const std::string& scene, const std::string& controller,
   MissionSetup s;
   s.path = ResolveScenePath("models/scenes/" + scene + ".xml");
   sets.push_back("model.path=\"" + s.path + "\"");
-  sets.push_back("task.action_mode=" + ActionModeOf(controller));
+  sets.push_back("task.action_mode=" + FindController(controller).action_mode);
   auto cache = std::make_shared<ModelCache>();
   std::vector<config::Section> sections = MissionSections(s.config, cache);
   config::LoadConfig("", sets, sections);

@@ -1,0 +1,53 @@
+#include "experiments/config/controllers.h"
+
+#include <stdexcept>
+
+namespace airpilot {
+
+const std::vector<ControllerInfo>& Controllers() {
+  static const std::vector<ControllerInfo> table = {
+      {"px4-default", false, "position", "the stock PX4 position controller, default MPC_ gains"},
+      {"fixed-pid", false, "gains",
+       "the paper's PID velocity law with constant baselines.kp/ki/kd"},
+      {"tuned-pid", false, "gains", "fixed-pid with gains tuned first by a cross-entropy search"},
+      {"airpilot", true, "gains", "the PPO policy choosing (Kp, Ki, Kd) each agent step"},
+      {"steady-state", true, "gains", "the gains the airpilot policy settles to, held constant"},
+      {"pure-drl", true, "velocity", "a PPO policy giving velocity setpoints directly"},
+  };
+  return table;
+}
+
+const ControllerInfo& FindController(std::string_view name) {
+  for (const ControllerInfo& c : Controllers()) {
+    if (c.name == name) return c;
+  }
+  std::string known;
+  for (const ControllerInfo& c : Controllers()) known += (known.empty() ? "" : ", ") + c.name;
+  throw std::invalid_argument("unknown controller '" + std::string(name) + "' (one of: " + known +
+                              ")");
+}
+
+std::vector<std::string> ControllerNames() {
+  std::vector<std::string> names;
+  for (const ControllerInfo& c : Controllers()) names.push_back(c.name);
+  return names;
+}
+
+std::vector<std::string> ControllerNames(bool with_policy) {
+  std::vector<std::string> names;
+  for (const ControllerInfo& c : Controllers()) {
+    if (c.needs_policy == with_policy) names.push_back(c.name);
+  }
+  return names;
+}
+
+std::string JoinNames(const std::vector<std::string>& names, std::string_view last) {
+  std::string text;
+  for (size_t i = 0; i < names.size(); ++i) {
+    if (i > 0) text += i + 1 == names.size() ? std::string(last) : std::string(", ");
+    text += names[i];
+  }
+  return text;
+}
+
+}  // namespace airpilot

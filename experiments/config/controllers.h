@@ -1,0 +1,33 @@
+// Controllers: the one table of the controllers a run or `airpilot eval` can fly (name, whether it
+// flies a trained policy, the env action mode it flies and trains in, a line of description). The
+// CLI's allowed values, [run] controller's validation, sweeps and the run executor all read it;
+// docs/baselines.md describes each one at length.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace airpilot {
+
+struct ControllerInfo {
+  std::string name;
+  bool needs_policy = false;  // trains a PPO policy in a run; needs --checkpoint in eval
+  std::string action_mode;    // task.action_mode it flies (and trains, if it needs a policy)
+  std::string description;
+};
+
+// In the order of docs/baselines.md: the fixed controllers, then the policy ones.
+const std::vector<ControllerInfo>& Controllers();
+
+// The entry named `name`; throws std::invalid_argument naming the known ones otherwise.
+const ControllerInfo& FindController(std::string_view name);
+
+std::vector<std::string> ControllerNames();
+// The names of the controllers with needs_policy == with_policy, in the table's order.
+std::vector<std::string> ControllerNames(bool with_policy);
+
+// "a, b and c" (or "a, b or c" with last = " or "), for help texts and docs.
+std::string JoinNames(const std::vector<std::string>& names, std::string_view last = " and ");
+
+}  // namespace airpilot
