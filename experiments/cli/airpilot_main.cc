@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   airpilot::RegisterSweepCommand(app, &exit_code);
   airpilot::RegisterMergeCommand(app, &exit_code);
   airpilot::RegisterReportCommand(app, &exit_code);
+  airpilot::RegisterMetricsCommand(app, &exit_code);
   airpilot::RegisterRenderCommand(app, &exit_code);
   try {
     app.parse(argc, argv);

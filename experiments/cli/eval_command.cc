@@ -12,6 +12,7 @@
 #include "experiments/config/env_setup.h"
 #include "experiments/results/json_writer.h"
 #include "experiments/results/metrics_report.h"
+#include "experiments/results/record_fields.h"
 #include "experiments/run/baselines.h"
 #include "experiments/run/evaluation.h"
 #include "experiments/run/policy_baselines.h"
@@ -29,19 +30,6 @@ struct EvalOptions {
   double wind = 0.0;  // m/s, mean wind from a random heading per episode
   uint64_t seed = 1000;
 };
-
-void WriteSummary(JsonWriter& j, const EvaluationSummary& s) {
-  j.Value("legs", s.legs)
-      .Value("success_rate", s.success_rate)
-      .Value("nav_error_m", s.nav_error_m)
-      .Value("effective_speed_mps", s.effective_speed_mps)
-      .Value("settling_time_s", s.settling_time_s)
-      .Value("overshoot_m", s.overshoot_m)
-      .Value("energy_j", s.energy_j)
-      .Value("max_tilt_deg", s.max_tilt_deg)
-      .Value("crash_rate", s.crash_rate)
-      .Value("mean_return", s.mean_return);
-}
 
 int RunEval(const EvalOptions& o) {
   std::vector<std::string> sets = o.common.sets;
@@ -93,7 +81,7 @@ int RunEval(const EvalOptions& o) {
         .Value("episodes", o.episodes)
         .Value("seed", static_cast<long>(o.seed))
         .Value("wind_mps", o.wind);
-    WriteSummary(j, r.summary);
+    WriteFields(j, SummaryFields(), r.summary);
     j.Value("wall_s", wall_s).BeginObject("gain_schedule");
     for (const char* key : {"time_s", "pe_m", "kp", "ki", "kd"}) {
       j.BeginArray(key);
@@ -110,7 +98,7 @@ int RunEval(const EvalOptions& o) {
     j.EndObject().BeginArray("per_leg");
     for (const LegMetrics& leg : r.legs) {
       j.BeginObject();
-      WriteLegFields(j, leg);
+      WriteFields(j, LegFields(), leg);
       j.EndObject();
     }
     j.EndArray().EndObject();
@@ -120,13 +108,7 @@ int RunEval(const EvalOptions& o) {
   fmt::print("controller {}: {} episode(s) from ({}, {}, {}), wind {} m/s, seed {} ({:.2f} s)\n",
              o.controller, o.episodes, config.env.task.start[0], config.env.task.start[1],
              config.env.task.start[2], o.wind, o.seed, wall_s);
-  fmt::print("{}", LegTable(r.legs));
-  const EvaluationSummary& s = r.summary;
-  fmt::print(
-      "mean: nav_error {:.3f} m, effective_speed {:.3f} m/s, settling {:.2f} s (settled "
-      "{:.0f} %), overshoot {:.3f} m, energy {:.0f} J, max_tilt {:.1f} deg, crashes {:.0f} %\n",
-      s.nav_error_m, s.effective_speed_mps, s.settling_time_s, 100 * s.success_rate, s.overshoot_m,
-      s.energy_j, s.max_tilt_deg, 100 * s.crash_rate);
+  fmt::print("{}mean: {}\n", LegTable(r.legs), SummaryLine(r.summary));
   return kExitOk;
 }
 

@@ -4,12 +4,14 @@
 
 #include <memory>
 
-#include "experiments/run/checkpoint.h"
 #include "experiments/cli/cli_common.h"
 #include "experiments/config/config_loader.h"
-#include "experiments/config/toml_writer.h"
 #include "experiments/config/env_setup.h"
+#include "experiments/config/toml_writer.h"
 #include "experiments/results/json_writer.h"
+#include "experiments/results/metrics_report.h"
+#include "experiments/results/record_fields.h"
+#include "experiments/run/checkpoint.h"
 #include "experiments/run/training.h"
 
 namespace airpilot {
@@ -24,17 +26,15 @@ struct TrainCommandOptions {
   TrainOptions train;
 };
 
+// The final evaluation's means, mean_return first: the pendulum has no legs, so only its return
+// means anything there.
 void WriteEvaluation(JsonWriter& j, const EvaluationSummary& s, bool pendulum) {
-  j.Value("mean_return", s.mean_return);
+  WriteFields(j, SummaryFields(), s,
+              [](const Field<EvaluationSummary>& f) { return f.name == "mean_return"; });
   if (pendulum) return;
-  j.Value("success_rate", s.success_rate)
-      .Value("nav_error_m", s.nav_error_m)
-      .Value("effective_speed_mps", s.effective_speed_mps)
-      .Value("settling_time_s", s.settling_time_s)
-      .Value("overshoot_m", s.overshoot_m)
-      .Value("energy_j", s.energy_j)
-      .Value("max_tilt_deg", s.max_tilt_deg)
-      .Value("crash_rate", s.crash_rate);
+  WriteFields(j, SummaryFields(), s, [](const Field<EvaluationSummary>& f) {
+    return f.name != "legs" && f.name != "mean_return";
+  });
 }
 
 int RunTrain(const TrainCommandOptions& o) {
@@ -83,11 +83,7 @@ int RunTrain(const TrainCommandOptions& o) {
     fmt::print("evaluation: mean return {:.1f} over {} episodes\n", s.mean_return,
                config.train.eval_episodes);
   } else {
-    fmt::print(
-        "evaluation over {} targets: settled {:.0f} %, nav_error {:.3f} m, effective_speed "
-        "{:.3f} m/s, settling {:.2f} s, overshoot {:.3f} m, crashes {:.0f} %\n",
-        s.legs, 100 * s.success_rate, s.nav_error_m, s.effective_speed_mps, s.settling_time_s,
-        s.overshoot_m, 100 * s.crash_rate);
+    fmt::print("evaluation: {}\n", SummaryLine(s));
   }
   return kExitOk;
 }

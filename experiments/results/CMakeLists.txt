@@ -1,5 +1,5 @@
 # The results file (schema, writer, reader), the report and its statistics.
 airpilot_library(airpilot_results
-  SOURCES metrics_report.cc record_fields.cc report.cc results_file.cc statistics.cc
-  HEADERS json_writer.h metrics_report.h record_fields.h report.h results_file.h statistics.h
+  SOURCES metrics_doc.cc metrics_report.cc record_fields.cc report.cc results_file.cc statistics.cc
+  HEADERS json_writer.h metrics_doc.h metrics_report.h record_fields.h report.h results_file.h statistics.h
   DEPS airpilot_run airpilot_hdf5 fmt::fmt nlohmann_json::nlohmann_json)

@@ -2,38 +2,65 @@
 
 #include <fmt/format.h>
 
-namespace airpilot {
+#include <algorithm>
 
-void WriteLegFields(JsonWriter& j, const LegMetrics& leg) {
-  j.Value("leg", leg.leg_index)
-      .Vector3("start", leg.start)
-      .Vector3("target", leg.target)
-      .Value("distance_m", leg.distance_m)
-      .Value("settled", leg.settled)
-      .Value("nav_error_m", leg.nav_error_m)
-      .Value("final_error_m", leg.final_error_m)
-      .Value("effective_speed_mps", leg.effective_speed_mps)
-      .Value("settling_time_s", leg.settling_time_s)
-      .Value("overshoot_m", leg.overshoot_m)
-      .Value("passed_target", leg.passed_target)
-      .Value("energy_j", leg.energy_j)
-      .Value("max_tilt_deg", leg.max_tilt_deg)
-      .Value("duration_s", leg.duration_s)
-      .Value("crashed", leg.crashed);
+namespace airpilot {
+namespace {
+
+template <class T>
+std::string Cell(const Field<T>& f, const T& record) {
+  const double v = f.get(record);
+  if (f.kind == FieldKind::kFlag) return v != 0.0 ? "yes" : "no";
+  return fmt::format("{:.{}f}", v, f.precision) + f.units;
 }
 
+}  // namespace
+
 std::string LegTable(const std::vector<LegMetrics>& legs) {
-  std::string out = fmt::format("{:>3} {:>22} {:>8} {:>7} {:>11} {:>10} {:>10} {:>9} {:>9} {:>8}\n",
-                                "#", "target (m)", "settled", "nav_err", "eff_speed", "settling",
-                                "overshoot", "energy", "max_tilt", "crashed");
-  for (size_t row = 0; row < legs.size(); ++row) {
-    const LegMetrics& l = legs[row];
-    out += fmt::format(
-        "{:>3} {:>22} {:>8} {:>6.3f}m {:>7.3f}m/s {:>9.2f}s {:>9.3f}m {:>8.0f}J {:>7.1f}deg "
-        "{:>8}\n",
-        row, fmt::format("({:.2f}, {:.2f}, {:.2f})", l.target.x(), l.target.y(), l.target.z()),
-        l.settled ? "yes" : "no", l.nav_error_m, l.effective_speed_mps, l.settling_time_s,
-        l.overshoot_m, l.energy_j, l.max_tilt_deg, l.crashed ? "yes" : "no");
+  const std::vector<Field<LegMetrics>>& fields = LegFields();
+  // Columns: the leg's row number, then each shown field; a vector's components share a column.
+  std::vector<std::string> heads = {"#"};
+  std::vector<std::vector<std::string>> rows(legs.size());
+  for (size_t r = 0; r < legs.size(); ++r) rows[r].push_back(std::to_string(r));
+  for (size_t i = 0; i < fields.size();) {
+    const Field<LegMetrics>& f = fields[i];
+    size_t end = i + 1;
+    while (end < fields.size() && fields[end].json == f.json) ++end;
+    if (f.precision >= 0) {
+      heads.push_back(end - i > 1 ? f.json + " (" + f.units + ")" : f.json);
+      for (size_t r = 0; r < legs.size(); ++r) {
+        std::string cell;
+        for (size_t k = i; k < end; ++k) {
+          cell += (k == i ? "" : ", ") +
+                  fmt::format("{:.{}f}", fields[k].get(legs[r]), fields[k].precision);
+        }
+        rows[r].push_back(end - i > 1 ? "(" + cell + ")" : Cell(f, legs[r]));
+      }
+    }
+    i = end;
+  }
+  std::vector<size_t> width(heads.size());
+  for (size_t c = 0; c < heads.size(); ++c) {
+    width[c] = heads[c].size();
+    for (const auto& row : rows) width[c] = std::max(width[c], row[c].size());
+  }
+  const auto line = [&](const std::vector<std::string>& cells) {
+    std::string out;
+    for (size_t c = 0; c < cells.size(); ++c) {
+      out += fmt::format("{}{:>{}}", c ? " " : "", cells[c], width[c]);
+    }
+    return out + "\n";
+  };
+  std::string out = line(heads);
+  for (const auto& row : rows) out += line(row);
+  return out;
+}
+
+std::string SummaryLine(const EvaluationSummary& summary) {
+  std::string out;
+  for (const Field<EvaluationSummary>& f : SummaryFields()) {
+    if (f.precision < 0) continue;
+    out += (out.empty() ? "" : ", ") + f.name + " " + Cell(f, summary);
   }
   return out;
 }

@@ -37,9 +37,8 @@ std::string Cell(const stats::MeanCi& m, int precision) {
 }
 
 int PrecisionOf(const std::string& metric) {
-  if (metric == "energy_j" || metric == "mean_return" || metric == "max_tilt_deg") return 1;
-  if (metric == "legs") return 0;
-  return 3;
+  const Field<EvaluationSummary>* f = FindField(SummaryFields(), metric);
+  return f && f->precision >= 0 ? f->precision : 3;
 }
 
 std::string Context(const std::map<std::string, std::string>& context) {

@@ -83,6 +83,17 @@ TEST(CliTest, ConfigPrintsTomlThatLoadsBack) {
   EXPECT_EQ(again.output, r.output);
 }
 
+// docs/metrics.md carries the metric tables: they must be the code's one metric table.
+TEST(CliTest, MetricsDocIsCurrent) {
+  const CommandRun r = Airpilot("metrics");
+  ASSERT_EQ(r.exit_code, 0);
+  ASSERT_NE(r.output.find("| `nav_error_m` |"), std::string::npos) << r.output;
+  std::ifstream in(std::string(AIRPILOT_SOURCE_DIR) + "/docs/metrics.md");
+  const std::string doc((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(doc.find(r.output), std::string::npos)
+      << "regenerate the tables with: scripts/update_docs.sh";
+}
+
 }  // namespace
 
 namespace {
