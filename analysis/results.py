@@ -7,23 +7,74 @@ import warnings
 
 import numpy as np
 
-# Two-sided 95 % Student t quantiles t_{0.975, df}, df = 1..30; beyond, the normal's 1.96 plus
-# the first correction term (error < 0.001 for df > 30).
-_T975 = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179,
-         2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064,
-         2.060, 2.056, 2.052, 2.048, 2.045, 2.042]
+def _beta_continued_fraction(a, b, x):
+    """Continued fraction of I_x(a, b) by the modified Lentz method."""
+    tiny = 1e-300
+    c, d = 1.0, 1.0 - (a + b) * x / (a + 1.0)
+    d = 1.0 / (d if abs(d) >= tiny else tiny)
+    h = d
+    for m in range(1, 301):
+        m2 = 2.0 * m
+        for aa in (m * (b - m) * x / ((a + m2 - 1.0) * (a + m2)),
+                   -(a + m) * (a + b + m) * x / ((a + m2) * (a + m2 + 1.0))):
+            d = 1.0 + aa * d
+            d = 1.0 / (d if abs(d) >= tiny else tiny)
+            c = 1.0 + aa / c
+            c = c if abs(c) >= tiny else tiny
+            delta = d * c
+            h *= delta
+        if abs(delta - 1.0) < 1e-15:
+            break
+    return h
+
+
+def incomplete_beta(a, b, x):
+    """The regularised incomplete beta function I_x(a, b)."""
+    if x <= 0.0:
+        return 0.0
+    if x >= 1.0:
+        return 1.0
+    front = math.exp(math.lgamma(a + b) - math.lgamma(a) - math.lgamma(b) + a * math.log(x)
+                     + b * math.log1p(-x))
+    # The continued fraction converges fast for x < (a + 1) / (a + b + 2); use symmetry otherwise.
+    if x < (a + 1.0) / (a + b + 2.0):
+        return front * _beta_continued_fraction(a, b, x) / a
+    return 1.0 - front * _beta_continued_fraction(b, a, 1.0 - x) / b
+
+
+def student_t_quantile(p, df):
+    """The p-quantile of Student's t with df degrees of freedom, by bisection on its CDF.
+
+    The same algorithm as experiments/results/statistics.cc (StudentTQuantile), so that the
+    report's and the figures' intervals agree; tests/analysis/test_ci_agreement.py checks it.
+    """
+    def cdf(t):
+        tail = 0.5 * incomplete_beta(0.5 * df, 0.5, df / (df + t * t))
+        return 1.0 - tail if t >= 0 else tail
+
+    lo, hi = -1e7, 1e7
+    for _ in range(200):
+        if hi - lo <= 1e-12 * max(1.0, abs(hi)):
+            break
+        mid = 0.5 * (lo + hi)
+        if cdf(mid) < p:
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
 
 
 def t975(df):
+    """t_{0.975, df}: the factor of the two-sided 95 % interval; NaN for df < 1."""
     if df < 1:
         return float("nan")
-    if df <= 30:
-        return _T975[df - 1]
-    return 1.959964 + 2.3735 / df
+    return student_t_quantile(0.975, df)
 
 
 def mean_ci95(values, axis=0):
-    """Mean and 95 % CI half-width over `axis`, ignoring non-finite values."""
+    """Mean and half-width of the two-sided 95 % Student-t interval of the mean over `axis`
+    (sample standard deviation, n - 1), ignoring non-finite values: the formula of
+    MeanWithCi95 in experiments/results/statistics.cc."""
     a = np.asarray(values, dtype=float)
     a = np.where(np.isfinite(a), a, np.nan)
     n = np.sum(np.isfinite(a), axis=axis)
