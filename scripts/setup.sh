@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 packages=(
   build-essential cmake ninja-build pkg-config git
   libmujoco-dev libqhull-dev libmujoco-samples
-  libeigen3-dev libosmesa6-dev libgl-dev libhdf5-dev
+  libeigen3-dev libosmesa6-dev libgl-dev libpng-dev libhdf5-dev
   libspdlog-dev libfmt-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev
   ffmpeg python3 python3-h5py python3-numpy python3-matplotlib python3-pandas python3-pytest
