@@ -23,10 +23,11 @@ void AddCommonOptions(CLI::App* command, CommonOptions& options) {
 }
 
 void AddControllerOptions(CLI::App* cmd, std::string& controller, std::string& checkpoint) {
-  cmd->add_option("--controller", controller,
-                  JoinNames(ControllerNames(false), " or ") +
-                      "; with --checkpoint: " + JoinNames(ControllerNames(true), " or "))
-      ->check(CLI::IsMember(ControllerNames()));
+  std::string help = "one of:";
+  for (const ControllerInfo& c : Controllers()) {
+    help += "\n  " + c.name + ": " + c.description + (c.needs_policy ? " (--checkpoint)" : "");
+  }
+  cmd->add_option("--controller", controller, help)->check(CLI::IsMember(ControllerNames()));
   cmd->add_option("--checkpoint", checkpoint, "a trained policy (a training run's OUT/final.ckpt)");
 }
 
