@@ -9,6 +9,7 @@
 
 #include "envs/clover_model.h"
 #include "experiments/config/config_error.h"
+#include "experiments/config/controllers.h"
 
 namespace airpilot {
 
@@ -22,11 +23,11 @@ void AddCommonOptions(CLI::App* command, CommonOptions& options) {
 }
 
 void AddControllerOptions(CLI::App* cmd, std::string& controller, std::string& checkpoint) {
-  cmd->add_option("--controller", controller,
-                  "px4-default, fixed-pid, tuned-pid, or with --checkpoint: airpilot, pure-drl, "
-                  "steady-state")
-      ->check(CLI::IsMember(
-          {"px4-default", "fixed-pid", "tuned-pid", "airpilot", "pure-drl", "steady-state"}));
+  std::string help = "one of:";
+  for (const ControllerInfo& c : Controllers()) {
+    help += "\n  " + c.name + ": " + c.description + (c.needs_policy ? " (--checkpoint)" : "");
+  }
+  cmd->add_option("--controller", controller, help)->check(CLI::IsMember(ControllerNames()));
   cmd->add_option("--checkpoint", checkpoint, "a trained policy (a training run's OUT/final.ckpt)");
 }
 
