@@ -61,9 +61,11 @@ function(airpilot_library name)
   target_link_libraries(${name} ${scope} ${ARG_DEPS})
 endfunction()
 
-# The layers, bottom up: common; control, disturbances, nn, ppo, baselines, planning (Eigen
-# only); envs, pendulum (+ MuJoCo); render (+ OSMesa); experiments' rooms (+ files, CLI).
+# The layers, bottom up: common; envs/core (the env interface); control, disturbances, nn,
+# ppo, baselines, planning (Eigen only); envs, pendulum (+ MuJoCo); render (+ OSMesa);
+# experiments' rooms (+ files, CLI).
 add_subdirectory(common)
+add_subdirectory(envs/core)
 add_subdirectory(envs/control)
 add_subdirectory(envs/disturbances)
 add_subdirectory(agents/nn)

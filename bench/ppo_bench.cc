@@ -112,7 +112,7 @@ double EvaluateReturn(PpoTrainer& trainer) {
   BatchMatrix actions;
   for (int t = 0; t < 200; ++t) {
     trainer.Act(eval.observations(), true, actions);
-    ClipToActionBounds(eval, actions);
+    ClipToActionBounds(eval.spec(), actions);
     eval.Step(actions);
     returns += eval.rewards().cast<double>();
   }

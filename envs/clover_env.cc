@@ -25,7 +25,12 @@ CloverEnv::CloverEnv(std::shared_ptr<const CloverModel> model, const EnvConfig& 
                      uint64_t seed)
     : model_(std::move(model)),
       config_(config),
+      spec_(core::EnvSpec::Unbounded(config.task.ObservationSize(), TaskParams::kActionSize,
+                                     config.task.episode_steps)),
       task_(config.task),
+      observation_set_(config.task.ObservationSetKind()),
+      action_mode_(config.task.ActionModeKind()),
+      reward_variant_(config.reward.VariantKind()),
       state_(MakeCascade(*model_, config), control::MotorModel(model_->rotor())) {
   const std::vector<ParamError> errors = ValidateRates(config_, model_->physics_rate_hz());
   if (!errors.empty()) {
@@ -33,7 +38,8 @@ CloverEnv::CloverEnv(std::shared_ptr<const CloverModel> model, const EnvConfig& 
   }
   const disturbances::DisturbanceParams& dist = config_.disturbances;
   // A copy costs the whole model (textures included, megabytes): only when mass or inertia vary.
-  if (config_.model.mass_set != "file" || dist.randomize_mass > 0 || dist.randomize_inertia > 0) {
+  const MassSet mass_set = config_.model.MassSetKind();
+  if (mass_set != MassSet::kFile || dist.randomize_mass > 0 || dist.randomize_inertia > 0) {
     own_model_ = mj_copyModel(nullptr, model_->model());
     if (!own_model_) throw std::runtime_error("MuJoCo could not copy the model");
   }
@@ -46,14 +52,13 @@ CloverEnv::CloverEnv(std::shared_ptr<const CloverModel> model, const EnvConfig& 
   const int body = model_->ids().body;
   nominal_mass_ = m_->body_mass[body];
   nominal_inertia_ = Eigen::Vector3d(m_->body_inertia + 3 * body);
-  if (config_.model.mass_set == "clover-cad") {
+  if (mass_set == MassSet::kCloverCad) {
     // clover_description's "clover physics" option: 0.7 kg with the CAD inertia.
     nominal_mass_ = 0.7;
     nominal_inertia_ = {0.0347563, 0.0458929, 0.0977};
   }
   nominal_rotor_ = model_->rotor();
-  use_tanh_ = task_.action_squash == "tanh";
-  action_mode_ = task_.action_mode == "gains" ? 0 : (task_.action_mode == "velocity" ? 1 : 2);
+  use_tanh_ = task_.ActionSquashKind() == ActionSquash::kTanh;
   state_.sensors.Configure(config_.disturbances, physics_dt_);
   state_.leg.Configure(task_.settle_steps, task_.tolerance, agent_dt_);
   state_.motor_noise.Configure(config_.disturbances);
@@ -169,11 +174,11 @@ void CloverEnv::ApplyAction(const float* action) {
     if (!std::isfinite(a[i])) {
       info_.flags |= kActionInvalid;
       // A non-finite gain means mid-range; a non-finite setpoint means "hold where we are".
-      a[i] = action_mode_ == 2 ? state_.measurement.position[i] : 0.0;
+      a[i] = action_mode_ == ActionMode::kPosition ? state_.measurement.position[i] : 0.0;
     }
   }
   const double yaw_ned = frames::EnuYawToNed(task_.yaw);
-  if (action_mode_ == 2) {
+  if (action_mode_ == ActionMode::kPosition) {
     Eigen::Vector3d p;
     for (int i = 0; i < 3; ++i) {
       p[i] = std::clamp(a[i], task_.arena_min[i], task_.arena_max[i]);
@@ -190,7 +195,7 @@ void CloverEnv::ApplyAction(const float* action) {
   }
   const disturbances::Measurement& meas = state_.measurement;
   Eigen::Vector3d v;
-  if (action_mode_ == 0) {
+  if (action_mode_ == ActionMode::kGains) {
     state_.gains = {ScaleToRange(a[0], task_.kp_min, task_.kp_max),
                     ScaleToRange(a[1], task_.ki_min, task_.ki_max),
                     ScaleToRange(a[2], task_.kd_min, task_.kd_max)};
@@ -292,17 +297,28 @@ bool CloverEnv::OutsideArena(const Eigen::Vector3d& p) const {
 }
 
 StepResult CloverEnv::Step(const float* action, float* observation) {
+  // The stages of one agent step, as mj_step = mj_step1 + mj_step2: the action becomes the
+  // cascade's setpoint, the drone flies the physics steps, the task judges the result, and the
+  // agent gets its next observation.
   info_.flags = 0;
   ApplyAction(action);
   const double distance_before = state_.leg.distance_to_target();
-  double energy = 0.0, min_cos_tilt = 1.0;
+  const PhysicsSummary physics = PhysicsSteps();
+  const StepResult result = EvaluateTask(physics, distance_before);
+  WriteObservation(observation);
+  return result;
+}
+
+CloverEnv::PhysicsSummary CloverEnv::PhysicsSteps() {
+  PhysicsSummary out;
+  double min_cos_tilt = 1.0;
   last_contact_geom_ = -1;
   for (int k = 0; k < physics_per_agent_ && !state_.diverged; ++k) {
     if (!StateIsFinite()) {
       state_.diverged = true;
       break;
     }
-    PhysicsStep(energy, min_cos_tilt);
+    PhysicsStep(out.energy_j, min_cos_tilt);
     if (last_contact_geom_ < 0 && data_->ncon > 0) last_contact_geom_ = TouchedWorldGeom();
   }
   // MuJoCo's warning counters only grow: one look per agent step sees any of its steps'.
@@ -310,9 +326,15 @@ StepResult CloverEnv::Step(const float* action, float* observation) {
     if (data_->warning[w].number > 0) state_.diverged = true;
   }
   if (!state_.diverged && !StateIsFinite()) state_.diverged = true;
+  out.max_tilt_deg = std::acos(std::clamp(min_cos_tilt, -1.0, 1.0)) * kRadToDeg;
+  return out;
+}
+
+StepResult CloverEnv::EvaluateTask(const PhysicsSummary& physics, double distance_before) {
+  const double energy = physics.energy_j;
+  const double max_tilt = physics.max_tilt_deg;
   ++state_.episode_step;
   state_.total_energy_j += energy;
-  const double max_tilt = std::acos(std::clamp(min_cos_tilt, -1.0, 1.0)) * kRadToDeg;
 
   StepResult result;
   const Eigen::Vector3d p = position();
@@ -353,12 +375,11 @@ StepResult CloverEnv::Step(const float* action, float* observation) {
   if (out) info_.flags |= kOutOfBounds;
   if (state_.diverged) info_.flags |= kDiverged;
 
-  result.reward = state_.diverged ? 0.0 : ComputeReward(config_.reward, summary);
+  result.reward = state_.diverged ? 0.0 : ComputeReward(config_.reward, reward_variant_, summary);
   state_.episode_return += result.reward;
   info_.episode_return = state_.episode_return;
   info_.episode_length = state_.episode_step;
   if (!new_leg && !state_.diverged) UpdateErrorIntegral();
-  WriteObservation(observation);
   return result;
 }
 
@@ -375,8 +396,8 @@ void CloverEnv::WriteObservation(float* observation) const {
   const disturbances::Measurement& meas = state_.measurement;
   const Eigen::Vector3d error = target() - meas.position;
   const double pe = error.norm();
-  const int n = observation_size();
-  if (task_.observation == "paper") {
+  const int n = spec_.observation_size;
+  if (observation_set_ == ObservationSet::kPaper) {
     // d|e|/dt = e . de/dt / |e| with de/dt = -v for a fixed target: no finite difference noise.
     const double pe_rate = pe > 1e-9 ? -error.dot(meas.velocity) / pe : 0.0;
     observation[0] = static_cast<float>(pe);

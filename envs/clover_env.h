@@ -15,6 +15,7 @@
 #include "envs/clover_model.h"
 #include "envs/control/cascade.h"
 #include "envs/control/motor_model.h"
+#include "envs/core/env.h"
 #include "envs/disturbances/domain_randomisation.h"
 #include "envs/disturbances/motor_noise.h"
 #include "envs/disturbances/sensor_model.h"
@@ -43,11 +44,9 @@ struct StepInfo {
   int episode_length = 0;       // agent steps so far
 };
 
-struct StepResult {
-  double reward = 0.0;
-  bool terminated = false;  // crash or out of bounds: no bootstrap
-  bool truncated = false;   // time limit or diverged physics: bootstrap from the final obs
-};
+// Terminated on a crash or out of bounds (no bootstrap); truncated at the time limit or on
+// diverged physics (bootstrap from the final observation).
+using core::StepResult;
 
 // Everything of an env that changes while it runs, apart from mjData: copied to save and
 // restore, which is what makes replay exact.
@@ -91,7 +90,11 @@ class CloverEnv {
   CloverEnv(const CloverEnv&) = delete;
   CloverEnv& operator=(const CloverEnv&) = delete;
 
-  int observation_size() const { return task_.ObservationSize(); }
+  using Info = StepInfo;  // for core::VecEnv
+
+  // Unbounded actions: the env clips or squashes them itself (TaskParams::action_squash).
+  const core::EnvSpec& spec() const { return spec_; }
+  int observation_size() const { return spec_.observation_size; }
   static constexpr int action_size() { return TaskParams::kActionSize; }
 
   // Seeds every stream of the env from one seed.
@@ -134,7 +137,15 @@ class CloverEnv {
   void ApplyScalesToModel();
   void StartLeg(const Eigen::Vector3d& target);
   Eigen::Vector3d DrawTarget();
+  // What the physics steps of one agent step leave for the task to judge.
+  struct PhysicsSummary {
+    double energy_j = 0.0;      // rotor shaft work
+    double max_tilt_deg = 0.0;  // over the steps
+  };
+  // Step's stages, in order: action -> setpoint; physics steps; task (flags, legs, reward).
   void ApplyAction(const float* action);
+  PhysicsSummary PhysicsSteps();
+  StepResult EvaluateTask(const PhysicsSummary& physics, double distance_before);
   void PhysicsStep(double& energy_j, double& min_cos_tilt);
   disturbances::Measurement ReadTruth() const;
   void UpdateErrorIntegral();
@@ -145,7 +156,12 @@ class CloverEnv {
 
   std::shared_ptr<const CloverModel> model_;
   EnvConfig config_;
+  core::EnvSpec spec_;
   TaskParams task_;  // a copy for quick access
+  // The config's mode strings, parsed once.
+  ObservationSet observation_set_;
+  ActionMode action_mode_;
+  RewardVariant reward_variant_;
   // The shared model, or this env's own copy when mass or inertia differ from the file (mass set
   // or per-episode randomisation): only body mass and inertia ever change in a copy.
   const mjModel* m_ = nullptr;
@@ -160,7 +176,6 @@ class CloverEnv {
   Eigen::Vector3d nominal_inertia_ = Eigen::Vector3d::Zero();
   control::RotorParams nominal_rotor_;
   bool use_tanh_ = false;
-  int action_mode_ = 0;         // 0 gains, 1 velocity, 2 position
   int last_contact_geom_ = -1;  // of the last Step only: not part of the saved state
 };
 

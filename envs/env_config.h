@@ -14,6 +14,9 @@
 
 namespace airpilot {
 
+// "file" | "clover-cad", parsed once (ModelParams::MassSetKind).
+enum class MassSet { kFile, kCloverCad };
+
 struct ModelParams {
   std::string path = "models/clover4/scene.xml";  // relative paths: from the project root
   std::string mass_set = "file";  // file: the MJCF's 1.5 kg box; clover-cad: 0.7 kg CAD inertia
@@ -23,6 +26,10 @@ struct ModelParams {
 
   void Describe(ParamList& p);
   std::vector<ParamError> Validate() const { return {}; }
+  // An unknown string maps to kFile; the schema reports it.
+  MassSet MassSetKind() const {
+    return mass_set == "clover-cad" ? MassSet::kCloverCad : MassSet::kFile;
+  }
 };
 
 struct VecEnvParams {

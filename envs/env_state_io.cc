@@ -1,4 +1,4 @@
-// CloverEnv / VecEnv state <-> a binary stream: what a checkpoint needs to continue a training
+// CloverEnv state <-> a binary stream: what a checkpoint needs to continue a training
 // run exactly where it stopped. The mjData part is the snapshot's; everything else is written
 // field by field, plain values as bytes with their size (so another build's layout is refused).
 #include <istream>
@@ -7,7 +7,6 @@
 
 #include "common/binary_io.h"
 #include "envs/clover_env.h"
-#include "envs/vec_env.h"
 
 namespace airpilot {
 
@@ -82,36 +81,6 @@ void CloverEnv::ReadState(std::istream& stream) {
   }
   in.Pod(info_, "env info");
   Restore(snapshot);
-}
-
-void VecEnv::WriteState(std::ostream& stream) const {
-  BinaryWriter out(stream);
-  out.Tag("VENV");
-  out.Scalar<int64_t>(num_envs());
-  out.Scalar<int64_t>(observation_size());
-  for (const auto& env : envs_) env->WriteState(stream);
-  out.Bytes(observations_.data(), sizeof(float) * observations_.size());
-  out.Bytes(final_observations_.data(), sizeof(float) * final_observations_.size());
-  out.Bytes(rewards_.data(), sizeof(float) * rewards_.size());
-  out.ByteVector(terminated_);
-  out.ByteVector(truncated_);
-}
-
-void VecEnv::ReadState(std::istream& stream) {
-  BinaryReader in(stream);
-  in.Tag("VENV");
-  if (in.Scalar<int64_t>("num_envs") != num_envs() ||
-      in.Scalar<int64_t>("observation size") != observation_size()) {
-    throw std::runtime_error("checkpoint does not match: another number of envs or observation");
-  }
-  for (const auto& env : envs_) env->ReadState(stream);
-  in.Bytes(observations_.data(), sizeof(float) * observations_.size(), "observations");
-  in.Bytes(final_observations_.data(), sizeof(float) * final_observations_.size(),
-           "final observations");
-  in.Bytes(rewards_.data(), sizeof(float) * rewards_.size(), "rewards");
-  in.ByteVector(terminated_, terminated_.size(), "terminated");
-  in.ByteVector(truncated_, truncated_.size(), "truncated");
-  for (int i = 0; i < num_envs(); ++i) infos_[i] = envs_[i]->info();
 }
 
 }  // namespace airpilot

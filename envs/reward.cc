@@ -19,19 +19,32 @@ void RewardParams::Describe(ParamList& p) {
 
 std::vector<ParamError> RewardParams::Validate() const { return {}; }
 
-double ComputeReward(const RewardParams& params, const StepSummary& s) {
+RewardVariant RewardParams::VariantKind() const {
+  if (variant == "dense") return RewardVariant::kDense;
+  if (variant == "energy") return RewardVariant::kEnergy;
+  if (variant == "precision") return RewardVariant::kPrecision;
+  return RewardVariant::kPaper;
+}
+
+double ComputeReward(const RewardParams& params, RewardVariant variant, const StepSummary& s) {
   // Every variant keeps the paper's settle reward and large-angle penalty, so that they differ
   // only in the shaping they add.
   double r = 0.0;
   if (s.settled) r += params.settle_scale * std::exp(s.effective_speed);
   if (s.max_tilt_deg > params.tilt_limit) r -= params.tilt_penalty;
   if (s.crashed) r -= params.crash_penalty;
-  if (params.variant == "dense") {
-    r += params.progress_weight * (s.distance_before - s.distance_after);
-  } else if (params.variant == "energy") {
-    r -= params.energy_weight * s.energy_j;
-  } else if (params.variant == "precision") {
-    r -= params.distance_weight * s.distance_after * s.dt;
+  switch (variant) {
+    case RewardVariant::kPaper:
+      break;
+    case RewardVariant::kDense:
+      r += params.progress_weight * (s.distance_before - s.distance_after);
+      break;
+    case RewardVariant::kEnergy:
+      r -= params.energy_weight * s.energy_j;
+      break;
+    case RewardVariant::kPrecision:
+      r -= params.distance_weight * s.distance_after * s.dt;
+      break;
   }
   return r;
 }

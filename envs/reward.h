@@ -9,6 +9,9 @@
 
 namespace airpilot {
 
+// "paper" | "dense" | "energy" | "precision", parsed once (RewardParams::VariantKind).
+enum class RewardVariant { kPaper, kDense, kEnergy, kPrecision };
+
 struct RewardParams {
   std::string variant = "paper";  // paper | dense | energy | precision
   double settle_scale = 10.0;     // Eq. 10: settle_scale * exp(EffectiveSpeed)
@@ -21,6 +24,8 @@ struct RewardParams {
 
   void Describe(ParamList& p);
   std::vector<ParamError> Validate() const;
+  // An unknown string maps to kPaper; the schema reports it.
+  RewardVariant VariantKind() const;
 };
 
 // What happened during one agent step, as the reward sees it.
@@ -35,6 +40,10 @@ struct StepSummary {
   bool crashed = false;
 };
 
-double ComputeReward(const RewardParams& params, const StepSummary& s);
+// The env's per-step form: the variant parsed once, at construction.
+double ComputeReward(const RewardParams& params, RewardVariant variant, const StepSummary& s);
+inline double ComputeReward(const RewardParams& params, const StepSummary& s) {
+  return ComputeReward(params, params.VariantKind(), s);
+}
 
 }  // namespace airpilot

@@ -39,6 +39,20 @@ void TaskParams::Describe(ParamList& p) {
   p.Add("integral_limit", integral_limit, "m s", 0, 1e4, "magnitude limit of the error integral");
 }
 
+ObservationSet TaskParams::ObservationSetKind() const {
+  return observation == "rich" ? ObservationSet::kRich : ObservationSet::kPaper;
+}
+
+ActionMode TaskParams::ActionModeKind() const {
+  if (action_mode == "velocity") return ActionMode::kVelocity;
+  if (action_mode == "position") return ActionMode::kPosition;
+  return ActionMode::kGains;
+}
+
+ActionSquash TaskParams::ActionSquashKind() const {
+  return action_squash == "tanh" ? ActionSquash::kTanh : ActionSquash::kClip;
+}
+
 std::vector<ParamError> TaskParams::Validate() const {
   std::vector<ParamError> errors;
   auto box_ok = [&](const Vec3Param& lo, const Vec3Param& hi, const char* key) {

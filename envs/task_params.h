@@ -9,6 +9,12 @@
 
 namespace airpilot {
 
+// The modes as enums: the strings stay the config schema's (TOML text and docs), the env parses
+// them once at construction and never compares strings while it steps.
+enum class ObservationSet { kPaper, kRich };             // "paper" | "rich"
+enum class ActionMode { kGains, kVelocity, kPosition };  // "gains" | "velocity" | "position"
+enum class ActionSquash { kClip, kTanh };                // "clip" | "tanh"
+
 struct TaskParams {
   double agent_rate_hz = 25.0;               // the paper's 0.04 s step
   int episode_steps = 1000;                  // agent steps; the paper ends every episode after 1000
@@ -37,7 +43,13 @@ struct TaskParams {
   void Describe(ParamList& p);
   std::vector<ParamError> Validate() const;
 
-  int ObservationSize() const { return observation == "paper" ? 3 : 12; }
+  // The choices as enums. An unknown string maps to the default; the schema reports it.
+  ObservationSet ObservationSetKind() const;
+  ActionMode ActionModeKind() const;
+  ActionSquash ActionSquashKind() const;
+
+  static int ObservationSize(ObservationSet set) { return set == ObservationSet::kPaper ? 3 : 12; }
+  int ObservationSize() const { return ObservationSize(ObservationSetKind()); }
   static constexpr int kActionSize = 3;
 };
 

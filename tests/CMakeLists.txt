@@ -37,14 +37,16 @@ airpilot_tests(control_test DEPS airpilot_control
       envs/control/control_allocation_test.cc envs/control/motor_model_test.cc
       envs/control/position_control_test.cc envs/control/rate_control_test.cc
       envs/control/velocity_control_test.cc)
+airpilot_tests(envcore_test COUNT_ALLOCATIONS DEPS airpilot_envcore
+  SOURCES envs/core/thread_pool_test.cc envs/core/vec_env_test.cc)
 airpilot_tests(disturbances_test COUNT_ALLOCATIONS DEPS airpilot_disturbances
   SOURCES envs/disturbances/disturbance_params_test.cc envs/disturbances/dryden_turbulence_test.cc
       envs/disturbances/motor_noise_test.cc envs/disturbances/no_allocation_test.cc
       envs/disturbances/sensor_model_test.cc envs/disturbances/wind_model_test.cc)
 airpilot_tests(envs_test COUNT_ALLOCATIONS DEPS airpilot_envs
   SOURCES envs/cascade_flight_test.cc envs/clover_env_test.cc envs/clover_model_test.cc
-      envs/env_state_io_test.cc envs/frames_test.cc envs/leg_metrics_test.cc envs/reward_test.cc
-      envs/vec_env_test.cc)
+      envs/clover_vec_env_test.cc envs/env_state_io_test.cc envs/frames_test.cc
+      envs/leg_metrics_test.cc envs/reward_test.cc)
 airpilot_tests(pendulum_test DEPS airpilot_pendulum
   SOURCES envs/pendulum/pendulum_env_test.cc)
 airpilot_tests(render_test DEPS airpilot_render

@@ -356,7 +356,7 @@ void PpoTrainer::RecordEpisode(double episode_return, int64_t length) {
   ++state_.episodes;
 }
 
-void PpoTrainer::CheckEnv(const VectorEnvironment& env) const {
+void PpoTrainer::CheckEnv(const VectorEnv& env) const {
   if (env.num_envs() != num_envs_ || env.observation_size() != layout_.shape.observation_size ||
       env.action_size() != layout_.shape.action_size) {
     std::ostringstream s;
@@ -367,7 +367,7 @@ void PpoTrainer::CheckEnv(const VectorEnvironment& env) const {
   }
 }
 
-void PpoTrainer::StartEnv(VectorEnvironment& env) {
+void PpoTrainer::StartEnv(VectorEnv& env) {
   env.Reset();
   if (params_.normalize_observations) {
     UpdateRunningMeanStd(env.observations(), state_.observation_rms);
@@ -385,8 +385,7 @@ void PpoTrainer::PolicyInput(const BatchMatrix& raw, Eigen::Ref<BatchMatrix> out
   }
 }
 
-void PpoTrainer::Learn(VectorEnvironment& env, int64_t total_timesteps,
-                       const PpoCallback& callback) {
+void PpoTrainer::Learn(VectorEnv& env, int64_t total_timesteps, const PpoCallback& callback) {
   CheckEnv(env);
   while (state_.timesteps < total_timesteps) {
     CollectRollout(env);
@@ -395,7 +394,7 @@ void PpoTrainer::Learn(VectorEnvironment& env, int64_t total_timesteps,
   }
 }
 
-void PpoTrainer::CollectRollout(VectorEnvironment& env) {
+void PpoTrainer::CollectRollout(VectorEnv& env) {
   CheckEnv(env);
   if (!state_.env_started) StartEnv(env);
   const int n = num_envs_;
@@ -424,7 +423,7 @@ void PpoTrainer::CollectRollout(VectorEnvironment& env) {
     }
     rollout_.actions.middleRows(row0, n) = step_actions_;
     clipped_actions_ = step_actions_;
-    ClipToActionBounds(env, clipped_actions_);
+    ClipToActionBounds(env.spec(), clipped_actions_);
 
     env.Step(clipped_actions_);
     state_.timesteps += n;

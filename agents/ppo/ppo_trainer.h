@@ -1,4 +1,4 @@
-// PpoTrainer: VectorEnvironment steps -> RolloutBuffer (n_steps x n_envs) -> GAE -> n_epochs of
+// PpoTrainer: VectorEnv steps -> RolloutBuffer (n_steps x n_envs) -> GAE -> n_epochs of
 // shuffled minibatches (PPO loss, gradient-norm clip, Adam) -> a better actor-critic; repeated
 // by Learn until a step budget, with a callback after every update. Stable-Baselines3's PPO in
 // float on Eigen, single-threaded, so that one seed gives one policy bit for bit.
@@ -17,10 +17,14 @@
 #include "agents/ppo/ppo_params.h"
 #include "agents/ppo/rollout_buffer.h"
 #include "agents/ppo/running_mean_std.h"
-#include "agents/ppo/vector_environment.h"
 #include "common/rng.h"
+#include "envs/core/vector_env.h"
 
 namespace airpilot::agents {
+
+using core::BatchMatrix;
+using core::ClipToActionBounds;
+using core::VectorEnv;
 
 // Episodes the mean return is taken over (SB3's stats_window_size).
 inline constexpr int kEpisodeWindow = 100;
@@ -85,13 +89,13 @@ class PpoTrainer {
   // ends), or until the callback returns false; returns after an update either way. The first
   // call resets the env; later calls, and calls on a loaded trainer whose run had started,
   // continue the env from where it stands: the caller hands in the same env, or one restored to
-  // the state it had when the checkpoint was saved (PendulumVecEnv::Save/Load).
+  // the state it had when the checkpoint was saved (VecEnv::WriteState/ReadState).
   // Throws std::invalid_argument if the env's sizes do not match the trainer's.
-  void Learn(VectorEnvironment& env, int64_t total_timesteps, const PpoCallback& callback = {});
+  void Learn(VectorEnv& env, int64_t total_timesteps, const PpoCallback& callback = {});
 
   // The two halves of one Learn iteration, for benchmarks and tests: n_steps steps of every env
   // into the rollout buffer (with GAE), then n_epochs over it. Update returns its statistics.
-  void CollectRollout(VectorEnvironment& env);
+  void CollectRollout(VectorEnv& env);
   PpoStats Update();
 
   // Actions for raw (unnormalised) observations, one row per env: the Gaussian means when
@@ -126,8 +130,8 @@ class PpoTrainer {
   double mean_episode_return() const;  // NaN before an episode has finished
 
  private:
-  void CheckEnv(const VectorEnvironment& env) const;
-  void StartEnv(VectorEnvironment& env);
+  void CheckEnv(const VectorEnv& env) const;
+  void StartEnv(VectorEnv& env);
   // Raw observations -> what the policy sees (normalised or copied), rows of `out`.
   void PolicyInput(const BatchMatrix& raw, Eigen::Ref<BatchMatrix> out) const;
   void RecordEpisode(double episode_return, int64_t length);

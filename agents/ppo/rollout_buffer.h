@@ -7,9 +7,11 @@
 #include <cstdint>
 #include <vector>
 
-#include "agents/ppo/vector_environment.h"
+#include "envs/core/vector_env.h"
 
 namespace airpilot::agents {
+
+using core::BatchMatrix;
 
 struct RolloutBuffer {
   int n_steps = 0;

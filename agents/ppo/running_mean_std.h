@@ -5,9 +5,11 @@
 
 #include <Eigen/Core>
 
-#include "agents/ppo/vector_environment.h"
+#include "envs/core/vector_env.h"
 
 namespace airpilot::agents {
+
+using core::BatchMatrix;
 
 struct RunningMeanStd {
   Eigen::VectorXd mean;

@@ -1,5 +1,5 @@
-# Gymnasium's Pendulum-v1 in C++.
+# Gymnasium's Pendulum-v1 in C++: a single env on the generic VecEnv.
 airpilot_library(airpilot_pendulum
   SOURCES pendulum_env.cc
   HEADERS pendulum_env.h
-  DEPS airpilot_ppo airpilot_common Eigen3::Eigen)
+  DEPS airpilot_envcore airpilot_common Eigen3::Eigen)

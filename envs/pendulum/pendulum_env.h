@@ -1,23 +1,22 @@
-// PendulumVecEnv: torques (N x 1, row-major, one env per row) -> N Gymnasium Pendulum-v1
-// swing-up pendulums (semi-implicit Euler, dt 0.05 s) -> observations [cos th, sin th, th_dot],
-// rewards, truncation after max_episode_steps (never terminated); a finished env is reset at once
-// and its last observation kept in final_observations. Env i is seeded seed + i.
+// Pendulum: a torque -> one Gymnasium Pendulum-v1 swing-up pendulum (semi-implicit Euler, dt
+// 0.05 s) -> observation [cos th, sin th, th_dot], reward, truncation after max_episode_steps
+// (never terminated). A single env; core::VecEnv batches, seeds (seed + i) and auto-resets it.
 // Units: th in rad (0 = upright, counter-clockwise positive), th_dot in rad/s, torque in N m.
 #pragma once
 
 #include <Eigen/Core>
 #include <cstdint>
-#include <istream>
-#include <ostream>
+#include <iosfwd>
 #include <vector>
 
-#include "agents/ppo/vector_environment.h"
 #include "common/params.h"
 #include "common/rng.h"
+#include "envs/core/env.h"
+#include "envs/core/vec_env.h"
 
 namespace airpilot::pendulum {
 
-using agents::BatchMatrix;
+using core::BatchMatrix;
 
 // Gymnasium's constants (gymnasium/envs/classic_control/pendulum.py).
 inline constexpr double kMaxSpeed = 8.0;   // rad/s, |th_dot| clip
@@ -61,48 +60,54 @@ void ResetPendulum(PendulumState& s);
 // [cos th, sin th, th_dot] as float.
 void PendulumObservation(const PendulumState& s, float* observation);
 
-class PendulumVecEnv final : public agents::VectorEnvironment {
+// PendulumEnv: one torque (N m) -> one Pendulum-v1 step -> [cos th, sin th, th_dot], reward,
+// truncated after max_episode_steps (never terminated). Batched by core::VecEnv.
+class PendulumEnv {
+ public:
+  struct Info {};  // the pendulum reports nothing besides its reward
+
+  // `params` must have passed PendulumParams::Validate (PendulumVecEnv checks it).
+  PendulumEnv(const PendulumParams& params, uint64_t seed);
+
+  const core::EnvSpec& spec() const { return spec_; }
+  // Re-seeds the reset distribution's stream (the next Reset draws from it).
+  void Seed(uint64_t seed) { state_.rng.Seed(seed); }
+  void Reset(float* observation);  // draws a new start
+  core::StepResult Step(const float* action, float* observation);
+  const Info& info() const { return info_; }
+  void WriteObservation(float* observation) const { PendulumObservation(state_, observation); }
+
+  const PendulumState& state() const { return state_; }
+  PendulumState& mutable_state() { return state_; }
+
+  // The pendulum's state and its Rng; ReadState throws std::runtime_error on a truncated stream.
+  void WriteState(std::ostream& out) const;
+  void ReadState(std::istream& in);
+
+ private:
+  double g_;
+  core::EnvSpec spec_;
+  PendulumState state_;
+  Info info_;
+};
+
+// PendulumVecEnv: N pendulums on the generic VecEnv (env i seeded seed + i), with the
+// pendulum's parameters and a few accessors for tests and replays.
+class PendulumVecEnv : public core::VecEnv<PendulumEnv> {
  public:
   // Throws std::invalid_argument listing the PendulumParams::Validate errors.
   explicit PendulumVecEnv(const PendulumParams& params);
   PendulumVecEnv(int num_envs, int seed);
 
-  int num_envs() const override { return static_cast<int>(states_.size()); }
-  int observation_size() const override { return kObservationSize; }
-  int action_size() const override { return kActionSize; }
-
-  void Reset() override;                           // draws a new start for every env
-  void Step(const BatchMatrix& actions) override;  // num_envs x 1 torques
-
-  const BatchMatrix& observations() const override { return observations_; }
-  const BatchMatrix& final_observations() const override { return final_observations_; }
-  const Eigen::VectorXf& rewards() const override { return rewards_; }
-  const std::vector<uint8_t>& terminated() const override { return terminated_; }
-  const std::vector<uint8_t>& truncated() const override { return truncated_; }
-
-  bool has_action_bounds() const override { return true; }
-  float action_low(int i) const override { return static_cast<float>(-kMaxTorque); }
-  float action_high(int i) const override { return static_cast<float>(kMaxTorque); }
-
   // Re-seeds env i with seed + i (the next Reset draws from the fresh streams).
   void Seed(int seed);
   const PendulumParams& params() const { return params_; }
-  const PendulumState& state(int i) const { return states_[i]; }
+  const PendulumState& state(int i) const { return env(i).state(); }
   // Puts env i into a given state (tests, replays) and refreshes its observation row.
   void SetState(int i, double theta, double theta_dot, int elapsed_steps = 0);
 
-  // The whole state (every pendulum, its Rng, the last step's outputs), so that a training run
-  // restored with its PpoTrainer continues bit for bit. Load throws std::runtime_error on a
-  // truncated or foreign stream or one for another number of envs or episode length.
-  void Save(std::ostream& out) const;
-  void Load(std::istream& in);
-
  private:
   PendulumParams params_;
-  std::vector<PendulumState> states_;
-  BatchMatrix observations_, final_observations_;
-  Eigen::VectorXf rewards_;
-  std::vector<uint8_t> terminated_, truncated_;
 };
 
 }  // namespace airpilot::pendulum

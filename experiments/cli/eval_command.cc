@@ -6,13 +6,13 @@
 #include <memory>
 #include <optional>
 
-#include "experiments/run/baselines.h"
 #include "experiments/cli/cli_common.h"
 #include "experiments/config/config_loader.h"
 #include "experiments/config/env_setup.h"
-#include "experiments/run/evaluation.h"
 #include "experiments/results/json_writer.h"
 #include "experiments/results/metrics_report.h"
+#include "experiments/run/baselines.h"
+#include "experiments/run/evaluation.h"
 #include "experiments/run/policy_baselines.h"
 #include "experiments/run/training.h"
 
@@ -81,7 +81,7 @@ int RunEval(const EvalOptions& o) {
   const double agent_dt = 1.0 / config.env.task.agent_rate_hz;
   const EvaluationResult r = Evaluate(
       model, config.env, factory, o.episodes, o.seed, target, [&](int k, const CloverEnv& env) {
-        if (k != 0 || config.env.task.action_mode != "gains") return;
+        if (k != 0 || config.env.task.ActionModeKind() != ActionMode::kGains) return;
         const PidGains& g = env.state().gains;
         const double pe = (env.target() - env.position()).norm();
         schedule.push_back({schedule.size() * agent_dt + agent_dt, pe, g.kp, g.ki, g.kd});

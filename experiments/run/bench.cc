@@ -6,8 +6,8 @@
 #include <functional>
 #include <thread>
 
-#include "envs/thread_pool.h"
-#include "envs/vec_env.h"
+#include "envs/clover_vec_env.h"
+#include "envs/core/thread_pool.h"
 #include "experiments/config/env_setup.h"
 
 namespace airpilot {
@@ -60,7 +60,7 @@ class RawStepper {
  private:
   static constexpr int kSliceSteps = 4000;
   const CloverModel& model_;
-  ThreadPool pool_;
+  core::ThreadPool pool_;
   std::vector<mjData*> data_;
   std::function<void(int)> step_;
 };
@@ -77,7 +77,7 @@ class EnvStepper {
         }()) {
     vec_.Reset();
     actions_ = BatchMatrix::Zero(envs, vec_.action_size());
-    if (config.task.action_mode == "position") {
+    if (config.task.ActionModeKind() == ActionMode::kPosition) {
       for (int i = 0; i < envs; ++i) {
         for (int k = 0; k < 3; ++k)
           actions_(i, k) = static_cast<float>(config.task.first_target[k]);
@@ -93,7 +93,7 @@ class EnvStepper {
   }
 
  private:
-  VecEnv vec_;
+  CloverVecEnv vec_;
   BatchMatrix actions_;
   int steps_per_slice_ = 1;
 };

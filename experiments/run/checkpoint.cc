@@ -52,7 +52,8 @@ std::string ReadCheckpointFile(const std::string& path,
     const int version = r.Scalar<int32_t>("the version");
     if (version != kCheckpointVersion) {
       throw std::runtime_error("checkpoint version " + std::to_string(version) + ", expected " +
-                               std::to_string(kCheckpointVersion));
+                               std::to_string(kCheckpointVersion) +
+                               ": written by another airpilot build, it cannot be read");
     }
     const int64_t n = r.Scalar<int64_t>("the config size");
     if (n < 0 || n > (int64_t{1} << 26)) throw std::runtime_error("corrupt config size");

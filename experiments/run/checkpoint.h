@@ -11,7 +11,8 @@
 namespace airpilot {
 
 inline constexpr char kCheckpointMagic[] = "AIRPILOT-CHECKPOINT";
-inline constexpr int kCheckpointVersion = 1;
+// 2: the pendulum's env state is the generic VecEnv's (envs/core), not its own format.
+inline constexpr int kCheckpointVersion = 2;
 
 // Writes `path` atomically: body(stream) writes everything after the header.
 void WriteCheckpointFile(const std::string& path, const std::string& config_toml,

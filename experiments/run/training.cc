@@ -6,7 +6,7 @@
 #include <stdexcept>
 
 #include "experiments/run/checkpoint.h"
-#include "experiments/run/clover_vector_env.h"
+#include "experiments/run/curves_recorder.h"
 #include "experiments/run/policy_baselines.h"
 
 namespace airpilot {
@@ -30,10 +30,10 @@ double PendulumMeanReturn(agents::PpoTrainer& policy, const RunConfig& config) {
   pendulum::PendulumVecEnv env(p);
   env.Reset();
   double total = 0.0;
-  agents::BatchMatrix actions;
+  core::BatchMatrix actions;
   for (int episode = 0; episode < config.train.eval_episodes;) {
     policy.Act(env.observations(), /*deterministic=*/true, actions);
-    agents::ClipToActionBounds(env, actions);
+    core::ClipToActionBounds(env.spec(), actions);
     env.Step(actions);
     total += env.rewards()[0];
     if (env.terminated()[0] || env.truncated()[0]) ++episode;
@@ -50,7 +50,8 @@ EvaluationResult EvaluatePolicy(std::shared_ptr<agents::PpoTrainer> policy, cons
     r.summary.mean_return = PendulumMeanReturn(*policy, config);
     return r;
   }
-  const std::string name = config.env.task.action_mode == "velocity" ? "pure-drl" : "airpilot";
+  const std::string name =
+      config.env.task.ActionModeKind() == ActionMode::kVelocity ? "pure-drl" : "airpilot";
   return Evaluate(model, config.env, MakePolicyBaseline(name, policy, config, model),
                   config.train.eval_episodes, static_cast<uint64_t>(config.train.eval_seed));
 }
@@ -90,31 +91,37 @@ TrainResult RunTraining(const RunConfig& config, const std::string& config_toml,
   const bool pendulum = config.train.env == "pendulum";
   std::shared_ptr<const CloverModel> model =
       pendulum ? nullptr : LoadModel(config.env, options.models);
-  std::unique_ptr<CloverVectorEnv> clover;
+  std::unique_ptr<CloverVecEnv> clover;
+  std::unique_ptr<CurvesRecorder> recorder;  // of the Clover's steps
   std::unique_ptr<pendulum::PendulumVecEnv> pend;
-  agents::VectorEnvironment* env;
+  core::VectorEnv* env;
   if (pendulum) {
     pend = std::make_unique<pendulum::PendulumVecEnv>(config.pendulum);
     env = pend.get();
   } else {
-    clover = std::make_unique<CloverVectorEnv>(model, config.env, &result.curves);
+    clover = std::make_unique<CloverVecEnv>(model, config.env);
+    recorder = std::make_unique<CurvesRecorder>(*clover, &result.curves);
     env = clover.get();
   }
   auto write_env = [&](std::ostream& out) {
-    if (pend)
-      pend->Save(out);
-    else
+    if (pend) {
+      pend->WriteState(out);
+    } else {
       clover->WriteState(out);
+      recorder->WriteState(out);
+    }
   };
 
   std::shared_ptr<agents::PpoTrainer> trainer;
   if (options.resume) {
     const std::string stored = ReadCheckpointFile(checkpoint, [&](std::istream& in) {
       trainer = std::make_shared<agents::PpoTrainer>(agents::PpoTrainer::FromCheckpoint(in));
-      if (pend)
-        pend->Load(in);
-      else
+      if (pend) {
+        pend->ReadState(in);
+      } else {
         clover->ReadState(in);
+        recorder->ReadState(in);
+      }
       BinaryReader reader(in);
       result.curves.Read(reader);
     });

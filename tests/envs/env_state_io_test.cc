@@ -2,7 +2,7 @@
 
 #include <sstream>
 
-#include "envs/vec_env.h"
+#include "envs/clover_vec_env.h"
 #include "tests/envs/mujoco_test_support.h"
 
 namespace airpilot {
@@ -30,7 +30,7 @@ EnvConfig Disturbed() {
   return c;
 }
 
-std::vector<float> Fly(VecEnv& vec, Rng& rng, int steps) {
+std::vector<float> Fly(CloverVecEnv& vec, Rng& rng, int steps) {
   BatchMatrix actions(vec.num_envs(), vec.action_size());
   std::vector<float> trace;
   for (int k = 0; k < steps; ++k) {
@@ -48,14 +48,14 @@ std::vector<float> Fly(VecEnv& vec, Rng& rng, int steps) {
 // same numbers bit for bit (what --resume relies on).
 TEST_F(EnvStateIoTest, ReadStateContinuesBitForBit) {
   EnvConfig c = Disturbed();
-  VecEnv a(SharedScene(), c);
+  CloverVecEnv a(SharedScene(), c);
   a.Reset();
   Rng actions(1);
   Fly(a, actions, 45);
   std::stringstream state;
   a.WriteState(state);
   c.vec_env.seed = 99;
-  VecEnv b(SharedScene(), c);
+  CloverVecEnv b(SharedScene(), c);
   b.Reset();
   b.ReadState(state);
   EXPECT_EQ(a.observations(), b.observations());
@@ -65,16 +65,16 @@ TEST_F(EnvStateIoTest, ReadStateContinuesBitForBit) {
 
 TEST_F(EnvStateIoTest, TruncatedOrForeignStateIsRefused) {
   EnvConfig c = Disturbed();
-  VecEnv a(SharedScene(), c);
+  CloverVecEnv a(SharedScene(), c);
   a.Reset();
   std::stringstream state;
   a.WriteState(state);
   const std::string bytes = state.str();
   std::stringstream truncated(bytes.substr(0, bytes.size() / 2));
-  VecEnv b(SharedScene(), c);
+  CloverVecEnv b(SharedScene(), c);
   EXPECT_THROW(b.ReadState(truncated), std::runtime_error);
   c.vec_env.num_envs = 2;
-  VecEnv other(SharedScene(), c);
+  CloverVecEnv other(SharedScene(), c);
   std::stringstream again(bytes);
   EXPECT_THROW(other.ReadState(again), std::runtime_error);
 }

@@ -159,12 +159,12 @@ TEST_P(PpoResumeTest, ResumedRunEndsBitwiseWhereTheUninterruptedOneEnds) {
     ASSERT_EQ(first.iterations(), 2);
     trainer_bytes = Checkpoint(first);
     std::ostringstream e;
-    env.Save(e);
+    env.WriteState(e);
     env_bytes = e.str();
   }
   PendulumVecEnv env(2, 999);  // another seed: Load must restore everything
   std::istringstream e(env_bytes);
-  env.Load(e);
+  env.ReadState(e);
   PpoTrainer resumed(3, 1, 2, params);
   std::istringstream t(trainer_bytes);
   resumed.Load(t);
@@ -240,14 +240,22 @@ TEST(PpoCheckpointTest, GarbageIsNotACheckpoint) {
   EXPECT_THROW(FromBytes(bytes), std::runtime_error);
 }
 
-// A scripted two-env VectorEnvironment: env 0 is truncated every 3 steps, env 1 terminates every
+// A scripted two-env VectorEnv: env 0 is truncated every 3 steps, env 1 terminates every
 // 4; final observations differ from every regular one; actions are bounded to [-0.5, 0.5].
-class ScriptedEnv : public VectorEnvironment {
+class ScriptedEnv : public VectorEnv {
  public:
-  ScriptedEnv() : obs_(2, 2), final_(2, 2), rewards_(2), terminated_(2, 0), truncated_(2, 0) {}
+  ScriptedEnv()
+      : spec_(core::EnvSpec::Unbounded(2, 1, 0)),
+        obs_(2, 2),
+        final_(2, 2),
+        rewards_(2),
+        terminated_(2, 0),
+        truncated_(2, 0) {
+    spec_.action_low = {-0.5f};
+    spec_.action_high = {0.5f};
+  }
+  const core::EnvSpec& spec() const override { return spec_; }
   int num_envs() const override { return 2; }
-  int observation_size() const override { return 2; }
-  int action_size() const override { return 1; }
   void Reset() override { Fill(); }
   void Step(const BatchMatrix& actions) override {
     received.push_back(actions);
@@ -266,9 +274,6 @@ class ScriptedEnv : public VectorEnvironment {
   const Eigen::VectorXf& rewards() const override { return rewards_; }
   const std::vector<uint8_t>& terminated() const override { return terminated_; }
   const std::vector<uint8_t>& truncated() const override { return truncated_; }
-  bool has_action_bounds() const override { return true; }
-  float action_low(int) const override { return -0.5f; }
-  float action_high(int) const override { return 0.5f; }
 
   std::vector<BatchMatrix> received, finals;
 
@@ -277,6 +282,7 @@ class ScriptedEnv : public VectorEnvironment {
     for (int i = 0; i < 2; ++i) obs_.row(i) << std::sin(0.3f * t_ + i), 0.05f * t_;
   }
   int t_ = 0;
+  core::EnvSpec spec_;
   BatchMatrix obs_, final_;
   Eigen::VectorXf rewards_;
   std::vector<uint8_t> terminated_, truncated_;

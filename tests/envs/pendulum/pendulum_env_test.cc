@@ -81,9 +81,11 @@ TEST(PendulumVecEnvTest, ObservationIsCosSinSpeed) {
   EXPECT_FLOAT_EQ(env.observations()(0, 2), -1.25f);
   EXPECT_EQ(env.observation_size(), 3);
   EXPECT_EQ(env.action_size(), 1);
-  EXPECT_TRUE(env.has_action_bounds());
-  EXPECT_EQ(env.action_low(0), -2.0f);
-  EXPECT_EQ(env.action_high(0), 2.0f);
+  EXPECT_TRUE(env.spec().HasActionBounds());
+  EXPECT_EQ(env.spec().action_low[0], -2.0f);
+  EXPECT_EQ(env.spec().action_high[0], 2.0f);
+  EXPECT_EQ(env.spec().max_episode_steps, 200);
+  EXPECT_EQ(env.spec().dtype, core::Dtype::kFloat32);
 }
 
 TEST(PendulumVecEnvTest, StepMatchesTheStateFunctions) {
@@ -166,9 +168,9 @@ TEST(PendulumVecEnvTest, SaveLoadContinuesBitForBit) {
   actions << 1.0f, -0.5f;
   for (int t = 0; t < 150; ++t) a.Step(actions);
   std::stringstream s;
-  a.Save(s);
+  a.WriteState(s);
   PendulumVecEnv b(2, 77);
-  b.Load(s);
+  b.ReadState(s);
   EXPECT_EQ(b.observations(), a.observations());
   for (int t = 0; t < 300; ++t) {  // crosses a truncation and reset
     a.Step(actions);
@@ -181,16 +183,16 @@ TEST(PendulumVecEnvTest, SaveLoadContinuesBitForBit) {
 TEST(PendulumVecEnvTest, LoadRejectsTruncatedAndForeignStates) {
   PendulumVecEnv a(2, 3);
   std::ostringstream out;
-  a.Save(out);
+  a.WriteState(out);
   const std::string bytes = out.str();
   PendulumVecEnv b(2, 3);
   std::istringstream cut(bytes.substr(0, bytes.size() - 1));
-  EXPECT_THROW(b.Load(cut), std::runtime_error);
+  EXPECT_THROW(b.ReadState(cut), std::runtime_error);
   PendulumVecEnv c(3, 3);
   std::istringstream other(bytes);
-  EXPECT_THROW(c.Load(other), std::runtime_error);
+  EXPECT_THROW(c.ReadState(other), std::runtime_error);
   std::istringstream junk(std::string(64, 'z'));
-  EXPECT_THROW(b.Load(junk), std::runtime_error);
+  EXPECT_THROW(b.ReadState(junk), std::runtime_error);
 }
 
 TEST(PendulumVecEnvTest, RejectsBadActionShapesAndParams) {

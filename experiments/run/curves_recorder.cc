@@ -1,4 +1,4 @@
-#include "experiments/run/clover_vector_env.h"
+#include "experiments/run/curves_recorder.h"
 
 #include <istream>
 #include <ostream>
@@ -7,26 +7,27 @@
 
 namespace airpilot {
 
-CloverVectorEnv::CloverVectorEnv(std::shared_ptr<const CloverModel> model, const EnvConfig& config,
-                                 TrainingCurves* curves)
-    : vec_(std::move(model), config),
+CurvesRecorder::CurvesRecorder(CloverVecEnv& vec, TrainingCurves* curves)
+    : vec_(vec),
       curves_(curves),
-      gain_sums_(config.vec_env.num_envs, Eigen::Vector3d::Zero()),
-      leg_steps_(config.vec_env.num_envs, 0) {}
+      gain_sums_(vec.num_envs(), Eigen::Vector3d::Zero()),
+      leg_steps_(vec.num_envs(), 0) {
+  vec_.set_observer(this);
+}
 
-void CloverVectorEnv::Reset() {
-  vec_.Reset();
+CurvesRecorder::~CurvesRecorder() { vec_.set_observer(nullptr); }
+
+void CurvesRecorder::OnReset() {
   for (auto& g : gain_sums_) g.setZero();
   std::fill(leg_steps_.begin(), leg_steps_.end(), 0);
 }
 
-void CloverVectorEnv::Step(const agents::BatchMatrix& actions) {
-  vec_.Step(actions);
+void CurvesRecorder::OnStep() {
   timesteps_ += vec_.num_envs();
   for (int i = 0; i < vec_.num_envs(); ++i) {
     const StepInfo& info = vec_.infos()[i];
-    // The gains of this step: the env was reset after a finished episode, so read them from the
-    // action the step used rather than from the env's state.
+    // The gains the step flew. After a finished episode the env has been reset (its gains
+    // cleared), so a done step's gains are not added: the leg's mean is over its earlier steps.
     const PidGains& g = vec_.env(i).state().gains;
     const bool done = vec_.terminated()[i] || vec_.truncated()[i];
     if (!done) gain_sums_[i] += Eigen::Vector3d(g.kp, g.ki, g.kd);
@@ -54,8 +55,7 @@ void CloverVectorEnv::Step(const agents::BatchMatrix& actions) {
   }
 }
 
-void CloverVectorEnv::WriteState(std::ostream& stream) const {
-  vec_.WriteState(stream);
+void CurvesRecorder::WriteState(std::ostream& stream) const {
   BinaryWriter out(stream);
   out.Tag("CVEN");
   out.Scalar(timesteps_);
@@ -65,8 +65,7 @@ void CloverVectorEnv::WriteState(std::ostream& stream) const {
   }
 }
 
-void CloverVectorEnv::ReadState(std::istream& stream) {
-  vec_.ReadState(stream);
+void CurvesRecorder::ReadState(std::istream& stream) {
   BinaryReader in(stream);
   in.Tag("CVEN");
   timesteps_ = in.Scalar<int64_t>("adapter timesteps");

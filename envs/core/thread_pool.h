@@ -10,7 +10,7 @@
 #include <thread>
 #include <vector>
 
-namespace airpilot {
+namespace airpilot::core {
 
 class ThreadPool {
  public:
@@ -38,4 +38,4 @@ class ThreadPool {
   bool stop_ = false;
 };
 
-}  // namespace airpilot
+}  // namespace airpilot::core

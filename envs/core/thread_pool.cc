@@ -1,6 +1,6 @@
-#include "envs/thread_pool.h"
+#include "envs/core/thread_pool.h"
 
-namespace airpilot {
+namespace airpilot::core {
 namespace {
 
 // Tells the CPU this is a spin-wait, so that a hyper-threaded sibling core runs at full speed
@@ -87,4 +87,4 @@ void ThreadPool::WorkerLoop() {
   }
 }
 
-}  // namespace airpilot
+}  // namespace airpilot::core

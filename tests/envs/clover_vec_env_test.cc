@@ -1,4 +1,4 @@
-#include "envs/vec_env.h"
+#include "envs/clover_vec_env.h"
 
 #include <gtest/gtest.h>
 
@@ -27,7 +27,7 @@ Trace RunVec(int threads, int steps, EnvConfig c) {
   c.vec_env.num_envs = 5;
   c.vec_env.threads = threads;
   c.vec_env.seed = 42;
-  VecEnv vec(SharedScene(), c);
+  CloverVecEnv vec(SharedScene(), c);
   vec.Reset();
   Rng rng(9);
   BatchMatrix actions(vec.num_envs(), vec.action_size());
@@ -71,7 +71,7 @@ TEST_F(VecEnvTest, EnvIIsSeededSeedPlusI) {
   c.task.settle_steps = 1;
   c.vec_env.num_envs = 3;
   c.vec_env.seed = 7;
-  VecEnv vec(SharedScene(), c);
+  CloverVecEnv vec(SharedScene(), c);
   vec.Reset();
   BatchMatrix actions = BatchMatrix::Zero(3, 3);
   vec.Step(actions);
@@ -90,7 +90,7 @@ TEST_F(VecEnvTest, AutoResetKeepsTheFinalObservationAndSeparatesTruncation) {
   EnvConfig c = TestConfig();
   c.task.episode_steps = 10;
   c.vec_env.num_envs = 2;
-  VecEnv vec(SharedScene(), c);
+  CloverVecEnv vec(SharedScene(), c);
   vec.Reset();
   const BatchMatrix first_obs = vec.observations();
   BatchMatrix actions = BatchMatrix::Zero(2, 3);
@@ -117,7 +117,7 @@ TEST_F(VecEnvTest, OneDivergedEnvDoesNotStopTheOthers) {
   EnvConfig c = TestConfig();
   c.vec_env.num_envs = 3;
   c.vec_env.threads = 2;
-  VecEnv vec(SharedScene(), c);
+  CloverVecEnv vec(SharedScene(), c);
   vec.Reset();
   vec.env(1).mutable_data()->qpos[0] = std::numeric_limits<double>::infinity();
   BatchMatrix actions = BatchMatrix::Zero(3, 3);
@@ -140,7 +140,7 @@ TEST_F(VecEnvTest, SteppingAllocatesNothingAfterReset) {
   c.disturbances.latency_s = 0.02;
   c.vec_env.num_envs = 4;
   c.vec_env.threads = 2;
-  VecEnv vec(SharedScene(), c);
+  CloverVecEnv vec(SharedScene(), c);
   vec.Reset();
   BatchMatrix actions = BatchMatrix::Constant(4, 3, 0.3f);
   vec.Step(actions);
@@ -150,7 +150,7 @@ TEST_F(VecEnvTest, SteppingAllocatesNothingAfterReset) {
     EXPECT_EQ(allocations.count(), 0);
   }
   // The counter does see allocations on the threads that step (else the test would be vacuous).
-  ThreadPool pool(2);
+  core::ThreadPool pool(2);
   // The pointers escape through an atomic, so the compiler may not elide the new/delete pair.
   static std::atomic<int*> sink[2];
   const std::function<void(int)> allocate = [](int i) { sink[i] = new int(i); };
