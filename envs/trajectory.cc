@@ -11,10 +11,10 @@ TrajectorySample SampleOf(const CloverEnv& env) {
   s.velocity = env.velocity();
   s.attitude = env.attitude();
   s.target = env.target();
-  const PidGains& g = env.state().gains;
+  const PidGains& g = env.task_state().gains;
   s.gains = {g.kp, g.ki, g.kd};
   s.motors = env.cascade_outputs().motors;
-  s.wind = env.state().wind_velocity;
+  s.wind = env.drone_state().wind_velocity;
   return s;
 }
 

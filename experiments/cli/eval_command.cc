@@ -82,7 +82,7 @@ int RunEval(const EvalOptions& o) {
   const EvaluationResult r = Evaluate(
       model, config.env, factory, o.episodes, o.seed, target, [&](int k, const CloverEnv& env) {
         if (k != 0 || config.env.task.ActionModeKind() != ActionMode::kGains) return;
-        const PidGains& g = env.state().gains;
+        const PidGains& g = env.task_state().gains;
         const double pe = (env.target() - env.position()).norm();
         schedule.push_back({schedule.size() * agent_dt + agent_dt, pe, g.kp, g.ki, g.kd});
       });

@@ -28,7 +28,7 @@ void CurvesRecorder::OnStep() {
     const StepInfo& info = vec_.infos()[i];
     // The gains the step flew. After a finished episode the env has been reset (its gains
     // cleared), so a done step's gains are not added: the leg's mean is over its earlier steps.
-    const PidGains& g = vec_.env(i).state().gains;
+    const PidGains& g = vec_.env(i).task_state().gains;
     const bool done = vec_.terminated()[i] || vec_.truncated()[i];
     if (!done) gain_sums_[i] += Eigen::Vector3d(g.kp, g.ki, g.kd);
     ++leg_steps_[i];

@@ -11,7 +11,7 @@ StepResult StepWithController(CloverEnv& env, agents::Controller& controller,
   input.observation = obs.data();
   input.observation_size = env.observation_size();
   input.target = env.target();
-  input.position = env.state().measurement.position;
+  input.position = env.drone_state().measurement.position;
   controller.Act(input, action);
   return env.Step(action, obs.data());
 }

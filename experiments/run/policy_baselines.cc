@@ -18,7 +18,7 @@ agents::Gains SteadyStateGains(std::shared_ptr<agents::PpoTrainer> policy, const
       [&] { return std::make_unique<PolicyController>(policy, "airpilot", "gains"); },
       config.train.eval_episodes, static_cast<uint64_t>(config.train.eval_seed), std::nullopt,
       [&](int k, const CloverEnv& env) {
-        const PidGains& g = env.state().gains;
+        const PidGains& g = env.task_state().gains;
         flown[k].push_back({g.kp, g.ki, g.kd});
       });
   agents::Gains sum{0, 0, 0};

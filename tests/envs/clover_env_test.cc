@@ -56,8 +56,8 @@ TEST_F(CloverEnvTest, NonFiniteAndOutOfRangeActionsAreFlaggedNotFatal) {
   env.Step(big, obs.data());
   EXPECT_TRUE(env.info().flags & kActionClipped);
   EXPECT_FALSE(env.info().flags & kActionInvalid);
-  EXPECT_DOUBLE_EQ(env.state().gains.kp, TestConfig().task.kp_max);
-  EXPECT_DOUBLE_EQ(env.state().gains.ki, TestConfig().task.ki_min);
+  EXPECT_DOUBLE_EQ(env.task_state().gains.kp, TestConfig().task.kp_max);
+  EXPECT_DOUBLE_EQ(env.task_state().gains.ki, TestConfig().task.ki_min);
   const float fine[3] = {0.5f, -0.5f, 0.0f};
   env.Step(fine, obs.data());
   EXPECT_EQ(env.info().flags & (kActionClipped | kActionInvalid), 0u);
@@ -203,13 +203,13 @@ TEST_F(CloverEnvTest, RandomisedDisturbancesChangePerEpisodeWithinTheirBounds) {
   std::set<double> intensities, noise;
   for (int e = 0; e < 40; ++e) {
     env.Reset(obs.data());
-    const int k = env.state().sensors.latency_steps();
+    const int k = env.drone_state().sensors.latency_steps();
     EXPECT_GE(k, 0);
     EXPECT_LE(k, 10);
     latencies.insert(k);
-    noise.insert(env.state().sensors.noise().position);
-    EXPECT_LE(env.state().sensors.noise().position, 0.05);
-    intensities.insert(env.state().wind.turbulence().wind_speed_20ft());
+    noise.insert(env.drone_state().sensors.noise().position);
+    EXPECT_LE(env.drone_state().sensors.noise().position, 0.05);
+    intensities.insert(env.drone_state().wind.turbulence().wind_speed_20ft());
   }
   EXPECT_GT(latencies.size(), 3u);
   EXPECT_GT(noise.size(), 30u);

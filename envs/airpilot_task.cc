@@ -1,0 +1,194 @@
+#include "envs/airpilot_task.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace airpilot {
+
+AirPilotTask::AirPilotTask(const TaskParams& task, const RewardParams& reward)
+    : task_(task),
+      reward_(reward),
+      observation_set_(task.ObservationSetKind()),
+      action_mode_(task.ActionModeKind()),
+      reward_variant_(reward.VariantKind()),
+      use_tanh_(task.ActionSquashKind() == ActionSquash::kTanh),
+      agent_dt_(1.0 / task.agent_rate_hz) {
+  state_.leg.Configure(task_.settle_steps, task_.tolerance, agent_dt_);
+}
+
+void AirPilotTask::Seed(uint64_t seed) { state_.rng.Seed(seed, 0); }
+
+void AirPilotTask::Reset(Drone& drone, float* observation) {
+  drone.Reset(Eigen::Vector3d(task_.start.data()), state_.rng);
+  state_.gains = {};
+  state_.episode_step = 0;
+  state_.leg_index = 0;
+  state_.episode_return = 0.0;
+  state_.total_energy_j = 0.0;
+  ++state_.episode_index;
+  StartLeg(drone.position(), Eigen::Vector3d(task_.first_target.data()));
+  WriteObservation(drone.measurement(), observation);
+}
+
+void AirPilotTask::StartLeg(const Eigen::Vector3d& start, const Eigen::Vector3d& target) {
+  state_.leg.Begin(state_.leg_index, start, target);
+  state_.error_integral.setZero();
+  state_.pe_integral = 0.0;
+}
+
+Eigen::Vector3d AirPilotTask::DrawTarget(const Eigen::Vector3d& from) {
+  // Rejection sampling keeps targets uniform in the box; a bounded number of tries keeps the
+  // step time bounded when the box is nearly inside the minimum distance.
+  Eigen::Vector3d target;
+  for (int attempt = 0; attempt < 64; ++attempt) {
+    for (int i = 0; i < 3; ++i) {
+      target[i] = state_.rng.Uniform(task_.target_box_min[i], task_.target_box_max[i]);
+    }
+    if ((target - from).norm() >= task_.min_target_distance) break;
+  }
+  return target;
+}
+
+void AirPilotTask::ApplyAction(const float* action, Drone& drone, uint32_t& flags) {
+  const disturbances::Measurement& meas = drone.measurement();
+  double a[3];
+  for (int i = 0; i < 3; ++i) {
+    a[i] = action[i];
+    if (!std::isfinite(a[i])) {
+      flags |= kActionInvalid;
+      // A non-finite gain means mid-range; a non-finite setpoint means "hold where we are".
+      a[i] = action_mode_ == ActionMode::kPosition ? meas.position[i] : 0.0;
+    }
+  }
+  if (action_mode_ == ActionMode::kPosition) {
+    Eigen::Vector3d p;
+    for (int i = 0; i < 3; ++i) {
+      p[i] = std::clamp(a[i], task_.arena_min[i], task_.arena_max[i]);
+      if (p[i] != a[i]) flags |= kActionClipped;
+    }
+    drone.SetPositionSetpoint(p, task_.yaw);
+    return;
+  }
+  for (int i = 0; i < 3; ++i) {
+    const double squashed = SquashAction(a[i], use_tanh_);
+    if (!use_tanh_ && squashed != a[i]) flags |= kActionClipped;
+    a[i] = squashed;
+  }
+  Eigen::Vector3d v;
+  if (action_mode_ == ActionMode::kGains) {
+    state_.gains = {ScaleToRange(a[0], task_.kp_min, task_.kp_max),
+                    ScaleToRange(a[1], task_.ki_min, task_.ki_max),
+                    ScaleToRange(a[2], task_.kd_min, task_.kd_max)};
+    const Eigen::Vector3d error = target() - meas.position;
+    v = GainLawVelocity(state_.gains, error, -meas.velocity, state_.error_integral,
+                        task_.velocity_limit);
+  } else {
+    v = Eigen::Vector3d(a[0], a[1], a[2]) * task_.velocity_limit;
+  }
+  drone.SetVelocitySetpoint(v, task_.yaw);
+}
+
+bool AirPilotTask::OutsideArena(const Eigen::Vector3d& p) const {
+  for (int i = 0; i < 3; ++i) {
+    if (p[i] < task_.arena_min[i] || p[i] > task_.arena_max[i]) return true;
+  }
+  return false;
+}
+
+core::StepResult AirPilotTask::Evaluate(const Drone& drone, const DroneStepResult& physics,
+                                        double distance_before, StepInfo& info) {
+  const double energy = physics.energy_j;
+  const double max_tilt = physics.max_tilt_deg;
+  const bool diverged = physics.diverged;
+  ++state_.episode_step;
+  state_.total_energy_j += energy;
+
+  core::StepResult result;
+  const Eigen::Vector3d p = drone.position();
+  const bool touched = physics.contact_geom >= 0;
+  const bool crashed = !diverged && (touched || drone.tilt_deg() > task_.crash_tilt);
+  const bool out = !diverged && OutsideArena(p);
+  bool settled = false;
+  if (!diverged) settled = state_.leg.Update(p, max_tilt, energy);
+
+  StepSummary summary;
+  summary.distance_before = distance_before;
+  summary.distance_after = state_.leg.distance_to_target();
+  summary.settled = settled;
+  summary.max_tilt_deg = max_tilt;
+  summary.energy_j = energy;
+  summary.dt = agent_dt_;
+  summary.crashed = crashed;
+  result.terminated = crashed || out;
+  result.truncated = !result.terminated && (diverged || state_.episode_step >= task_.episode_steps);
+
+  bool new_leg = false;
+  if (settled) {
+    info.flags |= kSettled | kLegDone;
+    info.leg = state_.leg.Finish(false);
+    summary.effective_speed = info.leg.effective_speed_mps;
+    if (task_.random_targets) {
+      ++state_.leg_index;
+      const Eigen::Vector3d from = drone.position();
+      StartLeg(from, DrawTarget(from));
+      new_leg = true;
+    }
+  } else if ((result.terminated || result.truncated) && state_.leg.steps() > 0 &&
+             !(state_.leg.Finish(false).settled)) {
+    info.flags |= kLegDone;
+    info.leg = state_.leg.Finish(crashed);
+  }
+  if (crashed) info.flags |= kCrashed;
+  if (out) info.flags |= kOutOfBounds;
+  if (diverged) info.flags |= kDiverged;
+
+  result.reward = diverged ? 0.0 : ComputeReward(reward_, reward_variant_, summary);
+  state_.episode_return += result.reward;
+  info.episode_return = state_.episode_return;
+  info.episode_length = state_.episode_step;
+  if (!new_leg && !diverged) UpdateErrorIntegral(drone.measurement().position);
+  return result;
+}
+
+void AirPilotTask::SetTarget(const Eigen::Vector3d& target, const Drone& drone,
+                             float* observation) {
+  ++state_.leg_index;
+  StartLeg(drone.position(), target);
+  WriteObservation(drone.measurement(), observation);
+}
+
+void AirPilotTask::UpdateErrorIntegral(const Eigen::Vector3d& measured_position) {
+  const Eigen::Vector3d error = target() - measured_position;
+  state_.error_integral += error * agent_dt_;
+  const double norm = state_.error_integral.norm();
+  if (norm > task_.integral_limit) state_.error_integral *= task_.integral_limit / norm;
+  state_.pe_integral =
+      std::min(state_.pe_integral + error.norm() * agent_dt_, task_.integral_limit);
+}
+
+void AirPilotTask::WriteObservation(const disturbances::Measurement& meas,
+                                    float* observation) const {
+  const Eigen::Vector3d error = target() - meas.position;
+  const double pe = error.norm();
+  const int n = observation_size();
+  if (observation_set_ == ObservationSet::kPaper) {
+    // d|e|/dt = e . de/dt / |e| with de/dt = -v for a fixed target: no finite difference noise.
+    const double pe_rate = pe > 1e-9 ? -error.dot(meas.velocity) / pe : 0.0;
+    observation[0] = static_cast<float>(pe);
+    observation[1] = static_cast<float>(pe_rate);
+    observation[2] = static_cast<float>(state_.pe_integral);
+  } else {
+    const Eigen::Vector3d body_z = meas.attitude.normalized() * Eigen::Vector3d::UnitZ();
+    for (int i = 0; i < 3; ++i) {
+      observation[i] = static_cast<float>(error[i]);
+      observation[3 + i] = static_cast<float>(-meas.velocity[i]);
+      observation[6 + i] = static_cast<float>(state_.error_integral[i]);
+      observation[9 + i] = static_cast<float>(body_z[i]);
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    if (!std::isfinite(observation[i])) observation[i] = 0.0f;
+  }
+}
+
+}  // namespace airpilot

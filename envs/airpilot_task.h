@@ -1,0 +1,99 @@
+// AirPilotTask: action (gains, velocity or position) -> drone setpoint; after the drone's physics
+// steps -> reward, leg metrics, settle and next target, terminated / truncated; -> observation.
+// The paper's task on a Drone it does not own; it never touches MuJoCo itself.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+
+#include "common/rng.h"
+#include "envs/core/env.h"
+#include "envs/drone.h"
+#include "envs/gain_law.h"
+#include "envs/leg_metrics.h"
+#include "envs/reward.h"
+#include "envs/task_params.h"
+
+namespace airpilot {
+
+// Bits of StepInfo::flags.
+enum StepFlag : uint32_t {
+  kActionClipped = 1u << 0,  // a finite action component was outside its range and was clipped
+  kActionInvalid = 1u << 1,  // a non-finite action component was replaced (by 0 / hold)
+  kDiverged = 1u << 2,       // the physics went non-finite: the episode is truncated
+  kCrashed = 1u << 3,        // contact of the drone with the world, or tilt past crash_tilt
+  kOutOfBounds = 1u << 4,    // left the arena
+  kSettled = 1u << 5,        // the current leg settled on this step
+  kLegDone = 1u << 6,        // StepInfo::leg holds a finished leg
+};
+
+struct StepInfo {
+  uint32_t flags = 0;
+  LegMetrics leg;               // valid when flags & kLegDone
+  double episode_return = 0.0;  // so far (the whole episode's when it ended)
+  int episode_length = 0;       // agent steps so far
+};
+
+// Everything of the task that changes while it runs: copied to save and restore.
+struct AirPilotTaskState {
+  // Targets, and the drone's per-episode randomisation (drawn at Reset, before any target).
+  Rng rng;
+  LegTracker leg;
+  Eigen::Vector3d error_integral = Eigen::Vector3d::Zero();  // m s, ENU
+  double pe_integral = 0.0;                                  // m s, of the scalar PE
+  PidGains gains;                                            // the gains in use (gains mode)
+  int episode_step = 0;
+  int leg_index = 0;
+  int episode_index = 0;
+  double episode_return = 0.0;
+  double total_energy_j = 0.0;
+};
+
+// action -> Drone setpoint; DroneStepResult -> reward, legs, flags; measurement -> observation.
+class AirPilotTask {
+ public:
+  AirPilotTask(const TaskParams& task, const RewardParams& reward);
+
+  int observation_size() const { return TaskParams::ObservationSize(observation_set_); }
+  static constexpr int action_size() { return TaskParams::kActionSize; }
+
+  // Seeds the task's stream (stream 0 of `seed`).
+  void Seed(uint64_t seed);
+  // Resets `drone` to the start (drawing its randomisation from the task's stream), begins the
+  // first leg and writes the first observation.
+  void Reset(Drone& drone, float* observation);
+  // The action (action_size() values, unbounded) -> the drone's setpoint; kActionClipped /
+  // kActionInvalid into `flags`.
+  void ApplyAction(const float* action, Drone& drone, uint32_t& flags);
+  // After the drone's physics steps: leg, settle, next target, reward, flags into `info`.
+  // `distance_before` is distance_to_target() before the physics steps.
+  core::StepResult Evaluate(const Drone& drone, const DroneStepResult& physics,
+                            double distance_before, StepInfo& info);
+  // A new leg toward `target` from where the drone is now, and its observation.
+  void SetTarget(const Eigen::Vector3d& target, const Drone& drone, float* observation);
+  void WriteObservation(const disturbances::Measurement& meas, float* observation) const;
+
+  double distance_to_target() const { return state_.leg.distance_to_target(); }
+  const Eigen::Vector3d& target() const { return state_.leg.target(); }
+  double agent_dt() const { return agent_dt_; }
+  const AirPilotTaskState& state() const { return state_; }
+  void set_state(const AirPilotTaskState& state) { state_ = state; }
+
+ private:
+  void StartLeg(const Eigen::Vector3d& start, const Eigen::Vector3d& target);
+  Eigen::Vector3d DrawTarget(const Eigen::Vector3d& from);
+  void UpdateErrorIntegral(const Eigen::Vector3d& measured_position);
+  bool OutsideArena(const Eigen::Vector3d& p) const;
+
+  TaskParams task_;
+  RewardParams reward_;
+  // The config's mode strings, parsed once.
+  ObservationSet observation_set_;
+  ActionMode action_mode_;
+  RewardVariant reward_variant_;
+  bool use_tanh_ = false;
+  double agent_dt_ = 0.04;
+  AirPilotTaskState state_;
+};
+
+}  // namespace airpilot

@@ -1,0 +1,275 @@
+#include "envs/drone.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "envs/aero_model.h"
+#include "envs/frames.h"
+
+namespace airpilot {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / M_PI;
+// Beyond this speed (m/s) or angular rate (rad/s) the state is treated as diverged: long before
+// MuJoCo's own "huge value" check would reset the data behind our back.
+constexpr double kMaxFiniteVelocity = 1e3;
+
+}  // namespace
+
+Drone::Drone(std::shared_ptr<const CloverModel> model, const ModelParams& model_params,
+             const control::CascadeParams& cascade, const disturbances::DisturbanceParams& dist,
+             double step_rate_hz)
+    : model_(std::move(model)),
+      model_params_(model_params),
+      cascade_params_(cascade),
+      dist_(dist),
+      state_(control::Cascade(cascade, model_->geometry(), model_->physics_rate_hz()),
+             control::MotorModel(model_->rotor())) {
+  // A copy costs the whole model (textures included, megabytes): only when mass or inertia vary.
+  const MassSet mass_set = model_params_.MassSetKind();
+  if (mass_set != MassSet::kFile || dist_.randomize_mass > 0 || dist_.randomize_inertia > 0) {
+    own_model_ = mj_copyModel(nullptr, model_->model());
+    if (!own_model_) throw std::runtime_error("MuJoCo could not copy the model");
+  }
+  m_ = own_model_ ? own_model_ : model_->model();
+  data_ = mj_makeData(m_);
+  if (!data_) throw std::runtime_error("MuJoCo could not allocate the data");
+  physics_dt_ = m_->opt.timestep;
+  const double step_dt = 1.0 / step_rate_hz;
+  physics_per_step_ = static_cast<int>(std::lround(step_dt / physics_dt_));
+  const int body = model_->ids().body;
+  nominal_mass_ = m_->body_mass[body];
+  nominal_inertia_ = Eigen::Vector3d(m_->body_inertia + 3 * body);
+  if (mass_set == MassSet::kCloverCad) {
+    // clover_description's "clover physics" option: 0.7 kg with the CAD inertia.
+    nominal_mass_ = 0.7;
+    nominal_inertia_ = {0.0347563, 0.0458929, 0.0977};
+  }
+  nominal_rotor_ = model_->rotor();
+  state_.sensors.Configure(dist_, physics_dt_);
+  state_.motor_noise.Configure(dist_);
+}
+
+Drone::~Drone() {
+  mj_deleteData(data_);
+  if (own_model_) mj_deleteModel(own_model_);
+}
+
+void Drone::Seed(uint64_t seed) {
+  state_.wind_rng.Seed(seed, 1);
+  state_.sensor_rng.Seed(seed, 2);
+  state_.motor_rng.Seed(seed, 3);
+}
+
+void Drone::ApplyScalesToModel() {
+  if (!own_model_) return;  // shared: mass and inertia are the file's, scales are 1
+  mjModel* m = own_model_;
+  const int body = model_->ids().body;
+  m->body_mass[body] = nominal_mass_ * state_.scales.mass;
+  for (int i = 0; i < 3; ++i) {
+    m->body_inertia[3 * body + i] = nominal_inertia_[i] * state_.scales.inertia;
+  }
+}
+
+void Drone::Reset(const Eigen::Vector3d& position, Rng& randomisation_rng) {
+  const CloverIds& ids = model_->ids();
+  mj_resetDataKeyframe(m_, data_, ids.hover_key);
+  for (int i = 0; i < 3; ++i) data_->qpos[ids.qpos_adr + i] = position[i];
+  for (int i = 0; i < 6; ++i) data_->qvel[ids.qvel_adr + i] = 0.0;
+
+  state_.scales = disturbances::SamplePhysicalScales(dist_, randomisation_rng);
+  ApplyScalesToModel();
+  control::RotorParams rotor = nominal_rotor_;
+  rotor.motor_constant *= state_.scales.motor_constant;
+  state_.motors.set_params(rotor);
+
+  const double gravity = -m_->opt.gravity[2];
+  const double hover_u = state_.motors.HoverCommand(m_->body_mass[ids.body], gravity);
+  const control::RotorParams& params = state_.motors.params();
+  const double hover_w = params.command_scale * hover_u + params.command_offset;
+  state_.motors.Reset(Eigen::Vector4d::Constant(hover_w));
+  const Eigen::Vector4d thrust = state_.motors.Thrust();
+  for (int i = 0; i < 4; ++i) data_->ctrl[ids.actuator[i]] = thrust[i];
+  mj_forward(m_, data_);
+
+  state_.cascade.Reset();
+  state_.cascade.SetHoverThrust(cascade_params_.MPC_USE_HTE ? hover_u
+                                                            : cascade_params_.MPC_THR_HOVER);
+  state_.wind.Reset(dist_, state_.wind_rng);
+  state_.wind_velocity = state_.wind.mean();
+  if (dist_.noise_randomize || dist_.latency_randomize) {
+    // The buffer was sized for the largest latency at construction: no allocation here.
+    disturbances::NoiseStds noise = dist_.Noise();
+    if (dist_.noise_randomize) {
+      const double s = state_.sensor_rng.Uniform();
+      noise = {noise.position * s, noise.velocity * s, noise.attitude * s, noise.rate * s};
+    }
+    int latency = dist_.LatencySteps(physics_dt_);
+    if (dist_.latency_randomize) {
+      latency = std::min(latency, static_cast<int>(state_.sensor_rng.Uniform() * (latency + 1)));
+    }
+    state_.sensors.Configure(latency, noise);
+  }
+  const disturbances::Measurement truth = ReadTruth();
+  state_.sensors.Reset(truth);
+  state_.measurement = truth;
+  state_.velocity_setpoint.setZero();
+  state_.position_setpoint = position;
+  state_.diverged = false;
+}
+
+void Drone::SetVelocitySetpoint(const Eigen::Vector3d& velocity, double yaw) {
+  state_.velocity_setpoint = velocity;
+  state_.cascade.SetVelocitySetpoint(frames::EnuToNed(velocity), frames::EnuYawToNed(yaw));
+}
+
+void Drone::SetPositionSetpoint(const Eigen::Vector3d& position, double yaw) {
+  state_.position_setpoint = position;
+  state_.cascade.SetPositionSetpoint(frames::EnuToNed(position), frames::EnuYawToNed(yaw));
+}
+
+disturbances::Measurement Drone::ReadTruth() const {
+  const CloverIds& ids = model_->ids();
+  const mjtNum* s = data_->sensordata;
+  disturbances::Measurement m;
+  m.position = Eigen::Vector3d(s + ids.sensor_position);
+  const mjtNum* q = s + ids.sensor_attitude;
+  m.attitude = Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
+  m.velocity = Eigen::Vector3d(s + ids.sensor_linear_velocity);
+  m.body_rates = Eigen::Vector3d(s + ids.sensor_body_rates);
+  return m;
+}
+
+bool Drone::StateIsFinite() const {
+  const CloverIds& ids = model_->ids();
+  for (int i = 0; i < 7; ++i) {
+    if (!std::isfinite(data_->qpos[ids.qpos_adr + i])) return false;
+  }
+  for (int i = 0; i < 6; ++i) {
+    const double v = data_->qvel[ids.qvel_adr + i];
+    if (!std::isfinite(v) || std::abs(v) > kMaxFiniteVelocity) return false;
+  }
+  return true;
+}
+
+void Drone::PhysicsStep(double& energy_j, double& min_cos_tilt) {
+  const CloverIds& ids = model_->ids();
+  mj_step1(m_, data_);  // positions, velocities and sensors of the current state
+  const disturbances::Measurement truth = ReadTruth();
+  state_.wind_velocity =
+      state_.wind.Update(physics_dt_, truth.position, truth.velocity, state_.wind_rng);
+  state_.measurement = state_.sensors.Update(truth, state_.sensor_rng);
+  const disturbances::Measurement& meas = state_.measurement;
+  control::VehicleState vehicle;
+  vehicle.position = frames::EnuToNed(meas.position);
+  vehicle.velocity = frames::EnuToNed(meas.velocity);
+  vehicle.attitude = frames::EnuFluToNedFrd(meas.attitude);
+  vehicle.body_rates = frames::FluToFrd(meas.body_rates);
+  const Eigen::Vector4d& u = state_.cascade.Update(vehicle);
+  state_.motors.Update(u, physics_dt_);
+
+  // mj_step1 has the body's rotation matrix already (row-major, body FLU -> world ENU).
+  const Eigen::Matrix3d rotation =
+      Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(data_->xmat + 9 * ids.body);
+  const AeroInput aero_in{rotation, truth.velocity - state_.wind_velocity,
+                          state_.motors.rot_velocity()};
+  const AeroOutput aero = ComputeAero(aero_in, *model_, model_params_);
+  const Eigen::Vector4d thrust =
+      state_.motor_noise.Apply(state_.motors.Thrust(aero.axial_speed), state_.motor_rng);
+  const Eigen::Vector4d& w = state_.motors.rot_velocity();
+  const double km = state_.motors.params().moment_constant;
+  for (int i = 0; i < 4; ++i) {
+    const int a = ids.actuator[i];
+    data_->ctrl[a] =
+        std::clamp(thrust[i], m_->actuator_ctrlrange[2 * a], m_->actuator_ctrlrange[2 * a + 1]);
+    energy_j += km * data_->ctrl[a] * std::abs(w[i]) * physics_dt_;
+  }
+  // The free joint's translational dofs take a world-frame force at the body origin, which is
+  // the centre of mass here: qfrc_applied spares MuJoCo the Jacobian that xfrc_applied needs.
+  for (int i = 0; i < 3; ++i) data_->qfrc_applied[ids.qvel_adr + i] = aero.force_world[i];
+  // Tilt grows as cos(tilt) = R_zz shrinks; the angle itself is taken once per agent step.
+  min_cos_tilt = std::min(min_cos_tilt, rotation(2, 2));
+  mj_step2(m_, data_);
+}
+
+int Drone::TouchedWorldGeom() const {
+  const int body = model_->ids().body;
+  for (int i = 0; i < data_->ncon; ++i) {
+    const mjContact& c = data_->contact[i];
+    if (m_->geom_bodyid[c.geom1] == body) return c.geom2;
+    if (m_->geom_bodyid[c.geom2] == body) return c.geom1;
+  }
+  return -1;
+}
+
+DroneStepResult Drone::Step() {
+  DroneStepResult out;
+  double min_cos_tilt = 1.0;
+  for (int k = 0; k < physics_per_step_ && !state_.diverged; ++k) {
+    if (!StateIsFinite()) {
+      state_.diverged = true;
+      break;
+    }
+    PhysicsStep(out.energy_j, min_cos_tilt);
+    if (out.contact_geom < 0 && data_->ncon > 0) out.contact_geom = TouchedWorldGeom();
+  }
+  // MuJoCo's warning counters only grow: one look per agent step sees any of its steps'.
+  for (int w = 0; w < mjNWARNING; ++w) {
+    if (data_->warning[w].number > 0) state_.diverged = true;
+  }
+  if (!state_.diverged && !StateIsFinite()) state_.diverged = true;
+  out.max_tilt_deg = std::acos(std::clamp(min_cos_tilt, -1.0, 1.0)) * kRadToDeg;
+  out.diverged = state_.diverged;
+  return out;
+}
+
+Eigen::Vector3d Drone::position() const {
+  return Eigen::Vector3d(data_->qpos + model_->ids().qpos_adr);
+}
+
+Eigen::Vector3d Drone::velocity() const {
+  return Eigen::Vector3d(data_->qvel + model_->ids().qvel_adr);
+}
+
+Eigen::Quaterniond Drone::attitude() const {
+  const mjtNum* q = data_->qpos + model_->ids().qpos_adr + 3;
+  return Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
+}
+
+double Drone::tilt_deg() const {
+  const Eigen::Matrix3d r = attitude().normalized().toRotationMatrix();
+  return std::acos(std::clamp(r(2, 2), -1.0, 1.0)) * kRadToDeg;
+}
+
+void Drone::SaveData(std::vector<mjtNum>& mj) const {
+  const int n = 1 + m_->nq + 2 * m_->nv + m_->na + m_->nu;
+  mj.resize(n);
+  mjtNum* out = mj.data();
+  *out++ = data_->time;
+  out = std::copy_n(data_->qpos, m_->nq, out);
+  out = std::copy_n(data_->qvel, m_->nv, out);
+  out = std::copy_n(data_->act, m_->na, out);
+  out = std::copy_n(data_->qacc_warmstart, m_->nv, out);
+  std::copy_n(data_->ctrl, m_->nu, out);
+}
+
+void Drone::Restore(const DroneState& state, const std::vector<mjtNum>& mj) {
+  state_ = state;
+  const mjtNum* in = mj.data();
+  data_->time = *in++;
+  std::copy_n(in, m_->nq, data_->qpos);
+  in += m_->nq;
+  std::copy_n(in, m_->nv, data_->qvel);
+  in += m_->nv;
+  std::copy_n(in, m_->na, data_->act);
+  in += m_->na;
+  std::copy_n(in, m_->nv, data_->qacc_warmstart);
+  in += m_->nv;
+  std::copy_n(in, m_->nu, data_->ctrl);
+  // The episode's mass and inertia draw lives in the model copy: re-apply it.
+  ApplyScalesToModel();
+  mj_forward(m_, data_);
+}
+
+}  // namespace airpilot
