@@ -6,13 +6,9 @@
 #include <Eigen/Core>
 #include <cmath>
 
-namespace airpilot {
+#include "common/pid_gains.h"
 
-struct PidGains {
-  double kp = 0.0;  // 1/s
-  double ki = 0.0;  // 1/s^2
-  double kd = 0.0;  // dimensionless
-};
+namespace airpilot {
 
 // Eq. 7 made a vector law: v * L / (|v| + L). With L = 1 m/s this is the paper's
 // Velocity / (abs(Velocity) + 1); the direction of Eq. 6 is kept and the magnitude stays below L.

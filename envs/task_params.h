@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "common/params.h"
+#include "common/pid_gains.h"
 
 namespace airpilot {
 
@@ -51,6 +52,8 @@ struct TaskParams {
   static int ObservationSize(ObservationSet set) { return set == ObservationSet::kPaper ? 3 : 12; }
   int ObservationSize() const { return ObservationSize(ObservationSetKind()); }
   static constexpr int kActionSize = 3;
+  // The gains mode's box, as the baselines encode their constant gains into it.
+  PidGainBounds gain_bounds() const { return {{kp_min, ki_min, kd_min}, {kp_max, ki_max, kd_max}}; }
 };
 
 }  // namespace airpilot

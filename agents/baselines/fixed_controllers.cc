@@ -17,10 +17,10 @@ float ToAction(double value, double lo, double hi, const char* name) {
 
 }  // namespace
 
-FixedPidController::FixedPidController(double kp, double ki, double kd, const GainRanges& r) {
-  action_[0] = ToAction(kp, r.kp_min, r.kp_max, "kp");
-  action_[1] = ToAction(ki, r.ki_min, r.ki_max, "ki");
-  action_[2] = ToAction(kd, r.kd_min, r.kd_max, "kd");
+FixedPidController::FixedPidController(const PidGains& g, const PidGainBounds& b) {
+  action_[0] = ToAction(g.kp, b.min.kp, b.max.kp, "kp");
+  action_[1] = ToAction(g.ki, b.min.ki, b.max.ki, "ki");
+  action_[2] = ToAction(g.kd, b.min.kd, b.max.kd, "kd");
 }
 
 void FixedPidController::Act(const ControllerInput&, float* action) {

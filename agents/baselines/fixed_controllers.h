@@ -3,6 +3,7 @@
 #pragma once
 
 #include "agents/baselines/controller.h"
+#include "common/pid_gains.h"
 
 namespace airpilot::agents {
 
@@ -16,15 +17,12 @@ class Px4DefaultController : public Controller {
   }
 };
 
-// Gain ranges of the env's gains mode, to express constant gains as the action that maps to them.
-struct GainRanges {
-  double kp_min, kp_max, ki_min, ki_max, kd_min, kd_max;
-};
-
 // "fixed-pid": constant (Kp, Ki, Kd) through the same Eq. 6/7 law the AirPilot policy drives.
 class FixedPidController : public Controller {
  public:
-  FixedPidController(double kp, double ki, double kd, const GainRanges& ranges);
+  // `bounds` are the env's gains-mode box (TaskParams::gain_bounds): the gains are expressed as
+  // the action that maps to them; outside the box is std::invalid_argument.
+  FixedPidController(const PidGains& gains, const PidGainBounds& bounds);
   std::string name() const override { return "fixed-pid"; }
   std::string action_mode() const override { return "gains"; }
   void Act(const ControllerInput& input, float* action) override;

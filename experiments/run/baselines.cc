@@ -8,17 +8,12 @@
 namespace airpilot {
 namespace {
 
-agents::GainRanges RangesOf(const TaskParams& t) {
-  return {t.kp_min, t.kp_max, t.ki_min, t.ki_max, t.kd_min, t.kd_max};
-}
-
 ControllerFactory FixedPid(const agents::Gains& g, const TaskParams& task) {
-  const agents::GainRanges ranges = RangesOf(task);
+  const PidGains gains{g[0], g[1], g[2]};
+  const PidGainBounds bounds = task.gain_bounds();
   // Constructed once here so that gains outside the env's range fail before any flight.
-  agents::FixedPidController check(g[0], g[1], g[2], ranges);
-  return [g, ranges] {
-    return std::make_unique<agents::FixedPidController>(g[0], g[1], g[2], ranges);
-  };
+  agents::FixedPidController check(gains, bounds);
+  return [gains, bounds] { return std::make_unique<agents::FixedPidController>(gains, bounds); };
 }
 
 }  // namespace

@@ -65,11 +65,9 @@ ControllerFactory MakePolicyBaseline(const std::string& name,
   }
   if (name == "steady-state") {
     const agents::Gains g = SteadyStateGains(policy, config, model);
-    const TaskParams& t = config.env.task;
-    const agents::GainRanges ranges{t.kp_min, t.kp_max, t.ki_min, t.ki_max, t.kd_min, t.kd_max};
-    return [g, ranges] {
-      return std::make_unique<agents::FixedPidController>(g[0], g[1], g[2], ranges);
-    };
+    const PidGains gains{g[0], g[1], g[2]};
+    const PidGainBounds bounds = config.env.task.gain_bounds();
+    return [gains, bounds] { return std::make_unique<agents::FixedPidController>(gains, bounds); };
   }
   throw std::invalid_argument("unknown policy controller '" + name + "'");
 }

@@ -5,10 +5,10 @@
 namespace airpilot::agents {
 namespace {
 
-const GainRanges kRanges{0.0, 2.0, 0.0, 0.4, 1.0, 3.0};
+const PidGainBounds kBounds{{0.0, 0.0, 1.0}, {2.0, 0.4, 3.0}};
 
 TEST(FixedControllersTest, FixedPidMapsItsGainsOntoTheActionRange) {
-  FixedPidController c(1.0, 0.4, 1.0, kRanges);
+  FixedPidController c({1.0, 0.4, 1.0}, kBounds);
   float a[3];
   c.Act({}, a);
   EXPECT_FLOAT_EQ(a[0], 0.0f);   // mid-range
@@ -18,8 +18,8 @@ TEST(FixedControllersTest, FixedPidMapsItsGainsOntoTheActionRange) {
 }
 
 TEST(FixedControllersTest, GainsOutsideTheEnvRangeAreRejected) {
-  EXPECT_THROW(FixedPidController(2.5, 0.0, 1.0, kRanges), std::invalid_argument);
-  EXPECT_THROW(FixedPidController(1.0, -0.1, 1.0, kRanges), std::invalid_argument);
+  EXPECT_THROW(FixedPidController({2.5, 0.0, 1.0}, kBounds), std::invalid_argument);
+  EXPECT_THROW(FixedPidController({1.0, -0.1, 1.0}, kBounds), std::invalid_argument);
 }
 
 TEST(FixedControllersTest, Px4DefaultIsGivenTheTarget) {
