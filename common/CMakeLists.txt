@@ -2,5 +2,5 @@
 # process launcher.
 airpilot_library(airpilot_common
   SOURCES params.cc process.cc
-  HEADERS binary_io.h params.h process.h rng.h
+  HEADERS binary_io.h params.h pid_gains.h process.h rng.h
   DEPS Eigen3::Eigen)

@@ -6,8 +6,15 @@
 #include <vector>
 
 #include "common/params.h"
+#include "common/pid_gains.h"
 
 namespace airpilot {
+
+// The modes as enums: the strings stay the config schema's (TOML text and docs), the env parses
+// them once at construction and never compares strings while it steps.
+enum class ObservationSet { kPaper, kRich };             // "paper" | "rich"
+enum class ActionMode { kGains, kVelocity, kPosition };  // "gains" | "velocity" | "position"
+enum class ActionSquash { kClip, kTanh };                // "clip" | "tanh"
 
 struct TaskParams {
   double agent_rate_hz = 25.0;               // the paper's 0.04 s step
@@ -37,8 +44,16 @@ struct TaskParams {
   void Describe(ParamList& p);
   std::vector<ParamError> Validate() const;
 
-  int ObservationSize() const { return observation == "paper" ? 3 : 12; }
+  // The choices as enums. An unknown string maps to the default; the schema reports it.
+  ObservationSet ObservationSetKind() const;
+  ActionMode ActionModeKind() const;
+  ActionSquash ActionSquashKind() const;
+
+  static int ObservationSize(ObservationSet set) { return set == ObservationSet::kPaper ? 3 : 12; }
+  int ObservationSize() const { return ObservationSize(ObservationSetKind()); }
   static constexpr int kActionSize = 3;
+  // The gains mode's box, as the baselines encode their constant gains into it.
+  PidGainBounds gain_bounds() const { return {{kp_min, ki_min, kd_min}, {kp_max, ki_max, kd_max}}; }
 };
 
 }  // namespace airpilot

@@ -19,7 +19,7 @@ agents::Gains SteadyStateGains(std::shared_ptr<agents::PpoTrainer> policy, const
       [&] { return std::make_unique<PolicyController>(policy, "airpilot", "gains"); },
       config.train.eval_episodes, static_cast<uint64_t>(config.train.eval_seed), std::nullopt,
       [&](int k, const CloverEnv& env) {
-        const PidGains& g = env.state().gains;
+        const PidGains& g = env.task_state().gains;
         flown[k].push_back({g.kp, g.ki, g.kd});
       });
   agents::Gains sum{0, 0, 0};
@@ -66,11 +66,9 @@ ControllerFactory MakePolicyBaseline(const std::string& name,
   }
   if (name == "steady-state") {
     const agents::Gains g = SteadyStateGains(policy, config, model);
-    const TaskParams& t = config.env.task;
-    const agents::GainRanges ranges{t.kp_min, t.kp_max, t.ki_min, t.ki_max, t.kd_min, t.kd_max};
-    return [g, ranges] {
-      return std::make_unique<agents::FixedPidController>(g[0], g[1], g[2], ranges);
-    };
+    const PidGains gains{g[0], g[1], g[2]};
+    const PidGainBounds bounds = config.env.task.gain_bounds();
+    return [gains, bounds] { return std::make_unique<agents::FixedPidController>(gains, bounds); };
   }
   throw std::invalid_argument("unknown policy controller '" + name + "'");
 }
