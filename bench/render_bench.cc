@@ -27,12 +27,12 @@
 #include <thread>
 #include <vector>
 
+#include "common/process.h"
 #include "envs/clover_model.h"
 #include "envs/render/frame_queue.h"
 #include "envs/render/frame_writers.h"
 #include "envs/render/gl_context.h"
 #include "envs/render/render_trajectory.h"
-#include "common/process.h"
 
 namespace airpilot::render {
 namespace {

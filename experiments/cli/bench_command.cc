@@ -4,10 +4,10 @@
 
 #include <memory>
 
-#include "experiments/run/bench.h"
 #include "experiments/cli/cli_common.h"
 #include "experiments/config/env_setup.h"
 #include "experiments/results/json_writer.h"
+#include "experiments/run/bench.h"
 #include "experiments/sweep/sweep_bench.h"
 
 namespace airpilot {

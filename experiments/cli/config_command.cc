@@ -5,9 +5,9 @@
 #include <memory>
 
 #include "experiments/cli/cli_common.h"
+#include "experiments/config/env_setup.h"
 #include "experiments/config/markdown_writer.h"
 #include "experiments/config/toml_writer.h"
-#include "experiments/config/env_setup.h"
 
 namespace airpilot {
 namespace {

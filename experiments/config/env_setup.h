@@ -12,9 +12,9 @@
 #include "envs/env_config.h"
 #include "envs/pendulum/pendulum_env.h"
 #include "experiments/config/baseline_params.h"
-#include "experiments/config/section.h"
 #include "experiments/config/run_params.h"
 #include "experiments/config/run_render_params.h"
+#include "experiments/config/section.h"
 #include "experiments/config/train_params.h"
 
 namespace airpilot {

@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "envs/trajectory.h"
-#include "experiments/run/evaluation.h"
 #include "experiments/hdf5/h5.h"
+#include "experiments/run/evaluation.h"
 #include "experiments/run/training_curves.h"
 
 namespace airpilot {

@@ -16,8 +16,8 @@
 #include "envs/clover_model.h"
 #include "envs/env_config.h"
 #include "envs/trajectory.h"
-#include "experiments/config/section.h"
 #include "experiments/config/env_setup.h"
+#include "experiments/config/section.h"
 #include "experiments/run/scene_obstacles.h"
 
 namespace airpilot {

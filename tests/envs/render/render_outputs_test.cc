@@ -6,9 +6,9 @@
 #include <map>
 #include <stdexcept>
 
+#include "common/process.h"
 #include "envs/render/frame_writers.h"
 #include "envs/render/render_trajectory.h"
-#include "common/process.h"
 #include "tests/envs/render/render_test_support.h"
 
 namespace airpilot::render {
