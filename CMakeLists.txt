@@ -9,11 +9,16 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
 endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# The static libraries also go into the Python module, a shared object. Without semantic
+# interposition, calls within a library stay direct (and inlinable) as in a PIE executable.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+add_compile_options(-fno-semantic-interposition)
 
 option(AIRPILOT_NATIVE "Compile for this CPU (-march=native); never on by default" OFF)
 option(AIRPILOT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(AIRPILOT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(AIRPILOT_BUILD_BENCHMARKS "Build the Google Benchmark microbenchmarks" ON)
+option(AIRPILOT_BUILD_PYTHON "Build the airpilot Python package (pybind11; not with sanitizers)" ON)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 if(AIRPILOT_NATIVE)
@@ -93,6 +98,12 @@ target_include_directories(airpilot_results PRIVATE ${CMAKE_BINARY_DIR}/generate
 target_compile_definitions(airpilot_results PRIVATE AIRPILOT_VERSION="${PROJECT_VERSION}")
 # Where the shipped models live, for the command's defaults and the tests.
 target_compile_definitions(airpilot_config PRIVATE AIRPILOT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+# Where `airpilot run` finds the Python package for train.learner = "sb3" (python/CMakeLists.txt).
+target_compile_definitions(airpilot_cli PRIVATE AIRPILOT_PYTHON_DIR="${PROJECT_BINARY_DIR}/python")
+
+if(AIRPILOT_BUILD_PYTHON AND NOT AIRPILOT_SANITIZE)
+  add_subdirectory(python)
+endif()
 
 add_executable(airpilot experiments/cli/airpilot_main.cc)
 target_link_libraries(airpilot PRIVATE airpilot_cli)

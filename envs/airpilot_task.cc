@@ -88,6 +88,18 @@ void AirPilotTask::ApplyAction(const float* action, Drone& drone, uint32_t& flag
   drone.SetVelocitySetpoint(v, task_.yaw);
 }
 
+void SetActionBounds(const TaskParams& task, core::EnvSpec& spec) {
+  for (int i = 0; i < TaskParams::kActionSize; ++i) {
+    if (task.ActionModeKind() == ActionMode::kPosition) {
+      spec.action_low[i] = static_cast<float>(task.arena_min[i]);
+      spec.action_high[i] = static_cast<float>(task.arena_max[i]);
+    } else if (task.ActionSquashKind() == ActionSquash::kClip) {
+      spec.action_low[i] = -1.0f;
+      spec.action_high[i] = 1.0f;
+    }
+  }
+}
+
 bool AirPilotTask::OutsideArena(const Eigen::Vector3d& p) const {
   for (int i = 0; i < 3; ++i) {
     if (p[i] < task_.arena_min[i] || p[i] > task_.arena_max[i]) return true;

@@ -49,6 +49,12 @@ struct AirPilotTaskState {
   double total_energy_j = 0.0;
 };
 
+// The range each action component is applied in without clipping, for the env's spec (and so
+// for Gymnasium's action_space and PPO's clip before stepping, as SB3 clips to a Box): [-1, 1]
+// for gains and velocity with action_squash = clip, the arena for position setpoints, unbounded
+// with tanh (every real maps into the range).
+void SetActionBounds(const TaskParams& task, core::EnvSpec& spec);
+
 // action -> Drone setpoint; DroneStepResult -> reward, legs, flags; measurement -> observation.
 class AirPilotTask {
  public:

@@ -24,6 +24,7 @@ CloverEnv::CloverEnv(std::shared_ptr<const CloverModel> model, const EnvConfig& 
       drone_(std::move(model), config_.model, config_.cascade, config_.disturbances,
              config_.task.agent_rate_hz),
       task_(config_.task, config_.reward) {
+  SetActionBounds(config_.task, spec_);
   Seed(seed);
 }
 

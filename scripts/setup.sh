@@ -11,6 +11,7 @@ packages=(
   libspdlog-dev libfmt-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev
   ffmpeg python3 python3-h5py python3-numpy python3-matplotlib python3-pandas python3-pytest
+  pybind11-dev python3-dev python3-torch python3-cloudpickle python3-typing-extensions
   slurmctld slurmd slurm-client munge
 )
 missing=()

@@ -96,4 +96,12 @@ if(NOT AIRPILOT_SANITIZE)
     set_tests_properties(pytest_${suite} PROPERTIES TIMEOUT 1200
                          ENVIRONMENT "AIRPILOT_BIN=${PROJECT_BINARY_DIR}/bin/airpilot")
   endforeach()
+  if(AIRPILOT_BUILD_PYTHON)
+    # The Python package against Gymnasium and SB3 (../shared/pydeps, where it exists).
+    add_test(NAME pytest_python
+             COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/python
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(pytest_python PROPERTIES TIMEOUT 1200
+                         ENVIRONMENT "AIRPILOT_PYTHON=${PROJECT_BINARY_DIR}/python;AIRPILOT_BIN=${PROJECT_BINARY_DIR}/bin/airpilot")
+  endif()
 endif()

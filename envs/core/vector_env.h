@@ -34,13 +34,18 @@ class VectorEnv {
 };
 
 // Clips every row of `actions` to the spec's bounds (as SB3 does with a Box action space before
-// stepping); does nothing for a spec without action bounds.
+// stepping, np.clip keeping NaN: the env flags a NaN action invalid); does nothing for a spec
+// without action bounds.
 inline void ClipToActionBounds(const EnvSpec& spec, BatchMatrix& actions) {
   if (!spec.HasActionBounds()) return;
   for (int j = 0; j < actions.cols(); ++j) {
     const float lo = spec.action_low[j];
     const float hi = spec.action_high[j];
-    actions.col(j) = actions.col(j).cwiseMax(lo).cwiseMin(hi);
+    for (Eigen::Index i = 0; i < actions.rows(); ++i) {
+      float& a = actions(i, j);
+      if (a < lo) a = lo;  // NaN compares false both ways and stays NaN
+      if (a > hi) a = hi;
+    }
   }
 }
 

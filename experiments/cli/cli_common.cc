@@ -31,17 +31,6 @@ void AddControllerOptions(CLI::App* cmd, std::string& controller, std::string& c
   cmd->add_option("--checkpoint", checkpoint, "a trained policy (a training run's OUT/final.ckpt)");
 }
 
-void CheckNewOutputFile(const std::string& path) {
-  namespace fs = std::filesystem;
-  if (fs::exists(path))
-    throw std::invalid_argument(path + " exists (nothing was overwritten); choose another name");
-  const fs::path folder = fs::absolute(path).parent_path();
-  if (!fs::is_directory(folder))
-    throw std::invalid_argument(path + ": no such folder " + folder.string());
-  if (access(folder.c_str(), W_OK) != 0)
-    throw std::invalid_argument(path + ": folder " + folder.string() + " is not writable");
-}
-
 int RunGuarded(const std::string& command, const std::function<int()>& body) {
   try {
     return body();

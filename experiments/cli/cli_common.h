@@ -29,10 +29,6 @@ int RunGuarded(const std::string& command, const std::function<int()>& body);
 // for the controllers that fly one).
 void AddControllerOptions(CLI::App* command, std::string& controller, std::string& checkpoint);
 
-// A file a command is about to create: std::invalid_argument if it exists (nothing is ever
-// overwritten) or its folder is missing or not writable.
-void CheckNewOutputFile(const std::string& path);
-
 // Each subcommand registers itself and writes its exit code to *exit_code when it runs.
 void RegisterBenchCommand(CLI::App& app, int* exit_code);
 void RegisterEvalCommand(CLI::App& app, int* exit_code);

@@ -10,11 +10,11 @@
 #include "experiments/config/config_loader.h"
 #include "experiments/config/controllers.h"
 #include "experiments/config/env_setup.h"
-#include "experiments/results/json_writer.h"
+#include "experiments/results/evaluation_json.h"
 #include "experiments/results/metrics_report.h"
 #include "experiments/results/record_fields.h"
 #include "experiments/run/baselines.h"
-#include "experiments/run/evaluation.h"
+#include "experiments/run/evaluation_report.h"
 #include "experiments/run/policy_baselines.h"
 #include "experiments/run/training.h"
 
@@ -58,51 +58,15 @@ int RunEval(const EvalOptions& o) {
   std::shared_ptr<const CloverModel> model = LoadModel(config.env);
   std::optional<Eigen::Vector3d> target;
   if (!o.target.empty()) target = Eigen::Vector3d(o.target[0], o.target[1], o.target[2]);
-  const auto start = std::chrono::steady_clock::now();
   const ControllerFactory factory =
       loaded.policy ? MakePolicyBaseline(o.controller, loaded.policy, config, model)
                     : MakeBaseline(o.controller, model, config.env, config.baselines);
-  // The gains over the first leg: the data of the paper's Figure 17.
-  std::vector<GainSample> schedule;
-  const double agent_dt = 1.0 / config.env.task.agent_rate_hz;
-  const EvaluationResult r = Evaluate(
-      model, config.env, factory, o.episodes, o.seed, target, [&](int k, const CloverEnv& env) {
-        if (k != 0 || config.env.task.ActionModeKind() != ActionMode::kGains) return;
-        const PidGains& g = env.task_state().gains;
-        const double pe = (env.target() - env.position()).norm();
-        schedule.push_back({schedule.size() * agent_dt + agent_dt, pe, g.kp, g.ki, g.kd});
-      });
-  const double wall_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const EvaluationReport report = RunEvaluationReport(o.controller, factory, config.env, model,
+                                                      o.episodes, o.seed, o.wind, target);
+  const EvaluationResult& r = report.result;
+  const double wall_s = report.wall_s;
   if (o.common.json) {
-    JsonWriter j;
-    j.BeginObject()
-        .Value("controller", o.controller)
-        .Value("episodes", o.episodes)
-        .Value("seed", static_cast<long>(o.seed))
-        .Value("wind_mps", o.wind);
-    WriteFields(j, SummaryFields(), r.summary);
-    j.Value("wall_s", wall_s).BeginObject("gain_schedule");
-    for (const char* key : {"time_s", "pe_m", "kp", "ki", "kd"}) {
-      j.BeginArray(key);
-      for (const GainSample& g : schedule) {
-        const std::string k = key;
-        j.Value(nullptr, k == "time_s" ? g.time_s
-                         : k == "pe_m" ? g.pe_m
-                         : k == "kp"   ? g.kp
-                         : k == "ki"   ? g.ki
-                                       : g.kd);
-      }
-      j.EndArray();
-    }
-    j.EndObject().BeginArray("per_leg");
-    for (const LegMetrics& leg : r.legs) {
-      j.BeginObject();
-      WriteFields(j, LegFields(), leg);
-      j.EndObject();
-    }
-    j.EndArray().EndObject();
-    fmt::print("{}\n", j.str());
+    fmt::print("{}\n", EvaluationJson(report));
     return kExitOk;
   }
   fmt::print("controller {}: {} episode(s) from ({}, {}, {}), wind {} m/s, seed {} ({:.2f} s)\n",

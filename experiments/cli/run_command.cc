@@ -5,12 +5,17 @@
 #include <sys/prctl.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 
 #include "experiments/cli/cli_common.h"
 #include "experiments/config/config_loader.h"
+#include "experiments/config/controllers.h"
 #include "experiments/config/toml_writer.h"
 #include "experiments/sweep/run_executor.h"
 #include "experiments/sweep/sweep.h"
@@ -28,6 +33,45 @@ struct RunCommandOptions {
   bool progress = false;
 };
 
+// train.learner = "sb3": this process becomes `/usr/bin/python3 -m airpilot.sb3_run` (exec, so a
+// sweep's child, a Slurm task and a user's command line all get the same process, its progress
+// lines, log and exit status) with the resolved config written beside the work folder.
+int HandToSb3(const RunCommandOptions& o, const std::string& toml) {
+  namespace fs = std::filesystem;
+  const std::string package = AIRPILOT_PYTHON_DIR;
+  if (!fs::exists(fs::path(package) / "airpilot" / "sb3_run.py")) {
+    throw std::invalid_argument(
+        "train.learner = \"sb3\" needs the airpilot Python package, "
+        "which this build lacks (" +
+        package + "/airpilot; build with -DAIRPILOT_BUILD_PYTHON=ON)");
+  }
+  const std::string work_dir = o.work_dir.empty() ? o.out + ".work" : o.work_dir;
+  fs::create_directories(work_dir);
+  const std::string config_path = (fs::path(work_dir) / "run.toml").string();
+  {
+    std::ofstream file(config_path, std::ios::trunc);
+    file << toml;
+    file.close();
+    if (!file) throw std::runtime_error(config_path + ": cannot write the run's config");
+  }
+  const char* inherited = std::getenv("PYTHONPATH");
+  const std::string path = package + (inherited && *inherited ? ":" + std::string(inherited) : "");
+  setenv("PYTHONPATH", path.c_str(), 1);
+  std::vector<std::string> args = {"/usr/bin/python3", "-m",    "airpilot.sb3_run",
+                                   config_path,        "--out", o.out};
+  if (!o.work_dir.empty()) args.insert(args.end(), {"--work-dir", o.work_dir});
+  if (!o.videos_dir.empty()) args.insert(args.end(), {"--videos-dir", o.videos_dir});
+  if (o.threads > 0) args.insert(args.end(), {"--threads", std::to_string(o.threads)});
+  if (o.progress) args.push_back("--progress");
+  if (o.common.json) args.push_back("--json");
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::fflush(stdout);
+  execv(argv[0], argv.data());
+  throw std::runtime_error(std::string("cannot start /usr/bin/python3: ") + std::strerror(errno));
+}
+
 int RunOne(const RunCommandOptions& o) {
   if (o.progress) {
     // A sweep's child: die with the sweep, so that a killed sweep leaves no run behind that
@@ -35,15 +79,15 @@ int RunOne(const RunCommandOptions& o) {
     prctl(PR_SET_PDEATHSIG, SIGTERM);
     if (getppid() == 1) return kExitFailure;
   }
-  RunConfig config;
   auto models = std::make_shared<ModelCache>();
-  std::vector<config::Section> sections = RunSections(config, models);
-  config::LoadConfig(o.file, o.common.sets, sections, {"sweep"});
-  DeriveRunConfig(config);
-  const std::string toml = config::ToToml(sections);
+  std::string toml;
+  RunConfig config = LoadRunConfig(o.file, o.common.sets, models, toml);
   const std::string id = StableId(toml);
   namespace fs = std::filesystem;
   CheckNewOutputFile(o.out);
+  if (config.train.learner == "sb3" && FindController(config.run.controller).needs_policy) {
+    return HandToSb3(o, toml);
+  }
   RunOptions options;
   options.work_dir = o.work_dir.empty() ? o.out + ".work" : o.work_dir;
   options.threads = o.threads;
@@ -55,14 +99,7 @@ int RunOne(const RunCommandOptions& o) {
     };
   }
   RunRecord record = ExecuteRun(config, toml, options, models);
-  ResultsHeader header;
-  header.sweep_id = StableId(id);
-  header.sweep_name = "run " + id;
-  header.sweep_config_toml = toml;
-  header.software_version = SoftwareVersion();
-  header.git_commit = GitCommit();
-  header.runs_planned = 1;
-  WriteResultsFileAtomically(o.out, header, {record});
+  WriteRunFile(o.out, toml, record);
   if (o.work_dir.empty()) fs::remove_all(options.work_dir);
   const EvaluationSummary& s = record.evaluation.summary;
   if (o.common.json) {

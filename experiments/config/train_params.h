@@ -11,6 +11,7 @@ namespace airpilot {
 
 struct TrainParams {
   std::string env = "clover";       // clover | pendulum
+  std::string learner = "ppo";      // ppo (ours, C++) | sb3 (Stable-Baselines3, a Python child)
   int timesteps = 20000;            // env steps in all (the paper's budget)
   int checkpoint_interval = 10240;  // env steps between checkpoints (0: only at the end)
   int eval_interval = 10240;        // env steps between evaluations (0: only the final one)
@@ -19,6 +20,9 @@ struct TrainParams {
 
   void Describe(ParamList& p) {
     p.AddChoice("env", env, {"clover", "pendulum"}, "environment to train on");
+    p.AddChoice("learner", learner, {"ppo", "sb3"},
+                "who trains the policy of a run: our PPO, or Stable-Baselines3's PPO in a Python "
+                "child (python3 -m airpilot.sb3_run) with the same [ppo] keys");
     p.Add("timesteps", timesteps, "steps", 1, 2e9, "env steps in all, all envs together");
     p.Add("checkpoint_interval", checkpoint_interval, "steps", 0, 2e9,
           "env steps between checkpoints, taken after an update (0: only at the end)");

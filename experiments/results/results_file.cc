@@ -393,4 +393,15 @@ void WriteResultsFileAtomically(const std::string& path, const ResultsHeader& he
   }
 }
 
+void CheckNewOutputFile(const std::string& path) {
+  namespace fs = std::filesystem;
+  if (fs::exists(path))
+    throw std::invalid_argument(path + " exists (nothing was overwritten); choose another name");
+  const fs::path folder = fs::absolute(path).parent_path();
+  if (!fs::is_directory(folder))
+    throw std::invalid_argument(path + ": no such folder " + folder.string());
+  if (access(folder.c_str(), W_OK) != 0)
+    throw std::invalid_argument(path + ": folder " + folder.string() + " is not writable");
+}
+
 }  // namespace airpilot

@@ -66,6 +66,10 @@ void WriteResultsFileAtomically(const std::string& path, const ResultsHeader& he
                                 const std::function<void(h5::Group& root)>& extra = {});
 
 // The software version and commit this binary was built from.
+// A file a command is about to create: std::invalid_argument if it exists (nothing is ever
+// overwritten) or its folder is missing or not writable.
+void CheckNewOutputFile(const std::string& path);
+
 std::string SoftwareVersion();
 std::string GitCommit();
 

@@ -1,7 +1,9 @@
 # One run's pieces: training, evaluation, flights, missions, baselines, checkpoints.
 airpilot_library(airpilot_run
-  SOURCES baselines.cc bench.cc checkpoint.cc curves_recorder.cc evaluation.cc flight.cc
-      mission.cc policy_baselines.cc scene_obstacles.cc training.cc training_curves.cc
-  HEADERS baselines.h bench.h checkpoint.h curves_recorder.h evaluation.h flight.h mission.h
-      policy_baselines.h policy_controller.h scene_obstacles.h training.h training_curves.h
+  SOURCES baselines.cc bench.cc checkpoint.cc curves_recorder.cc evaluation.cc
+      evaluation_report.cc flight.cc mission.cc policy_baselines.cc scene_obstacles.cc training.cc
+      training_curves.cc
+  HEADERS baselines.h bench.h checkpoint.h curves_recorder.h evaluation.h evaluation_report.h
+      flight.h mission.h policy_baselines.h policy_controller.h scene_obstacles.h training.h
+      training_curves.h
   DEPS airpilot_config airpilot_agents airpilot_planning airpilot_ppo airpilot_envs)

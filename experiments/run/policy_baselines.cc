@@ -10,7 +10,29 @@
 
 namespace airpilot {
 
-agents::Gains SteadyStateGains(std::shared_ptr<agents::PpoTrainer> policy, const RunConfig& config,
+PolicyFunction PolicyOf(std::shared_ptr<agents::PpoTrainer> policy) {
+  const int obs_size = policy->layout().shape.observation_size;
+  return [policy, obs = agents::BatchMatrix(1, obs_size), actions = agents::BatchMatrix()](
+             const float* observation, float* action) mutable {
+    for (int i = 0; i < obs.cols(); ++i) obs(0, i) = observation[i];
+    policy->Act(obs, /*deterministic=*/true, actions);
+    for (int i = 0; i < actions.cols(); ++i) action[i] = actions(0, i);
+  };
+}
+
+std::function<void(int, const CloverEnv&)> RecordGainSchedule(const EnvConfig& config,
+                                                              std::vector<GainSample>& schedule) {
+  const double agent_dt = 1.0 / config.task.agent_rate_hz;
+  const bool gains = config.task.ActionModeKind() == ActionMode::kGains;
+  return [&schedule, agent_dt, gains](int k, const CloverEnv& env) {
+    if (k != 0 || !gains) return;
+    const PidGains& g = env.task_state().gains;
+    const double pe = (env.target() - env.position()).norm();
+    schedule.push_back({schedule.size() * agent_dt + agent_dt, pe, g.kp, g.ki, g.kd});
+  };
+}
+
+agents::Gains SteadyStateGains(const PolicyFunction& policy, const RunConfig& config,
                                std::shared_ptr<const CloverModel> model) {
   const int window = config.env.task.settle_steps;
   std::vector<std::vector<agents::Gains>> flown(config.train.eval_episodes);
@@ -53,6 +75,12 @@ ControllerFactory MakePolicyBaseline(const std::string& name,
                                 " (task.observation = " + config.env.task.observation +
                                 "): evaluate with the config it was trained with");
   }
+  return MakePolicyBaseline(name, PolicyOf(std::move(policy)), config, std::move(model));
+}
+
+ControllerFactory MakePolicyBaseline(const std::string& name, PolicyFunction policy,
+                                     const RunConfig& config,
+                                     std::shared_ptr<const CloverModel> model) {
   const std::string& mode = config.env.task.action_mode;
   const std::string& needed = FindController(name).action_mode;
   if (mode != needed) {

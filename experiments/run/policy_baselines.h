@@ -3,13 +3,17 @@
 // held constant), plus the gain schedule of a leg for the paper's Figure 17.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "agents/baselines/gain_tuner.h"
 #include "agents/ppo/ppo_trainer.h"
+#include "envs/clover_env.h"
 #include "experiments/config/env_setup.h"
 #include "experiments/run/baselines.h"
+#include "experiments/run/policy_controller.h"
 
 namespace airpilot {
 
@@ -23,13 +27,22 @@ struct GainSample {
 // The steady-state gains: fly the policy over the evaluation targets of config.train; for each
 // leg that settled, the mean gains over its settling window (its last settle_steps agent steps);
 // their mean over those legs. Throws std::runtime_error if no leg settled.
-agents::Gains SteadyStateGains(std::shared_ptr<agents::PpoTrainer> policy, const RunConfig& config,
+agents::Gains SteadyStateGains(const PolicyFunction& policy, const RunConfig& config,
                                std::shared_ptr<const CloverModel> model);
 
+// An Evaluate on_step that records the first episode's gains (gains action mode only) into
+// `schedule`, which must outlive the evaluation.
+std::function<void(int, const CloverEnv&)> RecordGainSchedule(const EnvConfig& config,
+                                                              std::vector<GainSample>& schedule);
+
 // "airpilot", "pure-drl" or "steady-state" flying `policy`; the config's task.action_mode must
-// be the one the policy was trained for.
+// be the one the policy was trained for. The first form checks the PPO policy's sizes against
+// the config's task (std::invalid_argument naming both).
 ControllerFactory MakePolicyBaseline(const std::string& name,
                                      std::shared_ptr<agents::PpoTrainer> policy,
+                                     const RunConfig& config,
+                                     std::shared_ptr<const CloverModel> model);
+ControllerFactory MakePolicyBaseline(const std::string& name, PolicyFunction policy,
                                      const RunConfig& config,
                                      std::shared_ptr<const CloverModel> model);
 

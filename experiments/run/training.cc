@@ -23,16 +23,16 @@ std::string WithoutTrainTable(const std::string& toml) {
   return toml.substr(0, start) + (end == std::string::npos ? "" : toml.substr(end));
 }
 
-double PendulumMeanReturn(agents::PpoTrainer& policy, const RunConfig& config) {
+double PendulumMeanReturn(const PolicyFunction& policy, const RunConfig& config) {
   pendulum::PendulumParams p = config.pendulum;
   p.num_envs = 1;
   p.seed = config.train.eval_seed;
   pendulum::PendulumVecEnv env(p);
   env.Reset();
   double total = 0.0;
-  core::BatchMatrix actions;
+  core::BatchMatrix actions(1, env.action_size());
   for (int episode = 0; episode < config.train.eval_episodes;) {
-    policy.Act(env.observations(), /*deterministic=*/true, actions);
+    policy(env.observations().data(), actions.data());
     core::ClipToActionBounds(env.spec(), actions);
     env.Step(actions);
     total += env.rewards()[0];
@@ -43,11 +43,11 @@ double PendulumMeanReturn(agents::PpoTrainer& policy, const RunConfig& config) {
 
 }  // namespace
 
-EvaluationResult EvaluatePolicy(std::shared_ptr<agents::PpoTrainer> policy, const RunConfig& config,
+EvaluationResult EvaluatePolicy(const PolicyFunction& policy, const RunConfig& config,
                                 std::shared_ptr<const CloverModel> model) {
   if (config.train.env == "pendulum") {
     EvaluationResult r;
-    r.summary.mean_return = PendulumMeanReturn(*policy, config);
+    r.summary.mean_return = PendulumMeanReturn(policy, config);
     return r;
   }
   const std::string name =
@@ -71,6 +71,11 @@ LoadedPolicy LoadPolicy(const std::string& path) {
 TrainResult RunTraining(const RunConfig& config, const std::string& config_toml,
                         const TrainOptions& options) {
   const auto start = std::chrono::steady_clock::now();
+  if (config.train.learner != "ppo") {
+    throw std::invalid_argument("train.learner = \"" + config.train.learner +
+                                "\" trains in Python: `airpilot run` hands such a run to "
+                                "python3 -m airpilot.sb3_run; this trains our PPO only");
+  }
   std::error_code ec;
   fs::create_directories(options.out_dir, ec);
   if (ec || !fs::is_directory(options.out_dir)) {
@@ -150,7 +155,8 @@ TrainResult RunTraining(const RunConfig& config, const std::string& config_toml,
     result.curves.updates.push_back(stats);
     const int64_t now = stats.timesteps;
     if (eval_every > 0 && now / eval_every != last / eval_every) {
-      result.curves.evaluations.push_back({now, EvaluatePolicy(trainer, config, model).summary});
+      result.curves.evaluations.push_back(
+          {now, EvaluatePolicy(PolicyOf(trainer), config, model).summary});
     }
     if (ckpt_every > 0 && now / ckpt_every != last / ckpt_every) save(checkpoint);
     last = now;
@@ -159,7 +165,7 @@ TrainResult RunTraining(const RunConfig& config, const std::string& config_toml,
   });
   save(checkpoint);
   save(final_path);
-  result.final_evaluation = EvaluatePolicy(trainer, config, model).summary;
+  result.final_evaluation = EvaluatePolicy(PolicyOf(trainer), config, model).summary;
   result.timesteps = trainer->timesteps();
   result.final_checkpoint = final_path;
   result.policy = trainer;

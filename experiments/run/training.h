@@ -11,6 +11,7 @@
 #include "agents/ppo/ppo_trainer.h"
 #include "experiments/config/env_setup.h"
 #include "experiments/run/evaluation.h"
+#include "experiments/run/policy_controller.h"
 #include "experiments/run/training_curves.h"
 
 namespace airpilot {
@@ -44,8 +45,9 @@ struct LoadedPolicy {
 LoadedPolicy LoadPolicy(const std::string& checkpoint_path);
 
 // The deterministic policy on the evaluation episodes of `config.train` (clover targets, or
-// pendulum episodes for mean_return).
-EvaluationResult EvaluatePolicy(std::shared_ptr<agents::PpoTrainer> policy, const RunConfig& config,
+// pendulum episodes for mean_return): the periodic and final evaluations of a training run, for
+// our PPO and for SB3's (a Python policy through the bindings) alike.
+EvaluationResult EvaluatePolicy(const PolicyFunction& policy, const RunConfig& config,
                                 std::shared_ptr<const CloverModel> model);
 
 }  // namespace airpilot

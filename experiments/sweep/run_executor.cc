@@ -27,16 +27,9 @@ RunRecord ExecuteRun(RunConfig config, const std::string& config_toml, const Run
   const auto progress = [&](const char* phase, int64_t done, int64_t total) {
     if (options.on_progress) options.on_progress({phase, done, total});
   };
-
-  RunRecord record;
-  record.id = StableId(config_toml);
-  record.status = "complete";
-  record.controller = config.run.controller;
-  record.seed = config.run.seed;
-  record.config_toml = config_toml;
-
   std::shared_ptr<const CloverModel> model = LoadModel(config.env, models);
   ControllerFactory factory;
+  std::optional<TrainingCurves> training;
   if (FindController(config.run.controller).needs_policy) {
     TrainOptions train;
     train.out_dir = options.work_dir;
@@ -48,12 +41,31 @@ RunRecord ExecuteRun(RunConfig config, const std::string& config_toml, const Run
     };
     progress("train", 0, config.train.timesteps);
     TrainResult trained = RunTraining(config, config_toml, train);
-    record.training = std::move(trained.curves);
+    training = std::move(trained.curves);
     factory = MakePolicyBaseline(config.run.controller, trained.policy, config, model);
   } else {
     if (config.run.controller == "tuned-pid") progress("tune", 0, 1);
     factory = MakeBaseline(config.run.controller, model, config.env, config.baselines);
   }
+  RunRecord record =
+      EvaluateRun(config, config_toml, factory, std::move(training), options, std::move(model));
+  record.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return record;
+}
+
+RunRecord EvaluateRun(const RunConfig& config, const std::string& config_toml,
+                      const ControllerFactory& factory, std::optional<TrainingCurves> training,
+                      const RunOptions& options, std::shared_ptr<const CloverModel> model) {
+  const auto progress = [&](const char* phase, int64_t done, int64_t total) {
+    if (options.on_progress) options.on_progress({phase, done, total});
+  };
+  RunRecord record;
+  record.id = StableId(config_toml);
+  record.status = "complete";
+  record.controller = config.run.controller;
+  record.seed = config.run.seed;
+  record.config_toml = config_toml;
+  record.training = std::move(training);
 
   const EvaluationParams& e = config.evaluation;
   std::optional<Eigen::Vector3d> target;
@@ -88,8 +100,18 @@ RunRecord ExecuteRun(RunConfig config, const std::string& config_toml, const Run
       render::RenderTrajectory(*model, record.trajectories[k], config.render.video, out);
     }
   }
-  record.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return record;
+}
+
+void WriteRunFile(const std::string& out, const std::string& config_toml, const RunRecord& record) {
+  ResultsHeader header;
+  header.sweep_id = StableId(record.id);
+  header.sweep_name = "run " + record.id;
+  header.sweep_config_toml = config_toml;
+  header.software_version = SoftwareVersion();
+  header.git_commit = GitCommit();
+  header.runs_planned = 1;
+  WriteResultsFileAtomically(out, header, {record});
 }
 
 }  // namespace airpilot

@@ -1,14 +1,16 @@
-// Run executor: one resolved run config -> (train a policy if the controller needs one) ->
-// evaluation of the controller on the run's seeded targets, storing the first flights ->
-// the RunRecord the results file holds. The same code runs a sweep's child and the in-process
-// reference of the sweep benchmark.
+// Run executor: one resolved run config -> (train a policy if the controller needs one, with our
+// PPO; SB3 runs train in Python and join at EvaluateRun) -> evaluation of the controller on the
+// run's seeded targets, storing the first flights -> the RunRecord the results file holds. The same
+// code runs a sweep's child and the in-process reference of the sweep benchmark.
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "experiments/config/env_setup.h"
 #include "experiments/results/results_file.h"
+#include "experiments/run/baselines.h"
 
 namespace airpilot {
 
@@ -34,5 +36,15 @@ RunRecord ExecuteRun(RunConfig config, const std::string& config_toml, const Run
 // The same from the resolved config text alone (config errors as config::ConfigError).
 RunRecord ExecuteRun(const std::string& config_toml, const std::string& source,
                      const RunOptions& options);
+
+// The part of a run after its controller exists: the evaluation on the run's seeded targets, the
+// stored flights and videos, into a RunRecord that holds `training` (none for a fixed
+// controller). ExecuteRun ends with it, and so does an SB3 run (python/airpilot/sb3_run.py).
+RunRecord EvaluateRun(const RunConfig& config, const std::string& config_toml,
+                      const ControllerFactory& factory, std::optional<TrainingCurves> training,
+                      const RunOptions& options, std::shared_ptr<const CloverModel> model);
+
+// A results file holding one run (as `airpilot run` writes it), written atomically to `out`.
+void WriteRunFile(const std::string& out, const std::string& config_toml, const RunRecord& record);
 
 }  // namespace airpilot

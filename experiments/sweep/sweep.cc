@@ -226,6 +226,16 @@ void DeriveRunConfig(RunConfig& c) {
   c.env.task.action_mode = FindController(c.run.controller).action_mode;
 }
 
+RunConfig LoadRunConfig(const std::string& path, const std::vector<std::string>& sets,
+                        std::shared_ptr<ModelCache> models, std::string& toml) {
+  RunConfig config;
+  std::vector<config::Section> sections = RunSections(config, std::move(models));
+  config::LoadConfig(path, sets, sections, {"sweep"});
+  DeriveRunConfig(config);
+  toml = config::ToToml(sections);
+  return config;
+}
+
 RunConfig LoadResolvedRunConfig(const std::string& toml, const std::string& source,
                                 std::shared_ptr<ModelCache> models) {
   RunConfig config;

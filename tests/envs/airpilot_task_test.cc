@@ -141,6 +141,29 @@ TEST_F(AirPilotTaskTest, PositionActionIsClippedToTheArenaAndNaNHolds) {
   EXPECT_EQ(drone_->state().position_setpoint, Vector3d(c.task.arena_max[0], 1.0, 1.0));
 }
 
+TEST(ActionBoundsTest, TheSpecHoldsTheRangeEachModeAppliesWithoutClipping) {
+  const auto spec_of = [](const std::string& mode, const std::string& squash) {
+    TaskParams task;
+    task.action_mode = mode;
+    task.action_squash = squash;
+    core::EnvSpec spec = core::EnvSpec::Unbounded(3, 3, 10);
+    SetActionBounds(task, spec);
+    return spec;
+  };
+  for (const char* mode : {"gains", "velocity"}) {
+    const core::EnvSpec clip = spec_of(mode, "clip");
+    EXPECT_EQ(clip.action_low, std::vector<float>(3, -1.0f)) << mode;
+    EXPECT_EQ(clip.action_high, std::vector<float>(3, 1.0f)) << mode;
+    EXPECT_FALSE(spec_of(mode, "tanh").HasActionBounds()) << mode;  // every real maps in
+  }
+  const core::EnvSpec position = spec_of("position", "clip");
+  const TaskParams defaults;
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(position.action_low[i], static_cast<float>(defaults.arena_min[i]));
+    EXPECT_EQ(position.action_high[i], static_cast<float>(defaults.arena_max[i]));
+  }
+}
+
 TEST_F(AirPilotTaskTest, DivergedPhysicsTruncatesWithZeroReward) {
   Make(TestConfig());
   StepInfo info;

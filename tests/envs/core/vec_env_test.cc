@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <sstream>
 #include <vector>
 
@@ -243,6 +245,11 @@ TEST(EnvSpecTest, ClipsOnlyToFiniteBounds) {
   ClipToActionBounds(bounded, a);
   EXPECT_EQ(a(0, 0), 1.0f);
   EXPECT_EQ(a(0, 1), -2.0f);
+  // NaN stays NaN (as np.clip keeps it), so the env still sees, and flags, an invalid action.
+  a << std::numeric_limits<float>::quiet_NaN(), 0.5f;
+  ClipToActionBounds(bounded, a);
+  EXPECT_TRUE(std::isnan(a(0, 0)));
+  EXPECT_EQ(a(0, 1), 0.5f);
 }
 
 }  // namespace

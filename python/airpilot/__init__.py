@@ -1,0 +1,130 @@
+"""The AirPilot gym from Python: Gymnasium envs, Stable-Baselines3 VecEnvs and the C++ evaluation.
+
+Public names (a contract, DESIGN.md): make_env, make_vec_env, evaluate, resolve_config. Every bad
+config, key or value raises ValueError with the command line's message (file:line:column or the
+override, and the key). Overrides are a dict of "section.key" -> value, as `--set section.key=value`.
+"""
+
+import json
+
+import numpy as np
+
+from . import _core
+from ._vec_env import AirPilotVecEnv
+
+__all__ = ["make_env", "make_vec_env", "evaluate", "resolve_config", "AirPilotVecEnv"]
+
+ENVS = ("clover", "pendulum")
+
+
+def _sets(overrides, env=None):
+    """Overrides as `--set` arguments; TOML text for values that are not plain strings."""
+    sets = []
+    if overrides is not None:
+        if not isinstance(overrides, dict):
+            raise ValueError(f"overrides must be a dict of 'section.key' -> value, not {overrides!r}")
+        for key, value in overrides.items():
+            sets.append(f"{key}={_toml_value(value)}")
+    if env is not None:
+        sets.append(f"train.env={env}")
+    return sets
+
+
+def _toml_value(value):
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, (int, float, np.integer, np.floating)):
+        return repr(float(value)) if isinstance(value, (float, np.floating)) else str(int(value))
+    if isinstance(value, (list, tuple, np.ndarray)):
+        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
+    return str(value)
+
+
+def _config(config):
+    if config is None:
+        return ""
+    return str(config)
+
+
+def _check_env_name(env):
+    if env not in ENVS:
+        raise ValueError(f"env must be one of {', '.join(ENVS)}, not {env!r}")
+
+
+def _check_seed(seed, name="seed"):
+    if seed is None:
+        return
+    if not isinstance(seed, (int, np.integer)) or isinstance(seed, bool) or seed < 0:
+        raise ValueError(f"{name} must be an integer >= 0, not {seed!r}")
+
+
+def resolve_config(config=None, overrides=None):
+    """The fully resolved configuration (TOML text) of a config file plus overrides."""
+    return _core.resolve_config(_config(config), _sets(overrides))
+
+
+def make_env(config=None, overrides=None, seed=None, env="clover", render_mode=None):
+    """One env with Gymnasium's API (a gymnasium.Env when Gymnasium is importable).
+
+    reset(seed=None, options=None) -> (obs, info); step(a) -> (obs, reward, terminated,
+    truncated, info), with the step's flags (action_clipped, action_invalid, diverged, crashed,
+    out_of_bounds, settled, leg_done) and, when a leg ends, its metrics (docs/metrics.md) in
+    info["leg"]. The env does not reset itself: call reset() after terminated or truncated.
+    render_mode="rgb_array" (the Clover): render() returns the frame of `airpilot render`'s
+    offscreen renderer, (render.height, render.width, 3) uint8, camera and quality from [render].
+    """
+    _check_env_name(env)
+    _check_seed(seed)
+    from ._env import AirPilotEnv
+    if render_mode not in AirPilotEnv.metadata["render_modes"] + [None]:
+        raise ValueError(f"render_mode must be None or 'rgb_array', not {render_mode!r}")
+    if render_mode is not None and env != "clover":
+        raise ValueError(f"render_mode {render_mode!r} is offered by the Clover env only")
+    seed_value = 0 if seed is None else int(seed)
+    if env == "clover":
+        core = _core.CloverEnv(_config(config), _sets(overrides, env), seed_value,
+                               rgb_array=render_mode == "rgb_array")
+    else:
+        core = _core.PendulumEnv(_config(config), _sets(overrides, env), seed_value)
+    return AirPilotEnv(core, env, seed, render_mode)
+
+
+def make_vec_env(num_envs, threads=1, config=None, overrides=None, seed=0, env="clover"):
+    """num_envs envs stepped together in C++ on `threads` threads, env i seeded seed + i.
+
+    A stable_baselines3 VecEnv when SB3 is importable (a plain class with the same methods
+    otherwise): reset(), step_async/step_wait, auto-reset with infos[i]["terminal_observation"]
+    and infos[i]["TimeLimit.truncated"], SB3's Monitor entry infos[i]["episode"] when an episode
+    ends. See AirPilotVecEnv for what is copied and when.
+    """
+    _check_env_name(env)
+    for name, value, low in (("num_envs", num_envs, 1), ("threads", threads, 1)):
+        if not isinstance(value, (int, np.integer)) or isinstance(value, bool) or value < low:
+            raise ValueError(f"{name} must be an integer >= {low}, not {value!r}")
+    _check_seed(seed)
+    section = "vec_env" if env == "clover" else "pendulum"
+    overrides = dict(overrides or {})
+    overrides[f"{section}.num_envs"] = int(num_envs)
+    overrides[f"{section}.seed"] = int(seed)
+    if env == "clover":
+        overrides["vec_env.threads"] = int(threads)
+    make = _core.make_clover_vec_env if env == "clover" else _core.make_pendulum_vec_env
+    return AirPilotVecEnv(make(_config(config), _sets(overrides, env)), env)
+
+
+def evaluate(policy, config=None, overrides=None, controller="airpilot", episodes=10, seed=1000,
+             targets="random", wind=0.0):
+    """Flies `policy` (a callable: observations of shape (1, n) -> actions of shape (1, 3)) through
+    the C++ evaluation of `airpilot eval`: the same targets (seeded by `seed`, or every episode to
+    evaluation.target with targets="fixed") and metrics. Returns the dict of `airpilot eval
+    --json`, the first leg's gain schedule included. `controller` is any of `airpilot eval`'s;
+    the fixed ones (px4-default, fixed-pid, tuned-pid) take policy=None.
+    """
+    if not isinstance(episodes, (int, np.integer)) or isinstance(episodes, bool) or episodes < 1:
+        raise ValueError(f"episodes must be an integer >= 1, not {episodes!r}")
+    _check_seed(seed)
+    if policy is not None and not callable(policy):
+        raise ValueError("policy must be a callable (observations -> actions) or None")
+    text = _core.evaluate_json(policy, _config(config), _sets(overrides), controller,
+                               int(episodes), int(seed), targets, float(wind))
+    return json.loads(text)

@@ -1,0 +1,102 @@
+"""`python3 -m airpilot.sb3_run CONFIG --out RUN.h5`: one run with train.learner = "sb3", as
+`airpilot run` does it with our PPO (which hands such runs to this module): SB3's PPO trains on
+make_vec_env's C++ envs with the run's config and budget, the deterministic policy is evaluated
+periodically and at the end by the C++ evaluation, and the run's results file is written by the
+same C++ code, in the same schema (training episodes, legs with gains, evaluations, updates,
+flights). Exit status as `airpilot run`: 0 done, 2 bad input, 1 any other failure.
+"""
+
+import argparse
+import json
+import os
+import shutil
+import sys
+import time
+import tomllib
+
+NO_SB3 = ("train.learner = \"sb3\" needs Gymnasium and Stable-Baselines3 on PYTHONPATH "
+          "(pip install gymnasium==0.29.1 stable-baselines3==2.2.1)")
+
+
+def parse(argv):
+    p = argparse.ArgumentParser(prog="airpilot.sb3_run", description=__doc__.split("\n\n")[0])
+    p.add_argument("file", help="run config (TOML), as `airpilot run` takes it")
+    p.add_argument("--out", required=True, help="results file to write (HDF5)")
+    p.add_argument("--work-dir", default="", help="kept for `airpilot run`'s arguments")
+    p.add_argument("--videos-dir", default="", help="folder for the [render] videos")
+    p.add_argument("--threads", type=int, default=0, help="VecEnv (and torch) threads")
+    p.add_argument("--progress", action="store_true", help="print progress lines on stdout")
+    p.add_argument("--json", action="store_true", help="print the summary as JSON")
+    return p.parse_args(argv)
+
+
+def progress_printer(enabled):
+    def emit(phase, done, total):
+        if enabled:
+            print(f"progress {phase} {done} {total}", flush=True)
+    return emit
+
+
+def run(args):
+    from . import _core, _sb3
+    from ._vec_env import AirPilotVecEnv
+    start = time.monotonic()
+    session = _core.Sb3Run(args.file, args.out, args.threads)
+    config = tomllib.loads(session.config_toml)
+    ppo, train = config["ppo"], config["train"]
+    threads = args.threads or config["vec_env"]["threads"]
+    env = _sb3.wrap_env(AirPilotVecEnv(session.vec_env(), "clover"), ppo)
+    model = _sb3.make_ppo(env, ppo, threads)
+    policy = _sb3.deterministic_policy(model, env)
+    emit = progress_printer(args.progress)
+    total, eval_every = int(train["timesteps"]), int(train["eval_interval"])
+    last = [0]
+
+    def on_update(stats):
+        session.add_update(stats)
+        now = stats["timesteps"]
+        if eval_every > 0 and now // eval_every != last[0] // eval_every:
+            session.evaluate(policy, now)
+        last[0] = now
+        emit("train", now, total)
+
+    model.on_update = on_update
+    emit("train", 0, total)
+    model.learn(total_timesteps=total)
+    videos_dir = args.videos_dir or args.out + ".videos"
+    summary = session.finish(policy, videos_dir, emit, time.monotonic() - start)
+    if args.json:
+        print(json.dumps({"id": summary["id"], "out": args.out, "wall_s": summary["wall_s"],
+                          "effective_speed_mps": summary["effective_speed_mps"],
+                          "nav_error_m": summary["nav_error_m"],
+                          "success_rate": summary["success_rate"]}))
+    elif not args.progress:
+        print(f"run {summary['id']} ({summary['controller']}, seed {summary['seed']}, sb3) in "
+              f"{summary['wall_s']:.2f} s -> {args.out}: settled "
+              f"{100 * summary['success_rate']:.0f} %, nav_error {summary['nav_error_m']:.3f} m, "
+              f"effective_speed {summary['effective_speed_mps']:.3f} m/s")
+    return 0
+
+
+def main(argv=None):
+    args = parse(sys.argv[1:] if argv is None else argv)
+    try:
+        import stable_baselines3  # noqa: F401
+    except ImportError as e:
+        print(f"airpilot run: invalid argument: {NO_SB3} ({e})", file=sys.stderr)
+        return 2
+    try:
+        return run(args)
+    except ValueError as e:
+        print(f"airpilot run: {e}", file=sys.stderr)
+        return 2
+    except Exception as e:  # noqa: BLE001 - the run's log says what failed, as airpilot run's does
+        print(f"airpilot run: error: {type(e).__name__}: {e}", file=sys.stderr)
+        return 1
+    finally:
+        if not args.work_dir and os.path.isdir(args.out + ".work"):
+            shutil.rmtree(args.out + ".work", ignore_errors=True)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

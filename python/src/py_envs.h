@@ -1,0 +1,152 @@
+// The envs for Python. SingleEnv: one C++ env, Gymnasium's step semantics (no auto-reset; the
+// Python side enforces reset after an end). VectorEnv: a core::VecEnv on its thread pool
+// (auto-reset, final observations), stepped with the GIL released; actions copied in and the
+// batch buffers copied out, one memcpy each, plus one small info dict per env.
+#pragma once
+
+#include <pybind11/pybind11.h>
+
+#include <chrono>
+#include <memory>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "envs/clover_env.h"
+#include "envs/clover_vec_env.h"
+#include "envs/pendulum/pendulum_env.h"
+#include "py_arrays.h"
+#include "py_render.h"
+
+namespace airpilot::python {
+
+template <class E>
+class SingleEnv {
+ public:
+  template <class... Args>
+  explicit SingleEnv(uint64_t seed, const Args&... args)
+      : env_(std::make_unique<E>(args..., seed)) {
+    observation_.resize(env_->spec().observation_size);
+  }
+  py::dict spec() const { return SpecDict(env_->spec()); }
+  void Seed(uint64_t seed) { env_->Seed(seed); }
+  py::array_t<float> Reset() {
+    env_->Reset(observation_.data());
+    if (renderer_) renderer_->OnReset();
+    return Row(observation_.data(), static_cast<int>(observation_.size()));
+  }
+  py::tuple Step(const FloatArray& action) {
+    CheckAction(action, env_->spec().action_size);
+    core::StepResult r;
+    {
+      py::gil_scoped_release release;
+      r = env_->Step(action.data(), observation_.data());
+    }
+    if constexpr (std::is_same_v<E, CloverEnv>) {
+      if (renderer_) renderer_->OnStep(*env_);
+    }
+    return py::make_tuple(Row(observation_.data(), static_cast<int>(observation_.size())), r.reward,
+                          r.terminated, r.truncated, InfoDict(env_->info()));
+  }
+  // Frames for render_mode="rgb_array" (the Clover only); the renderer follows the env from now.
+  void EnableRendering(const render::RenderParams& params) {
+    renderer_ = std::make_unique<LiveRenderer>(params);
+  }
+  py::array_t<uint8_t> Render() {
+    if constexpr (std::is_same_v<E, CloverEnv>) {
+      if (renderer_) return renderer_->Render(*env_);
+    }
+    throw py::value_error("this env was made without render_mode=\"rgb_array\"");
+  }
+  E& env() { return *env_; }
+
+ private:
+  std::unique_ptr<E> env_;
+  std::vector<float> observation_;
+  std::unique_ptr<LiveRenderer> renderer_;
+};
+
+template <class V>
+class VectorEnv {
+ public:
+  explicit VectorEnv(std::shared_ptr<V> vec)
+      : vec_(std::move(vec)),
+        episode_return_(vec_->num_envs(), 0.0),
+        episode_length_(vec_->num_envs(), 0),
+        start_(std::chrono::steady_clock::now()) {
+    actions_.setZero(vec_->num_envs(), vec_->spec().action_size);
+  }
+  int num_envs() const { return vec_->num_envs(); }
+  int threads() const { return vec_->threads(); }
+  py::dict spec() const { return SpecDict(vec_->spec()); }
+  V& vec() { return *vec_; }
+
+  py::array_t<float> Reset() {
+    {
+      py::gil_scoped_release release;
+      vec_->Reset();
+    }
+    std::fill(episode_return_.begin(), episode_return_.end(), 0.0);
+    std::fill(episode_length_.begin(), episode_length_.end(), 0);
+    return Matrix(vec_->observations());
+  }
+
+  // -> (observations, rewards, terminated, truncated, final_observations, infos, legs): infos[i]
+  // holds env i's step info and, when its episode ended, SB3's Monitor entry "episode" = {"r",
+  // "l", "t"}; legs lists the envs whose info has a finished leg's metrics.
+  py::tuple Step(const FloatArray& actions) {
+    const int n = vec_->num_envs(), a = vec_->spec().action_size;
+    if (actions.ndim() != 2 || actions.shape(0) != n || actions.shape(1) != a) {
+      throw py::value_error("actions must have shape (" + std::to_string(n) + ", " +
+                            std::to_string(a) + ")");
+    }
+    std::memcpy(actions_.data(), actions.data(), sizeof(float) * n * a);
+    {
+      py::gil_scoped_release release;
+      vec_->Step(actions_);
+    }
+    py::array_t<float> rewards(n);
+    py::array_t<bool> terminated(n), truncated(n);
+    py::list infos, legs;
+    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    for (int i = 0; i < n; ++i) {
+      const float reward = vec_->rewards()[i];
+      rewards.mutable_at(i) = reward;
+      terminated.mutable_at(i) = vec_->terminated()[i] != 0;
+      truncated.mutable_at(i) = vec_->truncated()[i] != 0;
+      py::dict info = InfoDict(vec_->infos()[i]);
+      if (info.contains("leg_json")) legs.append(i);
+      episode_return_[i] += reward;
+      ++episode_length_[i];
+      if (vec_->terminated()[i] || vec_->truncated()[i]) {
+        py::dict episode;
+        episode["r"] = episode_return_[i];
+        episode["l"] = episode_length_[i];
+        episode["t"] = t;
+        info["episode"] = episode;
+        episode_return_[i] = 0.0;
+        episode_length_[i] = 0;
+      }
+      infos.append(std::move(info));
+    }
+    return py::make_tuple(Matrix(vec_->observations()), rewards, terminated, truncated,
+                          Matrix(vec_->final_observations()), infos, legs);
+  }
+
+ private:
+  std::shared_ptr<V> vec_;
+  core::BatchMatrix actions_;
+  std::vector<double> episode_return_;
+  std::vector<int> episode_length_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+using CloverSingle = SingleEnv<CloverEnv>;
+using PendulumSingle = SingleEnv<pendulum::PendulumEnv>;
+using CloverVector = VectorEnv<CloverVecEnv>;
+using PendulumVector = VectorEnv<pendulum::PendulumVecEnv>;
+
+// The env classes and their factories (config path, `--set` overrides) in module m.
+void BindEnvs(py::module_& m);
+
+}  // namespace airpilot::python

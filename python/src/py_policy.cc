@@ -1,0 +1,36 @@
+#include "py_policy.h"
+
+#include <pybind11/numpy.h>
+
+#include <cstring>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+namespace airpilot::python {
+
+namespace py = pybind11;
+
+PolicyFunction PythonPolicy(py::object policy, int obs_size, int act_size) {
+  // The evaluation copies and drops controllers (and so this function) with the GIL released: the
+  // Python object is held through a shared_ptr, whose copies touch no Python reference count,
+  // and released under the GIL.
+  std::shared_ptr<py::object> held(new py::object(std::move(policy)), [](py::object* o) {
+    py::gil_scoped_acquire gil;
+    delete o;
+  });
+  return [held, obs_size, act_size](const float* observation, float* action) {
+    py::gil_scoped_acquire gil;
+    py::array_t<float> obs({1, obs_size});
+    std::memcpy(obs.mutable_data(), observation, sizeof(float) * obs_size);
+    auto out = py::cast<py::array_t<float, py::array::c_style | py::array::forcecast>>((*held)(obs));
+    if (out.size() != act_size) {
+      throw std::invalid_argument("the policy returned " + std::to_string(out.size()) +
+                                  " values for one observation; expected " +
+                                  std::to_string(act_size));
+    }
+    std::memcpy(action, out.data(), sizeof(float) * act_size);
+  };
+}
+
+}  // namespace airpilot::python

@@ -1,0 +1,148 @@
+#include "py_sb3_run.h"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "experiments/config/controllers.h"
+#include "experiments/results/results_file.h"
+#include "experiments/run/policy_baselines.h"
+#include "experiments/run/training.h"
+#include "experiments/sweep/run_executor.h"
+#include "experiments/sweep/sweep.h"
+#include "py_config.h"
+#include "py_policy.h"
+
+namespace airpilot::python {
+
+namespace py = pybind11;
+
+Sb3Run::Sb3Run(const std::string& config_path, const std::string& out, int threads) : out_(out) {
+  config_ = LoadRunConfig(config_path, {}, Models(), toml_);
+  id_ = StableId(toml_);
+  if (config_.train.env != "clover") {
+    throw std::invalid_argument("train.learner = \"sb3\" runs train on the Clover (train.env = "
+                                "\"clover\"); this config has train.env = \"" +
+                                config_.train.env + "\"");
+  }
+  if (!FindController(config_.run.controller).needs_policy) {
+    throw std::invalid_argument("controller '" + config_.run.controller +
+                                "' trains nothing: it needs no learner");
+  }
+  CheckNewOutputFile(out_);
+  if (threads > 0) config_.env.vec_env.threads = threads;
+  model_ = LoadModel(config_.env, Models());
+  vec_ = std::make_shared<CloverVecEnv>(model_, config_.env);
+  recorder_ = std::make_unique<CurvesRecorder>(*vec_, &curves_);
+  vec_env_ = std::make_shared<CloverVector>(vec_);
+}
+
+Sb3Run::~Sb3Run() = default;
+
+void Sb3Run::AddUpdate(const py::dict& stats) {
+  const auto get = [&](const char* key) {
+    return stats.contains(key) ? stats[key].cast<double>()
+                               : std::numeric_limits<double>::quiet_NaN();
+  };
+  agents::PpoStats s;
+  s.timesteps = stats["timesteps"].cast<int64_t>();
+  s.iterations = static_cast<int64_t>(curves_.updates.size()) + 1;
+  s.episodes = static_cast<int64_t>(curves_.episodes.size());
+  const size_t window = std::min<size_t>(100, curves_.episodes.size());
+  double sum_return = 0.0, sum_length = 0.0;
+  for (size_t k = curves_.episodes.size() - window; k < curves_.episodes.size(); ++k) {
+    sum_return += curves_.episodes[k].episode_return;
+    sum_length += curves_.episodes[k].length;
+  }
+  s.mean_episode_return = window ? sum_return / window : std::numeric_limits<double>::quiet_NaN();
+  s.mean_episode_length = window ? sum_length / window : std::numeric_limits<double>::quiet_NaN();
+  s.policy_loss = get("policy_loss");
+  s.value_loss = get("value_loss");
+  s.entropy_loss = get("entropy_loss");
+  s.entropy = -s.entropy_loss;
+  s.loss = get("loss");
+  s.approx_kl = get("approx_kl");
+  s.clip_fraction = get("clip_fraction");
+  s.explained_variance = get("explained_variance");
+  s.std = get("std");
+  s.grad_norm = get("grad_norm");
+  curves_.updates.push_back(s);
+}
+
+namespace {
+
+py::dict SummaryDict(const EvaluationSummary& s) {
+  py::dict d;
+  d["legs"] = s.legs;
+  d["success_rate"] = s.success_rate;
+  d["nav_error_m"] = s.nav_error_m;
+  d["effective_speed_mps"] = s.effective_speed_mps;
+  d["settling_time_s"] = s.settling_time_s;
+  d["mean_return"] = s.mean_return;
+  return d;
+}
+
+}  // namespace
+
+py::dict Sb3Run::Evaluate(py::object policy, int64_t timestep) {
+  const PolicyFunction fn =
+      PythonPolicy(std::move(policy), config_.env.task.ObservationSize(), TaskParams::kActionSize);
+  EvaluationSummary summary;
+  {
+    py::gil_scoped_release release;
+    summary = EvaluatePolicy(fn, config_, model_).summary;
+  }
+  curves_.evaluations.push_back({timestep, summary});
+  return SummaryDict(summary);
+}
+
+py::dict Sb3Run::Finish(py::object policy, const std::string& videos_dir, py::object on_progress,
+                        double train_wall_s) {
+  const auto start = std::chrono::steady_clock::now();
+  const ControllerFactory factory = MakePolicyBaseline(
+      config_.run.controller,
+      PythonPolicy(std::move(policy), config_.env.task.ObservationSize(), TaskParams::kActionSize),
+      config_, model_);
+  RunOptions options;
+  options.videos_dir = videos_dir;
+  if (!on_progress.is_none()) {
+    std::shared_ptr<py::object> held(new py::object(std::move(on_progress)), [](py::object* o) {
+      py::gil_scoped_acquire gil;
+      delete o;
+    });
+    options.on_progress = [held](const RunProgress& p) {
+      py::gil_scoped_acquire gil;
+      (*held)(p.phase, p.done, p.total);
+    };
+  }
+  RunRecord record;
+  {
+    py::gil_scoped_release release;
+    record = EvaluateRun(config_, toml_, factory, curves_, options, model_);
+    record.wall_s =
+        train_wall_s +
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    WriteRunFile(out_, toml_, record);
+  }
+  py::dict d = SummaryDict(record.evaluation.summary);
+  d["id"] = record.id;
+  d["controller"] = record.controller;
+  d["seed"] = record.seed;
+  d["wall_s"] = record.wall_s;
+  return d;
+}
+
+void BindSb3Run(py::module_& m) {
+  py::class_<Sb3Run>(m, "Sb3Run")
+      .def(py::init<const std::string&, const std::string&, int>(), py::arg("config"),
+           py::arg("out"), py::arg("threads"))
+      .def_property_readonly("config_toml", &Sb3Run::config_toml)
+      .def_property_readonly("id", &Sb3Run::id)
+      .def("vec_env", &Sb3Run::vec_env)
+      .def("add_update", &Sb3Run::AddUpdate)
+      .def("evaluate", &Sb3Run::Evaluate)
+      .def("finish", &Sb3Run::Finish, py::arg("policy"), py::arg("videos_dir"),
+           py::arg("on_progress"), py::arg("train_wall_s"));
+}
+
+}  // namespace airpilot::python

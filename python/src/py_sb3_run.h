@@ -1,0 +1,51 @@
+// Sb3Run: a run's config, loaded as `airpilot run` loads it -> the CloverVecEnv SB3 trains on,
+// observed by the same CurvesRecorder as our PPO's runs (episodes, legs with the gains flown) ->
+// SB3's updates and the periodic evaluations filed as they come -> EvaluateRun + WriteRunFile:
+// the results file of an `airpilot run`, in the same schema. Driven by airpilot/sb3_run.py.
+#pragma once
+
+#include <pybind11/pybind11.h>
+
+#include <memory>
+#include <string>
+
+#include "experiments/config/env_setup.h"
+#include "experiments/run/curves_recorder.h"
+#include "py_envs.h"
+
+namespace airpilot::python {
+
+class Sb3Run {
+ public:
+  // Refuses (ValueError) an `out` that exists and a config that is not a Clover run.
+  Sb3Run(const std::string& config_path, const std::string& out, int threads);
+  ~Sb3Run();
+
+  const std::string& config_toml() const { return toml_; }
+  const std::string& id() const { return id_; }
+  std::shared_ptr<CloverVector> vec_env() const { return vec_env_; }
+
+  // One SB3 update: a dict of PpoStats' fields (docs/metrics.md, updates); missing ones are NaN.
+  // The episodes and their mean return over the last 100 come from the recorded episodes.
+  void AddUpdate(const pybind11::dict& stats);
+  // The deterministic policy on config.train's evaluation episodes, filed at `timestep`; returns
+  // the summary (effective_speed_mps, success_rate, mean_return).
+  pybind11::dict Evaluate(pybind11::object policy, int64_t timestep);
+  // The run's evaluation flown by `policy`, written to `out` with the training curves; calls
+  // on_progress(phase, done, total) as `airpilot run --progress` prints it. Returns the summary.
+  pybind11::dict Finish(pybind11::object policy, const std::string& videos_dir,
+                        pybind11::object on_progress, double train_wall_s);
+
+ private:
+  RunConfig config_;
+  std::string toml_, id_, out_;
+  std::shared_ptr<const CloverModel> model_;
+  std::shared_ptr<CloverVecEnv> vec_;
+  std::shared_ptr<CloverVector> vec_env_;
+  TrainingCurves curves_;
+  std::unique_ptr<CurvesRecorder> recorder_;  // observes vec_ (declared after it: dropped first)
+};
+
+void BindSb3Run(pybind11::module_& m);
+
+}  // namespace airpilot::python

@@ -1,0 +1,244 @@
+"""The airpilot package's contract without Gymnasium or SB3: configs and their errors, the env's
+steps, determinism over thread counts, bad input, the GIL, memory, and the C++ evaluation."""
+import gc
+import json
+import os
+import resource
+import subprocess
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import airpilot
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+
+
+def test_resolve_config_is_the_toml_the_command_prints_and_overrides_apply():
+    text = airpilot.resolve_config(overrides={"task.tolerance": 0.25, "vec_env.num_envs": 3})
+    assert "[task]" in text and "tolerance = 0.25" in text and "num_envs = 3" in text
+
+
+def test_a_wrong_key_raises_value_error_naming_it():
+    with pytest.raises(ValueError, match="task.tolerancee"):
+        airpilot.resolve_config(overrides={"task.tolerancee": 0.2})
+    with pytest.raises(ValueError, match="task.tolerance"):
+        airpilot.make_env(overrides={"task.tolerance": -1.0})
+
+
+def test_a_config_file_that_does_not_exist_raises_value_error(tmp_path):
+    with pytest.raises(ValueError, match="no_such.toml"):
+        airpilot.make_vec_env(2, config=str(tmp_path / "no_such.toml"))
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    ({"num_envs": 0}, "num_envs"),
+    ({"num_envs": 2, "seed": -1}, "seed"),
+    ({"num_envs": 2, "env": "cartpole"}, "env"),
+    ({"num_envs": 2, "threads": 0}, "threads"),
+])
+def test_bad_vec_env_arguments_raise_value_error(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        airpilot.make_vec_env(**kwargs)
+
+
+def test_the_clover_env_flies_and_reports_a_finished_leg_with_its_metrics():
+    env = airpilot.make_env(seed=3, overrides={"task.episode_steps": 60})
+    obs, info = env.reset(seed=3)
+    assert obs.dtype == np.float32 and obs.shape == (3,)
+    assert obs[0] == pytest.approx(np.linalg.norm([5, 5, 0.5]), abs=1e-3)  # PE to (5, 5, 1.5)
+    done, steps = False, 0
+    while not done:
+        obs, reward, terminated, truncated, info = env.step(np.zeros(3, np.float32))
+        done = terminated or truncated
+        steps += 1
+    assert truncated and not terminated and steps == 60
+    assert info["leg_done"] and info["leg"]["settled"] is False
+    assert info["leg"]["distance_m"] == pytest.approx(np.linalg.norm([5, 5, 0.5]), rel=1e-6)
+    with pytest.raises(RuntimeError, match="reset"):
+        env.step(np.zeros(3, np.float32))
+
+
+def test_actions_of_the_wrong_shape_raise_and_nan_actions_are_flagged():
+    env = airpilot.make_env()
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="shape"):
+        env.step(np.zeros(4, np.float32))
+    _, _, _, _, info = env.step(np.array([np.nan, 0, 0], np.float32))
+    assert info["action_invalid"]
+    _, _, _, _, info = env.step(np.array([5.0, 0, 0], np.float32))
+    assert info["action_clipped"] and not info["action_invalid"]
+    vec = airpilot.make_vec_env(2)
+    vec.reset()
+    with pytest.raises(ValueError, match="shape"):
+        vec._core.step(np.zeros((3, 3), np.float32))
+
+
+def rollout(threads, steps=120, env="clover", seed=7):
+    # The Clover's seeded draws here: onboard sensor noise (its first target is fixed).
+    overrides = {"disturbances.noise_level": "onboard"} if env == "clover" else None
+    vec = airpilot.make_vec_env(4, threads=threads, seed=seed, env=env, overrides=overrides)
+    obs = [vec.reset()]
+    rewards = []
+    rng = np.random.default_rng(0)
+    for _ in range(steps):
+        o, r, d, infos = vec.step(rng.uniform(-1, 1, (4, vec._core.spec()["action_size"])))
+        obs.append(o)
+        rewards.append(r)
+    return np.array(obs), np.array(rewards)
+
+
+@pytest.mark.parametrize("env", ["clover", "pendulum"])
+def test_the_same_seed_gives_the_same_numbers_on_one_and_two_threads(env):
+    o1, r1 = rollout(1, env=env)
+    o2, r2 = rollout(2, env=env)
+    assert np.array_equal(o1, o2) and np.array_equal(r1, r2)
+    o3, _ = rollout(1, env=env, seed=8)
+    assert not np.array_equal(o1, o3)
+
+
+def test_env_i_is_seeded_seed_plus_i():
+    # Env 1 of a VecEnv seeded 10 draws the pendulum start of env 0 of one seeded 11.
+    a = airpilot.make_vec_env(2, seed=10, env="pendulum").reset()
+    b = airpilot.make_vec_env(1, seed=11, env="pendulum").reset()
+    assert np.array_equal(a[1], b[0]) and not np.array_equal(a[0], a[1])
+
+
+def test_auto_reset_keeps_the_final_observation_and_the_truncation_flag():
+    vec = airpilot.make_vec_env(2, env="pendulum", overrides={"pendulum.max_episode_steps": 5})
+    vec.reset()
+    for step in range(5):
+        obs, rewards, dones, infos = vec.step(np.zeros((2, 1), np.float32))
+    assert dones.all()
+    for i in range(2):
+        assert infos[i]["TimeLimit.truncated"] is True
+        final = infos[i]["terminal_observation"]
+        assert final.shape == (3,) and not np.array_equal(final, obs[i])
+
+
+def test_stepping_releases_the_gil():
+    vec = airpilot.make_vec_env(8, threads=1)
+    vec.reset()
+    actions = np.zeros((8, 3), np.float32)
+    counts = {"other": 0}
+    stop = threading.Event()
+
+    def count():
+        while not stop.is_set():
+            counts["other"] += 1
+
+    t = threading.Thread(target=count)
+    t.start()
+    time.sleep(0.05)
+    before = counts["other"]
+    # A long C++ call: if it held the GIL, the counter would stand still meanwhile.
+    vec._core.step(actions)  # warm
+    start = counts["other"]
+    t0 = time.perf_counter()
+    while time.perf_counter() - t0 < 0.5:
+        vec._core.step(actions)
+    progress = counts["other"] - start
+    stop.set()
+    t.join()
+    assert before > 0 and progress > 1000, progress
+
+
+def rss_mb():
+    with open("/proc/self/statm") as f:
+        return int(f.read().split()[1]) * resource.getpagesize() / 2**20
+
+
+def test_creating_and_dropping_a_thousand_envs_leaves_memory_flat():
+    def churn(n):
+        for _ in range(n):
+            env = airpilot.make_env()
+            env.reset(seed=0)
+            env.step(np.zeros(3, np.float32))
+            del env
+        gc.collect()
+
+    churn(100)  # the model cache and allocator settle
+    before = rss_mb()
+    churn(1000)
+    assert rss_mb() - before < 20, (before, rss_mb())
+
+
+def test_evaluate_flies_a_python_policy_through_the_cpp_evaluation():
+    mid = lambda obs: np.zeros((obs.shape[0], 3), np.float32)  # mid-range gains
+    r = airpilot.evaluate(mid, controller="airpilot", episodes=2, seed=1000)
+    assert r["controller"] == "airpilot" and r["episodes"] == 2 and len(r["per_leg"]) == 2
+    assert r["success_rate"] == 1.0
+    schedule = r["gain_schedule"]
+    assert len(schedule["kp"]) > 10
+    assert schedule["kp"][0] == pytest.approx((0.1 + 3.0) / 2, rel=1e-6)
+    # The same flights as fixed-pid at mid-range gains, which the C++ baseline flies.
+    fixed = airpilot.evaluate(None, controller="fixed-pid", episodes=2, seed=1000,
+                              overrides={"baselines.kp": 1.55, "baselines.ki": 0.1,
+                                         "baselines.kd": 1.0})
+    assert fixed["per_leg"][0]["settling_time_s"] == pytest.approx(
+        r["per_leg"][0]["settling_time_s"], abs=0.05)
+    with pytest.raises(ValueError, match="needs a policy"):
+        airpilot.evaluate(None, controller="airpilot", episodes=1)
+
+
+AIRPILOT = os.environ.get("AIRPILOT_BIN", os.path.join(ROOT, "build", "bin", "airpilot"))
+
+
+def test_a_bad_config_file_raises_value_error_with_the_command_lines_message(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[task]\ntolerance = -1.0\n")
+    with pytest.raises(ValueError) as e:
+        airpilot.resolve_config(str(bad))
+    assert "bad.toml:2:" in str(e.value) and "task.tolerance" in str(e.value)
+    cli = subprocess.run([AIRPILOT, "config", "--config", str(bad)], capture_output=True,
+                         text=True)
+    assert cli.returncode == 2
+    assert cli.stderr == f"airpilot config: {e.value}\n"
+
+
+def test_evaluate_returns_what_airpilot_eval_json_prints():
+    ours = airpilot.evaluate(None, controller="fixed-pid", episodes=2, seed=1000)
+    cli = subprocess.run([AIRPILOT, "eval", "--controller", "fixed-pid", "--episodes", "2",
+                          "--seed", "1000", "--json"], capture_output=True, text=True)
+    assert cli.returncode == 0, cli.stderr
+    theirs = json.loads(cli.stdout)
+    ours.pop("wall_s")
+    theirs.pop("wall_s")
+    assert ours == theirs
+
+
+def test_the_vec_env_reports_finished_episodes_as_sb3s_monitor_does():
+    vec = airpilot.make_vec_env(2, env="pendulum", overrides={"pendulum.max_episode_steps": 5})
+    vec.reset()
+    total = np.zeros(2)
+    for _ in range(5):
+        _, rewards, dones, infos = vec.step(np.zeros((2, 1), np.float32))
+        total += rewards
+    assert dones.all()
+    for i in range(2):
+        assert infos[i]["episode"]["l"] == 5
+        assert infos[i]["episode"]["r"] == pytest.approx(total[i], rel=1e-5)
+
+
+def test_rgb_array_renders_the_offscreen_frame_and_follows_the_flight():
+    env = airpilot.make_env(render_mode="rgb_array", seed=0,
+                            overrides={"render.width": 160, "render.height": 120})
+    assert env.render_mode == "rgb_array"
+    env.reset(seed=0)
+    first = env.render()
+    assert first.shape == (120, 160, 3) and first.dtype == np.uint8 and first.std() > 5
+    for _ in range(25):
+        env.step(np.zeros(3, np.float32))
+    later = env.render()
+    assert later.shape == first.shape and np.abs(later.astype(int) - first).mean() > 1
+    # The trail (amber, unlit) is drawn behind the drone once it has flown.
+    amber = (later[..., 0] > 200) & (later[..., 1] > 150) & (later[..., 1] < 220) & \
+        (later[..., 2] < 60)
+    assert amber.sum() > 0
+    assert airpilot.make_env().render() is None
+    with pytest.raises(ValueError, match="render_mode"):
+        airpilot.make_env(render_mode="human")
+    with pytest.raises(ValueError, match="Clover"):
+        airpilot.make_env(env="pendulum", render_mode="rgb_array")

@@ -1,0 +1,143 @@
+"""train.learner = "sb3": an SB3 run beside a PPO run in one small sweep lands in the results file
+in the same schema and in the report; --resume finds it finished and --shard splits it like any
+run; without SB3 importable it fails as bad input, nothing written."""
+import os
+import subprocess
+import sys
+
+import h5py
+import pytest
+
+from support import NO_PYDEPS
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+AIRPILOT = os.environ.get("AIRPILOT_BIN", os.path.join(ROOT, "build", "bin", "airpilot"))
+PYDEPS = os.path.abspath(os.path.join(ROOT, "..", "shared", "pydeps"))
+
+SWEEP = """
+[task]
+episode_steps = 100
+
+[ppo]
+n_steps = 128
+batch_size = 64
+n_epochs = 2
+
+[train]
+timesteps = 256
+eval_interval = 128
+eval_episodes = 1
+checkpoint_interval = 0
+
+[evaluation]
+episodes = 2
+trajectories = 1
+
+[sweep]
+name = "learners"
+seeds = 1
+
+[sweep.axes]
+"train.learner" = ["ppo", "sb3"]
+"""
+
+
+def environment(with_sb3=True):
+    env = dict(os.environ)
+    env["PYTHONPATH"] = PYDEPS if with_sb3 else ""
+    return env
+
+
+@pytest.fixture(scope="module")
+def sweep(tmp_path_factory):
+    if not os.path.isdir(os.path.join(PYDEPS, "stable_baselines3")):
+        pytest.skip(NO_PYDEPS)
+    folder = tmp_path_factory.mktemp("learners")
+    path = folder / "learners.toml"
+    path.write_text(SWEEP)
+    out = folder / "learners.h5"
+    r = subprocess.run([AIRPILOT, "sweep", str(path), "--out", str(out), "--jobs", "2"],
+                       env=environment(), capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    return path, out
+
+
+def runs_by_learner(out):
+    with h5py.File(out, "r") as f:
+        runs = {}
+        for run in f["runs"].values():
+            runs[run["axes"].attrs["train.learner"]] = {
+                "status": run.attrs["status"],
+                "config": run["config_toml"][()].decode(),
+                "episodes": len(run["training/episodes/timestep"]),
+                "legs": len(run["training/legs/timestep"]),
+                "gains": run["training/legs/mean_kp"][()],
+                "evaluations": run["training/evaluations/timestep"][()],
+                "updates": run["training/updates/timesteps"][()],
+                "eval_legs": len(run["evaluation/legs/settled"]),
+                "flights": len(run["trajectories"]),
+            }
+        return runs
+
+
+def test_an_sb3_run_lands_in_the_results_file_in_the_same_schema(sweep):
+    _, out = sweep
+    runs = runs_by_learner(out)
+    assert set(runs) == {"ppo", "sb3"}
+    ppo, sb3 = runs["ppo"], runs["sb3"]
+    assert 'learner = "sb3"' in sb3["config"] and 'learner = "ppo"' in ppo["config"]
+    for run in (ppo, sb3):
+        assert run["status"] == "complete"
+        assert run["episodes"] > 0 and run["legs"] > 0 and run["eval_legs"] == 2
+        assert run["flights"] == 1
+        assert (run["gains"] > 0).all()
+    # One update per rollout of 128 steps, an evaluation every 128 steps: as our PPO files them.
+    assert list(sb3["updates"]) == list(ppo["updates"]) == [128, 256]
+    assert list(sb3["evaluations"]) == list(ppo["evaluations"]) == [128, 256]
+
+
+def test_the_report_treats_the_sb3_run_like_any_other(sweep):
+    _, out = sweep
+    r = subprocess.run([AIRPILOT, "report", str(out), "--json"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert "sb3" in r.stdout and "ppo" in r.stdout
+
+
+def test_resume_finds_the_sb3_run_finished_and_shards_split_it(sweep, tmp_path):
+    path, out = sweep
+    before = runs_by_learner(out)
+    r = subprocess.run([AIRPILOT, "sweep", str(path), "--out", str(out), "--resume"],
+                       env=environment(), capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    after = runs_by_learner(out)
+    assert list(after["sb3"]["updates"]) == list(before["sb3"]["updates"])
+    # Shard 1/2 holds the second run of the plan: the sb3 one.
+    shard = tmp_path / "shard1.h5"
+    r = subprocess.run([AIRPILOT, "sweep", str(path), "--out", str(shard), "--shard", "1/2"],
+                       env=environment(), capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    runs = runs_by_learner(shard)
+    assert list(runs) == ["sb3"] and runs["sb3"]["status"] == "complete"
+
+
+def test_without_sb3_an_sb3_run_is_bad_input_and_writes_nothing(tmp_path):
+    path = tmp_path / "sb3.toml"
+    path.write_text('[train]\nlearner = "sb3"\ntimesteps = 64\n')
+    out = tmp_path / "run.h5"
+    r = subprocess.run([AIRPILOT, "run", str(path), "--out", str(out)],
+                       env=environment(with_sb3=False), capture_output=True, text=True)
+    assert r.returncode == 2, (r.returncode, r.stderr)
+    assert "stable-baselines3" in r.stderr.lower() and "pip install" in r.stderr
+    assert not out.exists()
+
+
+def test_an_sb3_run_of_a_fixed_controller_or_the_pendulum_is_refused(tmp_path):
+    path = tmp_path / "pendulum.toml"
+    path.write_text('[train]\nlearner = "sb3"\nenv = "pendulum"\n')
+    r = subprocess.run([sys.executable, "-m", "airpilot.sb3_run", str(path), "--out",
+                        str(tmp_path / "x.h5")], env=dict(environment(), PYTHONPATH=os.pathsep.join(
+                            [os.environ.get("AIRPILOT_PYTHON", os.path.join(ROOT, "build", "python")),
+                             PYDEPS])), capture_output=True, text=True)
+    if "needs Gymnasium" in r.stderr:
+        pytest.skip(NO_PYDEPS)
+    assert r.returncode == 2 and "train.env" in r.stderr, r.stderr
