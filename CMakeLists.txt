@@ -9,11 +9,6 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
 endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
-# The static libraries also go into the Python module, a shared object. Without semantic
-# interposition, calls within a library stay direct (and inlinable) as in a PIE executable.
-set(CMAKE_POSITION_INDEPENDENT_CODE ON)
-add_compile_options(-fno-semantic-interposition)
-
 option(AIRPILOT_NATIVE "Compile for this CPU (-march=native); never on by default" OFF)
 option(AIRPILOT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(AIRPILOT_BUILD_TESTS "Build the GoogleTest suite" ON)
@@ -27,6 +22,12 @@ endif()
 if(AIRPILOT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(AIRPILOT_BUILD_PYTHON AND NOT AIRPILOT_SANITIZE)
+  # The static libraries also go into the Python module, a shared object. Without semantic
+  # interposition, calls within a library stay direct (and inlinable) as in a PIE executable.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  add_compile_options(-fno-semantic-interposition)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

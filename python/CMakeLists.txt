@@ -6,7 +6,7 @@ find_package(pybind11 2.10 CONFIG REQUIRED)
 set(package_dir ${PROJECT_BINARY_DIR}/python/airpilot)
 pybind11_add_module(airpilot_python MODULE
   src/core_module.cc src/py_arrays.cc src/py_config.cc src/py_envs.cc src/py_evaluate.cc
-  src/py_policy.cc src/py_render.cc src/py_sb3_run.cc)
+  src/py_policy.cc src/py_ppo_update.cc src/py_render.cc src/py_sb3_run.cc)
 set_target_properties(airpilot_python PROPERTIES OUTPUT_NAME _core
                                                  LIBRARY_OUTPUT_DIRECTORY ${package_dir})
 target_link_libraries(airpilot_python PRIVATE airpilot_sweep airpilot_results airpilot_run

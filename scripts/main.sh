@@ -6,7 +6,7 @@
 # Rerunning continues (--resume) rather than starting over; delete out/quick to start afresh.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/setup.sh
+bash scripts/setup.sh --main
 out=out/quick
 mkdir -p "$out"
 build/bin/airpilot sweep experiments/configs/quick.toml --out "$out/quick.h5" --jobs "$(nproc)" --resume

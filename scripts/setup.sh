@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages the project needs (only those missing), then configures and
-# builds into build/ (and, with --sanitize, build-asan/ with AddressSanitizer + UBSan).
+# builds into build/: everything, or with --main only the airpilot command and the Python package
+# (what scripts/main.sh runs); with --sanitize also build-asan/ (AddressSanitizer + UBSan).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -28,9 +29,15 @@ fi
 
 jobs=$(nproc)
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build build -j "$jobs"
+if [[ "${1:-}" == "--main" ]]; then
+  cmake --build build -j "$jobs" --target airpilot airpilot_python
+else
+  cmake --build build -j "$jobs"
+fi
 if [[ "${1:-}" == "--sanitize" ]]; then
+  # -g1 (line tables: sanitizer reports keep function names and lines) compiles much faster
+  # than full debug information, which only a debugger would use.
   cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DAIRPILOT_SANITIZE=ON \
-    -DAIRPILOT_BUILD_BENCHMARKS=OFF >/dev/null
+    -DAIRPILOT_BUILD_BENCHMARKS=OFF -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" >/dev/null
   cmake --build build-asan -j "$jobs"
 fi

@@ -473,6 +473,16 @@ void PpoTrainer::CollectRollout(VectorEnv& env) {
   ComputeGae(last_values_, gamma, static_cast<float>(params_.gae_lambda), rollout_);
 }
 
+void PpoTrainer::SetParameters(const Eigen::VectorXf& parameters) {
+  if (parameters.size() != layout_.parameter_count) {
+    throw std::invalid_argument("PpoTrainer::SetParameters: " + std::to_string(parameters.size()) +
+                                " parameters for a layout of " +
+                                std::to_string(layout_.parameter_count));
+  }
+  state_.parameters = parameters;
+  state_.adam = nn::MakeAdamState(layout_.parameter_count);
+}
+
 PpoStats PpoTrainer::Update() {
   const int total = rollout_.size();
   const int batch = params_.batch_size;

@@ -106,6 +106,14 @@ class PpoTrainer {
   // V(observation) for raw observations.
   Eigen::VectorXf PredictValues(const BatchMatrix& observations);
 
+  // For tests that hold this PPO's update against another implementation's (tests/python): a
+  // parameter vector of the layout's size (Adam starts afresh), the rollout buffer to fill in
+  // place of CollectRollout (observations as the policy sees them, advantages and returns
+  // included), and the last minibatch's gradient after Update (after the norm clip).
+  void SetParameters(const Eigen::VectorXf& parameters);
+  RolloutBuffer& mutable_rollout() { return rollout_; }
+  const Eigen::VectorXf& last_gradient() const { return gradient_; }
+
   // Makes the next rollout start by resetting the env (as the first one does), e.g. to go on
   // training a loaded policy on a fresh env whose state was not saved with it.
   void ResetEnvOnNextRollout() { state_.env_started = false; }

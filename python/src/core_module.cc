@@ -12,6 +12,7 @@
 #include "py_config.h"
 #include "py_envs.h"
 #include "py_evaluate.h"
+#include "py_ppo_update.h"
 #include "py_sb3_run.h"
 
 namespace py = pybind11;
@@ -39,4 +40,5 @@ PYBIND11_MODULE(_core, m) {
         py::arg("wind"));
   BindEnvs(m);
   BindSb3Run(m);
+  BindPpoUpdate(m);
 }

@@ -7,11 +7,13 @@
 
 #include <cstring>
 #include <string>
+#include <vector>
 
 #include "envs/airpilot_task.h"
 #include "envs/core/env.h"
 #include "envs/core/vector_env.h"
 #include "envs/pendulum/pendulum_env.h"
+#include "experiments/results/record_fields.h"
 
 namespace airpilot::python {
 
@@ -37,6 +39,15 @@ py::dict SpecDict(const core::EnvSpec& spec);
 // pendulum reports nothing.
 py::dict InfoDict(const StepInfo& info);
 py::dict InfoDict(const pendulum::PendulumEnv::Info& info);
+
+// A record as a dict of its metric table's fields (experiments/results/record_fields.h): the
+// names of the HDF5 columns and docs/metrics.md.
+template <class T>
+py::dict FieldsDict(const std::vector<Field<T>>& fields, const T& record) {
+  py::dict d;
+  for (const Field<T>& f : fields) d[f.name.c_str()] = f.get(record);
+  return d;
+}
 
 // "action must have shape (3,), got (2,)" unless `a` is one action of `size` values.
 void CheckAction(const FloatArray& a, int size);

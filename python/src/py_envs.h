@@ -108,7 +108,8 @@ class VectorEnv {
     py::array_t<float> rewards(n);
     py::array_t<bool> terminated(n), truncated(n);
     py::list infos, legs;
-    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const double t =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     for (int i = 0; i < n; ++i) {
       const float reward = vec_->rewards()[i];
       rewards.mutable_at(i) = reward;

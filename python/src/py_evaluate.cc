@@ -36,11 +36,11 @@ std::string EvaluateJson(py::object policy, const std::string& config_path,
     if (policy.is_none()) {
       throw std::invalid_argument("controller '" + controller_name + "' needs a policy");
     }
-    factory = MakePolicyBaseline(controller_name,
-                                 PythonPolicy(std::move(policy),
-                                              run.config.env.task.ObservationSize(),
-                                              TaskParams::kActionSize),
-                                 run.config, run.model);
+    factory =
+        MakePolicyBaseline(controller_name,
+                           PythonPolicy(std::move(policy), run.config.env.task.ObservationSize(),
+                                        TaskParams::kActionSize),
+                           run.config, run.model);
   } else {
     factory = MakeBaseline(controller_name, run.model, run.config.env, run.config.baselines);
   }

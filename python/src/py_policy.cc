@@ -23,7 +23,8 @@ PolicyFunction PythonPolicy(py::object policy, int obs_size, int act_size) {
     py::gil_scoped_acquire gil;
     py::array_t<float> obs({1, obs_size});
     std::memcpy(obs.mutable_data(), observation, sizeof(float) * obs_size);
-    auto out = py::cast<py::array_t<float, py::array::c_style | py::array::forcecast>>((*held)(obs));
+    auto out =
+        py::cast<py::array_t<float, py::array::c_style | py::array::forcecast>>((*held)(obs));
     if (out.size() != act_size) {
       throw std::invalid_argument("the policy returned " + std::to_string(out.size()) +
                                   " values for one observation; expected " +

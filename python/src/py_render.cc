@@ -10,9 +10,9 @@ pybind11::array_t<uint8_t> LiveRenderer::Render(const CloverEnv& env) {
   if (!scene_) {
     const Eigen::Vector3d d = target - position;
     const double azimuth = d.head<2>().norm() < 0.1 ? env.mj_model()->vis.global.azimuth
-                                                     : std::atan2(d.y(), d.x()) * 180.0 / M_PI;
+                                                    : std::atan2(d.y(), d.x()) * 180.0 / M_PI;
     scene_ = std::make_unique<render::SceneRenderer>(*env.mj_model(), params_, 1,
-                                                      std::vector<double>{azimuth});
+                                                     std::vector<double>{azimuth});
   }
   render::ViewContent content;
   content.position = position;

@@ -21,9 +21,10 @@ Sb3Run::Sb3Run(const std::string& config_path, const std::string& out, int threa
   config_ = LoadRunConfig(config_path, {}, Models(), toml_);
   id_ = StableId(toml_);
   if (config_.train.env != "clover") {
-    throw std::invalid_argument("train.learner = \"sb3\" runs train on the Clover (train.env = "
-                                "\"clover\"); this config has train.env = \"" +
-                                config_.train.env + "\"");
+    throw std::invalid_argument(
+        "train.learner = \"sb3\" runs train on the Clover (train.env = "
+        "\"clover\"); this config has train.env = \"" +
+        config_.train.env + "\"");
   }
   if (!FindController(config_.run.controller).needs_policy) {
     throw std::invalid_argument("controller '" + config_.run.controller +
@@ -71,16 +72,7 @@ void Sb3Run::AddUpdate(const py::dict& stats) {
 
 namespace {
 
-py::dict SummaryDict(const EvaluationSummary& s) {
-  py::dict d;
-  d["legs"] = s.legs;
-  d["success_rate"] = s.success_rate;
-  d["nav_error_m"] = s.nav_error_m;
-  d["effective_speed_mps"] = s.effective_speed_mps;
-  d["settling_time_s"] = s.settling_time_s;
-  d["mean_return"] = s.mean_return;
-  return d;
-}
+py::dict SummaryDict(const EvaluationSummary& s) { return FieldsDict(SummaryFields(), s); }
 
 }  // namespace
 
@@ -119,9 +111,8 @@ py::dict Sb3Run::Finish(py::object policy, const std::string& videos_dir, py::ob
   {
     py::gil_scoped_release release;
     record = EvaluateRun(config_, toml_, factory, curves_, options, model_);
-    record.wall_s =
-        train_wall_s +
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    record.wall_s = train_wall_s +
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     WriteRunFile(out_, toml_, record);
   }
   py::dict d = SummaryDict(record.evaluation.summary);
