@@ -12,8 +12,7 @@ import numpy as np
 import pytest
 
 import airpilot
-
-ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+from support import AIRPILOT
 
 
 def test_resolve_config_is_the_toml_the_command_prints_and_overrides_apply():
@@ -182,8 +181,6 @@ def test_evaluate_flies_a_python_policy_through_the_cpp_evaluation():
     with pytest.raises(ValueError, match="needs a policy"):
         airpilot.evaluate(None, controller="airpilot", episodes=1)
 
-
-AIRPILOT = os.environ.get("AIRPILOT_BIN", os.path.join(ROOT, "build", "bin", "airpilot"))
 
 
 def test_a_bad_config_file_raises_value_error_with_the_command_lines_message(tmp_path):

@@ -8,11 +8,7 @@ import sys
 import h5py
 import pytest
 
-from support import NO_PYDEPS
-
-ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
-AIRPILOT = os.environ.get("AIRPILOT_BIN", os.path.join(ROOT, "build", "bin", "airpilot"))
-PYDEPS = os.path.abspath(os.path.join(ROOT, "..", "shared", "pydeps"))
+from support import AIRPILOT, NO_PYDEPS, PACKAGE, PYDEPS
 
 SWEEP = """
 [task]
@@ -135,9 +131,9 @@ def test_an_sb3_run_of_a_fixed_controller_or_the_pendulum_is_refused(tmp_path):
     path = tmp_path / "pendulum.toml"
     path.write_text('[train]\nlearner = "sb3"\nenv = "pendulum"\n')
     r = subprocess.run([sys.executable, "-m", "airpilot.sb3_run", str(path), "--out",
-                        str(tmp_path / "x.h5")], env=dict(environment(), PYTHONPATH=os.pathsep.join(
-                            [os.environ.get("AIRPILOT_PYTHON", os.path.join(ROOT, "build", "python")),
-                             PYDEPS])), capture_output=True, text=True)
+                        str(tmp_path / "x.h5")],
+                       env=dict(environment(), PYTHONPATH=os.pathsep.join([PACKAGE, PYDEPS])),
+                       capture_output=True, text=True)
     if "needs Gymnasium" in r.stderr:
         pytest.skip(NO_PYDEPS)
     assert r.returncode == 2 and "train.env" in r.stderr, r.stderr

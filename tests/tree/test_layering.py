@@ -91,7 +91,9 @@ def violations():
                 target = pathlib.PurePosixPath(name).parent.as_posix()
                 if target.startswith("tests/") or name == "airpilot_git_commit.h":
                     continue
-                own = rule and (target == folder or target == rule
+                # A bare name is a file beside this one (the Python module's sources, which are
+                # no staged library, include each other so).
+                own = rule and (target in (".", folder) or target == rule
                                 or folder.startswith(target + "/"))
                 if rule is None or own:
                     continue
