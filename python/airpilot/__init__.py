@@ -46,9 +46,16 @@ def _config(config):
     return str(config)
 
 
-def _check_env_name(env):
+def _check_env_name(env, config=None, overrides=None):
+    """An unknown env gets the command line's message for `--set train.env=...`."""
     if env not in ENVS:
+        _core.resolve_config(_config(config), _sets(overrides, str(env)))
         raise ValueError(f"env must be one of {', '.join(ENVS)}, not {env!r}")
+
+
+def _check_integer(name, value):
+    if not isinstance(value, (int, np.integer)) or isinstance(value, bool):
+        raise ValueError(f"{name} must be an integer, not {value!r}")
 
 
 def _check_seed(seed, name="seed"):
@@ -73,7 +80,7 @@ def make_env(config=None, overrides=None, seed=None, env="clover", render_mode=N
     render_mode="rgb_array" (the Clover): render() returns the frame of `airpilot render`'s
     offscreen renderer, (render.height, render.width, 3) uint8, camera and quality from [render].
     """
-    _check_env_name(env)
+    _check_env_name(env, config, overrides)
     _check_seed(seed)
     from ._env import AirPilotEnv
     if render_mode not in AirPilotEnv.metadata["render_modes"] + [None]:
@@ -97,11 +104,13 @@ def make_vec_env(num_envs, threads=1, config=None, overrides=None, seed=0, env="
     and infos[i]["TimeLimit.truncated"], SB3's Monitor entry infos[i]["episode"] when an episode
     ends. See AirPilotVecEnv for what is copied and when.
     """
-    _check_env_name(env)
-    for name, value, low in (("num_envs", num_envs, 1), ("threads", threads, 1)):
-        if not isinstance(value, (int, np.integer)) or isinstance(value, bool) or value < low:
-            raise ValueError(f"{name} must be an integer >= {low}, not {value!r}")
-    _check_seed(seed)
+    # The values are config keys (vec_env.num_envs, vec_env.threads, vec_env.seed or the
+    # pendulum's): out of range, the config's validation says so as `--set` would be told.
+    _check_env_name(env, config, overrides)
+    for name, value in (("num_envs", num_envs), ("threads", threads), ("seed", seed)):
+        _check_integer(name, value)
+    if env == "pendulum" and threads < 1:  # the pendulum's VecEnv has no threads key
+        raise ValueError(f"threads must be >= 1, not {threads}")
     section = "vec_env" if env == "clover" else "pendulum"
     overrides = dict(overrides or {})
     overrides[f"{section}.num_envs"] = int(num_envs)

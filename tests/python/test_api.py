@@ -43,6 +43,19 @@ def test_bad_vec_env_arguments_raise_value_error(kwargs, match):
         airpilot.make_vec_env(**kwargs)
 
 
+@pytest.mark.parametrize("kwargs, flag", [
+    ({"num_envs": 0}, "vec_env.num_envs=0"),
+    ({"num_envs": 2, "seed": -1}, "vec_env.seed=-1"),
+    ({"num_envs": 2, "env": "cartpole"}, "train.env=cartpole"),
+])
+def test_bad_vec_env_arguments_get_the_command_lines_message(kwargs, flag):
+    with pytest.raises(ValueError) as e:
+        airpilot.make_vec_env(**kwargs)
+    cli = subprocess.run([AIRPILOT, "config", "--set", flag], capture_output=True, text=True)
+    assert cli.returncode == 2
+    assert cli.stderr == f"airpilot config: {e.value}\n"
+
+
 def test_the_clover_env_flies_and_reports_a_finished_leg_with_its_metrics():
     env = airpilot.make_env(seed=3, overrides={"task.episode_steps": 60})
     obs, info = env.reset(seed=3)

@@ -1,5 +1,5 @@
 """train.learner = "sb3": an SB3 run beside a PPO run in one small sweep lands in the results file
-in the same schema and in the report; --resume finds it finished and --shard splits it like any
+in the same schema, in the report, the figures and render; --resume finds it finished and --shard splits it like any
 run; without SB3 importable it fails as bad input, nothing written."""
 import os
 import subprocess
@@ -8,7 +8,7 @@ import sys
 import h5py
 import pytest
 
-from support import AIRPILOT, NO_PYDEPS, PACKAGE, PYDEPS
+from support import AIRPILOT, NO_PYDEPS, PACKAGE, PYDEPS, ROOT
 
 SWEEP = """
 [task]
@@ -137,3 +137,21 @@ def test_an_sb3_run_of_a_fixed_controller_or_the_pendulum_is_refused(tmp_path):
     if "needs Gymnasium" in r.stderr:
         pytest.skip(NO_PYDEPS)
     assert r.returncode == 2 and "train.env" in r.stderr, r.stderr
+
+
+def test_render_and_the_figures_take_the_sb3_run_like_any_other(sweep, tmp_path):
+    _, out = sweep
+    video = tmp_path / "sb3.mp4"
+    r = subprocess.run([AIRPILOT, "render", str(out), "--run", "train.learner=sb3", "--out",
+                        str(video), "--set", "render.width=160", "--set", "render.height=120"],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    probe = subprocess.run(["ffprobe", "-v", "error", "-count_frames", "-select_streams", "v:0",
+                            "-show_entries", "stream=nb_read_frames", "-of", "csv=p=0",
+                            str(video)], capture_output=True, text=True)
+    assert int(probe.stdout.strip()) > 10
+    figures = os.path.join(ROOT, "analysis", "figures.py")
+    r = subprocess.run([sys.executable, figures, str(out), "--out", str(tmp_path / "figures")],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "figures" / "fig17_gains.png").exists()
