@@ -52,11 +52,12 @@ def interval(values, scale=1.0):
     return mean - half, mean + half, mean
 
 
-def verdict(groups, budget):
-    """A plain sentence: where the two learners' 95 % intervals do not overlap, and which way."""
+def apart_metrics(groups, budget):
+    """The metrics whose 95 % intervals do not overlap between the learners at `budget`, as
+    (metric, ours, SB3) sentences; None when a learner has no runs there."""
     ours, sb3 = groups.get(("ppo", budget)), groups.get(("sb3", budget))
     if ours is None or sb3 is None:
-        return f"At {budget:,} steps one of the learners has no complete run."
+        return None
     apart = []
     for name, title, scale, digits in METRICS:
         lo_a, hi_a, mean_a = interval(ours["metrics"][name], scale)
@@ -64,6 +65,14 @@ def verdict(groups, budget):
         if np.isfinite([lo_a, hi_a, lo_b, hi_b]).all() and (hi_a < lo_b or hi_b < lo_a):
             apart.append(f"{title.split(' ')[0]} ({mean_a:.{digits}f} ours vs "
                          f"{mean_b:.{digits}f} SB3)")
+    return apart
+
+
+def verdict(groups, budget):
+    """A plain sentence: where the two learners' 95 % intervals do not overlap, and which way."""
+    apart = apart_metrics(groups, budget)
+    if apart is None:
+        return f"At {budget:,} steps one of the learners has no complete run."
     if not apart:
         return (f"At {budget:,} steps our PPO and SB3's learn the task alike: every metric's 95 % "
                 f"intervals overlap.")
@@ -103,6 +112,9 @@ def clover_section(path):
         if gains:
             lines.append(f"From {lo:,} to {hi:,} steps the mean EffectiveSpeed grows, "
                          + " and ".join(gains) + ".")
+    if budgets and all(apart_metrics(groups, b) == [] for b in budgets):
+        lines += ["", "**Our learner learns as SB3 does** at every budget here: what the budget "
+                  "does to AirPilot is the task's and the paper's setting, not our PPO's."]
     return lines
 
 
