@@ -46,13 +46,8 @@ void WriteMissionFile(const std::string& out, const std::string& config_toml,
   record.wall_s = 0.0;
   record.trajectories = {r.trajectory};
   record.trajectory_legs = {0};
-  ResultsHeader header;
-  header.sweep_id = StableId(record.id);
-  header.sweep_name = "mission " + o.scene;
-  header.sweep_config_toml = config_toml;
-  header.software_version = SoftwareVersion();
-  header.git_commit = GitCommit();
-  header.runs_planned = 1;
+  const ResultsHeader header =
+      SingleRunHeader(StableId(record.id), "mission " + o.scene, config_toml);
   WriteResultsFileAtomically(out, header, {record}, [&](h5::Group& root) {
     h5::Group m = root.OpenGroup("runs").OpenGroup(record.id).CreateGroup("mission");
     m.SetAttribute("scene", o.scene);

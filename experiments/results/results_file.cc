@@ -393,6 +393,18 @@ void WriteResultsFileAtomically(const std::string& path, const ResultsHeader& he
   }
 }
 
+ResultsHeader SingleRunHeader(const std::string& sweep_id, const std::string& name,
+                              const std::string& config_toml) {
+  ResultsHeader header;
+  header.sweep_id = sweep_id;
+  header.sweep_name = name;
+  header.sweep_config_toml = config_toml;
+  header.software_version = SoftwareVersion();
+  header.git_commit = GitCommit();
+  header.runs_planned = 1;
+  return header;
+}
+
 void CheckNewOutputFile(const std::string& path) {
   namespace fs = std::filesystem;
   if (fs::exists(path))

@@ -66,6 +66,11 @@ void WriteResultsFileAtomically(const std::string& path, const ResultsHeader& he
                                 const std::function<void(h5::Group& root)>& extra = {});
 
 // The software version and commit this binary was built from.
+// The header of a file that holds one run (`airpilot run`, `airpilot mission`): `sweep_id` (the
+// hash of the run's id), `name`, the run's config, this build's version and commit.
+ResultsHeader SingleRunHeader(const std::string& sweep_id, const std::string& name,
+                              const std::string& config_toml);
+
 // A file a command is about to create: std::invalid_argument if it exists (nothing is ever
 // overwritten) or its folder is missing or not writable.
 void CheckNewOutputFile(const std::string& path);

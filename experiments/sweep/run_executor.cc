@@ -104,14 +104,8 @@ RunRecord EvaluateRun(const RunConfig& config, const std::string& config_toml,
 }
 
 void WriteRunFile(const std::string& out, const std::string& config_toml, const RunRecord& record) {
-  ResultsHeader header;
-  header.sweep_id = StableId(record.id);
-  header.sweep_name = "run " + record.id;
-  header.sweep_config_toml = config_toml;
-  header.software_version = SoftwareVersion();
-  header.git_commit = GitCommit();
-  header.runs_planned = 1;
-  WriteResultsFileAtomically(out, header, {record});
+  WriteResultsFileAtomically(
+      out, SingleRunHeader(StableId(record.id), "run " + record.id, config_toml), {record});
 }
 
 }  // namespace airpilot
