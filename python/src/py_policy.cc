@@ -11,14 +11,15 @@ namespace airpilot::python {
 
 namespace py = pybind11;
 
-PolicyFunction PythonPolicy(py::object policy, int obs_size, int act_size) {
-  // The evaluation copies and drops controllers (and so this function) with the GIL released: the
-  // Python object is held through a shared_ptr, whose copies touch no Python reference count,
-  // and released under the GIL.
-  std::shared_ptr<py::object> held(new py::object(std::move(policy)), [](py::object* o) {
+std::shared_ptr<py::object> HeldUnderGil(py::object object) {
+  return std::shared_ptr<py::object>(new py::object(std::move(object)), [](py::object* o) {
     py::gil_scoped_acquire gil;
     delete o;
   });
+}
+
+PolicyFunction PythonPolicy(py::object policy, int obs_size, int act_size) {
+  std::shared_ptr<py::object> held = HeldUnderGil(std::move(policy));
   return [held, obs_size, act_size](const float* observation, float* action) {
     py::gil_scoped_acquire gil;
     py::array_t<float> obs({1, obs_size});

@@ -5,9 +5,16 @@
 
 #include <pybind11/pybind11.h>
 
+#include <memory>
+
 #include "experiments/run/policy_controller.h"
 
 namespace airpilot::python {
+
+// A Python object for C++ code that copies and drops it with the GIL released (the evaluation's
+// controllers, a run's progress callback): copies of the shared_ptr touch no Python reference
+// count, and the object is released under the GIL.
+std::shared_ptr<pybind11::object> HeldUnderGil(pybind11::object object);
 
 PolicyFunction PythonPolicy(pybind11::object policy, int observation_size, int action_size);
 

@@ -98,10 +98,7 @@ py::dict Sb3Run::Finish(py::object policy, const std::string& videos_dir, py::ob
   RunOptions options;
   options.videos_dir = videos_dir;
   if (!on_progress.is_none()) {
-    std::shared_ptr<py::object> held(new py::object(std::move(on_progress)), [](py::object* o) {
-      py::gil_scoped_acquire gil;
-      delete o;
-    });
+    std::shared_ptr<py::object> held = HeldUnderGil(std::move(on_progress));
     options.on_progress = [held](const RunProgress& p) {
       py::gil_scoped_acquire gil;
       (*held)(p.phase, p.done, p.total);
