@@ -78,7 +78,7 @@ BENCHMARK(BM_AttitudeControl);
 
 void BM_RateControl(benchmark::State& state) {
   const CascadeParams params;
-  RateControl law(params, kPhysicsHz);
+  RateControl law(params);
   int64_t i = 0;
   for (auto _ : state) {
     const Eigen::Vector3d rate(Wiggle(i), Wiggle(i + 1), Wiggle(i + 2));

@@ -33,7 +33,7 @@ void BM_PpoMinibatch(benchmark::State& state) {
   const ActorCriticLayout layout = MakeActorCriticLayout(shape);
   Rng rng(1);
   Eigen::VectorXf params(layout.parameter_count);
-  InitActorCritic(layout, 0.0, rng, params.data());
+  InitActorCritic(layout, 0.0, {0.0, 0.0, 0.0}, rng, params.data());
   BatchMatrix obs(kMinibatch, 3), actions(kMinibatch, 3);
   Eigen::VectorXf old_log_probs(kMinibatch), advantages(kMinibatch), returns(kMinibatch);
   for (int i = 0; i < kMinibatch; ++i) {

@@ -12,6 +12,7 @@ AirPilotTask::AirPilotTask(const TaskParams& task, const RewardParams& reward)
       action_mode_(task.ActionModeKind()),
       reward_variant_(reward.VariantKind()),
       use_tanh_(task.ActionSquashKind() == ActionSquash::kTanh),
+      velocity_norm_(task.VelocityNormKind()),
       agent_dt_(1.0 / task.agent_rate_hz) {
   state_.leg.Configure(task_.settle_steps, task_.tolerance, agent_dt_);
 }
@@ -69,6 +70,10 @@ void AirPilotTask::ApplyAction(const float* action, Drone& drone, uint32_t& flag
     drone.SetPositionSetpoint(p, task_.yaw);
     return;
   }
+  if (action_mode_ == ActionMode::kVelocityMps) {
+    drone.SetVelocitySetpoint(Eigen::Vector3d(a[0], a[1], a[2]), task_.yaw);
+    return;
+  }
   for (int i = 0; i < 3; ++i) {
     const double squashed = SquashAction(a[i], use_tanh_);
     if (!use_tanh_ && squashed != a[i]) flags |= kActionClipped;
@@ -81,7 +86,7 @@ void AirPilotTask::ApplyAction(const float* action, Drone& drone, uint32_t& flag
                     ScaleToRange(a[2], task_.kd_min, task_.kd_max)};
     const Eigen::Vector3d error = target() - meas.position;
     v = GainLawVelocity(state_.gains, error, -meas.velocity, state_.error_integral,
-                        task_.velocity_limit);
+                        task_.velocity_limit, velocity_norm_);
   } else {
     v = Eigen::Vector3d(a[0], a[1], a[2]) * task_.velocity_limit;
   }
@@ -93,7 +98,8 @@ void SetActionBounds(const TaskParams& task, core::EnvSpec& spec) {
     if (task.ActionModeKind() == ActionMode::kPosition) {
       spec.action_low[i] = static_cast<float>(task.arena_min[i]);
       spec.action_high[i] = static_cast<float>(task.arena_max[i]);
-    } else if (task.ActionSquashKind() == ActionSquash::kClip) {
+    } else if (task.ActionModeKind() != ActionMode::kVelocityMps &&
+               task.ActionSquashKind() == ActionSquash::kClip) {
       spec.action_low[i] = -1.0f;
       spec.action_high[i] = 1.0f;
     }
@@ -172,10 +178,12 @@ void AirPilotTask::SetTarget(const Eigen::Vector3d& target, const Drone& drone,
 void AirPilotTask::UpdateErrorIntegral(const Eigen::Vector3d& measured_position) {
   const Eigen::Vector3d error = target() - measured_position;
   state_.error_integral += error * agent_dt_;
+  state_.pe_integral += error.norm() * agent_dt_;
+  const double limit = task_.integral_limit;
+  if (limit <= 0.0) return;  // unlimited: the integrals wind up as the paper's Eq. 5 does
   const double norm = state_.error_integral.norm();
-  if (norm > task_.integral_limit) state_.error_integral *= task_.integral_limit / norm;
-  state_.pe_integral =
-      std::min(state_.pe_integral + error.norm() * agent_dt_, task_.integral_limit);
+  if (norm > limit) state_.error_integral *= limit / norm;
+  state_.pe_integral = std::min(state_.pe_integral, limit);
 }
 
 void AirPilotTask::WriteObservation(const disturbances::Measurement& meas,

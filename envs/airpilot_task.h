@@ -98,6 +98,7 @@ class AirPilotTask {
   ActionMode action_mode_;
   RewardVariant reward_variant_;
   bool use_tanh_ = false;
+  VelocityNorm velocity_norm_ = VelocityNorm::kVector;
   double agent_dt_ = 0.04;
   AirPilotTaskState state_;
 };

@@ -24,8 +24,10 @@ void TaskParams::Describe(ParamList& p) {
   p.Add("yaw", yaw, "rad", -M_PI, M_PI, "ENU yaw setpoint");
   p.AddChoice("observation", observation, {"paper", "rich"},
               "paper: (PE, dPE/dt, int PE); rich: error, velocity, error integral, body z axis");
-  p.AddChoice("action_mode", action_mode, {"gains", "velocity", "position"},
-              "gains: (Kp, Ki, Kd) of Eq. 6; velocity: setpoint directly; position: PX4 setpoint");
+  p.AddChoice("action_mode", action_mode, {"gains", "velocity", "velocity_mps", "position"},
+              "gains: (Kp, Ki, Kd) of Eq. 6; velocity: setpoint in [-1, 1] x velocity_limit; "
+              "velocity_mps: setpoint in m/s, unbounded (PX4's MPC_*_VEL_MAX limit it); "
+              "position: PX4 setpoint");
   p.AddChoice("action_squash", action_squash, {"clip", "tanh"},
               "map of a raw gains/velocity action into [-1, 1]");
   p.Add("kp_min", kp_min, "1/s", 0, 100, "Kp at action -1");
@@ -36,7 +38,11 @@ void TaskParams::Describe(ParamList& p) {
   p.Add("kd_max", kd_max, "", 0, 100, "Kd at action +1");
   p.Add("velocity_limit", velocity_limit, "m/s", 0.01, 20,
         "magnitude limit of the normalised velocity (Eq. 7 uses 1)");
-  p.Add("integral_limit", integral_limit, "m s", 0, 1e4, "magnitude limit of the error integral");
+  p.AddChoice("velocity_norm", velocity_norm, {"vector", "per_axis"},
+              "Eq. 7's V / (abs(V) + 1): vector = on the speed (direction kept, speed < L); "
+              "per_axis = on each component (speed up to sqrt(3) L)");
+  p.Add("integral_limit", integral_limit, "m s", 0, 1e4,
+        "magnitude limit of the error integral and of the observed int PE; 0 = unlimited");
 }
 
 ObservationSet TaskParams::ObservationSetKind() const {
@@ -45,8 +51,13 @@ ObservationSet TaskParams::ObservationSetKind() const {
 
 ActionMode TaskParams::ActionModeKind() const {
   if (action_mode == "velocity") return ActionMode::kVelocity;
+  if (action_mode == "velocity_mps") return ActionMode::kVelocityMps;
   if (action_mode == "position") return ActionMode::kPosition;
   return ActionMode::kGains;
+}
+
+VelocityNorm TaskParams::VelocityNormKind() const {
+  return velocity_norm == "per_axis" ? VelocityNorm::kPerAxis : VelocityNorm::kVector;
 }
 
 ActionSquash TaskParams::ActionSquashKind() const {

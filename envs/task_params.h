@@ -7,14 +7,16 @@
 
 #include "common/params.h"
 #include "common/pid_gains.h"
+#include "envs/gain_law.h"
 
 namespace airpilot {
 
 // The modes as enums: the strings stay the config schema's (TOML text and docs), the env parses
 // them once at construction and never compares strings while it steps.
-enum class ObservationSet { kPaper, kRich };             // "paper" | "rich"
-enum class ActionMode { kGains, kVelocity, kPosition };  // "gains" | "velocity" | "position"
-enum class ActionSquash { kClip, kTanh };                // "clip" | "tanh"
+enum class ObservationSet { kPaper, kRich };  // "paper" | "rich"
+// "gains" | "velocity" | "velocity_mps" | "position"
+enum class ActionMode { kGains, kVelocity, kVelocityMps, kPosition };
+enum class ActionSquash { kClip, kTanh };  // "clip" | "tanh"
 
 struct TaskParams {
   double agent_rate_hz = 25.0;               // the paper's 0.04 s step
@@ -32,14 +34,17 @@ struct TaskParams {
   double crash_tilt = 90.0;  // deg, tilt that terminates the episode
   double yaw = 0.0;          // rad, ENU yaw setpoint held during the task
 
-  std::string observation = "paper";   // paper: (PE, dPE/dt, int PE); rich: vectors + attitude
-  std::string action_mode = "gains";   // gains | velocity | position
-  std::string action_squash = "clip";  // clip | tanh: how a raw action maps into [-1, 1]
-  double kp_min = 0.1, kp_max = 3.0;   // 1/s
-  double ki_min = 0.0, ki_max = 0.2;   // 1/s^2
-  double kd_min = 0.0, kd_max = 2.0;   // dimensionless (multiplies dPE/dt)
-  double velocity_limit = 1.0;         // m/s, magnitude limit of Eq. 7
-  double integral_limit = 1.0;         // m s, magnitude limit of the error integral (anti-windup)
+  std::string observation = "paper";     // paper: (PE, dPE/dt, int PE); rich: vectors + attitude
+  std::string action_mode = "gains";     // gains | velocity | velocity_mps | position
+  std::string action_squash = "clip";    // clip | tanh: how a raw action maps into [-1, 1]
+  double kp_min = 0.1, kp_max = 3.0;     // 1/s
+  double ki_min = 0.0, ki_max = 0.2;     // 1/s^2
+  double kd_min = 0.0, kd_max = 2.0;     // dimensionless (multiplies dPE/dt)
+  double velocity_limit = 1.0;           // m/s, the limit L of Eq. 7 (the paper's 1)
+  std::string velocity_norm = "vector";  // vector | per_axis: the two readings of Eq. 7
+  // m s, magnitude limit of the error integral (anti-windup); 0 = unlimited (the paper names no
+  // limit). It also bounds the paper observation's third entry, int PE.
+  double integral_limit = 1.0;
 
   void Describe(ParamList& p);
   std::vector<ParamError> Validate() const;
@@ -48,6 +53,7 @@ struct TaskParams {
   ObservationSet ObservationSetKind() const;
   ActionMode ActionModeKind() const;
   ActionSquash ActionSquashKind() const;
+  VelocityNorm VelocityNormKind() const;
 
   static int ObservationSize(ObservationSet set) { return set == ObservationSet::kPaper ? 3 : 12; }
   int ObservationSize() const { return ObservationSize(ObservationSetKind()); }

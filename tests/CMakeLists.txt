@@ -46,7 +46,8 @@ airpilot_tests(disturbances_test COUNT_ALLOCATIONS DEPS airpilot_disturbances
 airpilot_tests(envs_test COUNT_ALLOCATIONS DEPS airpilot_envs
   SOURCES envs/airpilot_task_test.cc envs/cascade_flight_test.cc envs/clover_env_test.cc
       envs/clover_model_test.cc envs/clover_vec_env_test.cc envs/drone_test.cc
-      envs/env_state_io_test.cc envs/frames_test.cc envs/leg_metrics_test.cc envs/reward_test.cc)
+      envs/env_state_io_test.cc envs/frames_test.cc envs/gain_law_test.cc envs/leg_metrics_test.cc
+      envs/reward_test.cc)
 airpilot_tests(pendulum_test DEPS airpilot_pendulum
   SOURCES envs/pendulum/pendulum_env_test.cc)
 airpilot_tests(render_test DEPS airpilot_render
@@ -62,7 +63,8 @@ airpilot_tests(ppo_test COUNT_ALLOCATIONS DEPS airpilot_ppo airpilot_pendulum
       agents/ppo/ppo_trainer_test.cc agents/ppo/rollout_buffer_test.cc
       agents/ppo/running_mean_std_test.cc)
 airpilot_tests(baselines_test DEPS airpilot_agents
-  SOURCES agents/baselines/fixed_controllers_test.cc agents/baselines/gain_tuner_test.cc)
+  SOURCES agents/baselines/fixed_controllers_test.cc agents/baselines/gain_tuner_test.cc
+      agents/baselines/paper_pid_controller_test.cc)
 airpilot_tests(planning_test DEPS airpilot_planning
   SOURCES agents/planning/grid_astar_test.cc agents/planning/occupancy_grid_test.cc
       agents/planning/path_tools_test.cc agents/planning/planner_test.cc)

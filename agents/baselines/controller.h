@@ -1,5 +1,5 @@
-// Controller: what the env lets a controller see (observation, target, position) -> one action
-// row in the env's action mode. Every controller the gym compares implements it.
+// Controller: what the env lets a controller see (observation, target, measured state) -> one
+// action row in the env's action mode. Every controller the gym compares implements it.
 #pragma once
 
 #include <Eigen/Core>
@@ -12,6 +12,8 @@ struct ControllerInput {
   int observation_size = 0;
   Eigen::Vector3d target = Eigen::Vector3d::Zero();    // m, ENU, the current leg's target
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  // m, ENU, measured
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  // m/s, ENU, measured
+  double dt = 0.04;                                    // s, one agent step
 };
 
 class Controller {

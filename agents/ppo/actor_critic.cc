@@ -30,8 +30,8 @@ ActorCriticLayout MakeActorCriticLayout(const ActorCriticShape& shape) {
   return layout;
 }
 
-void InitActorCritic(const ActorCriticLayout& layout, double log_std_init, Rng& rng,
-                     float* parameters) {
+void InitActorCritic(const ActorCriticLayout& layout, double log_std_init,
+                     const std::array<double, 3>& initial_action, Rng& rng, float* parameters) {
   const double hidden_gain = std::sqrt(2.0);
   const int a = layout.shape.action_size;
   if (layout.shape.shared_trunk) {
@@ -48,6 +48,11 @@ void InitActorCritic(const ActorCriticLayout& layout, double log_std_init, Rng& 
   } else {
     nn::InitMlp(layout.policy, hidden_gain, 0.01, rng, parameters);
     nn::InitMlp(layout.value, hidden_gain, 1.0, rng, parameters);
+  }
+  // The action mean's bias: the policy head's first a outputs in both layouts.
+  const int action_bias = layout.policy.layers.back().bias_offset;
+  for (int i = 0; i < std::min(a, 3); ++i) {
+    parameters[action_bias + i] = static_cast<float>(initial_action[i]);
   }
   std::fill_n(parameters + layout.log_std_offset, a, static_cast<float>(log_std_init));
 }

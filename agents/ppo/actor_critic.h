@@ -4,6 +4,7 @@
 // [means..., value]; otherwise a policy net and a value net of the same hidden shape.
 #pragma once
 
+#include <array>
 #include <cmath>
 
 #include "agents/nn/mlp.h"
@@ -34,9 +35,11 @@ struct ActorCriticLayout {
 ActorCriticLayout MakeActorCriticLayout(const ActorCriticShape& shape);
 
 // SB3's init: orthogonal weights with gain sqrt(2) in hidden layers, 0.01 on the policy output,
-// 1 on the value output; zero biases; log_std = log_std_init.
-void InitActorCritic(const ActorCriticLayout& layout, double log_std_init, Rng& rng,
-                     float* parameters);
+// 1 on the value output; zero biases except the action mean's, which starts at initial_action
+// (its first min(3, action size) components; the rest 0), so that the first policy acts near it
+// whatever its input; log_std = log_std_init.
+void InitActorCritic(const ActorCriticLayout& layout, double log_std_init,
+                     const std::array<double, 3>& initial_action, Rng& rng, float* parameters);
 
 template <typename T>
 struct ActorCriticWorkspace {

@@ -30,6 +30,9 @@ void PpoParams::Describe(ParamList& p) {
         "and value networks (SB3's default)");
   p.Add("log_std_init", log_std_init, "", -20.0, 5.0,
         "initial log standard deviation of the state-independent Gaussian");
+  p.Add("initial_action", initial_action, "", -1e3, 1e3,
+        "initial mean action (the action head's bias; first min(3, action size) components): "
+        "in the gains mode [-1, 1] per gain, 0 = mid-range gains");
   p.Add("normalize_observations", normalize_observations,
         "normalise observations by their running mean and variance (SB3 VecNormalize, clip 10, "
         "eps 1e-8); the statistics are saved with the policy");

@@ -26,6 +26,10 @@ struct PpoParams {
   // value networks of the same shape (SB3's default).
   bool shared_trunk = true;
   double log_std_init = 0.0;  // initial log standard deviation of the Gaussian policy
+  // Initial mean action (the action head's bias), in the env's raw action units: in the gains mode
+  // -1..1 maps onto each gain's range, so 0 starts at mid-range gains and (-1, -1, 1) at the
+  // slowest law (Kp min, Ki min, Kd max), a policy that fails to settle as the paper's first did.
+  Vec3Param initial_action = {0.0, 0.0, 0.0};
   // Running mean/variance of observations as SB3's VecNormalize (clip 10, eps 1e-8), updated
   // during rollouts and saved with the policy.
   bool normalize_observations = false;

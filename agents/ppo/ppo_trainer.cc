@@ -126,6 +126,9 @@ void WriteParams(BinaryWriter& w, const PpoParams& params) {
       case ParamKind::kBool:
         w.Scalar<uint8_t>(*static_cast<const bool*>(p.ptr));
         break;
+      case ParamKind::kVec3:
+        for (double v : *static_cast<const Vec3Param*>(p.ptr)) w.Scalar(v);
+        break;
       default:
         throw std::logic_error("PpoParams has a field kind the checkpoint cannot store");
     }
@@ -157,6 +160,9 @@ PpoParams ReadParams(BinaryReader& r) {
         break;
       case ParamKind::kBool:
         *static_cast<bool*>(it->ptr) = r.Scalar<uint8_t>("hyperparameters") != 0;
+        break;
+      case ParamKind::kVec3:
+        for (double& v : *static_cast<Vec3Param*>(it->ptr)) v = r.Scalar<double>("hyperparameters");
         break;
       default:
         throw std::runtime_error("checkpoint corrupt: hyperparameter kind");
@@ -269,7 +275,8 @@ PpoTrainer::PpoTrainer(int observation_size, int action_size, int num_envs, cons
   const auto seed = static_cast<uint64_t>(params_.seed);
   Rng init_rng(seed, 0);
   state_.parameters = Eigen::VectorXf::Zero(layout_.parameter_count);
-  InitActorCritic(layout_, params_.log_std_init, init_rng, state_.parameters.data());
+  InitActorCritic(layout_, params_.log_std_init, params_.initial_action, init_rng,
+                  state_.parameters.data());
   state_.adam = nn::MakeAdamState(layout_.parameter_count);
   state_.observation_rms = MakeRunningMeanStd(observation_size);
   state_.rollout_rng.Seed(seed, 1);

@@ -47,7 +47,8 @@ AccelerationToThrust::AccelerationToThrust(const CascadeParams& params)
       thr_min_(std::max(params.MPC_THR_MIN, 1e-3)),
       thr_max_(params.MPC_THR_MAX),
       thr_xy_margin_(params.MPC_THR_XY_MARG),
-      decouple_(params.MPC_ACC_DECOUPLE != 0),
+      // v1.14 has no MPC_ACC_DECOUPLE: its law is the decoupled one.
+      decouple_(params.Px4VersionKind() == Px4Version::kV1_14 || params.MPC_ACC_DECOUPLE != 0),
       hover_thrust_(params.MPC_THR_HOVER) {}
 
 double AccelerationToThrust::SetHoverThrust(double hover_thrust) {

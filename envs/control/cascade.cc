@@ -19,8 +19,7 @@ int Divider(double physics_hz, double loop_hz) {
 }  // namespace
 
 Cascade::Cascade(const CascadeParams& params, const QuadGeometry& geometry, double physics_rate_hz)
-    : params_(params),
-      physics_rate_hz_(physics_rate_hz),
+    : physics_rate_hz_(physics_rate_hz),
       rate_div_(Divider(physics_rate_hz, params.rate_loop_hz)),
       att_div_(Divider(physics_rate_hz, params.attitude_loop_hz)),
       pos_div_(Divider(physics_rate_hz, params.position_loop_hz)),
@@ -28,8 +27,7 @@ Cascade::Cascade(const CascadeParams& params, const QuadGeometry& geometry, doub
       velocity_(params),
       accel_to_thrust_(params),
       attitude_(params),
-      // The filter runs at the rate the loop actually runs at, whole physics steps apart.
-      rate_(params, physics_rate_hz / Divider(physics_rate_hz, params.rate_loop_hz)),
+      rate_(params),
       allocation_(geometry, params.CA_ROTOR_CT, params.CA_ROTOR_KM) {
   Reset();
 }

@@ -77,7 +77,6 @@ class Cascade {
 
   const CascadeOutputs& outputs() const { return outputs_; }
 
-  const CascadeParams& params() const { return params_; }
   double physics_rate_hz() const { return physics_rate_hz_; }
   double hover_thrust() const { return accel_to_thrust_.hover_thrust(); }
   // Physics steps between two runs of each loop.
@@ -99,7 +98,6 @@ class Cascade {
  private:
   void RunPositionLoop(const VehicleState& state);
 
-  CascadeParams params_;
   double physics_rate_hz_;
   int rate_div_;
   int att_div_;

@@ -9,6 +9,9 @@ namespace airpilot::control {
 void CascadeParams::Describe(ParamList& p) {
   // Ranges are the physically sensible ones (wider than PX4's ground-station ranges so that
   // sweeps and learned gains may leave them); cross-field rules live in Validate().
+  p.AddChoice("px4_version", px4_version, {"1.14", "main"},
+              "PX4 release modelled: 1.14 (every loop as v1.14) or main (adds MC_YAW_TQ_CUTOFF "
+              "and MPC_ACC_DECOUPLE = 0)");
   p.Add("rate_loop_hz", rate_loop_hz, "Hz", 1.0, 1e5,
         "Rate loop (rate PID + allocation) frequency; must divide the physics rate");
   p.Add("attitude_loop_hz", attitude_loop_hz, "Hz", 1.0, 1e5,
@@ -50,7 +53,8 @@ void CascadeParams::Describe(ParamList& p) {
   p.Add("MPC_ACC_HOR_MAX", MPC_ACC_HOR_MAX, "m/s^2", 0.0, 100.0,
         "Max rate of change of the horizontal velocity setpoint in position mode; 0 = off");
   p.Add("MPC_ACC_DECOUPLE", MPC_ACC_DECOUPLE, "", 0, 1,
-        "1: tilt from horizontal acceleration only; 0: include the vertical acceleration");
+        "1: tilt from horizontal acceleration only; 0: include the vertical acceleration "
+        "(px4_version = main only; v1.14 always behaves as 1)");
 
   p.Add("MC_ROLL_P", MC_ROLL_P, "1/s", 0.0, 100.0, "Roll attitude P gain");
   p.Add("MC_PITCH_P", MC_PITCH_P, "1/s", 0.0, 100.0, "Pitch attitude P gain");
@@ -83,9 +87,12 @@ void CascadeParams::Describe(ParamList& p) {
   p.Add("MC_YAWRATE_K", MC_YAWRATE_K, "", 0.0, 100.0, "Yaw rate controller gain (scales P, I, D)");
   p.Add("MC_YR_INT_LIM", MC_YR_INT_LIM, "", 0.0, 10.0, "Yaw rate integrator limit (torque)");
   p.Add("MC_YAW_TQ_CUTOFF", MC_YAW_TQ_CUTOFF, "Hz", 1e-3, 1e4,
-        "Low-pass cutoff of the yaw torque setpoint; below the rate loop's Nyquist");
-  p.Add("IMU_DGYRO_CUTOFF", IMU_DGYRO_CUTOFF, "Hz", 1e-3, 1e4,
-        "Low-pass cutoff of the angular acceleration (rate D term); below the rate loop's Nyquist");
+        "Low-pass cutoff of the yaw torque setpoint (px4_version = main only; v1.14 has no such "
+        "filter); below the rate loop's Nyquist");
+  p.Add(
+      "IMU_DGYRO_CUTOFF", IMU_DGYRO_CUTOFF, "Hz", 1e-3, 1e4,
+      "First-order low-pass cutoff of the angular acceleration (rate D term, v1.13+ AlphaFilter); "
+      "below the rate loop's Nyquist");
 
   p.Add("CA_ROTOR_CT", CA_ROTOR_CT, "", 1e-6, 1e3,
         "Thrust coefficient of every rotor in the effectiveness matrix");
@@ -138,6 +145,12 @@ std::vector<ParamError> CascadeParams::Validate(double physics_rate_hz) const {
   }
   if (position_loop_hz > attitude_loop_hz) {
     fail("position_loop_hz", "must be <= attitude_loop_hz");
+  }
+
+  if (Px4VersionKind() == Px4Version::kV1_14 && MPC_ACC_DECOUPLE != 1) {
+    fail("MPC_ACC_DECOUPLE",
+         "exists only in PX4 main: set px4_version = \"main\" for 0 (v1.14 "
+         "always decouples, as 1)");
   }
 
   // Thrust ordering: a hover thrust outside (min, max) cannot be held.

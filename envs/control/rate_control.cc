@@ -7,7 +7,7 @@
 
 namespace airpilot::control {
 
-RateControl::RateControl(const CascadeParams& p, double loop_rate_hz)
+RateControl::RateControl(const CascadeParams& p)
     : gain_p_(p.MC_ROLLRATE_K * p.MC_ROLLRATE_P, p.MC_PITCHRATE_K * p.MC_PITCHRATE_P,
               p.MC_YAWRATE_K * p.MC_YAWRATE_P),
       gain_i_(p.MC_ROLLRATE_K * p.MC_ROLLRATE_I, p.MC_PITCHRATE_K * p.MC_PITCHRATE_I,
@@ -16,8 +16,9 @@ RateControl::RateControl(const CascadeParams& p, double loop_rate_hz)
               p.MC_YAWRATE_K * p.MC_YAWRATE_D),
       gain_ff_(p.MC_ROLLRATE_FF, p.MC_PITCHRATE_FF, p.MC_YAWRATE_FF),
       int_lim_(p.MC_RR_INT_LIM, p.MC_PR_INT_LIM, p.MC_YR_INT_LIM),
-      accel_filter_(loop_rate_hz, p.IMU_DGYRO_CUTOFF, Eigen::Vector3d::Zero()),
-      yaw_torque_filter_(p.MC_YAW_TQ_CUTOFF, 0.0) {}
+      accel_filter_(p.IMU_DGYRO_CUTOFF, Eigen::Vector3d::Zero()),
+      // A cutoff of 0 passes the torque through: v1.14 has no yaw-torque filter.
+      yaw_torque_filter_(p.Px4VersionKind() == Px4Version::kMain ? p.MC_YAW_TQ_CUTOFF : 0.0, 0.0) {}
 
 void RateControl::Reset() {
   integral_.setZero();
@@ -48,7 +49,7 @@ Eigen::Vector3d RateControl::Update(const Eigen::Vector3d& rate_in,
   // Angular acceleration from the rate difference, low-passed (PX4 vehicle_angular_velocity);
   // zero on the first call, when there is no previous sample.
   if (has_last_rate_ && dt > 0.0) {
-    angular_accel_ = accel_filter_.Update((rate - last_rate_) / dt);
+    angular_accel_ = accel_filter_.Update((rate - last_rate_) / dt, dt);
   }
   last_rate_ = rate;
   has_last_rate_ = true;
@@ -74,7 +75,8 @@ Eigen::Vector3d RateControl::Update(const Eigen::Vector3d& rate_in,
   for (int i = 0; i < 3; ++i) {
     if (!std::isfinite(torque(i))) torque(i) = 0.0;
   }
-  // Yaw torque comes from rotor-speed differences, whose fast part mostly excites the motors.
+  // Yaw torque comes from rotor-speed differences, whose fast part mostly excites the motors
+  // (PX4 main's reason for the filter).
   torque(2) = yaw_torque_filter_.Update(torque(2), dt);
   return torque;
 }

@@ -1,6 +1,7 @@
 // RateControl: body-rate estimate + body-rate setpoint (rad/s, FRD) + the allocator's saturation
 // flags -> PID with feed-forward -> normalised torque setpoint (FRD), PX4 rate_control +
-// mc_rate_control (yaw-torque low-pass), with the D term on the low-passed angular acceleration.
+// mc_rate_control, with the D term on the angular acceleration low-passed to first order as
+// vehicle_angular_velocity does (v1.13+), and the yaw-torque low-pass of PX4 main when modelled.
 #pragma once
 
 #include <Eigen/Core>
@@ -13,8 +14,7 @@ namespace airpilot::control {
 
 class RateControl {
  public:
-  // loop_rate_hz: the rate Update() is called at (sets the angular-acceleration filter).
-  RateControl(const CascadeParams& params, double loop_rate_hz);
+  explicit RateControl(const CascadeParams& params);
 
   // Clears the integrator, the filters and the saturation flags.
   void Reset();
@@ -24,9 +24,10 @@ class RateControl {
   void SetSaturation(const std::array<bool, 3>& positive, const std::array<bool, 3>& negative);
 
   // torque = P e + I - D LPF(d rate / dt) + FF rate_sp, e = rate_sp - rate, with P, I, D scaled
-  // by MC_*RATE_K (FF is not, as in PX4). The integrator grows by
-  // max(0, 1 - (e / 400 deg/s)^2) I e dt, clamped to +-MC_*_INT_LIM. Yaw torque then passes a
-  // first-order low-pass at MC_YAW_TQ_CUTOFF. dt (s) is the rate-loop period. Non-finite rate
+  // by MC_*RATE_K (FF is not, as in PX4); LPF is first order at IMU_DGYRO_CUTOFF. The integrator
+  // grows by max(0, 1 - (e / 400 deg/s)^2) I e dt, clamped to +-MC_*_INT_LIM. With px4_version =
+  // main, yaw torque then passes a first-order low-pass at MC_YAW_TQ_CUTOFF (v1.14 has none).
+  // dt (s) is the rate-loop period. Non-finite rate
   // components hold their last finite value, non-finite setpoints track the rate (zero error), and
   // non-finite torques are output as zero (PX4).
   Eigen::Vector3d Update(const Eigen::Vector3d& rate, const Eigen::Vector3d& rate_sp, double dt);
@@ -44,7 +45,7 @@ class RateControl {
   Eigen::Vector3d integral_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d last_rate_ = Eigen::Vector3d::Zero();
   bool has_last_rate_ = false;
-  LowPassFilter2p<Eigen::Vector3d> accel_filter_;
+  AlphaFilter<Eigen::Vector3d> accel_filter_;
   Eigen::Vector3d angular_accel_ = Eigen::Vector3d::Zero();
   AlphaFilter<double> yaw_torque_filter_;
   std::array<bool, 3> saturation_positive_ = {false, false, false};

@@ -10,6 +10,8 @@ const std::vector<ControllerInfo>& Controllers() {
       {"fixed-pid", false, "gains",
        "the paper's PID velocity law with constant baselines.kp/ki/kd"},
       {"tuned-pid", false, "gains", "fixed-pid with gains tuned first by a cross-entropy search"},
+      {"paper-pid", false, "velocity_mps",
+       "the paper's Eq. 5 PID at baselines.paper_pid gains: no Eq. 7, no anti-windup"},
       {"airpilot", true, "gains", "the PPO policy choosing (Kp, Ki, Kd) each agent step"},
       {"steady-state", true, "gains", "the gains the airpilot policy settles to, held constant"},
       {"pure-drl", true, "velocity", "a PPO policy giving velocity setpoints directly"},

@@ -90,6 +90,8 @@ std::vector<config::Section> RunSections(RunConfig& c, std::shared_ptr<ModelCach
   std::vector<config::Section> sections = EnvSections(c.env, std::move(cache));
   sections.push_back(
       MakeSection("baselines", c.baselines, [&c] { return c.baselines.Validate(); }));
+  sections.push_back(MakeSection("baselines.paper_pid", c.baselines.paper_pid,
+                                 [] { return std::vector<ParamError>{}; }));
   sections.push_back(MakeSection("ppo", c.ppo, [&c] { return c.ppo.Validate(c.num_envs()); }));
   sections.push_back(MakeSection("train", c.train, [&c] { return c.train.Validate(); }));
   sections.push_back(MakeSection("pendulum", c.pendulum, [&c] { return c.pendulum.Validate(); }));

@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "agents/baselines/fixed_controllers.h"
+#include "agents/baselines/paper_pid_controller.h"
 #include "experiments/run/evaluation.h"
 
 namespace airpilot {
@@ -44,6 +45,14 @@ ControllerFactory MakeBaseline(const std::string& name, std::shared_ptr<const Cl
   }
   if (name == "fixed-pid") return FixedPid({params.kp, params.ki, params.kd}, config.task);
   if (name == "tuned-pid") return FixedPid(TunePidGains(model, config, params).best, config.task);
+  if (name == "paper-pid") {
+    const PaperPidParams& p = params.paper_pid;
+    const PidGains gains{p.kp, p.ki, p.kd};
+    agents::PaperPidController check(gains, p.integral_limit);  // bad gains fail before flying
+    return [gains, limit = p.integral_limit] {
+      return std::make_unique<agents::PaperPidController>(gains, limit);
+    };
+  }
   throw std::invalid_argument("unknown controller '" + name + "'");
 }
 

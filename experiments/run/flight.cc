@@ -12,6 +12,8 @@ StepResult StepWithController(CloverEnv& env, agents::Controller& controller,
   input.observation_size = env.observation_size();
   input.target = env.target();
   input.position = env.drone_state().measurement.position;
+  input.velocity = env.drone_state().measurement.velocity;
+  input.dt = 1.0 / env.config().task.agent_rate_hz;
   controller.Act(input, action);
   return env.Step(action, obs.data());
 }

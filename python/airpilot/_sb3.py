@@ -8,7 +8,8 @@ hidden_size x hidden_layers tanh layers are, with shared_trunk = true, one trunk
 policy and value heads (a features extractor with share_features_extractor=True and empty
 net_arch heads: SB3 2.x has no shared layers in net_arch itself), and with shared_trunk = false
 net_arch = dict(pi=[h] * n, vf=[h] * n), SB3's default layout; normalize_observations = true wraps
-the env in VecNormalize(norm_obs=True, norm_reward=False, clip_obs=10, epsilon=1e-8).
+the env in VecNormalize(norm_obs=True, norm_reward=False, clip_obs=10, epsilon=1e-8);
+initial_action becomes the starting bias of SB3's action_net, as it is our action head's.
 """
 
 import torch
@@ -87,7 +88,13 @@ class RecordingPPO(PPO):
 
 def make_ppo(env, ppo, threads=1):
     torch.set_num_threads(max(1, int(threads)))
-    return RecordingPPO("MlpPolicy", env, device="cpu", verbose=0, **ppo_arguments(ppo))
+    model = RecordingPPO("MlpPolicy", env, device="cpu", verbose=0, **ppo_arguments(ppo))
+    initial = [float(x) for x in ppo.get("initial_action", [0.0, 0.0, 0.0])]
+    bias = model.policy.action_net.bias
+    with torch.no_grad():
+        n = min(3, bias.shape[0])
+        bias[:n] = torch.tensor(initial[:n], dtype=bias.dtype)
+    return model
 
 
 def deterministic_policy(model, env):

@@ -97,6 +97,60 @@ TEST_F(AirPilotTaskTest, GainsActionMapsToTheRangesAndTheGainLaw) {
   EXPECT_LT(expected.norm(), c.task.velocity_limit);
 }
 
+TEST_F(AirPilotTaskTest, PerAxisNormalisationIsFasterOnTheDiagonal) {
+  EnvConfig c = TestConfig();
+  const float action[3] = {1.0f, -1.0f, 0.0f};
+  uint32_t flags = 0;
+  Make(c);
+  task_->ApplyAction(action, *drone_, flags);
+  const Vector3d vector = drone_->state().velocity_setpoint;
+  c.task.velocity_norm = "per_axis";
+  Make(c);
+  task_->ApplyAction(action, *drone_, flags);
+  const Vector3d per_axis = drone_->state().velocity_setpoint;
+  // e = (5, 5, 0.5) at Kp = 3: per axis each of x and y asks 15 / 16 m/s, together 1.33 m/s.
+  EXPECT_NEAR(per_axis.x(), 15.0 / 16.0, 1e-12);
+  EXPECT_NEAR(per_axis.z(), 1.5 / 2.5, 1e-12);
+  EXPECT_GT(per_axis.norm(), 1.3);
+  EXPECT_LT(vector.norm(), 1.0);
+}
+
+// The error integral winds up without a limit; with one it (and the observed int PE) saturates:
+// on this 7.1 m leg a limit of 1 m s is reached after 4 agent steps.
+TEST_F(AirPilotTaskTest, IntegralLimitBoundsTheObservedIntegralAndZeroLiftsIt) {
+  for (double limit : {1.0, 0.0}) {
+    EnvConfig c = TestConfig();
+    c.task.integral_limit = limit;
+    Make(c);
+    const DroneStepResult physics;
+    StepInfo info;
+    for (int k = 0; k < 20; ++k) task_->Evaluate(*drone_, physics, 7.0, info);
+    task_->WriteObservation(drone_->measurement(), obs_.data());
+    const double pe = (Vector3d(5, 5, 1.5) - drone_->measurement().position).norm();
+    if (limit > 0.0) {
+      EXPECT_FLOAT_EQ(obs_[2], 1.0f);
+      EXPECT_NEAR(task_->state().error_integral.norm(), 1.0, 1e-12);
+    } else {
+      EXPECT_NEAR(obs_[2], 20 * 0.04 * pe, 0.05);
+      EXPECT_GT(task_->state().error_integral.norm(), 5.0);
+    }
+  }
+}
+
+TEST_F(AirPilotTaskTest, VelocityMpsActionIsTheSetpointUnscaledAndUnbounded) {
+  EnvConfig c = TestConfig();
+  c.task.action_mode = "velocity_mps";
+  Make(c);
+  uint32_t flags = 0;
+  const float action[3] = {4.0f, -2.5f, 0.5f};
+  task_->ApplyAction(action, *drone_, flags);
+  EXPECT_EQ(flags, 0u);
+  EXPECT_EQ(drone_->state().velocity_setpoint, Vector3d(4.0, -2.5, 0.5));
+  core::EnvSpec spec = core::EnvSpec::Unbounded(3, 3, 1000);
+  SetActionBounds(c.task, spec);
+  EXPECT_EQ(spec.action_high[0], std::numeric_limits<float>::infinity());
+}
+
 TEST_F(AirPilotTaskTest, ClippedAndNonFiniteActionsAreFlagged) {
   const EnvConfig c = TestConfig();
   Make(c);

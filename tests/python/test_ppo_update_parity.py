@@ -94,3 +94,20 @@ def test_one_update_matches_sb3(shared, epochs):
                                atol=1e-6)
     np.testing.assert_allclose(ours["parameters"], flat(policy, shared), rtol=1e-4, atol=1e-6)
     assert not np.allclose(ours["parameters"], start)  # the update moved the weights
+
+
+@pytest.mark.parametrize("shared", [True, False])
+def test_initial_action_starts_sb3s_policy_where_it_starts_ours(shared):
+    import_or_skip("stable_baselines3")
+    from airpilot import _sb3
+    ppo = {"learning_rate": 3e-4, "n_steps": N_STEPS, "batch_size": N_STEPS, "n_epochs": 1,
+           "gamma": 0.99, "gae_lambda": 0.95, "clip_range": 0.2, "ent_coef": 0.0,
+           "vf_coef": 0.5, "max_grad_norm": 0.5, "normalize_advantage": True,
+           "hidden_size": 16, "hidden_layers": 2, "shared_trunk": shared, "log_std_init": 0.0,
+           "normalize_observations": False, "adam_eps": 1e-5, "seed": 3,
+           "initial_action": [-0.9, 0.5, 0.8]}
+    model = _sb3.make_ppo(airpilot.make_vec_env(1), ppo)
+    obs = np.random.default_rng(1).normal(scale=5.0, size=(8, OBS)).astype(np.float32)
+    actions, _ = model.predict(obs, deterministic=True)
+    # The head's weights are 0.01-scaled at init: the bias decides the first mean.
+    np.testing.assert_allclose(actions, np.tile([-0.9, 0.5, 0.8], (8, 1)), atol=0.1)

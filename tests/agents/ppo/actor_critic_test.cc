@@ -40,7 +40,7 @@ TEST(ActorCriticTest, InitGivesSb3Gains) {
     const ActorCriticLayout l = MakeActorCriticLayout(Shape(shared));
     Eigen::VectorXf p = Eigen::VectorXf::Constant(l.parameter_count, 5.0f);
     Rng rng(1);
-    InitActorCritic(l, -0.5, rng, p.data());
+    InitActorCritic(l, -0.5, {0.0, 0.0, 0.0}, rng, p.data());
     const nn::DenseLayer& head = l.policy.layers.back();
     const Eigen::Map<const nn::Batch<float>> w(p.data() + head.weight_offset, head.outputs,
                                                head.inputs);
@@ -55,12 +55,33 @@ TEST(ActorCriticTest, InitGivesSb3Gains) {
   }
 }
 
+// ppo.initial_action: the first policy's mean sits near it for any observation (the head's
+// weights are 0.01-scaled), and the value head is untouched.
+TEST(ActorCriticTest, InitialActionSetsTheStartingMean) {
+  for (bool shared : {true, false}) {
+    const ActorCriticLayout l = MakeActorCriticLayout(Shape(shared));
+    Eigen::VectorXf p(l.parameter_count);
+    Rng rng(3);
+    InitActorCritic(l, 0.0, {-1.0, 0.5, 1.0}, rng, p.data());
+    const nn::DenseLayer& vhead = shared ? l.policy.layers.back() : l.value.layers.back();
+    EXPECT_EQ(p(vhead.bias_offset + vhead.outputs - 1), 0.0f);
+    nn::Batch<float> obs = nn::Batch<float>::Random(4, 3) * 5.0f;
+    ActorCriticWorkspace<float> ws = MakeActorCriticWorkspace<float>(l, 4);
+    ActorCriticForward<float>(l, p.data(), obs, ws);
+    for (int r = 0; r < 4; ++r) {
+      EXPECT_NEAR(ActionMeans(l, ws, 4)(r, 0), -1.0, 0.1);
+      EXPECT_NEAR(ActionMeans(l, ws, 4)(r, 1), 0.5, 0.1);
+      EXPECT_NEAR(ActionMeans(l, ws, 4)(r, 2), 1.0, 0.1);
+    }
+  }
+}
+
 TEST(ActorCriticTest, ForwardViewsMeansAndValues) {
   for (bool shared : {true, false}) {
     const ActorCriticLayout l = MakeActorCriticLayout(Shape(shared));
     Eigen::VectorXf p(l.parameter_count);
     Rng rng(2);
-    InitActorCritic(l, 0.0, rng, p.data());
+    InitActorCritic(l, 0.0, {0.0, 0.0, 0.0}, rng, p.data());
     // A value bias of 3 shows in Values; a mean bias of -1 on action 2 in ActionMeans.
     const nn::DenseLayer& vhead = shared ? l.policy.layers.back() : l.value.layers.back();
     p(vhead.bias_offset + vhead.outputs - 1) = 3.0f;

@@ -35,7 +35,7 @@ Problem MakeProblem(bool shared, int n = 12) {
   p.layout = MakeActorCriticLayout(shape);
   Rng rng(shared ? 5 : 6);
   Eigen::VectorXf init(p.layout.parameter_count);
-  InitActorCritic(p.layout, -0.3, rng, init.data());
+  InitActorCritic(p.layout, -0.3, {0.0, 0.0, 0.0}, rng, init.data());
   p.params = init.cast<double>();
   for (int k = 0; k < p.params.size(); ++k) p.params(k) += 0.3 * rng.Normal();
   p.obs.resize(n, 3);
@@ -192,7 +192,7 @@ TEST(PpoLossTest, MinibatchUpdateAllocatesNothing) {
     const ActorCriticLayout layout = MakeActorCriticLayout(shape);
     Rng rng(1);
     Eigen::VectorXf params(layout.parameter_count);
-    InitActorCritic(layout, 0.0, rng, params.data());
+    InitActorCritic(layout, 0.0, {0.0, 0.0, 0.0}, rng, params.data());
     const Batch<float> obs = Batch<float>::Random(64, 3), actions = Batch<float>::Random(64, 3);
     const Eigen::VectorXf old = Eigen::VectorXf::Constant(64, -2.7f);
     const Eigen::VectorXf adv = Eigen::VectorXf::Random(64), ret = Eigen::VectorXf::Random(64);

@@ -42,7 +42,7 @@ TEST(PpoParamsTest, DescribeListsEveryFieldWithADoc) {
   PpoParams p;
   ParamList list;
   p.Describe(list);
-  EXPECT_EQ(list.params().size(), 18u);
+  EXPECT_EQ(list.params().size(), 19u);
   for (const Param& param : list.params()) EXPECT_FALSE(param.doc.empty()) << param.name;
 }
 

@@ -60,6 +60,10 @@ TEST(AccelerationToThrustTest, DecoupleFlagChoosesTiltReference) {
   const AccelerationToThrust decoupled(p);
   EXPECT_NEAR(TiltDeg(decoupled.Convert(acc)), std::atan(2.0 / kGravity) * 180 / M_PI, 1e-9);
   p.MPC_ACC_DECOUPLE = 0;
+  // v1.14 has no such parameter: its law stays the decoupled one.
+  EXPECT_NEAR(TiltDeg(AccelerationToThrust(p).Convert(acc)), std::atan(2.0 / kGravity) * 180 / M_PI,
+              1e-9);
+  p.px4_version = "main";
   const AccelerationToThrust coupled(p);
   EXPECT_NEAR(TiltDeg(coupled.Convert(acc)), std::atan(2.0 / (kGravity + 3.0)) * 180 / M_PI, 1e-9);
 }

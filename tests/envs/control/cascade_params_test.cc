@@ -39,7 +39,7 @@ TEST(CascadeParamsTest, DescribeListsEveryFieldOnceWithDocAndDefaultInRange) {
   ParamList list;
   p.Describe(list);
   // 3 rates + 5 position + 7 velocity + 8 thrust + 7 attitude + 18 rate + 2 cutoffs + 2 rotor.
-  EXPECT_EQ(list.params().size(), 52u);
+  EXPECT_EQ(list.params().size(), 53u);
   std::set<std::string> names;
   for (const Param& param : list.params()) {
     EXPECT_TRUE(names.insert(param.name).second) << "duplicate " << param.name;
@@ -142,6 +142,19 @@ TEST(CascadeParamsTest, NegativeOrNonFiniteGainsAreErrors) {
   p = CascadeParams{};
   p.MPC_ACC_DECOUPLE = 2;
   EXPECT_TRUE(HasError(p.Validate(500.0), "MPC_ACC_DECOUPLE"));
+}
+
+TEST(CascadeParamsTest, Px4VersionDefaultsToV1_14AndGatesMainOnlyParameters) {
+  CascadeParams p;
+  EXPECT_EQ(p.px4_version, "1.14");
+  EXPECT_EQ(p.Px4VersionKind(), Px4Version::kV1_14);
+  p.MPC_ACC_DECOUPLE = 0;  // exists only in PX4 main
+  EXPECT_TRUE(HasError(p.Validate(500.0), "MPC_ACC_DECOUPLE"));
+  p.px4_version = "main";
+  EXPECT_EQ(p.Px4VersionKind(), Px4Version::kMain);
+  EXPECT_FALSE(HasError(p.Validate(500.0), "MPC_ACC_DECOUPLE"));
+  p.px4_version = "1.12";
+  EXPECT_TRUE(HasError(p.Validate(500.0), "px4_version"));
 }
 
 TEST(CascadeParamsTest, BadPhysicsRate) {

@@ -42,5 +42,41 @@ TEST(BaselinesTest, TunedPidIsNeverWorseThanTheDefaultsOnItsTrainingTargets) {
   EXPECT_EQ(tuned.evaluations, 24);
 }
 
+// paper-pid without a limit on its error integral winds up on the way to (5, 5, 1.5) and
+// overshoots by metres, as the paper's Fig. 11/12 PID does; the same gains with a 1 m s limit
+// overshoot less and settle sooner.
+TEST(BaselinesTest, PaperPidOvershootsMoreWithAnUnlimitedIntegral) {
+  RunConfig config = LoadRunConfig("", {});
+  const auto model = Model(config.env);
+  EnvConfig env = config.env;
+  env.task.action_mode = FindController("paper-pid").action_mode;
+  const Eigen::Vector3d target(5.0, 5.0, 1.5);
+  auto fly = [&](double integral_limit) {
+    BaselineParams p = config.baselines;
+    p.paper_pid.integral_limit = integral_limit;
+    return Evaluate(model, env, MakeBaseline("paper-pid", model, env, p), 1, 0, target).summary;
+  };
+  const EvaluationSummary unlimited = fly(0.0), limited = fly(1.0);
+  EXPECT_GT(unlimited.overshoot_m, 1.5);
+  EXPECT_GT(unlimited.overshoot_m, 1.5 * limited.overshoot_m);
+  EXPECT_GT(unlimited.settling_time_s, limited.settling_time_s);
+}
+
+// task.velocity_norm = per_axis lets the fixed PID fly faster on the (5, 5) diagonal: each
+// horizontal component may approach 1 m/s instead of the speed.
+TEST(BaselinesTest, PerAxisNormalisationIsFasterOnTheDiagonal) {
+  RunConfig config = LoadRunConfig("", {});
+  const auto model = Model(config.env);
+  const Eigen::Vector3d target(5.0, 5.0, 1.5);
+  auto speed = [&](const std::string& norm) {
+    EnvConfig env = config.env;
+    env.task.velocity_norm = norm;
+    return Evaluate(model, env, MakeBaseline("fixed-pid", model, env, config.baselines), 1, 0,
+                    target)
+        .summary.effective_speed_mps;
+  };
+  EXPECT_GT(speed("per_axis"), 1.15 * speed("vector"));
+}
+
 }  // namespace
 }  // namespace airpilot
