@@ -85,6 +85,7 @@ int RunOne(const RunCommandOptions& o) {
   options.work_dir = o.work_dir.empty() ? o.out + ".work" : o.work_dir;
   options.threads = o.threads;
   options.videos_dir = o.videos_dir.empty() ? o.out + ".videos" : o.videos_dir;
+  options.train_store = o.train_store;
   if (o.progress) {
     options.on_progress = [](const RunProgress& p) {
       fmt::print("progress {} {} {}\n", p.phase, p.done, p.total);
@@ -120,6 +121,9 @@ void RegisterRunCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--work-dir", options->work_dir, "folder for training checkpoints (kept)");
   cmd->add_option("--videos-dir", options->videos_dir,
                   "folder for the [render] videos (default: beside --out, OUT.videos)");
+  cmd->add_option("--train-store", options->train_store,
+                  "folder of trained-policy snapshots shared with other runs: a run whose "
+                  "training another run already did (or did in part) starts from it");
   cmd->add_option("--threads", options->threads, "VecEnv threads")->check(CLI::Range(1, 1024));
   cmd->add_flag("--progress", options->progress, "print progress lines on stdout");
   cmd->callback(

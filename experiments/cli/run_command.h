@@ -16,6 +16,7 @@ struct RunCommandOptions {
   std::string out;
   std::string work_dir;
   std::string videos_dir;
+  std::string train_store;  // a training store shared with other runs ("" = none)
   int threads = 0;
   bool progress = false;
   // Parsed models, kept across a worker's runs (models are immutable once loaded); a fresh cache

@@ -1,5 +1,7 @@
 #include "experiments/config/toml_writer.h"
 
+#include <sstream>
+
 #include "experiments/config/param_format.h"
 
 namespace airpilot::config {
@@ -51,6 +53,29 @@ std::string ToToml(const std::vector<Section>& sections) {
       out += Comment(p) + "\n";
       out += FormatTomlKey(p.name) + " = " + FormatTomlValue(p) + "\n";
     }
+  }
+  return out;
+}
+
+std::string TableOfLine(const std::string& line) {
+  if (line.size() < 3 || line.front() != '[' || line.back() != ']' || line[1] == '[') return "";
+  return line.substr(1, line.size() - 2);
+}
+
+std::string WithoutTables(const std::string& toml, const std::vector<std::string>& tables) {
+  const auto dropped = [&tables](const std::string& table) {
+    for (const std::string& t : tables) {
+      if (table == t || table.rfind(t + ".", 0) == 0) return true;
+    }
+    return false;
+  };
+  std::istringstream in(toml);
+  std::string line, out;
+  bool dropping = false;
+  while (std::getline(in, line)) {
+    const std::string table = TableOfLine(line);
+    if (!table.empty()) dropping = dropped(table);
+    if (!dropping) out += line + "\n";
   }
   return out;
 }

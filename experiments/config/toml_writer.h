@@ -13,4 +13,12 @@ namespace airpilot::config {
 // can be repeated with exactly its config.
 std::string ToToml(const std::vector<Section>& sections);
 
+// A line of that text that opens a table, "[name]" or "[name.sub]" -> "name" / "name.sub"; ""
+// for any other line.
+std::string TableOfLine(const std::string& line);
+
+// That text without the named tables (nested ones included: "baselines" drops
+// [baselines.paper_pid] too).
+std::string WithoutTables(const std::string& toml, const std::vector<std::string>& tables);
+
 }  // namespace airpilot::config

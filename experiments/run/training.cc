@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "experiments/config/toml_writer.h"
 #include "experiments/run/checkpoint.h"
 #include "experiments/run/curves_recorder.h"
 #include "experiments/run/policy_baselines.h"
@@ -14,13 +15,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The config without its [train] table: a resumed run may change the budget and intervals, but
-// not what is trained.
-std::string WithoutTrainTable(const std::string& toml) {
-  const size_t start = toml.find("\n[train]\n");
-  if (start == std::string::npos) return toml;
-  const size_t end = toml.find("\n[", start + 1);
-  return toml.substr(0, start) + (end == std::string::npos ? "" : toml.substr(end));
+// What a resumed run must share with its checkpoint: the config without [train] (a resumed run
+// may change the budget and intervals) and without what only uses the policy ([run]'s controller,
+// [evaluation], [render]), so that a sweep's runs may resume from one another's snapshots.
+std::string TrainedPart(const std::string& toml) {
+  return config::WithoutTables(toml, {"train", "run", "evaluation", "render"});
 }
 
 double PendulumMeanReturn(const PolicyFunction& policy, const RunConfig& config) {
@@ -42,6 +41,10 @@ double PendulumMeanReturn(const PolicyFunction& policy, const RunConfig& config)
 }
 
 }  // namespace
+
+std::string SnapshotFile(const std::string& dir, int64_t timesteps) {
+  return (fs::path(dir) / (std::to_string(timesteps) + ".ckpt")).string();
+}
 
 EvaluationResult EvaluatePolicy(const PolicyFunction& policy, const RunConfig& config,
                                 std::shared_ptr<const CloverModel> model) {
@@ -130,7 +133,7 @@ TrainResult RunTraining(const RunConfig& config, const std::string& config_toml,
       BinaryReader reader(in);
       result.curves.Read(reader);
     });
-    if (WithoutTrainTable(stored) != WithoutTrainTable(config_toml)) {
+    if (TrainedPart(stored) != TrainedPart(config_toml)) {
       throw std::invalid_argument(checkpoint +
                                   " was written with another configuration (outside "
                                   "[train]); resume with the run's own config");
@@ -158,13 +161,19 @@ TrainResult RunTraining(const RunConfig& config, const std::string& config_toml,
       result.curves.evaluations.push_back(
           {now, EvaluatePolicy(PolicyOf(trainer), config, model).summary});
     }
-    if (ckpt_every > 0 && now / ckpt_every != last / ckpt_every) save(checkpoint);
+    if (ckpt_every > 0 && now / ckpt_every != last / ckpt_every) {
+      save(checkpoint);
+      if (!options.snapshot_dir.empty()) save(SnapshotFile(options.snapshot_dir, now));
+    }
     last = now;
     if (options.on_update) options.on_update(stats);
     return true;
   });
   save(checkpoint);
   save(final_path);
+  if (!options.snapshot_dir.empty()) {
+    save(SnapshotFile(options.snapshot_dir, trainer->timesteps()));
+  }
   result.final_evaluation = EvaluatePolicy(PolicyOf(trainer), config, model).summary;
   result.timesteps = trainer->timesteps();
   result.final_checkpoint = final_path;

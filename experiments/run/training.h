@@ -21,7 +21,12 @@ struct TrainOptions {
   bool resume = false;
   std::function<void(const agents::PpoStats&)> on_update;  // progress, after every update
   std::shared_ptr<ModelCache> models;  // where the model is loaded from (a fresh load if empty)
+  // Where every checkpoint is also kept as <timesteps>.ckpt (a sweep's training store); "": none.
+  std::string snapshot_dir;
 };
+
+// The snapshot of `timesteps` in a snapshot folder.
+std::string SnapshotFile(const std::string& dir, int64_t timesteps);
 
 struct TrainResult {
   int64_t timesteps = 0;

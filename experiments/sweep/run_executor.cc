@@ -9,6 +9,7 @@
 #include "experiments/run/policy_baselines.h"
 #include "experiments/run/training.h"
 #include "experiments/sweep/sweep.h"
+#include "experiments/sweep/training_store.h"
 
 namespace airpilot {
 
@@ -33,8 +34,21 @@ RunRecord ExecuteRun(RunConfig config, const std::string& config_toml, const Run
   if (FindController(config.run.controller).needs_policy) {
     TrainOptions train;
     train.out_dir = options.work_dir;
-    train.resume =
-        std::filesystem::exists(std::filesystem::path(options.work_dir) / "checkpoint.ckpt");
+    const std::filesystem::path own = std::filesystem::path(options.work_dir) / "checkpoint.ckpt";
+    std::optional<TrainingStore> store;
+    if (!options.train_store.empty()) {
+      // Another run of this key may be training it: wait, then start from the furthest snapshot
+      // within this run's budget (its own checkpoints are snapshots too).
+      store.emplace(options.train_store, config_toml);
+      store->Lock();
+      const std::string best = store->BestSnapshot(config.train.timesteps);
+      if (!best.empty()) {
+        std::filesystem::create_directories(options.work_dir);
+        std::filesystem::copy_file(best, own, std::filesystem::copy_options::overwrite_existing);
+      }
+      train.snapshot_dir = store->dir();
+    }
+    train.resume = std::filesystem::exists(own);
     train.models = models;
     train.on_update = [&](const agents::PpoStats& s) {
       progress("train", s.timesteps, config.train.timesteps);

@@ -24,6 +24,8 @@ struct RunOptions {
   std::string work_dir;    // training checkpoints go to work_dir (resumed from there if present)
   int threads = 0;         // VecEnv threads; 0 keeps the config's
   std::string videos_dir;  // where render.videos MP4s go ("" renders none)
+  // A training store folder (training_store.h) shared with other runs: "" trains every run alone.
+  std::string train_store;
   std::function<void(const RunProgress&)> on_progress;
 };
 

@@ -32,14 +32,15 @@ std::string PartRunId(const std::string& part) {
   }
 }
 
-RunWorker::RunWorker(const std::string& binary, int threads, const std::string& videos_dir) {
+RunWorker::RunWorker(const std::string& binary, int threads, const std::string& videos_dir,
+                     const std::string& train_store) {
   ProcessOptions o;
   o.in = ProcessOptions::Stream::kPipe;
   o.out = ProcessOptions::Stream::kPipe;
   o.err = ProcessOptions::Stream::kCapture;  // the worker's own errors; runs write their logs
   process_ = std::make_unique<Subprocess>(
       std::vector<std::string>{binary, "worker", "--threads", std::to_string(threads),
-                               "--videos-dir", videos_dir},
+                               "--videos-dir", videos_dir, "--train-store", train_store},
       o);
 }
 

@@ -44,7 +44,8 @@ class RunWorker {
   static constexpr size_t kDepth = 2;
 
   // Starts the worker; throws std::runtime_error when it cannot be started.
-  RunWorker(const std::string& binary, int threads, const std::string& videos_dir);
+  RunWorker(const std::string& binary, int threads, const std::string& videos_dir,
+            const std::string& train_store);
 
   // Hands the worker a run after those it holds (fewer than kDepth, and alive); false if the
   // worker has gone.

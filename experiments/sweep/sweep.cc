@@ -152,8 +152,10 @@ void ReadSweepTables(const std::vector<std::pair<std::string, toml::table>>& cha
                      SweepPlan& plan) {
   std::map<std::string, SweepAxis> axes;
   std::vector<std::string> order;  // axes of the bases first, each file's in its own order
+  std::map<std::string, SweepGroup> groups;  // a file's group replaces a base's of that name
+  std::vector<std::string> group_order;      // the bases' groups first, each file's in its order
   for (const auto& [file, root] : chain) {
-    AxisOrder file_order;
+    AxisOrder file_order, file_groups;
     const toml::node* node = root.get("sweep");
     if (!node) continue;
     const toml::table* sweep = node->as_table();
@@ -171,14 +173,37 @@ void ReadSweepTables(const std::vector<std::pair<std::string, toml::table>>& cha
       } else if (key == "slurm") {
         if (!v.is_table()) throw ConfigError(Where(v), "sweep.slurm must be a table [sweep.slurm]");
         ReadSlurm(*v.as_table(), plan.slurm);
+      } else if (key == "groups") {
+        if (!v.is_table() || v.as_table()->empty()) {
+          throw ConfigError(Where(v), "sweep.groups must hold tables [sweep.groups.NAME]");
+        }
+        for (const auto& [g, node] : *v.as_table()) {
+          const std::string name(g.str());
+          if (!node.is_table()) {
+            throw ConfigError(
+                Where(node),
+                "sweep.groups." + name + " must be a table of axes [sweep.groups." + name + "]");
+          }
+          std::map<std::string, SweepAxis> group_axes;
+          AxisOrder axis_order;
+          CollectAxes(*node.as_table(), "", group_axes, axis_order);
+          std::sort(axis_order.begin(), axis_order.end());
+          SweepGroup group{name, {}};
+          for (auto& [at, axis_key] : axis_order) group.axes.push_back(group_axes[axis_key]);
+          if (!groups.count(name)) file_groups.push_back({{node.source().begin.line, 0}, name});
+          groups[name] = std::move(group);
+        }
       } else {
-        throw ConfigError(
-            Where(k),
-            "unknown key '" + key + "' in [sweep]; valid keys: 'name', 'seeds', 'axes', 'slurm'");
+        throw ConfigError(Where(k),
+                          "unknown key '" + key +
+                              "' in [sweep]; valid keys: 'name', 'seeds', 'axes', 'groups', "
+                              "'slurm'");
       }
     }
     std::sort(file_order.begin(), file_order.end());
     for (auto& [at, key] : file_order) order.push_back(key);
+    std::sort(file_groups.begin(), file_groups.end());
+    for (auto& [at, name] : file_groups) group_order.push_back(name);
   }
   for (const std::string& key : order) {
     if (key == "run.seed") {
@@ -187,6 +212,32 @@ void ReadSweepTables(const std::vector<std::pair<std::string, toml::table>>& cha
     }
     plan.axes.push_back(axes[key]);
   }
+  for (const std::string& name : group_order) {
+    SweepGroup& group = groups[name];
+    for (const SweepAxis& axis : group.axes) {
+      if (axis.key == "run.seed") {
+        throw ConfigError(axis.where.front(),
+                          "sweep over seeds with sweep.seeds, not an axis 'run.seed'");
+      }
+      if (axes.count(axis.key)) {
+        throw ConfigError(axis.where.front(),
+                          fmt::format("sweep axis '{}' is in [sweep.axes] and in "
+                                      "[sweep.groups.{}]: give it in one place",
+                                      axis.key, name));
+      }
+    }
+    plan.groups.push_back(std::move(group));
+  }
+}
+
+std::string AxisLine(const SweepAxis& a) {
+  std::string values;
+  for (const std::string& v : a.values) {
+    const bool bare = !v.empty() && (std::isdigit(static_cast<unsigned char>(v[0])) ||
+                                     v[0] == '-' || v[0] == '[' || v == "true" || v == "false");
+    values += (values.empty() ? "" : ", ") + (bare ? v : "\"" + v + "\"");
+  }
+  return fmt::format("\"{}\" = [{}]\n", a.key, values);
 }
 
 std::string SweepTable(const SweepPlan& plan) {
@@ -195,14 +246,10 @@ std::string SweepTable(const SweepPlan& plan) {
   std::string seeds;
   for (int s : plan.seeds) seeds += (seeds.empty() ? "" : ", ") + std::to_string(s);
   t += "seeds = [" + seeds + "]\n\n[sweep.axes]\n";
-  for (const SweepAxis& a : plan.axes) {
-    std::string values;
-    for (const std::string& v : a.values) {
-      const bool bare = !v.empty() && (std::isdigit(static_cast<unsigned char>(v[0])) ||
-                                       v[0] == '-' || v[0] == '[' || v == "true" || v == "false");
-      values += (values.empty() ? "" : ", ") + (bare ? v : "\"" + v + "\"");
-    }
-    t += fmt::format("\"{}\" = [{}]\n", a.key, values);
+  for (const SweepAxis& a : plan.axes) t += AxisLine(a);
+  for (const SweepGroup& g : plan.groups) {
+    t += "\n[sweep.groups." + g.name + "]\n";
+    for (const SweepAxis& a : g.axes) t += AxisLine(a);
   }
   return t;
 }
@@ -254,32 +301,20 @@ std::pair<int, int> ParseShard(const std::string& text) {
   return {i, n};
 }
 
-SweepPlan PlanSweep(const std::string& path, const std::vector<std::string>& sets) {
-  SweepPlan plan;
-  plan.file = path;
-  plan.name = fs::path(path).stem().string();
-  const auto chain = BaseChain(path);
-  ReadSweepTables(chain, plan);
+namespace {
 
-  // The base config alone: the stored sweep config starts from it.
-  auto rates = std::make_shared<ModelCache>();  // one model load for all runs
-  RunConfig base;
-  std::vector<config::Section> base_sections = RunSections(base, rates);
-  config::LoadConfig(path, sets, base_sections, {"sweep"});
-  if (plan.seeds.empty()) plan.seeds = {base.run.seed};
-  plan.config_toml = config::ToToml(base_sections) + SweepTable(plan);
-
-  // Cartesian product, the first axis outermost, seeds innermost.
-  std::vector<size_t> pick(plan.axes.size(), 0);
-  std::set<std::string> ids;
-  std::string all_ids;
+// Appends the runs of one product of axes to the plan (validating each), seeds innermost.
+void ExpandProduct(const std::string& path, const std::vector<std::string>& sets,
+                   const std::vector<SweepAxis>& axes, const std::shared_ptr<ModelCache>& rates,
+                   SweepPlan& plan, std::set<std::string>& ids, std::string& all_ids) {
+  std::vector<size_t> pick(axes.size(), 0);
   while (true) {
     for (int seed : plan.seeds) {
       std::vector<std::string> run_sets = sets;
       std::map<std::string, std::string> where_of;  // "--set k=v" -> the axis value in the file
       PlannedRun run;
-      for (size_t a = 0; a < plan.axes.size(); ++a) {
-        const SweepAxis& axis = plan.axes[a];
+      for (size_t a = 0; a < axes.size(); ++a) {
+        const SweepAxis& axis = axes[a];
         const std::string arg = axis.key + "=" + axis.values[pick[a]];
         run_sets.push_back(arg);
         where_of["--set " + arg] = axis.where[pick[a]] + " (sweep axis '" + axis.key + "')";
@@ -308,15 +343,46 @@ SweepPlan PlanSweep(const std::string& path, const std::vector<std::string>& set
       if (!ids.insert(run.id).second) {
         throw ConfigError(path,
                           fmt::format("sweep: run {} repeats an earlier run (the same resolved "
-                                      "config twice: a repeated axis value?)",
+                                      "config twice: a repeated axis value, or groups that "
+                                      "overlap?)",
                                       run.index));
       }
       all_ids += run.id;
       plan.runs.push_back(std::move(run));
     }
-    size_t a = plan.axes.size();
-    while (a > 0 && ++pick[a - 1] == plan.axes[a - 1].values.size()) pick[--a] = 0;
+    size_t a = axes.size();
+    while (a > 0 && ++pick[a - 1] == axes[a - 1].values.size()) pick[--a] = 0;
     if (a == 0) break;
+  }
+}
+
+}  // namespace
+
+SweepPlan PlanSweep(const std::string& path, const std::vector<std::string>& sets) {
+  SweepPlan plan;
+  plan.file = path;
+  plan.name = fs::path(path).stem().string();
+  const auto chain = BaseChain(path);
+  ReadSweepTables(chain, plan);
+
+  // The base config alone: the stored sweep config starts from it.
+  auto rates = std::make_shared<ModelCache>();  // one model load for all runs
+  RunConfig base;
+  std::vector<config::Section> base_sections = RunSections(base, rates);
+  config::LoadConfig(path, sets, base_sections, {"sweep"});
+  if (plan.seeds.empty()) plan.seeds = {base.run.seed};
+  plan.config_toml = config::ToToml(base_sections) + SweepTable(plan);
+
+  // For each group, the cartesian product of the shared axes and the group's, the first axis
+  // outermost, seeds innermost.
+  std::set<std::string> ids;
+  std::string all_ids;
+  std::vector<SweepGroup> groups = plan.groups;
+  if (groups.empty()) groups.push_back({});
+  for (const SweepGroup& group : groups) {
+    std::vector<SweepAxis> product = plan.axes;
+    product.insert(product.end(), group.axes.begin(), group.axes.end());
+    ExpandProduct(path, sets, product, rates, plan, ids, all_ids);
   }
   plan.id = StableId(all_ids);
   return plan;

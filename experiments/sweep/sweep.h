@@ -1,6 +1,7 @@
-// Sweep: a TOML file (base config + overrides + [sweep] axes and seeds) -> the cartesian product
-// of the axes -> one resolved RunConfig per run, each with a stable id (a hash of its resolved
-// config) -> the plan the scheduler, the shards and the Slurm script work from.
+// Sweep: a TOML file (base config + overrides + [sweep] axes, groups and seeds) -> for each group
+// the cartesian product of the shared axes and the group's -> one resolved RunConfig per run,
+// each with a stable id (a hash of its resolved config) -> the plan the scheduler, the shards and
+// the Slurm script work from.
 #pragma once
 
 #include <map>
@@ -15,6 +16,14 @@ struct SweepAxis {
   std::string key;                  // "section.key"
   std::vector<std::string> values;  // TOML text of each value
   std::vector<std::string> where;   // file:line:column of each value
+};
+
+// [sweep.groups.NAME]: axes that apply to this group's runs only, inside the shared axes. A sweep
+// with groups is the union of their products: e.g. the policy controllers x budgets in one group
+// and the fixed controllers, which no budget changes, once in another.
+struct SweepGroup {
+  std::string name;
+  std::vector<SweepAxis> axes;
 };
 
 // Settings of `--emit-slurm`, from [sweep.slurm] (flags override them).
@@ -41,7 +50,8 @@ struct SweepPlan {
   std::string name;
   std::string id;           // a hash of the runs' ids in order
   std::string config_toml;  // resolved base config + the [sweep] table: re-expands to the same runs
-  std::vector<SweepAxis> axes;
+  std::vector<SweepAxis> axes;     // shared by every group, outermost
+  std::vector<SweepGroup> groups;  // none: one product of the shared axes
   std::vector<int> seeds;
   SlurmSettings slurm;
   std::vector<PlannedRun> runs;

@@ -317,7 +317,9 @@ void SweepExecution::RunChildren() {
         if (!worker->ended()) Feed(*worker);
       }
       while (!queue_.empty() && static_cast<int>(workers_.size()) < jobs) {
-        workers_.push_back(std::make_unique<RunWorker>(binary_, threads_, o_.out + ".videos"));
+        // The runs' shared training store lives with the parts: it goes when they go.
+        workers_.push_back(std::make_unique<RunWorker>(binary_, threads_, o_.out + ".videos",
+                                                       (fs::path(parts_dir_) / "train").string()));
         log_.debug("worker {} started", workers_.back()->pid());
         Feed(*workers_.back());
       }

@@ -74,6 +74,70 @@ TEST_F(SweepTest, CartesianProductInFileOrderWithSeedsInnermost) {
   EXPECT_EQ(c.env.task.action_mode, "position");  // px4-default flies position setpoints
 }
 
+// Groups: the union of products, each inside the shared axes; the stored sweep config re-expands
+// to the same runs; overlapping groups or an axis given twice are errors naming the place.
+TEST_F(SweepTest, GroupsAreTheUnionOfTheirProductsInsideTheSharedAxes) {
+  const std::string path = Write("g.toml", R"([evaluation]
+episodes = 3
+
+[sweep]
+seeds = 2
+
+[sweep.axes]
+"evaluation.targets" = ["fixed", "random"]
+
+[sweep.groups.policies]
+"run.controller" = ["steady-state", "airpilot"]
+"train.timesteps" = [2048, 4096, 8192]
+
+[sweep.groups.fixed]
+"run.controller" = ["px4-default"]
+)");
+  const SweepPlan plan = PlanSweep(path, {});
+  // 2 targets x (2 x 3 + 1) x 2 seeds: group by group in file order, each group's product with
+  // the shared axes outermost and seeds innermost.
+  ASSERT_EQ(plan.runs.size(), 28u);
+  ASSERT_EQ(plan.groups.size(), 2u);
+  EXPECT_EQ(plan.groups[0].name, "policies");
+  EXPECT_EQ(plan.runs[0].axes.at("evaluation.targets"), "fixed");
+  EXPECT_EQ(plan.runs[0].controller, "steady-state");
+  EXPECT_EQ(plan.runs[1].seed, 1);
+  EXPECT_EQ(plan.runs[2].axes.at("train.timesteps"), "4096");
+  EXPECT_EQ(plan.runs[11].controller, "airpilot");
+  EXPECT_EQ(plan.runs[11].axes.at("train.timesteps"), "8192");
+  EXPECT_EQ(plan.runs[12].axes.at("evaluation.targets"), "random");
+  EXPECT_EQ(plan.runs[24].controller, "px4-default");
+  EXPECT_EQ(plan.runs[24].axes.count("train.timesteps"), 0u);
+  EXPECT_EQ(plan.runs[26].axes.at("evaluation.targets"), "random");
+  const SweepPlan again = PlanSweep(Write("stored.toml", plan.config_toml), {});
+  ASSERT_EQ(again.runs.size(), plan.runs.size());
+  for (size_t i = 0; i < plan.runs.size(); ++i) EXPECT_EQ(again.runs[i].id, plan.runs[i].id);
+
+  try {
+    PlanSweep(Write("dup.toml", R"([sweep.axes]
+"run.controller" = ["px4-default"]
+[sweep.groups.a]
+"run.controller" = ["fixed-pid"]
+)"),
+              {});
+    FAIL() << "an axis both shared and in a group must be refused";
+  } catch (const config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("dup.toml:4"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("[sweep.groups.a]"), std::string::npos) << e.what();
+  }
+  try {
+    PlanSweep(Write("overlap.toml", R"([sweep.groups.a]
+"run.controller" = ["px4-default", "fixed-pid"]
+[sweep.groups.b]
+"run.controller" = ["fixed-pid"]
+)"),
+              {});
+    FAIL() << "overlapping groups must be refused";
+  } catch (const config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("repeats an earlier run"), std::string::npos) << e.what();
+  }
+}
+
 TEST_F(SweepTest, IdsAreStableAndFollowTheResolvedConfig) {
   const std::string path = Write("s.toml", kTwoAxes);
   const SweepPlan a = PlanSweep(path, {});

@@ -1,0 +1,111 @@
+// The training store: which configs share a training, and that a run resumed from another run's
+// snapshot is the run that trains alone, bit for bit.
+#include "experiments/sweep/training_store.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "experiments/sweep/run_executor.h"
+#include "experiments/sweep/sweep.h"
+
+namespace airpilot {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Loaded {
+  RunConfig config;
+  std::string toml;
+};
+
+Loaded Load(std::vector<std::string> sets) {
+  // A small PPO: 512-step rollouts, snapshots every 1024 steps.
+  for (const char* s : {"ppo.n_steps=512", "ppo.batch_size=128", "ppo.n_epochs=2",
+                        "vec_env.num_envs=1", "train.checkpoint_interval=1024",
+                        "train.eval_interval=1024", "train.eval_episodes=2", "evaluation.episodes=2",
+                        "evaluation.trajectories=0"}) {
+    sets.insert(sets.begin(), s);
+  }
+  Loaded l;
+  l.config = LoadRunConfig("", sets, nullptr, l.toml);
+  return l;
+}
+
+class TrainingStoreTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("airpilot_store_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  RunRecord Run(const Loaded& l, const std::string& work, bool store) {
+    RunOptions o;
+    o.work_dir = (dir_ / work).string();
+    if (store) o.train_store = (dir_ / "store").string();
+    updates_ = 0;
+    o.on_progress = [this](const RunProgress& p) { updates_ += p.phase == "train" && p.done > 0; };
+    return ExecuteRun(l.config, l.toml, o);
+  }
+  fs::path dir_;
+  int updates_ = 0;  // PPO updates the last Run() made
+};
+
+TEST_F(TrainingStoreTest, KeyIgnoresWhatOnlyUsesThePolicyAndTheBudget) {
+  const std::string airpilot = TrainingKeyText(Load({"run.controller=airpilot"}).toml);
+  EXPECT_EQ(airpilot, TrainingKeyText(Load({"run.controller=steady-state"}).toml));
+  EXPECT_EQ(airpilot, TrainingKeyText(Load({"evaluation.targets=fixed"}).toml));
+  EXPECT_EQ(airpilot, TrainingKeyText(Load({"train.timesteps=4096"}).toml));
+  EXPECT_NE(airpilot, TrainingKeyText(Load({"run.seed=1"}).toml));
+  EXPECT_NE(airpilot, TrainingKeyText(Load({"train.learner=sb3"}).toml));
+  EXPECT_NE(airpilot, TrainingKeyText(Load({"train.eval_interval=2048"}).toml));
+  EXPECT_NE(airpilot, TrainingKeyText(Load({"run.controller=pure-drl"}).toml));  // velocity mode
+  EXPECT_NE(airpilot, TrainingKeyText(Load({"reward.variant=dense"}).toml));
+}
+
+// steady-state after airpilot at one budget trains nothing; a larger budget resumes from the
+// snapshot; both equal the runs that train alone.
+TEST_F(TrainingStoreTest, ARunFromASnapshotEqualsTheRunTrainedAlone) {
+  const Loaded first = Load({"train.timesteps=2048", "run.controller=airpilot"});
+  const RunRecord a = Run(first, "a", true);
+  const TrainingStore store((dir_ / "store").string(), first.toml);
+  EXPECT_TRUE(fs::exists(store.BestSnapshot(2048)));
+  EXPECT_EQ(fs::path(store.BestSnapshot(2048)).filename(), "2048.ckpt");
+  EXPECT_EQ(fs::path(store.BestSnapshot(1500)).filename(), "1024.ckpt");
+  EXPECT_EQ(store.BestSnapshot(500), "");
+
+  const Loaded steady = Load({"train.timesteps=2048", "run.controller=steady-state"});
+  const RunRecord shared = Run(steady, "b", true);
+  EXPECT_EQ(updates_, 0);  // trained by the airpilot run already
+  const RunRecord alone = Run(steady, "c", false);
+  EXPECT_EQ(updates_, 4);
+  ASSERT_TRUE(shared.training && alone.training && a.training);
+  EXPECT_EQ(shared.training->updates.size(), alone.training->updates.size());
+  EXPECT_EQ(shared.training->updates.back().policy_loss, alone.training->updates.back().policy_loss);
+  EXPECT_EQ(shared.training->updates.back().policy_loss, a.training->updates.back().policy_loss);
+  EXPECT_EQ(shared.evaluation.summary.effective_speed_mps,
+            alone.evaluation.summary.effective_speed_mps);
+  EXPECT_EQ(shared.evaluation.summary.nav_error_m, alone.evaluation.summary.nav_error_m);
+
+  const Loaded longer = Load({"train.timesteps=4096", "run.controller=airpilot"});
+  const RunRecord resumed = Run(longer, "d", true);
+  EXPECT_EQ(updates_, 4);  // 2048 -> 4096 only
+  const RunRecord fresh = Run(longer, "e", false);
+  ASSERT_TRUE(resumed.training && fresh.training);
+  ASSERT_EQ(resumed.training->updates.size(), fresh.training->updates.size());
+  ASSERT_EQ(resumed.training->evaluations.size(), fresh.training->evaluations.size());
+  for (size_t k = 0; k < fresh.training->updates.size(); ++k) {
+    EXPECT_EQ(resumed.training->updates[k].approx_kl, fresh.training->updates[k].approx_kl) << k;
+  }
+  EXPECT_EQ(resumed.training->episodes.size(), fresh.training->episodes.size());
+  EXPECT_EQ(resumed.evaluation.summary.effective_speed_mps,
+            fresh.evaluation.summary.effective_speed_mps);
+  EXPECT_EQ(resumed.evaluation.summary.mean_return, fresh.evaluation.summary.mean_return);
+  EXPECT_EQ(fs::path(store.BestSnapshot(1 << 20)).filename(), "4096.ckpt");
+}
+
+}  // namespace
+}  // namespace airpilot
