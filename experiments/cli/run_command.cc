@@ -52,6 +52,7 @@ int HandToSb3(const RunCommandOptions& o, const std::string& toml) {
                                    config_path,        "--out", o.out};
   if (!o.work_dir.empty()) args.insert(args.end(), {"--work-dir", o.work_dir});
   if (!o.videos_dir.empty()) args.insert(args.end(), {"--videos-dir", o.videos_dir});
+  if (!o.train_store.empty()) args.insert(args.end(), {"--train-store", o.train_store});
   if (o.threads > 0) args.insert(args.end(), {"--threads", std::to_string(o.threads)});
   if (o.progress) args.push_back("--progress");
   if (o.common.json) args.push_back("--json");

@@ -71,6 +71,9 @@ class RecordingPPO(PPO):
 
     on_update = None
 
+    def _excluded_save_params(self):
+        return super()._excluded_save_params() + ["on_update"]  # a closure over the run
+
     def train(self):
         super().train()
         if self.on_update is None:

@@ -4,9 +4,18 @@ make_vec_env's C++ envs with the run's config and budget, the deterministic poli
 periodically and at the end by the C++ evaluation, and the run's results file is written by the
 same C++ code, in the same schema (training episodes, legs with gains, evaluations, updates,
 flights). Exit status as `airpilot run`: 0 done, 2 bad input, 1 any other failure.
+
+With --train-store DIR (a sweep's shared training store), the model (SB3's zip), its
+VecNormalize statistics and the training curves are kept at every train.checkpoint_interval as
+DIR/<training key>/sb3/<timesteps>.*; a run whose budget has a snapshot there trains nothing. SB3
+cannot resume bitwise, so a run without its snapshot trains from the start (snapshotting as it
+goes): a sweep lists the largest budget first. The snapshot at T is the policy a run with budget T
+trains, as PPO's learning does not depend on its total budget (constant rate and clip range).
 """
 
 import argparse
+import contextlib
+import fcntl
 import json
 import os
 import shutil
@@ -25,6 +34,7 @@ def parse(argv):
     p.add_argument("--work-dir", default="", help="kept for `airpilot run`'s arguments")
     p.add_argument("--videos-dir", default="", help="folder for the [render] videos")
     p.add_argument("--threads", type=int, default=0, help="VecEnv (and torch) threads")
+    p.add_argument("--train-store", default="", help="training store shared with other runs")
     p.add_argument("--progress", action="store_true", help="print progress lines on stdout")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
     return p.parse_args(argv)
@@ -37,32 +47,102 @@ def progress_printer(enabled):
     return emit
 
 
-def run(args):
-    from . import _core, _sb3
+@contextlib.contextmanager
+def store_lock(folder):
+    """Held while this run trains or reads its key: a second run of the key waits for it."""
+    if not folder:
+        yield
+        return
+    os.makedirs(folder, exist_ok=True)
+    with open(os.path.join(folder, "lock"), "a") as f:
+        fcntl.flock(f, fcntl.LOCK_EX)
+        yield
+
+
+class Snapshots:
+    """<folder>/<timesteps>.zip (the SB3 model), .norm.pkl (VecNormalize) and .curves, each
+    written under a temporary name and renamed; the .curves file, written last, marks a whole
+    snapshot."""
+
+    def __init__(self, folder, session, env):
+        self.folder, self.session, self.env = folder, session, env
+
+    def path(self, steps, ext):
+        return os.path.join(self.folder, f"{steps}{ext}")
+
+    def has(self, steps):
+        return bool(self.folder) and os.path.exists(self.path(steps, ".curves"))
+
+    def save(self, model, steps):
+        if not self.folder:
+            return
+        tmp = self.path(steps, f".tmp{os.getpid()}")
+        model.save(tmp + ".zip")
+        os.replace(tmp + ".zip", self.path(steps, ".zip"))
+        if hasattr(self.env, "obs_rms"):
+            self.env.save(tmp + ".pkl")
+            os.replace(tmp + ".pkl", self.path(steps, ".norm.pkl"))
+        self.session.save_curves(self.path(steps, ".curves"))
+
+    def load(self, steps, threads):
+        from stable_baselines3.common.vec_env import VecNormalize
+        from . import _sb3
+        env = self.env
+        if hasattr(env, "obs_rms"):
+            env = VecNormalize.load(self.path(steps, ".norm.pkl"), env.venv)
+            env.training = False
+        import torch
+        torch.set_num_threads(max(1, int(threads)))
+        model = _sb3.RecordingPPO.load(self.path(steps, ".zip"), env=env, device="cpu")
+        self.session.load_curves(self.path(steps, ".curves"))
+        return model, env
+
+
+def train_or_load(session, args, config, emit):
+    from . import _sb3
     from ._vec_env import AirPilotVecEnv
-    start = time.monotonic()
-    session = _core.Sb3Run(args.file, args.out, args.threads)
-    config = tomllib.loads(session.config_toml)
     ppo, train = config["ppo"], config["train"]
     threads = args.threads or config["vec_env"]["threads"]
     env = _sb3.wrap_env(AirPilotVecEnv(session.vec_env(), "clover"), ppo)
-    model = _sb3.make_ppo(env, ppo, threads)
-    policy = _sb3.deterministic_policy(model, env)
-    emit = progress_printer(args.progress)
     total, eval_every = int(train["timesteps"]), int(train["eval_interval"])
-    last = [0]
+    ckpt_every = int(train["checkpoint_interval"])
+    folder = (os.path.join(args.train_store, session.training_key, "sb3")
+              if args.train_store else "")
+    snapshots = Snapshots(folder, session, env)
+    with store_lock(folder):
+        if snapshots.has(total):
+            model, env = snapshots.load(total, threads)
+            emit("train", total, total)
+            return model, env
+        model = _sb3.make_ppo(env, ppo, threads)
+        policy = _sb3.deterministic_policy(model, env)
+        last = [0]
 
-    def on_update(stats):
-        session.add_update(stats)
-        now = stats["timesteps"]
-        if eval_every > 0 and now // eval_every != last[0] // eval_every:
-            session.evaluate(policy, now)
-        last[0] = now
-        emit("train", now, total)
+        def on_update(stats):
+            session.add_update(stats)
+            now = stats["timesteps"]
+            if eval_every > 0 and now // eval_every != last[0] // eval_every:
+                session.evaluate(policy, now)
+            if ckpt_every > 0 and now // ckpt_every != last[0] // ckpt_every:
+                snapshots.save(model, now)
+            last[0] = now
+            emit("train", now, total)
 
-    model.on_update = on_update
-    emit("train", 0, total)
-    model.learn(total_timesteps=total)
+        model.on_update = on_update
+        emit("train", 0, total)
+        model.learn(total_timesteps=total)
+        snapshots.save(model, model.num_timesteps)
+        return model, env
+
+
+def run(args):
+    from . import _core, _sb3
+    start = time.monotonic()
+    session = _core.Sb3Run(args.file, args.out, args.threads)
+    config = tomllib.loads(session.config_toml)
+    emit = progress_printer(args.progress)
+    model, env = train_or_load(session, args, config, emit)
+    policy = _sb3.deterministic_policy(model, env)
     videos_dir = args.videos_dir or args.out + ".videos"
     summary = session.finish(policy, videos_dir, emit, time.monotonic() - start)
     if args.json:

@@ -4,12 +4,15 @@
 #include <limits>
 #include <stdexcept>
 
+#include "common/binary_io.h"
 #include "experiments/config/controllers.h"
 #include "experiments/results/results_file.h"
+#include "experiments/run/checkpoint.h"
 #include "experiments/run/policy_baselines.h"
 #include "experiments/run/training.h"
 #include "experiments/sweep/run_executor.h"
 #include "experiments/sweep/sweep.h"
+#include "experiments/sweep/training_store.h"
 #include "py_config.h"
 #include "py_policy.h"
 
@@ -120,12 +123,36 @@ py::dict Sb3Run::Finish(py::object policy, const std::string& videos_dir, py::ob
   return d;
 }
 
+std::string Sb3Run::training_key() const { return StableId(TrainingKeyText(toml_)); }
+
+void Sb3Run::SaveCurves(const std::string& path) const {
+  WriteCheckpointFile(path, toml_, [&](std::ostream& out) {
+    BinaryWriter writer(out);
+    curves_.Write(writer);
+  });
+}
+
+void Sb3Run::LoadCurves(const std::string& path) {
+  TrainingCurves curves;
+  const std::string stored = ReadCheckpointFile(path, [&](std::istream& in) {
+    BinaryReader reader(in);
+    curves.Read(reader);
+  });
+  if (TrainingKeyText(stored) != TrainingKeyText(toml_)) {
+    throw std::invalid_argument(path + ": curves of another training");
+  }
+  curves_ = std::move(curves);
+}
+
 void BindSb3Run(py::module_& m) {
   py::class_<Sb3Run>(m, "Sb3Run")
       .def(py::init<const std::string&, const std::string&, int>(), py::arg("config"),
            py::arg("out"), py::arg("threads"))
       .def_property_readonly("config_toml", &Sb3Run::config_toml)
       .def_property_readonly("id", &Sb3Run::id)
+      .def_property_readonly("training_key", &Sb3Run::training_key)
+      .def("save_curves", &Sb3Run::SaveCurves, py::arg("path"))
+      .def("load_curves", &Sb3Run::LoadCurves, py::arg("path"))
       .def("vec_env", &Sb3Run::vec_env)
       .def("add_update", &Sb3Run::AddUpdate)
       .def("evaluate", &Sb3Run::Evaluate)

@@ -36,6 +36,14 @@ class Sb3Run {
   pybind11::dict Finish(pybind11::object policy, const std::string& videos_dir,
                         pybind11::object on_progress, double train_wall_s);
 
+  // The run's training key in a training store (experiments/sweep/training_store.h): runs with
+  // the same key train the same policy.
+  std::string training_key() const;
+  // The training curves so far, to / from a file beside an SB3 snapshot (written atomically; a
+  // file of another training key is refused).
+  void SaveCurves(const std::string& path) const;
+  void LoadCurves(const std::string& path);
+
  private:
   RunConfig config_;
   std::string toml_, id_, out_;

@@ -155,3 +155,61 @@ def test_render_and_the_figures_take_the_sb3_run_like_any_other(sweep, tmp_path)
                        capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert (tmp_path / "figures" / "fig17_gains.png").exists()
+
+
+STORE_RUN = """
+[ppo]
+n_steps = 128
+batch_size = 64
+n_epochs = 2
+[train]
+learner = "sb3"
+timesteps = 512
+eval_interval = 128
+eval_episodes = 1
+checkpoint_interval = 256
+[evaluation]
+episodes = 2
+trajectories = 0
+"""
+
+
+def training_of(path):
+    with h5py.File(path, "r") as f:
+        run = next(iter(f["runs"].values()))
+        t = run["training"]
+        return {"updates": t["updates/policy_loss"][()].tolist(),
+                "evaluations": t["evaluations/effective_speed_mps"][()].tolist(),
+                "episodes": t["episodes/episode_return"][()].tolist(),
+                "speed": float(run["evaluation/summary"].attrs["effective_speed_mps"])}
+
+
+def test_sb3_runs_share_a_training_store_and_equal_runs_trained_alone(tmp_path):
+    if not os.path.isdir(os.path.join(PYDEPS, "stable_baselines3")):
+        pytest.skip(NO_PYDEPS)
+    config = tmp_path / "run.toml"
+    config.write_text(STORE_RUN)
+    store = tmp_path / "store"
+
+    def run(name, *sets, shared=True):
+        out = tmp_path / f"{name}.h5"
+        cmd = [AIRPILOT, "run", str(config), "--out", str(out)]
+        cmd += ["--train-store", str(store)] if shared else []
+        for s in sets:
+            cmd += ["--set", s]
+        r = subprocess.run(cmd, env=environment(), capture_output=True, text=True)
+        assert r.returncode == 0, r.stderr
+        return training_of(out)
+
+    first = run("airpilot")
+    snapshots = sorted(os.listdir(next(store.iterdir()) / "sb3"))
+    assert "256.curves" in snapshots and "512.zip" in snapshots
+    # steady-state of the same training, and the smaller budget, load what the first run saved.
+    steady, steady_alone = run("steady", "run.controller=steady-state"), run(
+        "steady_alone", "run.controller=steady-state", shared=False)
+    assert steady == steady_alone
+    assert steady["updates"] == first["updates"]
+    half, half_alone = run("half", "train.timesteps=256"), run(
+        "half_alone", "train.timesteps=256", shared=False)
+    assert half == half_alone
+    assert len(half["updates"]) == 2 and half["updates"] == first["updates"][:2]

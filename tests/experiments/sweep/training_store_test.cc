@@ -21,10 +21,10 @@ struct Loaded {
 
 Loaded Load(std::vector<std::string> sets) {
   // A small PPO: 512-step rollouts, snapshots every 1024 steps.
-  for (const char* s : {"ppo.n_steps=512", "ppo.batch_size=128", "ppo.n_epochs=2",
-                        "vec_env.num_envs=1", "train.checkpoint_interval=1024",
-                        "train.eval_interval=1024", "train.eval_episodes=2", "evaluation.episodes=2",
-                        "evaluation.trajectories=0"}) {
+  for (const char* s :
+       {"ppo.n_steps=512", "ppo.batch_size=128", "ppo.n_epochs=2", "vec_env.num_envs=1",
+        "train.checkpoint_interval=1024", "train.eval_interval=1024", "train.eval_episodes=2",
+        "evaluation.episodes=2", "evaluation.trajectories=0"}) {
     sets.insert(sets.begin(), s);
   }
   Loaded l;
@@ -84,7 +84,8 @@ TEST_F(TrainingStoreTest, ARunFromASnapshotEqualsTheRunTrainedAlone) {
   EXPECT_EQ(updates_, 4);
   ASSERT_TRUE(shared.training && alone.training && a.training);
   EXPECT_EQ(shared.training->updates.size(), alone.training->updates.size());
-  EXPECT_EQ(shared.training->updates.back().policy_loss, alone.training->updates.back().policy_loss);
+  EXPECT_EQ(shared.training->updates.back().policy_loss,
+            alone.training->updates.back().policy_loss);
   EXPECT_EQ(shared.training->updates.back().policy_loss, a.training->updates.back().policy_loss);
   EXPECT_EQ(shared.evaluation.summary.effective_speed_mps,
             alone.evaluation.summary.effective_speed_mps);
