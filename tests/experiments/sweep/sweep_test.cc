@@ -6,8 +6,10 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include "experiments/config/config_error.h"
+#include "experiments/config/controllers.h"
 
 namespace airpilot {
 namespace {
@@ -136,6 +138,29 @@ seeds = 2
   } catch (const config::ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("repeats an earlier run"), std::string::npos) << e.what();
   }
+}
+
+// The shipped study configs expand and validate: every run resolved, and the study's shape.
+TEST_F(SweepTest, TheReproductionStudyExpandsAndValidates) {
+  const std::string dir = std::string(AIRPILOT_SOURCE_DIR) + "/experiments/configs/";
+  const SweepPlan study = PlanSweep(dir + "reproduction.toml", {});
+  // (2 policies x 2 learners x 4 budgets + 3 fixed) x 2 winds + 2 x 4 + 1 + 4, x 2 targets x 10.
+  EXPECT_EQ(study.runs.size(), 1020u);
+  std::map<std::string, int> per_controller;
+  for (const PlannedRun& r : study.runs) ++per_controller[r.controller];
+  EXPECT_EQ(per_controller["airpilot"], 2 * (2 * 4 * 2 + 4 + 4) * 10);
+  EXPECT_EQ(per_controller["paper-pid"], 2 * 2 * 10);
+  EXPECT_EQ(per_controller["tuned-pid"], (2 + 1) * 2 * 10);
+  // Budgets largest first (SB3 trains once), and every budget a multiple of the snapshot interval.
+  const RunConfig first = LoadResolvedRunConfig(study.runs.front().config_toml, "run 0");
+  EXPECT_EQ(first.train.timesteps, 204800);
+  for (const PlannedRun& r : study.runs) {
+    if (!FindController(r.controller).needs_policy) continue;
+    const RunConfig c = LoadResolvedRunConfig(r.config_toml, r.id);
+    ASSERT_EQ(c.train.timesteps % c.train.checkpoint_interval, 0) << r.id;
+  }
+  EXPECT_EQ(PlanSweep(dir + "reproduction_quick.toml", {}).runs.size(), 66u);
+  EXPECT_EQ(PlanSweep(dir + "rewards.toml", {}).runs.size(), 80u);
 }
 
 TEST_F(SweepTest, IdsAreStableAndFollowTheResolvedConfig) {
