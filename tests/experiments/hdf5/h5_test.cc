@@ -9,6 +9,8 @@
 #include <fstream>
 #include <limits>
 
+#include "tests/support/temp_dir.h"
+
 namespace airpilot::h5 {
 namespace {
 
@@ -16,15 +18,9 @@ namespace fs = std::filesystem;
 
 class H5Test : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("h5_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   std::string Path(const std::string& name) const { return (dir_ / name).string(); }
-  fs::path dir_;
+  airpilot::testing::TempDir temp_{"h5_test"};
+  const fs::path& dir_ = temp_.path();
 };
 
 TEST_F(H5Test, DatasetsAndAttributesRoundTrip) {

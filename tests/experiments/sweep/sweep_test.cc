@@ -10,6 +10,7 @@
 
 #include "experiments/config/config_error.h"
 #include "experiments/config/controllers.h"
+#include "tests/support/temp_dir.h"
 
 namespace airpilot {
 namespace {
@@ -18,13 +19,6 @@ namespace fs = std::filesystem;
 
 class SweepTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("sweep_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   std::string Write(const std::string& name, const std::string& text) {
     const std::string path = (dir_ / name).string();
     std::ofstream(path) << text;
@@ -39,7 +33,8 @@ class SweepTest : public ::testing::Test {
     }
     return "(no error)";
   }
-  fs::path dir_;
+  airpilot::testing::TempDir temp_{"sweep_test"};
+  const fs::path& dir_ = temp_.path();
 };
 
 constexpr const char* kTwoAxes = R"([evaluation]

@@ -8,6 +8,7 @@
 
 #include "experiments/sweep/run_executor.h"
 #include "experiments/sweep/sweep.h"
+#include "tests/support/temp_dir.h"
 
 namespace airpilot {
 namespace {
@@ -34,14 +35,6 @@ Loaded Load(std::vector<std::string> sets) {
 
 class TrainingStoreTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("airpilot_store_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   RunRecord Run(const Loaded& l, const std::string& work, bool store) {
     RunOptions o;
     o.work_dir = (dir_ / work).string();
@@ -50,7 +43,8 @@ class TrainingStoreTest : public ::testing::Test {
     o.on_progress = [this](const RunProgress& p) { updates_ += p.phase == "train" && p.done > 0; };
     return ExecuteRun(l.config, l.toml, o);
   }
-  fs::path dir_;
+  airpilot::testing::TempDir temp_{"training_store_test"};
+  const fs::path& dir_ = temp_.path();
   int updates_ = 0;  // PPO updates the last Run() made
 };
 
