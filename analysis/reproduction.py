@@ -167,7 +167,8 @@ def condition_label(cond):
 
 
 def holds_from(per_budget):
-    """The smallest budget from which every larger one reproduces the claim, in words."""
+    """Where the claim holds, in words: from the budget after which every larger one reproduces
+    it, or at which budgets it does; and where it reverses."""
     bs = sorted(per_budget)
     verdicts = [per_budget[b][3] for b in bs]
     if verdicts and all(v == "reproduced" for v in verdicts):
@@ -177,11 +178,20 @@ def holds_from(per_budget):
         if v != "reproduced":
             break
         start = b
+    held = [f"{b:,}" for b, v in zip(bs, verdicts) if v == "reproduced"]
+    if start is not None:
+        words = f"from {start:,}"
+        earlier = [f"{b:,}" for b, v in zip(bs, verdicts) if v == "reproduced" and b < start]
+        if earlier:
+            words += " (also at " + ", ".join(earlier) + ")"
+    elif held:
+        words = "at " + ", ".join(held) + " only"
+    else:
+        words = "at no budget"
     reversed_at = [f"{b:,}" for b, v in zip(bs, verdicts) if v == "reversed"]
-    text_ = f"from {start:,}" if start is not None else "at no budget"
     if reversed_at:
-        text_ += "; reversed at " + ", ".join(reversed_at)
-    return text_
+        words += "; reversed at " + ", ".join(reversed_at)
+    return words
 
 
 def claim_table(results, bs):
@@ -201,8 +211,32 @@ def claim_table(results, bs):
     lines += ["", "Each cell: our change of the mean against the comparator, flown by the same "
               "seeds to the same targets, and the verdict of its paired 95 % interval: "
               "✓ reproduced (the paper's sign, the interval excludes 0), ✗ not reproduced (the "
-              "interval holds 0), ↺ reversed (the other sign, the interval excludes 0). Budgets "
-              "in env steps; the paper's is 20,000."]
+              "interval holds 0), ↺ reversed (the other sign, the interval excludes 0). A ✓ says "
+              "the direction holds beyond the seeds' noise; the size is the cell's, beside the "
+              "paper's. Budgets in env steps; the paper's is 20,000."]
+    return lines
+
+
+def claim_sentences(results, bs):
+    """Per claim, the verdicts at the paper's budget (the smallest) and at the largest, counted
+    over the conditions: the table in words."""
+    lines = []
+    for cid, metric, paper, versus, words in CLAIMS:
+        per_cond = results.get(cid, {})
+        if not per_cond or not bs:
+            continue
+        parts = []
+        for b in sorted({bs[0], bs[-1]}):
+            counts = {}
+            for per_budget in per_cond.values():
+                if b in per_budget:
+                    counts[per_budget[b][3]] = counts.get(per_budget[b][3], 0) + 1
+            total = sum(counts.values())
+            said = ", ".join(f"{v} in {n} of {total}" for v, n in sorted(
+                counts.items(), key=lambda kv: -kv[1]))
+            parts.append(f"at {b:,} steps {said}")
+        lines.append(f"- **{words[0].upper() + words[1:]}** (paper {paper:+.0f} %): "
+                     + "; ".join(parts) + " conditions.")
     return lines
 
 
@@ -473,6 +507,7 @@ def main(argv=None):
              "(docs/baselines.md); its other readings have sections of their own below.", "",
              "## The claims", ""]
     lines += claim_table(results, bs) + [""]
+    lines += claim_sentences(results, bs) + [""]
     lines += detail_tables(results, bs)
     figure = os.path.join(os.path.dirname(args.out), "reproduction_curves.png") if args.out else ""
     lines += curves_section(rows, figure)
