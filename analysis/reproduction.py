@@ -143,7 +143,8 @@ def comparator(rows, name, learner, wind, targets, budget, variant):
 
 
 def claim_results(rows, variant="paper"):
-    """claim id -> condition -> budget -> (change, half, n, verdict)."""
+    """claim id -> condition -> budget -> (change %, half-width %, n, verdict, our mean, the
+    comparator's mean) over the seeds both have."""
     out = {}
     for cid, metric, paper, versus, _ in CLAIMS:
         for cond in conditions(rows, variant):
@@ -155,8 +156,10 @@ def claim_results(rows, variant="paper"):
                 if not ours or not theirs:
                     continue
                 diff, base = paired(ours, theirs, metric)
-                out.setdefault(cid, {}).setdefault(cond, {})[b] = judge(diff, base,
-                                                                        np.sign(paper))
+                means = (float(np.mean(base + diff)) if len(diff) else float("nan"),
+                         float(np.mean(base)) if len(base) else float("nan"))
+                out.setdefault(cid, {}).setdefault(cond, {})[b] = (
+                    judge(diff, base, np.sign(paper)) + means)
     return out
 
 
@@ -204,7 +207,7 @@ def claim_table(results, bs):
                 if b not in per_budget:
                     cells.append("")
                     continue
-                change, half, n, verdict = per_budget[b]
+                change, half, n, verdict = per_budget[b][:4]
                 cells.append(f"{MARK[verdict]} {change:+.0f} %" if np.isfinite(change) else "·")
             lines.append(f"| {words} | {paper:+.0f} % | {condition_label(cond)} | "
                          + " | ".join(cells) + f" | {holds_from(per_budget)} |")
@@ -246,13 +249,15 @@ def detail_tables(results, bs):
         if cid not in results:
             continue
         lines += [f"### {words[0].upper() + words[1:]} (paper: {paper:+.0f} %)", "",
-                  "| condition | budget | change (95 % CI) | n | verdict |", "|---|---|---|---|---|"]
+                  f"| condition | budget | AirPilot | {versus} | change (95 % CI) | n | verdict |",
+                  "|---|---|---|---|---|---|---|"]
         for cond, per_budget in results[cid].items():
             for b in bs:
                 if b in per_budget:
-                    change, half, n, verdict = per_budget[b]
+                    change, half, n, verdict, ours, theirs = per_budget[b]
                     ci = f"{change:+.1f} ± {half:.1f} %" if np.isfinite(half) else f"{change:+.1f} %"
-                    lines.append(f"| {condition_label(cond)} | {b:,} | {ci} | {n} | {verdict} |")
+                    lines.append(f"| {condition_label(cond)} | {b:,} | {ours:.3f} | {theirs:.3f} "
+                                 f"| {ci} | {n} | {verdict} |")
         lines.append("")
     return lines
 
