@@ -407,7 +407,7 @@ def variant_section(rows, variant, title, intro):
     bs = budgets(rows, variant)
     conds = conditions(rows, variant)
     lines += ["| condition | controller | " + " | ".join(f"{b:,}" for b in bs) + " |",
-              "|---|---|" + "---|" * len(bs) + "|"]
+              "|---|---|" + "---|" * len(bs)]
     for learner, wind, targets in conds:
         for name in ("airpilot", "steady-state", "tuned-pid"):
             cells = []
@@ -422,6 +422,15 @@ def variant_section(rows, variant, title, intro):
                              + " | ".join(cells) + " |")
     lines += ["", "EffectiveSpeed (m/s), mean ± 95 % CI over seeds; the tuned PID has no budget.",
               ""]
+    if variant == "per_axis" and bs:
+        top = by_seed(rows, controller="airpilot", timesteps=bs[-1], targets="fixed",
+                      variant=variant)
+        if top:
+            lines += [f"At {bs[-1]:,} steps AirPilot flies to (5, 5, 1.5) at "
+                      f"{metric_cell([v['effective_speed_mps'] for v in top.values()])} m/s "
+                      "under this reading; the paper's AirPilot: 1.11 m/s.", ""]
+    if variant == "failing_start":
+        lines += training_start(rows, variant)
     results = claim_results(rows, variant)
     speed = results.get("speed", {})
     for cond, per_budget in speed.items():
@@ -430,6 +439,24 @@ def variant_section(rows, variant, title, intro):
                                  for b in sorted(per_budget)) + ".")
     lines.append("")
     return lines
+
+
+def training_start(rows, variant):
+    """The periodic evaluations of a variant's largest-budget runs: where EffectiveSpeed leaves 0
+    (the paper: after about 6k steps)."""
+    bs = budgets(rows, variant)
+    curves = [r["curve"] for r in rows if r["controller"] == "airpilot" and r["variant"] == variant
+              and r["timesteps"] == bs[-1] and r["targets"] == "random" and r["curve"] is not None]
+    if not curves:
+        return []
+    steps = curves[0][0]
+    speeds = np.array([c[1] for c in curves if len(c[1]) == len(steps)])
+    cells = [f"{int(s):,}: {metric_cell(speeds[:, k])}" for k, s in enumerate(steps)]
+    moving = [int(s) for k, s in enumerate(steps) if np.mean(speeds[:, k] > 0) >= 0.5]
+    first = (f"at least half the seeds settle some evaluation target from {moving[0]:,} steps"
+             if moving else "fewer than half the seeds settle any target at any point")
+    return [f"During training (periodic evaluations, n = {len(speeds)} seeds): "
+            + "; ".join(cells) + f" m/s: {first} (the paper: after about 6,000).", ""]
 
 
 def rewards_section(path):
@@ -444,26 +471,32 @@ def rewards_section(path):
              "flown to random targets; mean ± 95 % CI over seeds.", "",
              "| reward | steps | n | " + " | ".join(m[1] for m in metrics) + " |",
              "|---|---|---|" + "---|" * len(metrics)]
-    best = {}
+    groups = {}
     for b in sorted({r["timesteps"] for r in rows}):
         for reward in ("paper", "dense", "energy", "precision"):
             group = [r["summary"] for r in rows if r["reward"] == reward and r["timesteps"] == b]
             if not group:
                 continue
+            groups[(b, reward)] = group
             cells = [metric_cell([s[m] for s in group], d) for m, _, d in metrics]
             lines.append(f"| {reward} | {b:,} | {len(group)} | " + " | ".join(cells) + " |")
-            for m, _, _ in metrics:
-                best.setdefault((b, m), []).append((float(np.nanmean([s[m] for s in group])),
-                                                    reward))
     lines.append("")
     for b in sorted({r["timesteps"] for r in rows}):
-        fast = max(best[(b, "effective_speed_mps")])
-        precise = min(best[(b, "nav_error_m")])
-        cheap = min(best[(b, "energy_j")])
-        lines.append(f"- At {b:,} steps the fastest policy comes from the `{fast[1]}` reward "
-                     f"({fast[0]:.3f} m/s), the most precise from `{precise[1]}` ({precise[0]:.3f} "
-                     f"m navigation error), the least energy from `{cheap[1]}` ({cheap[0]:.0f} J "
-                     "per leg).")
+        said = []
+        for m, words, pick, unit in (("effective_speed_mps", "the fastest", max, ".3f} m/s"),
+                                     ("nav_error_m", "the most precise", min, ".3f} m"),
+                                     ("energy_j", "the least energy", min, ".0f} J")):
+            stats = {rw: mean_ci95([s[m] for s in g]) for (bb, rw), g in groups.items() if bb == b}
+            if not stats:
+                continue
+            winner = pick(stats, key=lambda rw: stats[rw][0])
+            mean, half, _ = stats[winner]
+            apart = all(abs(mean - o[0]) > half + o[1] for rw, o in stats.items() if rw != winner)
+            value = ("{:" + unit).format(mean)
+            said.append(f"{words} from `{winner}` ({value}; "
+                        + ("apart from every other reward beyond the 95 % intervals)" if apart else
+                           "within another reward's 95 % interval)"))
+        lines.append(f"- At {b:,} steps: " + ", ".join(said) + ".")
     lines.append("")
     return lines
 

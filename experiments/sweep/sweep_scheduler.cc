@@ -303,7 +303,6 @@ void SweepExecution::RunChildren() {
   log_.info("sweep '{}' ({}): {} runs to do, {} at a time, {} VecEnv thread(s) each; output {}",
             plan_.name, plan_.id, queue_.size(), jobs, threads_, o_.out);
 
-  StopSignals signals;
   bool stopping = false;
   while (held_ > 0 || (!queue_.empty() && !stopping)) {
     if (g_stop_signal && !stopping) {
@@ -366,11 +365,16 @@ int UsableCores() {
 
 SweepOutcome RunSweep(const SweepPlan& plan, const SweepOptions& o, SweepProgress& progress,
                       spdlog::logger& log) {
+  // Held through the last commit: a Ctrl-C that comes after the last run, while the results file
+  // is written, still ends the sweep cleanly (the commit completes) instead of killing it.
+  StopSignals signals;
   SweepExecution sweep(plan, o, progress, log);
   sweep.CheckOutput();
   sweep.FindFinishedRuns();
   sweep.RunChildren();
-  return sweep.Finish();
+  SweepOutcome outcome = sweep.Finish();
+  outcome.interrupted = outcome.interrupted || g_stop_signal != 0;
+  return outcome;
 }
 
 }  // namespace airpilot
