@@ -108,10 +108,17 @@ def test_killed_child_is_marked_failed_and_resume_completes(airpilot, tiny_resul
     assert not os.path.exists(out + ".parts")
 
 
-def test_killed_sweep_leaves_a_readable_file_and_resumes(airpilot, tiny_results, tmp_path):
+def test_killed_sweep_leaves_a_readable_file_and_resumes(airpilot, tmp_path):
+    # Longer trainings than the tiny sweep's, so that the kill surely finds a run in flight after
+    # two commits however loaded the machine is (the tiny sweep's last runs take a fraction of a
+    # second); its own uninterrupted sweep is the reference.
+    slow = ["--set", "train.timesteps=8192"]
+    reference = str(tmp_path / "reference.h5")
+    subprocess.run([airpilot, "sweep", TINY, "--out", reference, *slow], check=True,
+                   capture_output=True)
     out = str(tmp_path / "r.h5")
     sweep = subprocess.Popen([airpilot, "sweep", TINY, "--out", out, "--jobs", "1",
-                              "--commit-interval", "0"],
+                              "--commit-interval", "0", *slow],
                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     # Kill it once some runs are committed and one is in flight.
     def committed():
@@ -128,12 +135,13 @@ def test_killed_sweep_leaves_a_readable_file_and_resumes(airpilot, tiny_results,
     assert 2 <= len(before) < 6 and all(v in ("complete", b"complete") for v in before.values())
     # Its children die with it (no orphan may race the resumed sweep).
     wait_for(lambda: not processes_mentioning(str(tmp_path)), 30)
-    refused = subprocess.run([airpilot, "sweep", TINY, "--out", out], capture_output=True, text=True)
+    refused = subprocess.run([airpilot, "sweep", TINY, "--out", out, *slow], capture_output=True,
+                             text=True)
     assert refused.returncode == 2 and "--resume" in refused.stderr
-    r = subprocess.run([airpilot, "sweep", TINY, "--out", out, "--resume", "--jobs", "2"],
+    r = subprocess.run([airpilot, "sweep", TINY, "--out", out, "--resume", "--jobs", "2", *slow],
                        capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
-    same_data(out, tiny_results)
+    same_data(out, reference)
 
 
 def test_ctrl_c_stops_cleanly_keeping_completed_runs(airpilot, tiny_results, tmp_path):
