@@ -73,14 +73,28 @@ def same_data(a, b):
     assert r.returncode == 0, r.stdout
 
 
+# Longer trainings than the tiny sweep's (whose runs take a fraction of a second), so that a kill
+# aimed at a run in flight finds it however loaded the machine is.
+SLOW = ["--set", "train.timesteps=8192"]
+
+
+@pytest.fixture(scope="module")
+def slow_results(airpilot, tmp_path_factory):
+    """The tiny sweep with SLOW trainings, run whole: the reference of the kill tests."""
+    out = str(tmp_path_factory.mktemp("slow") / "slow.h5")
+    subprocess.run([airpilot, "sweep", TINY, "--out", out, "--jobs", "2", *SLOW], check=True,
+                   capture_output=True)
+    return out
+
+
 def statuses(path):
     with h5py.File(path, "r") as f:
         return {k: g.attrs["status"] for k, g in f["runs"].items()}
 
 
-def test_killed_child_is_marked_failed_and_resume_completes(airpilot, tiny_results, tmp_path):
+def test_killed_child_is_marked_failed_and_resume_completes(airpilot, slow_results, tmp_path):
     out = str(tmp_path / "r.h5")
-    sweep = subprocess.Popen([airpilot, "sweep", TINY, "--out", out, "--jobs", "1"],
+    sweep = subprocess.Popen([airpilot, "sweep", TINY, "--out", out, "--jobs", "1", *SLOW],
                              stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     # The last run trains: kill it while it runs.
     def airpilot_child():
@@ -101,21 +115,16 @@ def test_killed_child_is_marked_failed_and_resume_completes(airpilot, tiny_resul
         failed = [g for g in f["runs"].values() if g.attrs["status"] == "failed"][0]
         assert "killed by signal 9" in failed.attrs["error"]
         assert "evaluation" not in failed  # no data from a run that did not finish
-    r = subprocess.run([airpilot, "sweep", TINY, "--out", out, "--resume"], capture_output=True, text=True)
+    r = subprocess.run([airpilot, "sweep", TINY, "--out", out, "--resume", *SLOW],
+                       capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert "5 of 6 runs already complete" in r.stderr
-    same_data(out, tiny_results)
+    same_data(out, slow_results)
     assert not os.path.exists(out + ".parts")
 
 
-def test_killed_sweep_leaves_a_readable_file_and_resumes(airpilot, tmp_path):
-    # Longer trainings than the tiny sweep's, so that the kill surely finds a run in flight after
-    # two commits however loaded the machine is (the tiny sweep's last runs take a fraction of a
-    # second); its own uninterrupted sweep is the reference.
-    slow = ["--set", "train.timesteps=8192"]
-    reference = str(tmp_path / "reference.h5")
-    subprocess.run([airpilot, "sweep", TINY, "--out", reference, *slow], check=True,
-                   capture_output=True)
+def test_killed_sweep_leaves_a_readable_file_and_resumes(airpilot, slow_results, tmp_path):
+    slow = SLOW
     out = str(tmp_path / "r.h5")
     sweep = subprocess.Popen([airpilot, "sweep", TINY, "--out", out, "--jobs", "1",
                               "--commit-interval", "0", *slow],
@@ -141,13 +150,13 @@ def test_killed_sweep_leaves_a_readable_file_and_resumes(airpilot, tmp_path):
     r = subprocess.run([airpilot, "sweep", TINY, "--out", out, "--resume", "--jobs", "2", *slow],
                        capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
-    same_data(out, reference)
+    same_data(out, slow_results)
 
 
-def test_ctrl_c_stops_cleanly_keeping_completed_runs(airpilot, tiny_results, tmp_path):
+def test_ctrl_c_stops_cleanly_keeping_completed_runs(airpilot, slow_results, tmp_path):
     out = str(tmp_path / "r.h5")
     sweep = subprocess.Popen([airpilot, "sweep", TINY, "--out", out, "--jobs", "1",
-                              "--commit-interval", "0"],
+                              "--commit-interval", "0", *SLOW],
                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True)
     wait_for(lambda: os.path.exists(out) and len(statuses(out)) >= 2)
     os.killpg(sweep.pid, signal.SIGINT)  # what a terminal's Ctrl-C does: the whole group
@@ -156,9 +165,10 @@ def test_ctrl_c_stops_cleanly_keeping_completed_runs(airpilot, tiny_results, tmp
     assert b"rerun with --resume" in err
     kept = statuses(out)
     assert len(kept) >= 2 and all(v in ("complete", b"complete") for v in kept.values())
-    r = subprocess.run([airpilot, "sweep", TINY, "--out", out, "--resume"], capture_output=True, text=True)
+    r = subprocess.run([airpilot, "sweep", TINY, "--out", out, "--resume", *SLOW],
+                       capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
-    same_data(out, tiny_results)
+    same_data(out, slow_results)
 
 
 def test_shards_merge_to_the_whole_sweep(airpilot, tiny_results, tmp_path):
