@@ -26,9 +26,7 @@ int RunMerge(const MergeOptions& o) {
   std::vector<ResultsHeader> headers;
   for (const std::string& path : o.inputs) {
     if (!fs::exists(path)) throw std::invalid_argument(path + ": no such file");
-    if (!h5::IsReadableHdf5(path))
-      throw std::invalid_argument(path + " is not a readable HDF5 file");
-    files.push_back(h5::File::OpenReadOnly(path));
+    files.push_back(h5::File::OpenReadOnly(path));  // a damaged shard is refused here (exit 2)
     try {
       headers.push_back(ReadHeader(files.back().root()));
     } catch (const std::runtime_error& e) {
@@ -57,20 +55,19 @@ int RunMerge(const MergeOptions& o) {
   }
   ResultsHeader header = headers.front();
   header.shard = "";
-  const std::string tmp = o.out + ".tmp";
-  try {
-    {
-      h5::File out = h5::File::Create(tmp);
-      h5::Group root = out.root();
-      WriteHeader(root, header);
-      h5::Group runs = root.OpenGroup("runs");
-      for (const auto& [id, f] : source) runs.CopyFrom(files[f].root().OpenGroup("runs"), id, id);
+  {
+    h5::File out = h5::File::Create(o.out);
+    h5::Group root = out.root();
+    WriteHeader(root, header);
+    h5::Group runs = root.OpenGroup("runs");
+    for (const auto& [id, f] : source) {
+      const h5::Group shard_runs = files[f].root().OpenGroup("runs");
+      // HDF5 copies chunks as stored, undecoded: read each run whole first, so a shard written
+      // before seals whose data is damaged is refused too, naming the shard, run and dataset.
+      h5::VerifyTree(shard_runs.OpenGroup(id));
+      runs.CopyFrom(shard_runs, id, id);
     }
-    fs::rename(tmp, o.out);
-  } catch (...) {
-    std::error_code ec;
-    fs::remove(tmp, ec);
-    throw;
+    out.Commit();
   }
   size_t complete = 0;
   for (const auto& [id, f] : source) {

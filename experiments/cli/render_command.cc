@@ -132,8 +132,6 @@ int RunRender(const RenderCommandOptions& o) {
   if (o.out.empty() && o.frames.empty())
     throw std::invalid_argument("give --out FILE.mp4, --frames DIR, or both");
   if (!fs::exists(o.file)) throw std::invalid_argument(o.file + ": no such file");
-  if (!h5::IsReadableHdf5(o.file))
-    throw std::invalid_argument(o.file + " is not a readable HDF5 file");
   h5::File file = h5::File::OpenReadOnly(o.file);
   const h5::Group root = file.root();
   try {

@@ -1,10 +1,17 @@
 #include "experiments/hdf5/h5.h"
 
+#include <unistd.h>
+#include <zlib.h>
+
 #include <algorithm>
+#include <atomic>
 #include <cstring>
 #include <filesystem>
 #include <numeric>
 #include <stdexcept>
+#include <string_view>
+
+#include "common/atomic_file.h"
 
 namespace airpilot::h5 {
 namespace {
@@ -17,7 +24,7 @@ void Silence() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
 std::string LastHdf5Message() {
   std::string message;
   H5Ewalk2(
-      H5E_DEFAULT, H5E_WALK_DOWNWARD,
+      H5E_DEFAULT, H5E_WALK_UPWARD,
       [](unsigned n, const H5E_error2_t* e, void* out) -> herr_t {
         if (n == 0 && e->desc) *static_cast<std::string*>(out) = e->desc;
         return 0;
@@ -39,6 +46,13 @@ hid_t Check(hid_t id, const std::string& what) {
 
 void CheckStatus(herr_t status, const std::string& what) {
   if (status < 0) Fail(what);
+}
+
+// A read that fails on a complete, sealed file means damaged bytes: bad input, not our error.
+void CheckRead(herr_t status, const std::string& what) {
+  if (status >= 0) return;
+  const std::string detail = LastHdf5Message();
+  throw CorruptFileError(what + " (" + (detail.empty() ? "damaged data" : detail) + ")");
 }
 
 Handle StringType() {
@@ -165,7 +179,7 @@ std::string ReadStringAttributeOf(hid_t object, const std::string& name, const s
   if (H5Tis_variable_str(file_type.get()) > 0) {
     Handle type = StringType();
     char* text = nullptr;
-    CheckStatus(H5Aread(attr.get(), type.get(), &text), "cannot read attribute " + where);
+    CheckRead(H5Aread(attr.get(), type.get(), &text), "cannot read attribute " + where);
     std::string value = text ? text : "";
     H5free_memory(text);
     return value;
@@ -175,7 +189,7 @@ std::string ReadStringAttributeOf(hid_t object, const std::string& name, const s
   std::string value(size, '\0');
   Handle type(H5Tcopy(H5T_C_S1));
   H5Tset_size(type.get(), size);
-  CheckStatus(H5Aread(attr.get(), type.get(), value.data()), "cannot read attribute " + where);
+  CheckRead(H5Aread(attr.get(), type.get(), value.data()), "cannot read attribute " + where);
   value.resize(std::strlen(value.c_str()));
   return value;
 }
@@ -223,8 +237,8 @@ double Group::DoubleAttribute(const std::string& name) const {
   Silence();
   Handle attr(Check(H5Aopen(id(), name.c_str(), H5P_DEFAULT), "no attribute " + Where("@" + name)));
   double value = 0;
-  CheckStatus(H5Aread(attr.get(), H5T_NATIVE_DOUBLE, &value),
-              "cannot read attribute " + Where("@" + name) + " as a number");
+  CheckRead(H5Aread(attr.get(), H5T_NATIVE_DOUBLE, &value),
+            "cannot read attribute " + Where("@" + name) + " as a number");
   return value;
 }
 
@@ -236,8 +250,8 @@ int64_t Group::IntAttribute(const std::string& name) const {
     throw std::runtime_error("attribute " + Where("@" + name) + " is not an integer");
   }
   int64_t value = 0;
-  CheckStatus(H5Aread(attr.get(), H5T_NATIVE_INT64, &value),
-              "cannot read attribute " + Where("@" + name));
+  CheckRead(H5Aread(attr.get(), H5T_NATIVE_INT64, &value),
+            "cannot read attribute " + Where("@" + name));
   return value;
 }
 
@@ -261,6 +275,8 @@ void WriteNumeric(hid_t group, const std::string& name, hid_t type, const void* 
               "cannot chunk " + where);
   H5Pset_shuffle(props.get());
   H5Pset_deflate(props.get(), 4);
+  // Last, so the checksum covers the bytes as stored: a flipped chunk fails on read.
+  CheckStatus(H5Pset_fletcher32(props.get()), "cannot checksum " + where);
   Handle set(Check(
       H5Dcreate2(group, name.c_str(), type, space.get(), H5P_DEFAULT, props.get(), H5P_DEFAULT),
       "cannot create dataset " + where));
@@ -286,8 +302,8 @@ Array<T> ReadNumeric(hid_t set, hid_t type, const std::string& where) {
     throw std::runtime_error("dataset " + where + " is not numeric");
   }
   if (!a.values.empty()) {
-    CheckStatus(H5Dread(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, a.values.data()),
-                "cannot read dataset " + where);
+    CheckRead(H5Dread(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, a.values.data()),
+              "cannot read dataset " + where);
   }
   return a;
 }
@@ -352,8 +368,8 @@ std::string Group::ReadString(const std::string& name) const {
   Handle type = StringType();
   char* text = nullptr;
   const Handle transfer = StringTransfer(Where(name));
-  CheckStatus(H5Dread(set.get(), type.get(), H5S_ALL, H5S_ALL, transfer.get(), &text),
-              "cannot read dataset " + Where(name));
+  CheckRead(H5Dread(set.get(), type.get(), H5S_ALL, H5S_ALL, transfer.get(), &text),
+            "cannot read dataset " + Where(name));
   std::string value = text ? text : "";
   H5free_memory(text);
   return value;
@@ -378,39 +394,153 @@ void Group::CopyFrom(const Group& source, const std::string& name, const std::st
               "cannot copy " + source.Where(name) + " to " + Where(as));
 }
 
-File File::Create(const std::string& path) {
-  Silence();
-  // The 1.8 file format: readable by every HDF5 and h5py in use.
-  Handle props(H5Pcreate(H5P_FILE_ACCESS));
-  H5Pset_libver_bounds(props.get(), H5F_LIBVER_V18, H5F_LIBVER_LATEST);
-  Handle id(Check(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, props.get()),
-                  "cannot create HDF5 file " + path));
-  return File(std::move(id), path);
-}
-
 namespace {
 
-Handle OpenFile(const std::string& path, unsigned flags) {
+// The seal: 32 bytes after the end of the HDF5 data, which every HDF5 reader ignores: a magic,
+// the sealed size and a CRC-32 (zlib) of everything before the seal. HDF5 truncates a file to
+// its data when another program (h5py, say) changes it, so a changed file has no seal rather
+// than a wrong one: only damage breaks a seal.
+constexpr char kSealMagic[] = "airpilot-crc32\n";  // 15 characters + NUL: 16 bytes
+constexpr size_t kSealSize = 32;                   // magic, u64 size, u32 crc, 4 zero bytes
+
+uint32_t Crc32(std::string_view bytes) {
+  const auto* data = reinterpret_cast<const Bytef*>(bytes.data());
+  uLong crc = crc32(0L, Z_NULL, 0);
+  // zlib's length is 32 bits: feed it in slices.
+  for (size_t at = 0; at < bytes.size();) {
+    const size_t n = std::min<size_t>(bytes.size() - at, size_t{1} << 30);
+    crc = crc32(crc, data + at, static_cast<uInt>(n));
+    at += n;
+  }
+  return static_cast<uint32_t>(crc);
+}
+
+bool HasSealMagic(std::string_view bytes) {
+  return bytes.size() >= kSealSize &&
+         std::memcmp(bytes.data() + bytes.size() - kSealSize, kSealMagic, 16) == 0;
+}
+
+SealState SealOf(std::string_view bytes) {
+  if (!HasSealMagic(bytes)) return SealState::kNone;
+  const char* seal = bytes.data() + bytes.size() - kSealSize;
+  uint64_t size = 0;
+  uint32_t crc = 0;
+  std::memcpy(&size, seal + 16, 8);
+  std::memcpy(&crc, seal + 24, 4);
+  const bool ok = size == bytes.size() - kSealSize && crc == Crc32(bytes.substr(0, size)) &&
+                  std::all_of(seal + 28, seal + 32, [](char c) { return c == 0; });
+  return ok ? SealState::kMatches : SealState::kBroken;
+}
+
+// Appends the seal of `bytes` (which must not carry one).
+void AppendSeal(std::string& bytes) {
+  const uint64_t size = bytes.size();
+  const uint32_t crc = Crc32(bytes);
+  char seal[kSealSize] = {0};
+  std::memcpy(seal, kSealMagic, 16);
+  std::memcpy(seal + 16, &size, 8);
+  std::memcpy(seal + 24, &crc, 4);
+  bytes.append(seal, kSealSize);
+}
+
+// HDF5 1.10's H5Fget_file_image clears the superblock's status flags in the image without
+// updating the superblock's checksum (version 2 and 3 superblocks), so the image would not open.
+// The checksum is HDF5's own metadata checksum (Jenkins' lookup3), exported by the library.
+extern "C" uint32_t H5_checksum_metadata(const void* data, size_t len, uint32_t initval);
+
+void RepairSuperblockChecksum(std::string& image, const std::string& path) {
+  if (image.size() < 12 || image.compare(0, 8, "\x89HDF\r\n\x1a\n") != 0) {
+    throw std::runtime_error("the image of " + path + " does not start with an HDF5 superblock");
+  }
+  const int version = static_cast<unsigned char>(image[8]);
+  if (version < 2) return;  // versions 0 and 1 carry no checksum
+  const size_t offsets = static_cast<unsigned char>(image[9]);
+  const size_t covered = 12 + 4 * offsets;  // signature .. root object header address
+  if (image.size() < covered + 4) throw std::runtime_error("the image of " + path + " is short");
+  const uint32_t sum = H5_checksum_metadata(image.data(), covered, 0);
+  std::memcpy(image.data() + covered, &sum, 4);
+}
+
+// The in-memory ("core") driver without a backing file: HDF5 reads and writes only memory.
+Handle MemoryAccess(const std::string& path) {
+  Handle props(Check(H5Pcreate(H5P_FILE_ACCESS), "cannot make file properties for " + path));
+  CheckStatus(H5Pset_fapl_core(props.get(), size_t{4} << 20, /*backing_store=*/0),
+              "cannot choose the in-memory driver for " + path);
+  // The 1.8 file format: readable by every HDF5 and h5py in use, and its metadata is
+  // checksummed (version-2 object headers, B-trees and heaps).
+  CheckStatus(H5Pset_libver_bounds(props.get(), H5F_LIBVER_V18, H5F_LIBVER_LATEST),
+              "cannot set the format of " + path);
+  return props;
+}
+
+// The core driver refuses an image under the name of a file that exists on disk, and takes two
+// opens of one name for the same file: each in-memory file gets a name of its own, never on disk
+// (our messages name `path`, kept by File and Group).
+std::string MemoryName(const std::string& path) {
+  static std::atomic<uint64_t> count{0};
+  return path + ".in-memory-" + std::to_string(::getpid()) + "-" + std::to_string(count++);
+}
+
+Handle OpenBytes(const std::string& path, std::string bytes, unsigned flags) {
+  Handle props = MemoryAccess(path);
+  CheckStatus(H5Pset_file_image(props.get(), bytes.data(), bytes.size()),
+              "cannot load " + path + " into memory");
+  bytes = std::string();  // HDF5 keeps its own copy
+  const hid_t id = H5Fopen(MemoryName(path).c_str(), flags, props.get());
+  if (id < 0) {
+    const std::string detail = LastHdf5Message();
+    throw CorruptFileError(path + " is not an HDF5 file (or was cut short)" +
+                           (detail.empty() ? "" : ": " + detail));
+  }
+  return Handle(id);
+}
+
+// Where a file whose seal is broken is damaged, as far as HDF5's own checksums tell.
+std::string LocateDamage(const std::string& path, std::string bytes) {
+  try {
+    Handle id = OpenBytes(path, std::move(bytes), H5F_ACC_RDONLY);
+    Handle g(Check(H5Gopen2(id.get(), "/", H5P_DEFAULT), "cannot open / of " + path));
+    VerifyTree(Group(std::move(g), path, "/"));
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "every dataset and attribute still reads back and passes its own checksum, so the "
+         "damage is in a text or in unused space";
+}
+
+// `path`'s bytes, checked against their seal, opened in memory.
+Handle OpenImage(const std::string& path, unsigned flags) {
   Silence();
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {
     throw std::runtime_error("no such file: " + path);
   }
-  if (H5Fis_hdf5(path.c_str()) <= 0) {
-    H5Eclear2(H5E_DEFAULT);
-    throw std::runtime_error(path + " is not an HDF5 file (or was cut short)");
+  std::string bytes = ReadFileBytes(path);
+  if (SealOf(bytes) == SealState::kBroken) {
+    throw CorruptFileError(path +
+                           " is corrupt: its bytes do not match the checksum airpilot sealed it "
+                           "with; " +
+                           LocateDamage(path, std::move(bytes)));
   }
-  return Handle(Check(H5Fopen(path.c_str(), flags, H5P_DEFAULT), "cannot open HDF5 file " + path));
+  return OpenBytes(path, std::move(bytes), flags);
 }
 
 }  // namespace
 
-File File::OpenReadOnly(const std::string& path) {
-  return File(OpenFile(path, H5F_ACC_RDONLY), path);
+File File::Create(const std::string& path) {
+  Silence();
+  const Handle access = MemoryAccess(path);
+  Handle id(Check(H5Fcreate(MemoryName(path).c_str(), H5F_ACC_EXCL, H5P_DEFAULT, access.get()),
+                  "cannot create HDF5 file " + path));
+  return File(std::move(id), path, true);
 }
 
-File File::OpenReadWrite(const std::string& path) {
-  return File(OpenFile(path, H5F_ACC_RDWR), path);
+File File::OpenForUpdate(const std::string& path) {
+  return File(OpenImage(path, H5F_ACC_RDWR), path, true);
+}
+
+File File::OpenReadOnly(const std::string& path) {
+  return File(OpenImage(path, H5F_ACC_RDONLY), path, false);
 }
 
 Group File::root() const {
@@ -419,9 +549,20 @@ Group File::root() const {
   return Group(std::move(g), path_, "/");
 }
 
-void File::Flush() {
+void File::Commit() {
+  if (!in_memory_) throw std::logic_error(path_ + " was opened read-only: nothing to commit");
   Silence();
   CheckStatus(H5Fflush(id_.get(), H5F_SCOPE_GLOBAL), "cannot flush " + path_);
+  const ssize_t size = H5Fget_file_image(id_.get(), nullptr, 0);
+  if (size < 0) Fail("cannot take the image of " + path_);
+  std::string bytes(static_cast<size_t>(size), '\0');
+  if (H5Fget_file_image(id_.get(), bytes.data(), bytes.size()) != size) {
+    Fail("cannot take the image of " + path_);
+  }
+  Close();
+  RepairSuperblockChecksum(bytes, path_);
+  AppendSeal(bytes);
+  WriteFileAtomically(path_, bytes);
 }
 
 void File::Close() {
@@ -435,9 +576,82 @@ bool IsReadableHdf5(const std::string& path) {
     File f = File::OpenReadOnly(path);
     f.Close();
     return true;
-  } catch (const std::runtime_error&) {
+  } catch (const std::exception&) {
     return false;
   }
 }
+
+namespace {
+
+// Reads one attribute or dataset whole through its native type (strings and numbers are what we
+// write; anything else another program added is read as raw bytes).
+void ReadWhole(hid_t object, bool is_attribute, const std::string& where) {
+  Handle type(is_attribute ? H5Aget_type(object) : H5Dget_type(object));
+  Handle space(is_attribute ? H5Aget_space(object) : H5Dget_space(object));
+  if (!type.valid() || !space.valid()) throw CorruptFileError("cannot inspect " + where);
+  const hssize_t points = H5Sget_simple_extent_npoints(space.get());
+  if (points < 0) throw CorruptFileError("cannot read the shape of " + where);
+  if (points == 0) return;
+  Handle native(H5Tget_native_type(type.get(), H5T_DIR_ASCEND));
+  if (!native.valid()) throw CorruptFileError("cannot decode the type of " + where);
+  const bool variable =
+      H5Tis_variable_str(native.get()) > 0 || H5Tget_class(native.get()) == H5T_VLEN;
+  std::vector<char> buffer(static_cast<size_t>(points) * H5Tget_size(native.get()));
+  const herr_t status =
+      is_attribute ? H5Aread(object, native.get(), buffer.data())
+                   : H5Dread(object, native.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer.data());
+  CheckRead(status, "cannot read " + where);
+  if (variable) H5Dvlen_reclaim(native.get(), space.get(), H5P_DEFAULT, buffer.data());
+}
+
+void VerifyAttributes(hid_t object, const std::string& where) {
+  const int count = H5Aget_num_attrs(object);
+  if (count < 0) throw CorruptFileError("cannot list the attributes of " + where);
+  for (int i = 0; i < count; ++i) {
+    Handle attr(
+        H5Aopen_by_idx(object, ".", H5_INDEX_NAME, H5_ITER_INC, i, H5P_DEFAULT, H5P_DEFAULT));
+    if (!attr.valid())
+      throw CorruptFileError("cannot open attribute " + std::to_string(i) + " of " + where);
+    char name[256] = {0};
+    H5Aget_name(attr.get(), sizeof(name), name);
+    ReadWhole(attr.get(), true, where + "@" + name);
+  }
+}
+
+void VerifyTreeOf(const Group& group) {
+  Silence();
+  const std::string where = group.file() + ":" + group.path();
+  VerifyAttributes(group.id(), where);
+  for (const std::string& name : group.Children()) {
+    const std::string child =
+        group.file() + ":" + (group.path() == "/" ? "/" : group.path() + "/") + name;
+    H5O_info_t info;
+    if (H5Oget_info_by_name(group.id(), name.c_str(), &info, H5P_DEFAULT) < 0) {
+      CheckRead(-1, "cannot inspect " + child);
+    }
+    if (info.type == H5O_TYPE_GROUP) {
+      VerifyTreeOf(group.OpenGroup(name));
+    } else if (info.type == H5O_TYPE_DATASET) {
+      Handle set(H5Dopen2(group.id(), name.c_str(), H5P_DEFAULT));
+      if (!set.valid()) CheckRead(-1, "cannot open dataset " + child);
+      VerifyAttributes(set.get(), child);
+      ReadWhole(set.get(), false, child);
+    }
+  }
+}
+
+}  // namespace
+
+void VerifyTree(const Group& group) {
+  try {
+    VerifyTreeOf(group);
+  } catch (const CorruptFileError&) {
+    throw;
+  } catch (const std::runtime_error& e) {
+    throw CorruptFileError(e.what());  // listing or opening failed: damaged structure
+  }
+}
+
+SealState CheckSeal(const std::string& path) { return SealOf(ReadFileBytes(path)); }
 
 }  // namespace airpilot::h5

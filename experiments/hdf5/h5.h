@@ -1,12 +1,17 @@
 // A thin RAII layer over the HDF5 C library: File -> Group -> attributes and n-d datasets of
 // doubles, integers and strings. Every id is closed by its owner; every failure is a
-// std::runtime_error naming the file and the object path. Datasets are chunked and compressed
-// (shuffle + deflate) with an unlimited first axis, so that empty and growing data both work.
+// std::runtime_error naming the file and the object path. Datasets are chunked, compressed
+// (shuffle + deflate) and checksummed (Fletcher-32) with an unlimited first axis, so that empty
+// and growing data both work. Files are written in memory and reach the disk only whole, through
+// File::Commit: HDF5 itself never writes to disk, so a full disk cannot leave the library with a
+// half-written file (or crash it at exit), and the committed file carries a CRC-32 of all its
+// bytes after its end, which every open checks (docs/hdf5.md, "Integrity").
 #pragma once
 
 #include <hdf5.h>
 
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -37,6 +42,12 @@ class Handle {
 
  private:
   hid_t id_ = H5I_INVALID_HID;
+};
+
+// A file whose bytes fail their checksum or cannot be decoded: bad input (the CLI's exit 2).
+class CorruptFileError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
 };
 
 // A dataset read back: its shape and its values in row-major order.
@@ -106,24 +117,40 @@ class Group {
 
 class File {
  public:
-  // Creates (truncating) or opens a file; opening for reading fails on a file that is not a
-  // complete HDF5 file (e.g. one cut short by a kill).
+  // A new, empty file in memory; Commit() writes it to `path`, destruction discards it.
   static File Create(const std::string& path);
+  // The content of `path` in memory, to change and Commit() back (the file on disk is untouched
+  // until then).
+  static File OpenForUpdate(const std::string& path);
+  // Reads `path` from disk; fails (CorruptFileError) on a file whose seal does not match its
+  // bytes, or that is not a complete HDF5 file (e.g. one cut short by a kill).
   static File OpenReadOnly(const std::string& path);
-  static File OpenReadWrite(const std::string& path);
 
   Group root() const;
   const std::string& path() const { return path_; }
-  void Flush();
+  // Seals the in-memory file and replaces `path` with it atomically (common/atomic_file.h):
+  // on any error the old file stays and nothing is left behind. Closes the file.
+  void Commit();
   void Close();  // closes now and reports errors (the destructor closes silently)
 
  private:
-  File(Handle id, std::string path) : id_(std::move(id)), path_(std::move(path)) {}
+  File(Handle id, std::string path, bool in_memory)
+      : id_(std::move(id)), path_(std::move(path)), in_memory_(in_memory) {}
   Handle id_;
   std::string path_;
+  bool in_memory_ = false;
 };
 
-// Whether path is an HDF5 file that opens cleanly.
+// Whether path is an HDF5 file that opens cleanly (and its seal, if any, matches).
 bool IsReadableHdf5(const std::string& path);
+
+// Reads every attribute and dataset under `group` (decoding each chunk, so Fletcher-32 checks
+// every byte of data); throws CorruptFileError naming the first object that fails.
+void VerifyTree(const Group& group);
+
+// The seal File::Commit appends: absent (a file written by another program, or changed by one
+// since), matching, or broken (damaged bytes).
+enum class SealState { kNone, kMatches, kBroken };
+SealState CheckSeal(const std::string& path);
 
 }  // namespace airpilot::h5

@@ -58,7 +58,6 @@ const stats::MeanCi* GroupStats::Find(const std::string& metric) const {
 
 Report BuildReport(const std::string& path) {
   if (!std::filesystem::exists(path)) throw std::invalid_argument(path + ": no such file");
-  if (!h5::IsReadableHdf5(path)) throw std::invalid_argument(path + " is not a readable HDF5 file");
   h5::File f = h5::File::OpenReadOnly(path);
   const h5::Group root = f.root();
   Report report;

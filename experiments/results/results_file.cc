@@ -376,21 +376,13 @@ std::vector<std::string> RunIds(const h5::Group& root) {
 void WriteResultsFileAtomically(const std::string& path, const ResultsHeader& header,
                                 const std::vector<RunRecord>& runs,
                                 const std::function<void(h5::Group& root)>& extra) {
-  const std::string tmp = fmt::format("{}.tmp.{}", path, getpid());
-  try {
-    h5::File f = h5::File::Create(tmp);
-    h5::Group root = f.root();
-    WriteHeader(root, header);
-    for (const RunRecord& r : runs) WriteRun(root, r);
-    if (extra) extra(root);
-    root = h5::Group(h5::Handle(), "", "");
-    f.Close();
-    std::filesystem::rename(tmp, path);
-  } catch (...) {
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
-    throw;
-  }
+  h5::File f = h5::File::Create(path);
+  h5::Group root = f.root();
+  WriteHeader(root, header);
+  for (const RunRecord& r : runs) WriteRun(root, r);
+  if (extra) extra(root);
+  root = h5::Group(h5::Handle(), "", "");
+  f.Commit();
 }
 
 ResultsHeader SingleRunHeader(const std::string& sweep_id, const std::string& name,

@@ -1,6 +1,7 @@
 // Results commit: the sweep's results file + finished part files + failed runs -> a new results
-// file that replaces the old one whole (a copy of it plus the new runs under a temporary name,
-// then a rename), so a kill at any moment leaves every run committed so far readable.
+// file that replaces the old one whole (a copy of it in memory plus the new runs, written under a
+// temporary name, synced, verified, then renamed: h5::File::Commit), so a kill or a full disk at
+// any moment leaves every run committed so far readable.
 #pragma once
 
 #include <string>
@@ -18,7 +19,7 @@ struct FinishedPart {
 };
 
 // Writes `header` when the results file does not exist yet. Throws what HDF5 and the file
-// system throw; the temporary file is removed and the old results file stays.
+// system throw (naming the file and the cause); the old results file then stays as it was.
 void CommitRuns(const std::string& out, const ResultsHeader& header,
                 const std::vector<FinishedPart>& parts, const std::vector<RunRecord>& failed);
 

@@ -22,7 +22,6 @@ RunFiles::RunFiles(const std::string& parts_dir, const std::string& id)
       work((fs::path(parts_dir) / id).string()) {}
 
 std::string PartRunId(const std::string& part) {
-  if (!h5::IsReadableHdf5(part)) return "";
   try {
     h5::File f = h5::File::OpenReadOnly(part);
     const std::vector<std::string> ids = RunIds(f.root());

@@ -31,7 +31,8 @@ for i, room in enumerate(EXPERIMENT_ROOMS):
     ALLOWED[f"experiments/{room}"] = BELOW_EXPERIMENTS + [
         f"experiments/{r}" for r in EXPERIMENT_ROOMS[:i]]
 ALLOWED["python"] = BELOW_EXPERIMENTS + ["experiments"]
-ALLOWED["experiments/hdf5"] = []  # the HDF5 layer knows nothing of the project
+# The HDF5 layer knows nothing of the project but its dependency-free pieces (the atomic write).
+ALLOWED["experiments/hdf5"] = ["common"]
 
 # Tests may also include GoogleTest and, for PPO, the pendulum they learn on.
 TEST_EXTRA = {"agents/ppo": ["envs/pendulum"]}
@@ -43,6 +44,7 @@ EXTERNAL = {
     "EGL/": ["envs/render"],
     "png.h": ["envs/render"],
     "hdf5.h": ["experiments/hdf5"],
+    "zlib.h": ["experiments/hdf5", "experiments/run"],  # the CRC-32 of seals and checkpoints
     "toml++/": ["experiments"],
     "CLI/": ["experiments/cli"],
     "spdlog/": ["experiments"],

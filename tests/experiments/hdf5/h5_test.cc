@@ -37,7 +37,7 @@ TEST_F(H5Test, DatasetsAndAttributesRoundTrip) {
     r.WriteDoubles("empty", {}, {0, 3}, "m/s");
     r.WriteDoubles("special", {std::numeric_limits<double>::infinity(), NAN}, {2});
     r.WriteString("config_toml", "[run]\nseed = 7\n");
-    f.Close();
+    f.Commit();
   }
   File f = File::OpenReadOnly(Path("a.h5"));
   const Group r = f.root().OpenGroup("runs").OpenGroup("r1");
@@ -90,7 +90,7 @@ TEST_F(H5Test, FailuresNameTheFileAndObject) {
   }
   std::ofstream(Path("junk.h5")) << "not an HDF5 file";
   EXPECT_FALSE(IsReadableHdf5(Path("junk.h5")));
-  EXPECT_THROW(File::OpenReadOnly(Path("junk.h5")), std::runtime_error);
+  EXPECT_THROW(File::OpenReadOnly(Path("junk.h5")), CorruptFileError);
   File f = File::Create(Path("c.h5"));
   Group root = f.root();
   root.SetAttribute("name", "text");
@@ -111,10 +111,94 @@ TEST_F(H5Test, AFileCutShortIsNotReadable) {
     File f = File::Create(Path("d.h5"));
     Group root = f.root();
     root.WriteDoubles("v", std::vector<double>(100000, 1.0), {100000});
+    f.Commit();
   }
   const auto size = fs::file_size(Path("d.h5"));
   fs::resize_file(Path("d.h5"), size / 2);
   EXPECT_FALSE(IsReadableHdf5(Path("d.h5")));
+}
+
+// A file of one large dataset, committed; returns the offset of a byte inside its data.
+size_t WriteBigFile(const std::string& path) {
+  File f = File::Create(path);
+  Group root = f.root();
+  Group runs = root.CreateGroup("runs");
+  std::vector<double> v(200000);
+  for (size_t i = 0; i < v.size(); ++i) v[i] = std::sin(0.001 * i) * 1e3;  // poorly compressible
+  runs.CreateGroup("r1").WriteDoubles("v", v, {v.size()}, "m");
+  f.Commit();
+  return fs::file_size(path) / 2;  // the chunks fill most of the file
+}
+
+void FlipByte(const std::string& path, size_t offset) {
+  std::fstream io(path, std::ios::in | std::ios::out | std::ios::binary);
+  io.seekg(offset);
+  const char c = static_cast<char>(io.get());
+  io.seekp(offset);
+  io.put(static_cast<char>(c ^ 0x5a));
+}
+
+TEST_F(H5Test, NothingReachesTheDiskBeforeCommitAndACommitIsSealed) {
+  {
+    File f = File::Create(Path("never.h5"));
+    f.root().SetAttribute("x", "y");
+  }  // destroyed without Commit: discarded
+  EXPECT_FALSE(fs::exists(Path("never.h5")));
+  WriteBigFile(Path("big.h5"));
+  EXPECT_EQ(CheckSeal(Path("big.h5")), SealState::kMatches);
+  for (const auto& entry : fs::directory_iterator(dir_)) {
+    EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
+  }
+  File f = File::OpenReadOnly(Path("big.h5"));
+  EXPECT_EQ(f.root().OpenGroup("runs").OpenGroup("r1").ReadDoubles("v").values.size(), 200000u);
+  EXPECT_NO_THROW(VerifyTree(f.root()));
+}
+
+TEST_F(H5Test, AnUpdateChangesTheFileOnlyWhenCommittedAndReseals) {
+  WriteBigFile(Path("u.h5"));
+  {
+    File f = File::OpenForUpdate(Path("u.h5"));
+    f.root().SetAttribute("note", "uncommitted");
+  }
+  EXPECT_FALSE(File::OpenReadOnly(Path("u.h5")).root().HasAttribute("note"));
+  {
+    File f = File::OpenForUpdate(Path("u.h5"));
+    f.root().SetAttribute("note", "kept");
+    f.Commit();
+  }
+  EXPECT_EQ(CheckSeal(Path("u.h5")), SealState::kMatches);
+  EXPECT_EQ(File::OpenReadOnly(Path("u.h5")).root().StringAttribute("note"), "kept");
+}
+
+TEST_F(H5Test, ADamagedSealedFileIsRefusedNamingTheDamagedDataset) {
+  const size_t inside = WriteBigFile(Path("bad.h5"));
+  FlipByte(Path("bad.h5"), inside);
+  EXPECT_EQ(CheckSeal(Path("bad.h5")), SealState::kBroken);
+  EXPECT_FALSE(IsReadableHdf5(Path("bad.h5")));
+  try {
+    File::OpenReadOnly(Path("bad.h5"));
+    FAIL();
+  } catch (const CorruptFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.h5"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("/runs/r1/v"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(H5Test, FletcherChecksumsCatchADamagedChunkInAnUnsealedFile) {
+  const size_t inside = WriteBigFile(Path("old.h5"));
+  fs::resize_file(Path("old.h5"), fs::file_size(Path("old.h5")) - 32);  // as written before seals
+  EXPECT_EQ(CheckSeal(Path("old.h5")), SealState::kNone);
+  EXPECT_TRUE(IsReadableHdf5(Path("old.h5")));
+  FlipByte(Path("old.h5"), inside);
+  File f = File::OpenReadOnly(Path("old.h5"));  // no seal to check: the data's own checksums
+  const Group r = f.root().OpenGroup("runs").OpenGroup("r1");
+  EXPECT_THROW(r.ReadDoubles("v"), CorruptFileError);
+  try {
+    VerifyTree(f.root());
+    FAIL();
+  } catch (const CorruptFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("old.h5:/runs/r1/v"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -151,6 +151,7 @@ TEST_F(ResultsFileTest, AFileOfAnotherKindIsRefused) {
     h5::File f = h5::File::Create(path_);
     h5::Group root = f.root();
     root.SetAttribute("format", "something-else");
+    f.Commit();
   }
   h5::File f = h5::File::OpenReadOnly(path_);
   EXPECT_THROW(ReadHeader(f.root()), std::runtime_error);
@@ -162,6 +163,7 @@ TEST_F(ResultsFileTest, ATrajectoryWithoutItsDatasetsIsRefused) {
     h5::Group root = f.root();
     h5::Group t = root.CreateGroup("leg_0");
     t.WriteDoubles("time", {0.04}, {1}, "s");
+    f.Commit();
   }
   h5::File f = h5::File::OpenReadOnly(path_);
   try {

@@ -1,0 +1,111 @@
+#include "common/atomic_file.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+
+namespace airpilot {
+namespace {
+
+[[noreturn]] void Fail(const std::string& path, const std::string& what, int error) {
+  throw std::runtime_error(path + ": " + what + ": " + std::strerror(error));
+}
+
+// Owns a file descriptor; close errors are reported by Close(), ignored by the destructor.
+class Fd {
+ public:
+  explicit Fd(int fd) : fd_(fd) {}
+  ~Fd() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  Fd(const Fd&) = delete;
+  Fd& operator=(const Fd&) = delete;
+  int get() const { return fd_; }
+  int Close() {
+    const int rc = ::close(fd_);
+    fd_ = -1;
+    return rc;
+  }
+
+ private:
+  int fd_;
+};
+
+void WriteAll(int fd, std::string_view bytes, const std::string& tmp) {
+  size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) Fail(tmp, "cannot write", errno);
+    done += static_cast<size_t>(n);
+  }
+}
+
+// What the file system holds now equals what we wrote (a short write or a lost page shows here).
+void VerifyContent(const std::string& tmp, std::string_view bytes) {
+  Fd fd(::open(tmp.c_str(), O_RDONLY | O_CLOEXEC));
+  if (fd.get() < 0) Fail(tmp, "cannot reopen to verify", errno);
+  std::string buffer(std::min<size_t>(bytes.size(), size_t{1} << 20), '\0');
+  size_t done = 0;
+  for (;;) {
+    const ssize_t n = ::read(fd.get(), buffer.data(), buffer.size());
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) Fail(tmp, "cannot read back", errno);
+    if (n == 0) break;
+    if (done + n > bytes.size() || std::memcmp(buffer.data(), bytes.data() + done, n) != 0) {
+      throw std::runtime_error(tmp + ": the file read back differs from what was written");
+    }
+    done += static_cast<size_t>(n);
+  }
+  if (done != bytes.size()) {
+    throw std::runtime_error(tmp + ": the file read back is shorter than what was written");
+  }
+}
+
+// The rename is durable only once the folder's entry is on disk.
+void SyncFolder(const std::string& path) {
+  std::string folder = std::filesystem::path(path).parent_path().string();
+  if (folder.empty()) folder = ".";
+  Fd fd(::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
+  if (fd.get() < 0) Fail(folder, "cannot open the folder to sync it", errno);
+  if (::fsync(fd.get()) != 0 && errno != EINVAL) Fail(folder, "cannot sync the folder", errno);
+}
+
+}  // namespace
+
+void WriteFileAtomically(const std::string& path, std::string_view bytes) {
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  try {
+    Fd fd(::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644));
+    if (fd.get() < 0) Fail(tmp, "cannot create", errno);
+    WriteAll(fd.get(), bytes, tmp);
+    if (::fsync(fd.get()) != 0) Fail(tmp, "cannot sync to disk", errno);
+    if (fd.Close() != 0) Fail(tmp, "cannot close", errno);
+    VerifyContent(tmp, bytes);
+    if (::rename(tmp.c_str(), path.c_str()) != 0) Fail(path, "cannot rename into place", errno);
+  } catch (const std::runtime_error& e) {
+    ::unlink(tmp.c_str());
+    throw std::runtime_error(std::string(e.what()) + " (" + path + " was left as it was)");
+  }
+  SyncFolder(path);
+}
+
+std::string ReadFileBytes(const std::string& path) {
+  Fd fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC));
+  if (fd.get() < 0) Fail(path, "cannot open", errno);
+  std::string bytes;
+  char buffer[1 << 16];
+  for (;;) {
+    const ssize_t n = ::read(fd.get(), buffer, sizeof(buffer));
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) Fail(path, "cannot read", errno);
+    if (n == 0) return bytes;
+    bytes.append(buffer, static_cast<size_t>(n));
+  }
+}
+
+}  // namespace airpilot
