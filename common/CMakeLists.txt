@@ -1,6 +1,6 @@
 # Dependency-free pieces every layer uses: the RNG, the parameter schema, checked binary I/O, the
 # process launcher.
 airpilot_library(airpilot_common
-  SOURCES atomic_file.cc params.cc process.cc
-  HEADERS atomic_file.h binary_io.h params.h pid_gains.h process.h rng.h
+  SOURCES atomic_file.cc output_lock.cc params.cc process.cc
+  HEADERS atomic_file.h binary_io.h output_lock.h params.h pid_gains.h process.h rng.h
   DEPS Eigen3::Eigen)

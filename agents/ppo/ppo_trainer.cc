@@ -263,9 +263,24 @@ void ReadState(BinaryReader& r, PpoState& s) {
   r.Vector(s.recent_lengths, kEpisodeWindow, "recent episode lengths");
   s.recent_count = r.Scalar<int64_t>("progress");
   r.Tag("END!");
+  const std::string bad = NonFinitePart(s);
+  if (!bad.empty()) {
+    throw std::runtime_error("checkpoint holds non-finite " + bad +
+                             " (NaN or infinity): a diverged or damaged policy");
+  }
 }
 
 }  // namespace
+
+std::string NonFinitePart(const PpoState& s) {
+  if (!s.parameters.allFinite()) return "network parameters";
+  if (!s.adam.m.allFinite() || !s.adam.v.allFinite()) return "Adam moments";
+  if (!s.observation_rms.mean.allFinite() || !s.observation_rms.var.allFinite() ||
+      !std::isfinite(s.observation_rms.count)) {
+    return "observation statistics";
+  }
+  return "";
+}
 
 PpoTrainer::PpoTrainer(int observation_size, int action_size, int num_envs, const PpoParams& params)
     : params_(CheckedParams(params, num_envs)),

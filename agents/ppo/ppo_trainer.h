@@ -75,6 +75,11 @@ struct PpoState {
   int64_t recent_count = 0;
 };
 
+// The first part of the state that holds a NaN or an infinity ("network parameters", "Adam
+// moments", "observation statistics"), or "" when all is finite: a checkpoint with one is refused
+// on load, and training stops before it would write one.
+std::string NonFinitePart(const PpoState& s);
+
 class PpoTrainer {
  public:
   // Throws std::invalid_argument listing every PpoParams::Validate(num_envs) error.
@@ -122,7 +127,8 @@ class PpoTrainer {
   // and stores the hyperparameters. Save between updates (from the callback or after Learn).
   void Save(std::ostream& out) const;
   // Replaces the state with a checkpoint's. Throws std::runtime_error (and keeps the current
-  // state) if the stream is not a checkpoint, is truncated, or holds another architecture
+  // state) if the stream is not a checkpoint, is truncated, holds a non-finite value (see
+  // NonFinitePart) or holds another architecture
   // (sizes, trunk, normalisation, n_envs). This trainer's other hyperparameters are kept, so a
   // run can go on with, e.g., another learning rate.
   void Load(std::istream& in);

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <map>
 
+#include "common/output_lock.h"
 #include "experiments/cli/cli_common.h"
 #include "experiments/hdf5/h5.h"
 #include "experiments/results/results_file.h"
@@ -21,6 +22,7 @@ struct MergeOptions {
 };
 
 int RunMerge(const MergeOptions& o) {
+  const OutputLock lock(o.out, "merge");
   if (fs::exists(o.out)) throw std::invalid_argument(o.out + " exists (nothing was overwritten)");
   std::vector<h5::File> files;
   std::vector<ResultsHeader> headers;

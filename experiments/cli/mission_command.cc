@@ -4,7 +4,9 @@
 #include <fmt/format.h>
 
 #include <memory>
+#include <optional>
 
+#include "common/output_lock.h"
 #include "experiments/cli/cli_common.h"
 #include "experiments/config/config_loader.h"
 #include "experiments/config/controllers.h"
@@ -67,7 +69,11 @@ void WriteMissionFile(const std::string& out, const std::string& config_toml,
 
 int RunMission(const MissionOptions& o) {
   const std::string path = ResolveScenePath(o.scene);
-  if (!o.out.empty()) CheckNewOutputFile(o.out);  // before anything is flown
+  std::optional<OutputLock> lock;  // one writer per output
+  if (!o.out.empty()) {
+    lock.emplace(o.out, "mission");
+    CheckNewOutputFile(o.out);  // before anything is flown
+  }
   std::vector<std::string> sets = o.common.sets;
   sets.push_back("model.path=\"" + path + "\"");
   const ControllerInfo& info = FindController(o.controller);

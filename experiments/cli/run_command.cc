@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "common/output_lock.h"
 #include "experiments/config/config_loader.h"
 #include "experiments/config/controllers.h"
 #include "experiments/config/toml_writer.h"
@@ -78,8 +79,10 @@ int RunOne(const RunCommandOptions& o) {
   RunConfig config = LoadRunConfig(o.file, o.common.sets, models, toml);
   const std::string id = StableId(toml);
   namespace fs = std::filesystem;
+  OutputLock lock(o.out, "run");  // one writer per output: before the check that it is new
   CheckNewOutputFile(o.out);
   if (config.train.learner == "sb3" && FindController(config.run.controller).needs_policy) {
+    lock.KeepAcrossExec();  // the learner holds it until it has written --out
     return HandToSb3(o, toml);
   }
   RunOptions options;

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "common/output_lock.h"
 #include "experiments/cli/cli_common.h"
 #include "experiments/results/json_writer.h"
 #include "experiments/sweep/sweep.h"
@@ -146,6 +147,8 @@ int RunSweepCommand(const SweepCommandOptions& o, const CLI::App& cmd) {
   if (!o.shard.empty()) options.shard = ParseShard(o.shard);
   options.log_level = o.log_level;
   options.commit_interval_s = o.commit_interval_s;
+  // One sweep per output (two resumes of one sweep would race for its runs), held to the end.
+  const OutputLock lock(o.out, "sweep");
   // The output check comes first, so that a refused sweep leaves no log file behind either.
   if (!o.resume && (fs::exists(o.out) || fs::exists(PartsFolder(o.out)))) {
     throw std::invalid_argument(o.out +

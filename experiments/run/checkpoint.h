@@ -1,6 +1,7 @@
 // Checkpoint file: the run's resolved config (TOML) + the PPO trainer's state + the env's state
-// + the training curves, in one versioned binary file. Written to a temporary name and renamed,
-// so that a kill never leaves a half-written checkpoint under the real name.
+// + the training curves, in one versioned binary file ending in a CRC-32 (zlib) of all its bytes.
+// Written whole through common/atomic_file.h, so that a kill or a full disk never leaves a
+// half-written checkpoint under the real name (nor a temporary file).
 #pragma once
 
 #include <functional>
@@ -12,7 +13,8 @@ namespace airpilot {
 
 inline constexpr char kCheckpointMagic[] = "AIRPILOT-CHECKPOINT";
 // 2: the pendulum's env state is the generic VecEnv's (envs/core), not its own format.
-inline constexpr int kCheckpointVersion = 2;
+// 3: a CRC-32 of the whole file follows the end marker.
+inline constexpr int kCheckpointVersion = 3;
 
 // Writes `path` atomically: body(stream) writes everything after the header.
 void WriteCheckpointFile(const std::string& path, const std::string& config_toml,
@@ -20,7 +22,8 @@ void WriteCheckpointFile(const std::string& path, const std::string& config_toml
 
 // Opens `path`, checks the header and returns the config; `body(stream)` then reads the rest
 // (or, with whole_file false, as much of it as it needs). Throws std::invalid_argument naming the
-// file for a missing, foreign, truncated or corrupt file (std::invalid_argument: bad input).
+// file for a missing, foreign, truncated or corrupt file, one whose CRC-32 fails, and (through
+// body) one whose weights are not finite (std::invalid_argument: bad input).
 std::string ReadCheckpointFile(const std::string& path,
                                const std::function<void(std::istream&)>& body,
                                bool whole_file = true);

@@ -1,5 +1,7 @@
 #include "experiments/run/training.h"
 
+#include <fmt/format.h>
+
 #include <chrono>
 #include <filesystem>
 #include <sstream>
@@ -143,7 +145,23 @@ TrainResult RunTraining(const RunConfig& config, const std::string& config_toml,
                                                    env->num_envs(), config.ppo);
   }
 
+  // A diverged update (NaN or infinite weights) ends the training with an error before it is
+  // written anywhere: the last checkpoint stays the last good one.
+  int64_t last_saved = options.resume ? trainer->timesteps() : -1;
+  const auto check_finite = [&] {
+    const std::string bad = agents::NonFinitePart(trainer->state());
+    if (bad.empty()) return;
+    throw std::runtime_error(fmt::format(
+        "training diverged at {} timesteps: the policy's {} are no longer finite (NaN or "
+        "infinity); nothing of it was written{}",
+        trainer->timesteps(), bad,
+        last_saved >= 0 ? fmt::format("; the last good checkpoint, {} at {} timesteps, is kept",
+                                      checkpoint, last_saved)
+                        : ""));
+  };
   const auto save = [&](const std::string& path) {
+    check_finite();
+    last_saved = trainer->timesteps();
     WriteCheckpointFile(path, config_toml, [&](std::ostream& out) {
       trainer->Save(out);
       write_env(out);
@@ -155,6 +173,7 @@ TrainResult RunTraining(const RunConfig& config, const std::string& config_toml,
   const int64_t ckpt_every = config.train.checkpoint_interval;
   int64_t last = trainer->timesteps();
   trainer->Learn(*env, config.train.timesteps, [&](const agents::PpoStats& stats) {
+    check_finite();
     result.curves.updates.push_back(stats);
     const int64_t now = stats.timesteps;
     if (eval_every > 0 && now / eval_every != last / eval_every) {

@@ -1,0 +1,29 @@
+// OutputLock: one writer per output file. flock on "<output>.lock" (which holds the holder's PID)
+// for the lock's lifetime; a second command on the same output is refused naming that PID. The
+// kernel drops the lock when its holder dies, so a killed command never leaves it held.
+#pragma once
+
+#include <string>
+
+namespace airpilot {
+
+class OutputLock {
+ public:
+  // Throws std::invalid_argument (bad input: exit 2) when another process holds the lock,
+  // naming it and its PID; std::runtime_error when the lock file cannot be made.
+  OutputLock(const std::string& output, const std::string& command);
+  ~OutputLock();
+  OutputLock(const OutputLock&) = delete;
+  OutputLock& operator=(const OutputLock&) = delete;
+
+  const std::string& path() const { return path_; }
+  // Lets a program this process execs (the SB3 learner) inherit the lock and hold it until it
+  // ends (the lock file then stays behind, unheld).
+  void KeepAcrossExec();
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+};
+
+}  // namespace airpilot

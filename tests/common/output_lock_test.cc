@@ -1,0 +1,57 @@
+// One writer per output: a second lock on the same output is refused naming the holder, the lock
+// is free again when its holder ends, and nothing stays behind.
+#include "common/output_lock.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+#include "tests/support/temp_dir.h"
+
+namespace airpilot {
+namespace {
+
+TEST(OutputLockTest, ASecondWriterIsRefusedNamingTheHolder) {
+  const testing::TempDir dir("output_lock_test");
+  const std::string out = (dir.path() / "results.h5").string();
+  {
+    const OutputLock first(out, "sweep");
+    EXPECT_TRUE(std::filesystem::exists(out + ".lock"));
+    try {
+      const OutputLock second(out, "merge");  // flock: another open file description conflicts
+      FAIL() << "two writers held " << out;
+    } catch (const std::invalid_argument& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("airpilot sweep (PID " + std::to_string(::getpid()) + ")"),
+                std::string::npos)
+          << what;
+      EXPECT_NE(what.find("results.h5.lock"), std::string::npos) << what;
+    }
+  }
+  EXPECT_FALSE(std::filesystem::exists(out + ".lock"));
+  const OutputLock again(out, "run");  // free once its holder ended
+  EXPECT_TRUE(std::filesystem::exists(out + ".lock"));
+}
+
+TEST(OutputLockTest, AStaleLockFileIsNotALock) {
+  const testing::TempDir dir("output_lock_test");
+  const std::string out = (dir.path() / "r.h5").string();
+  { std::ofstream(out + ".lock") << "airpilot run (PID 1)\n"; }  // left by an exec'd learner
+  EXPECT_NO_THROW(OutputLock(out, "run"));
+}
+
+TEST(OutputLockTest, AnUnwritableFolderIsNamed) {
+  const testing::TempDir dir("output_lock_test");
+  try {
+    const OutputLock lock((dir.path() / "missing" / "r.h5").string(), "run");
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("missing/r.h5.lock"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace airpilot
