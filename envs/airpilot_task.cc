@@ -126,8 +126,12 @@ core::StepResult AirPilotTask::Evaluate(const Drone& drone, const DroneStepResul
   const bool touched = physics.contact_geom >= 0;
   const bool crashed = !diverged && (touched || drone.tilt_deg() > task_.crash_tilt);
   const bool out = !diverged && OutsideArena(p);
+  if (info.flags & kActionInvalid) state_.leg.CountInvalidAction();
   bool settled = false;
-  if (!diverged) settled = state_.leg.Update(p, max_tilt, energy);
+  if (diverged)
+    state_.leg.Diverge();  // the step ends the leg: reported, never silently dropped
+  else
+    settled = state_.leg.Update(p, max_tilt, energy);
 
   StepSummary summary;
   summary.distance_before = distance_before;

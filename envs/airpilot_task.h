@@ -20,7 +20,7 @@ namespace airpilot {
 enum StepFlag : uint32_t {
   kActionClipped = 1u << 0,  // a finite action component was outside its range and was clipped
   kActionInvalid = 1u << 1,  // a non-finite action component was replaced (by 0 / hold)
-  kDiverged = 1u << 2,       // the physics went non-finite: the episode is truncated
+  kDiverged = 1u << 2,       // the physics went non-finite: episode and leg truncated
   kCrashed = 1u << 3,        // contact of the drone with the world, or tilt past crash_tilt
   kOutOfBounds = 1u << 4,    // left the arena
   kSettled = 1u << 5,        // the current leg settled on this step
@@ -71,7 +71,8 @@ class AirPilotTask {
   // The action (action_size() values, unbounded) -> the drone's setpoint; kActionClipped /
   // kActionInvalid into `flags`.
   void ApplyAction(const float* action, Drone& drone, uint32_t& flags);
-  // After the drone's physics steps: leg, settle, next target, reward, flags into `info`.
+  // After the drone's physics steps: leg, settle, next target, reward, flags into `info`, whose
+  // flags already hold ApplyAction's (an invalid action is counted in the leg).
   // `distance_before` is distance_to_target() before the physics steps.
   core::StepResult Evaluate(const Drone& drone, const DroneStepResult& physics,
                             double distance_before, StepInfo& info);

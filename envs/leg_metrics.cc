@@ -57,6 +57,11 @@ bool LegTracker::Update(const Eigen::Vector3d& position, double max_tilt_deg, do
   return true;
 }
 
+void LegTracker::Diverge() {
+  ++steps_;
+  metrics_.diverged = true;
+}
+
 void LegTracker::Write(BinaryWriter& out) const {
   out.Tag("LEGT");
   out.Scalar(settle_steps_);
@@ -94,6 +99,10 @@ LegMetrics LegTracker::Finish(bool crashed) const {
   LegMetrics m = metrics_;
   m.crashed = crashed;
   m.duration_s = steps_ * dt_;
+  if (m.diverged) {
+    m.final_error_m = m.nav_error_m = std::numeric_limits<double>::quiet_NaN();
+    return m;
+  }
   m.final_error_m = last_distance_;
   m.nav_error_m = window_count_ > 0 ? window_sum_ / window_count_ : last_distance_;
   return m;

@@ -18,14 +18,18 @@ struct LegMetrics {
   bool settled = false;                              // stayed settle_steps in tolerance
   double settling_time_s = std::numeric_limits<double>::infinity();  // final entry into tolerance
   double effective_speed_mps = 0.0;  // Eq. 9; 0 when not settled (as the paper plots it)
-  double nav_error_m = 0.0;          // mean distance over the leg's last settle_steps steps
-  double final_error_m = 0.0;        // distance at the leg's end
-  double overshoot_m = 0.0;          // furthest past the target along start->target, >= 0
-  bool passed_target = false;        // the drone went past the target plane at least once
-  double energy_j = 0.0;             // rotor shaft work
+  // Mean distance over the leg's last settle_steps steps; NaN for a diverged leg, whose state
+  // has no meaningful distance (never 0: that would read as a perfect flight).
+  double nav_error_m = 0.0;
+  double final_error_m = 0.0;  // distance at the leg's end; NaN for a diverged leg
+  double overshoot_m = 0.0;    // furthest past the target along start->target, >= 0
+  bool passed_target = false;  // the drone went past the target plane at least once
+  double energy_j = 0.0;       // rotor shaft work
   double max_tilt_deg = 0.0;
   double duration_s = 0.0;
   bool crashed = false;
+  bool diverged = false;    // the physics went non-finite (or ran away) on this leg
+  int invalid_actions = 0;  // agent steps whose action had a non-finite component (replaced)
 };
 
 class LegTracker {
@@ -35,6 +39,11 @@ class LegTracker {
   void Begin(int leg_index, const Eigen::Vector3d& start, const Eigen::Vector3d& target);
   // One agent step ended at `position`. Returns true on the step the leg settles.
   bool Update(const Eigen::Vector3d& position, double max_tilt_deg, double energy_j);
+  // One agent step ended with the physics diverged: it counts as a step of the leg, but its
+  // position is not a measurement, so the leg's errors become NaN.
+  void Diverge();
+  // The action of the current step had a non-finite component (it was replaced).
+  void CountInvalidAction() { ++metrics_.invalid_actions; }
   // Metrics of the leg so far (settled or cut short by the episode's end).
   LegMetrics Finish(bool crashed) const;
 

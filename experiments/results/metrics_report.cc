@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 
 namespace airpilot {
 namespace {
@@ -11,6 +12,8 @@ template <class T>
 std::string Cell(const Field<T>& f, const T& record) {
   const double v = f.get(record);
   if (f.kind == FieldKind::kFlag) return v != 0.0 ? "yes" : "no";
+  // "nan" and "inf" alone: no value has no unit (a diverged leg's error, an unsettled time).
+  if (!std::isfinite(v)) return fmt::format("{}", v);
   return fmt::format("{:.{}f}", v, f.precision) + f.units;
 }
 

@@ -50,8 +50,9 @@ const std::vector<Field<LegMetrics>>& LegFields() {
                      "navigation error: mean distance to the target over the leg's last "
                      "task.settle_steps agent steps (2 s); for a settled leg its settling "
                      "window, for one cut off by the episode's end (the paper's PID, 1.36 m) "
-                     "the last 2 s"),
-      AIRPILOT_FIELD(L, final_error_m, "m", -1, "distance to the target at the leg's end"),
+                     "the last 2 s; NaN (JSON null) for a diverged leg, never 0"),
+      AIRPILOT_FIELD(L, final_error_m, "m", -1,
+                     "distance to the target at the leg's end; NaN (JSON null) for a diverged leg"),
       AIRPILOT_FIELD(L, overshoot_m, "m", 3,
                      "the furthest the drone went past the target along the start-to-target "
                      "line: max over the leg of (p - target) . u, u the unit start-to-target "
@@ -69,6 +70,15 @@ const std::vector<Field<LegMetrics>>& LegFields() {
       AIRPILOT_FIELD(L, crashed, "", 0,
                      "1 (true) if the episode ended on this leg by a contact of the drone with the "
                      "world, or a tilt past task.crash_tilt"),
+      AIRPILOT_FIELD(
+          L, diverged, "", 0,
+          "1 (true) if the physics diverged on this leg (a non-finite state, a velocity "
+          "past 1000 m/s or rad/s, a MuJoCo warning): the episode is truncated there, the "
+          "diverging step counts in duration_s and adds nothing else"),
+      AIRPILOT_FIELD(L, invalid_actions, "", 0,
+                     "agent steps of the leg whose action had a non-finite component; each is "
+                     "replaced and the flight goes on: a gain by its mid-range, a velocity by 0, "
+                     "a position by the measured one"),
   };
   return fields;
 }
@@ -78,13 +88,18 @@ const std::vector<Field<EvaluationSummary>>& SummaryFields() {
   static const std::vector<Field<S>> fields = {
       AIRPILOT_FIELD(S, legs, "", 0, "legs evaluated"),
       AIRPILOT_FIELD(S, success_rate, "", 3, "share of legs that settled"),
-      AIRPILOT_FIELD(S, nav_error_m, "m", 3, "mean over legs"),
+      AIRPILOT_FIELD(S, nav_error_m, "m", 3,
+                     "mean over the legs that did not diverge (diverged_rate counts the others); "
+                     "NaN (JSON null) if every leg diverged"),
       AIRPILOT_FIELD(S, effective_speed_mps, "m/s", 3, "mean over legs, 0 for unsettled ones"),
       AIRPILOT_FIELD(S, settling_time_s, "s", 3, "mean over settled legs; inf if none settled"),
       AIRPILOT_FIELD(S, overshoot_m, "m", 3, "mean over legs"),
       AIRPILOT_FIELD(S, energy_j, "J", 1, "mean over legs"),
       AIRPILOT_FIELD(S, max_tilt_deg, "deg", 1, "mean over legs of each leg's largest tilt"),
       AIRPILOT_FIELD(S, crash_rate, "", 3, "share of legs that crashed"),
+      AIRPILOT_FIELD(S, diverged_rate, "", 3, "share of legs whose physics diverged"),
+      AIRPILOT_FIELD(S, invalid_action_rate, "", 3,
+                     "share of legs with at least one non-finite action"),
       AIRPILOT_FIELD(S, mean_return, "", 1, "mean episode return under the run's reward"),
   };
   return fields;

@@ -148,7 +148,9 @@ std::string ReportMarkdown(const Report& r) {
   std::string out = fmt::format(
       "# Report: {}\n\nSweep '{}' ({}): {} runs complete, {} failed, {} planned. Each cell: mean ± "
       "half-width of the 95 % confidence interval over seeds (Student t); n is the number of "
-      "seeds. Settling time is averaged over the runs in which some leg settled.\n\n",
+      "seeds. Settling time is averaged over the runs in which some leg settled, navigation "
+      "error over the runs in which some leg did not diverge (diverged_rate counts the others; "
+      "docs/metrics.md).\n\n",
       r.file, r.sweep_name, r.sweep_id, r.runs_complete, r.runs_failed, r.runs_planned);
   std::vector<std::string> metrics;
   if (!r.groups.empty()) {

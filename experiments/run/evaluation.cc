@@ -44,15 +44,22 @@ EvaluationSummary Summarise(const std::vector<LegMetrics>& legs,
                             const std::vector<double>& returns) {
   EvaluationSummary s;
   s.legs = static_cast<int>(legs.size());
-  int settled = 0;
+  int settled = 0, finite = 0;
   double settling = 0.0;
   for (const LegMetrics& l : legs) {
-    s.nav_error_m += l.nav_error_m;
+    // A diverged leg has no navigation error (NaN): it counts in diverged_rate instead of
+    // pulling the mean to NaN or, worse, to a made-up distance.
+    if (!l.diverged) {
+      s.nav_error_m += l.nav_error_m;
+      ++finite;
+    }
     s.effective_speed_mps += l.effective_speed_mps;
     s.overshoot_m += l.overshoot_m;
     s.energy_j += l.energy_j;
     s.max_tilt_deg += l.max_tilt_deg;
     s.crash_rate += l.crashed ? 1.0 : 0.0;
+    s.diverged_rate += l.diverged ? 1.0 : 0.0;
+    s.invalid_action_rate += l.invalid_actions > 0 ? 1.0 : 0.0;
     if (l.settled) {
       ++settled;
       settling += l.settling_time_s;
@@ -60,14 +67,16 @@ EvaluationSummary Summarise(const std::vector<LegMetrics>& legs,
   }
   if (s.legs > 0) {
     const double n = s.legs;
-    s.nav_error_m /= n;
     s.effective_speed_mps /= n;
     s.overshoot_m /= n;
     s.energy_j /= n;
     s.max_tilt_deg /= n;
     s.crash_rate /= n;
+    s.diverged_rate /= n;
+    s.invalid_action_rate /= n;
     s.success_rate = settled / n;
   }
+  s.nav_error_m = finite > 0 ? s.nav_error_m / finite : std::numeric_limits<double>::quiet_NaN();
   s.settling_time_s = settled > 0 ? settling / settled : std::numeric_limits<double>::infinity();
   for (double r : returns) s.mean_return += r;
   if (!returns.empty()) s.mean_return /= static_cast<double>(returns.size());

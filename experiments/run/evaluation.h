@@ -16,15 +16,18 @@ namespace airpilot {
 
 struct EvaluationSummary {
   int legs = 0;
-  double success_rate = 0.0;         // share of legs that settled
-  double nav_error_m = 0.0;          // means over all legs
+  double success_rate = 0.0;  // share of legs that settled
+  double nav_error_m = 0.0;   // over the legs that did not diverge; NaN if all did
+  // The other means are over all legs.
   double effective_speed_mps = 0.0;  // unsettled legs count as 0, as in the paper's plots
   double settling_time_s = 0.0;      // mean over settled legs; infinite when none settled
   double overshoot_m = 0.0;
   double energy_j = 0.0;
   double max_tilt_deg = 0.0;
   double crash_rate = 0.0;
-  double mean_return = 0.0;  // per episode, the config's reward
+  double diverged_rate = 0.0;        // share of legs whose physics diverged
+  double invalid_action_rate = 0.0;  // share of legs with a non-finite action
+  double mean_return = 0.0;          // per episode, the config's reward
 };
 
 struct EvaluationResult {

@@ -228,8 +228,30 @@ TEST_F(AirPilotTaskTest, DivergedPhysicsTruncatesWithZeroReward) {
   EXPECT_FALSE(r.terminated);
   EXPECT_EQ(r.reward, 0.0);
   EXPECT_TRUE(info.flags & kDiverged);
-  EXPECT_FALSE(info.flags & kLegDone);  // the leg took no step: nothing to report
+  // Diverged on the leg's first step: the leg is still reported (an evaluation of a diverging
+  // model must not come out with no legs), diverged, with no navigation error rather than 0.
+  ASSERT_TRUE(info.flags & kLegDone);
+  EXPECT_TRUE(info.leg.diverged);
+  EXPECT_FALSE(info.leg.settled);
+  EXPECT_FALSE(info.leg.crashed);
+  EXPECT_TRUE(std::isnan(info.leg.nav_error_m));
   EXPECT_EQ(info.episode_length, 1);
+}
+
+TEST_F(AirPilotTaskTest, InvalidActionsAreCountedInTheLeg) {
+  EnvConfig c = TestConfig();
+  c.task.episode_steps = 3;
+  Make(c);
+  const DroneStepResult physics;
+  StepInfo info;
+  for (uint32_t flags : {uint32_t{kActionInvalid}, uint32_t{0}, uint32_t{kActionInvalid}}) {
+    info.flags = flags;  // what ApplyAction left for this step
+    task_->Evaluate(*drone_, physics, task_->distance_to_target(), info);
+  }
+  ASSERT_TRUE(info.flags & kLegDone);
+  EXPECT_EQ(info.leg.invalid_actions, 2);
+  EXPECT_FALSE(info.leg.diverged);
+  EXPECT_TRUE(std::isfinite(info.leg.nav_error_m));
 }
 
 TEST_F(AirPilotTaskTest, ContactTerminatesAsACrash) {

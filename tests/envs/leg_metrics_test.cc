@@ -73,5 +73,37 @@ TEST_F(LegMetricsTest, UnsettledLegHasInfiniteSettlingAndZeroSpeed) {
   EXPECT_TRUE(m.crashed);
 }
 
+// A diverged leg has no distance to report: its errors are NaN, never 0 (which reads as a perfect
+// flight), and the diverging step still counts as a step of the leg.
+TEST_F(LegMetricsTest, DivergedLegHasNaNErrorsNotZero) {
+  tracker_.Update(Vector3d(1, 0, 0), 2.0, 0.5);
+  tracker_.Diverge();
+  const LegMetrics m = tracker_.Finish(false);
+  EXPECT_TRUE(m.diverged);
+  EXPECT_FALSE(m.settled);
+  EXPECT_TRUE(std::isnan(m.nav_error_m));
+  EXPECT_TRUE(std::isnan(m.final_error_m));
+  EXPECT_NEAR(m.duration_s, 2 * 0.04, 1e-12);
+  EXPECT_NEAR(m.energy_j, 0.5, 1e-12);  // the diverging step adds no energy
+  // Even on its very first step (the mass-1e-9 model diverges there).
+  tracker_.Begin(1, Vector3d::Zero(), Vector3d(4, 0, 0));
+  tracker_.Diverge();
+  EXPECT_TRUE(std::isnan(tracker_.Finish(false).nav_error_m));
+  EXPECT_EQ(tracker_.steps(), 1);
+}
+
+TEST_F(LegMetricsTest, InvalidActionsAreCountedPerLegAndResetByTheNextLeg) {
+  tracker_.CountInvalidAction();
+  tracker_.Update(Vector3d(1, 0, 0), 0, 0);
+  tracker_.CountInvalidAction();
+  tracker_.Update(Vector3d(2, 0, 0), 0, 0);
+  const LegMetrics m = tracker_.Finish(false);
+  EXPECT_EQ(m.invalid_actions, 2);
+  EXPECT_FALSE(m.diverged);
+  EXPECT_NEAR(m.final_error_m, 2.0, 1e-12);  // the flight went on: finite errors
+  tracker_.Begin(1, Vector3d(2, 0, 0), Vector3d(4, 0, 0));
+  EXPECT_EQ(tracker_.Finish(false).invalid_actions, 0);
+}
+
 }  // namespace
 }  // namespace airpilot

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "tests/support/airpilot_command.h"
+#include "tests/support/temp_dir.h"
 
 namespace {
 
@@ -62,6 +63,34 @@ TEST(CliTest, EvalPrintsThePaperMetricsAsJson) {
   EXPECT_NE(r.output.find("\"settled\":true"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("\"success_rate\":1"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("\"legs\":2"), std::string::npos) << r.output;
+}
+
+// A drone of 1e-9 kg: the first thrust throws it kilometres in one step and the physics diverge.
+// The evaluation must say so (every leg diverged, no navigation error), not report 0 legs with a
+// navigation error of 0 and no crash, as if the flight were perfect.
+TEST(CliTest, EvalOfADivergingModelReportsDivergenceNotAPerfectFlight) {
+  airpilot::testing::TempDir dir("cli_diverging_model");
+  const std::string models = std::string(AIRPILOT_SOURCE_DIR) + "/models/clover4/";
+  std::filesystem::copy_file(models + "scene.xml", dir / "scene.xml");
+  std::ifstream in(models + "clover4.xml");
+  std::string drone((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string mass = "mass=\"1.5\"";
+  ASSERT_NE(drone.find(mass), std::string::npos);
+  drone.replace(drone.find(mass), mass.size(), "mass=\"1e-9\"");
+  std::ofstream(dir / "clover4.xml") << drone;
+
+  const CommandRun r =
+      Airpilot("eval --controller px4-default --episodes 2 --json --set model.path=" +
+               (dir / "scene.xml").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("\"legs\":2,"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("\"diverged_rate\":1,"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("\"success_rate\":0,"), std::string::npos) << r.output;
+  // No navigation error at all (JSON null), in the summary and in each leg, never 0.
+  EXPECT_EQ(r.output.find("\"nav_error_m\":0"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("\"nav_error_m\":null"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("\"diverged\":true"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("\"diverged\":false"), std::string::npos) << r.output;
 }
 
 TEST(CliTest, BenchJsonHasTheRatesPerThreadCount) {
