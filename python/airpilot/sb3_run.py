@@ -17,6 +17,7 @@ import argparse
 import contextlib
 import fcntl
 import json
+import math
 import os
 import shutil
 import sys
@@ -135,6 +136,12 @@ def train_or_load(session, args, config, emit):
         return model, env
 
 
+def json_number(x):
+    """JSON has no NaN or inf (a diverged evaluation's nav_error_m is NaN): null, as the C++
+    --json outputs write them."""
+    return x if math.isfinite(x) else None
+
+
 def run(args):
     from . import _core, _sb3
     start = time.monotonic()
@@ -147,9 +154,8 @@ def run(args):
     summary = session.finish(policy, videos_dir, emit, time.monotonic() - start)
     if args.json:
         print(json.dumps({"id": summary["id"], "out": args.out, "wall_s": summary["wall_s"],
-                          "effective_speed_mps": summary["effective_speed_mps"],
-                          "nav_error_m": summary["nav_error_m"],
-                          "success_rate": summary["success_rate"]}))
+                          **{k: json_number(summary[k]) for k in
+                             ("effective_speed_mps", "nav_error_m", "success_rate")}}))
     elif not args.progress:
         print(f"run {summary['id']} ({summary['controller']}, seed {summary['seed']}, sb3) in "
               f"{summary['wall_s']:.2f} s -> {args.out}: settled "
