@@ -100,32 +100,47 @@ std::shared_ptr<spdlog::logger> MakeLogger(const std::string& out, const std::st
   return log;
 }
 
-int RunSweepCommand(const SweepCommandOptions& o, const CLI::App& cmd) {
-  const SweepPlan plan = PlanSweep(o.file, o.common.sets);
-  if (o.list) {
-    if (o.common.json) {
+// --list: the runs printed as they are expanded, one held at a time, so that listing a large
+// sweep costs no more memory than a small one; the sweep id, a hash of every run id, comes last.
+int ListSweep(const SweepCommandOptions& o) {
+  const SweepPlan plan = ReadSweep(o.file, o.common.sets);
+  if (o.common.json) {
+    // One JSON object, written in pieces: its head, each run, then the id.
+    JsonWriter head;
+    head.BeginObject().Value("sweep", plan.name).Value("runs_planned", long{plan.run_count});
+    std::string text = head.str();
+    fmt::print("{},\"runs\":[", text.substr(0, text.size() - 1));
+    bool first = true;
+    const std::string id = ExpandSweep(plan, o.common.sets, [&](PlannedRun&& r) {
       JsonWriter j;
-      j.BeginObject().Value("sweep", plan.name).Value("id", plan.id).BeginArray("runs");
-      for (const PlannedRun& r : plan.runs) {
-        j.BeginObject()
-            .Value("index", r.index)
-            .Value("id", r.id)
-            .Value("controller", r.controller)
-            .Value("seed", r.seed)
-            .EndObject();
-      }
-      j.EndArray().EndObject();
-      fmt::print("{}\n", j.str());
-    } else {
-      fmt::print("sweep '{}' ({}): {} runs\n", plan.name, plan.id, plan.runs.size());
-      for (const PlannedRun& r : plan.runs) {
-        std::string axes;
-        for (const auto& [k, v] : r.axes) axes += fmt::format(" {}={}", k, v);
-        fmt::print("{:>4} {} {:<13}{}\n", r.index, r.id, r.controller, axes);
-      }
-    }
+      j.BeginObject()
+          .Value("index", r.index)
+          .Value("id", r.id)
+          .Value("controller", r.controller)
+          .Value("seed", r.seed)
+          .EndObject();
+      fmt::print("{}{}", first ? "" : ",", j.str());
+      first = false;
+    });
+    JsonWriter tail;
+    tail.BeginObject().Value("id", id);
+    text = tail.str();
+    fmt::print("],{}\n", text.substr(1));
     return kExitOk;
   }
+  fmt::print("sweep '{}': {} runs\n", plan.name, plan.run_count);
+  const std::string id = ExpandSweep(plan, o.common.sets, [](PlannedRun&& r) {
+    std::string axes;
+    for (const auto& [k, v] : r.axes) axes += fmt::format(" {}={}", k, v);
+    fmt::print("{:>4} {} {:<13}{}\n", r.index, r.id, r.controller, axes);
+  });
+  fmt::print("sweep id {}\n", id);
+  return kExitOk;
+}
+
+int RunSweepCommand(const SweepCommandOptions& o, const CLI::App& cmd) {
+  if (o.list) return ListSweep(o);
+  const SweepPlan plan = PlanSweep(o.file, o.common.sets);
   if (o.out.empty())
     throw std::invalid_argument(
         "--out FILE is required (the results file, or the shards' name with --emit-slurm)");

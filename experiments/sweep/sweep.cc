@@ -167,6 +167,14 @@ void ReadSweepTables(const std::vector<std::pair<std::string, toml::table>>& cha
         plan.name = v.as_string()->get();
       } else if (key == "seeds") {
         plan.seeds = ReadSeeds(v);
+      } else if (key == "max_runs") {
+        const auto* n = v.as_integer();
+        // At most what a run index (int) can number.
+        if (!n || n->get() < 1 || n->get() > 2147483647) {
+          throw ConfigError(
+              Where(v), "sweep.max_runs must be an integer in [1, 2147483647] (default 100000)");
+        }
+        plan.max_runs = n->get();
       } else if (key == "axes") {
         if (!v.is_table()) throw ConfigError(Where(v), "sweep.axes must be a table [sweep.axes]");
         CollectAxes(*v.as_table(), "", axes, file_order);
@@ -196,8 +204,8 @@ void ReadSweepTables(const std::vector<std::pair<std::string, toml::table>>& cha
       } else {
         throw ConfigError(Where(k),
                           "unknown key '" + key +
-                              "' in [sweep]; valid keys: 'name', 'seeds', 'axes', 'groups', "
-                              "'slurm'");
+                              "' in [sweep]; valid keys: 'name', 'seeds', 'max_runs', 'axes', "
+                              "'groups', 'slurm'");
       }
     }
     std::sort(file_order.begin(), file_order.end());
@@ -245,7 +253,8 @@ std::string SweepTable(const SweepPlan& plan) {
   t += fmt::format("name = \"{}\"\n", plan.name);
   std::string seeds;
   for (int s : plan.seeds) seeds += (seeds.empty() ? "" : ", ") + std::to_string(s);
-  t += "seeds = [" + seeds + "]\n\n[sweep.axes]\n";
+  t += "seeds = [" + seeds + "]\n";
+  t += fmt::format("max_runs = {}\n\n[sweep.axes]\n", plan.max_runs);
   for (const SweepAxis& a : plan.axes) t += AxisLine(a);
   for (const SweepGroup& g : plan.groups) {
     t += "\n[sweep.groups." + g.name + "]\n";
@@ -254,15 +263,45 @@ std::string SweepTable(const SweepPlan& plan) {
   return t;
 }
 
+// a * b, or INT64_MAX where it overflows: a count past any limit stays past it.
+int64_t SaturatingProduct(int64_t a, int64_t b) {
+  int64_t product;
+  return __builtin_mul_overflow(a, b, &product) ? INT64_MAX : product;
+}
+
+// The runs of the sweep, from the sizes alone: the sum over groups of the product of the shared
+// axes', the group's and the seeds' counts.
+int64_t CountRuns(const SweepPlan& plan) {
+  int64_t shared = std::max<int64_t>(1, static_cast<int64_t>(plan.seeds.size()));
+  for (const SweepAxis& a : plan.axes) {
+    shared = SaturatingProduct(shared, static_cast<int64_t>(a.values.size()));
+  }
+  if (plan.groups.empty()) return shared;
+  int64_t total = 0;
+  for (const SweepGroup& g : plan.groups) {
+    int64_t n = shared;
+    for (const SweepAxis& a : g.axes)
+      n = SaturatingProduct(n, static_cast<int64_t>(a.values.size()));
+    if (__builtin_add_overflow(total, n, &total)) return INT64_MAX;
+  }
+  return total;
+}
+
 }  // namespace
 
-std::string StableId(const std::string& text) {
-  uint64_t h = 1469598103934665603ull;
+void StableHash::Add(const std::string& text) {
   for (unsigned char c : text) {
-    h ^= c;
-    h *= 1099511628211ull;
+    h_ ^= c;
+    h_ *= 1099511628211ull;
   }
-  return fmt::format("{:016x}", h);
+}
+
+std::string StableHash::Hex() const { return fmt::format("{:016x}", h_); }
+
+std::string StableId(const std::string& text) {
+  StableHash h;
+  h.Add(text);
+  return h.Hex();
 }
 
 void DeriveRunConfig(RunConfig& c) {
@@ -303,10 +342,19 @@ std::pair<int, int> ParseShard(const std::string& text) {
 
 namespace {
 
-// Appends the runs of one product of axes to the plan (validating each), seeds innermost.
+// What the expansion carries from run to run: the next index, the ids so far (to refuse
+// duplicates) and the sweep id's hash.
+struct Expansion {
+  int next_index = 0;
+  std::set<std::string> ids;
+  StableHash sweep_id;
+};
+
+// Hands the runs of one product of axes to on_run one by one (validating each), seeds innermost.
 void ExpandProduct(const std::string& path, const std::vector<std::string>& sets,
                    const std::vector<SweepAxis>& axes, const std::shared_ptr<ModelCache>& rates,
-                   SweepPlan& plan, std::set<std::string>& ids, std::string& all_ids) {
+                   const SweepPlan& plan, Expansion& e,
+                   const std::function<void(PlannedRun&&)>& on_run) {
   std::vector<size_t> pick(axes.size(), 0);
   while (true) {
     for (int seed : plan.seeds) {
@@ -335,20 +383,20 @@ void ExpandProduct(const std::string& path, const std::vector<std::string>& sets
         throw ConfigError(issues);
       }
       DeriveRunConfig(config);
-      run.index = static_cast<int>(plan.runs.size());
+      run.index = e.next_index++;
       run.seed = seed;
       run.controller = config.run.controller;
       run.config_toml = config::ToToml(sections);
       run.id = StableId(run.config_toml);
-      if (!ids.insert(run.id).second) {
+      if (!e.ids.insert(run.id).second) {
         throw ConfigError(path,
                           fmt::format("sweep: run {} repeats an earlier run (the same resolved "
                                       "config twice: a repeated axis value, or groups that "
                                       "overlap?)",
                                       run.index));
       }
-      all_ids += run.id;
-      plan.runs.push_back(std::move(run));
+      e.sweep_id.Add(run.id);
+      on_run(std::move(run));
     }
     size_t a = axes.size();
     while (a > 0 && ++pick[a - 1] == axes[a - 1].values.size()) pick[--a] = 0;
@@ -358,33 +406,51 @@ void ExpandProduct(const std::string& path, const std::vector<std::string>& sets
 
 }  // namespace
 
-SweepPlan PlanSweep(const std::string& path, const std::vector<std::string>& sets) {
+SweepPlan ReadSweep(const std::string& path, const std::vector<std::string>& sets) {
   SweepPlan plan;
   plan.file = path;
   plan.name = fs::path(path).stem().string();
   const auto chain = BaseChain(path);
   ReadSweepTables(chain, plan);
+  // Counted before anything is expanded or even loaded: the size is the first thing a typo in an
+  // axis or in the seeds gets wrong.
+  plan.run_count = CountRuns(plan);
+  if (plan.run_count > plan.max_runs) {
+    const std::string count = plan.run_count == INT64_MAX ? "more than 9223372036854775807"
+                                                          : std::to_string(plan.run_count);
+    throw ConfigError(path, fmt::format("sweep: {} runs, more than sweep.max_runs = {}: sweep "
+                                        "fewer values or seeds, or raise max_runs in [sweep]",
+                                        count, plan.max_runs));
+  }
 
   // The base config alone: the stored sweep config starts from it.
-  auto rates = std::make_shared<ModelCache>();  // one model load for all runs
   RunConfig base;
-  std::vector<config::Section> base_sections = RunSections(base, rates);
+  std::vector<config::Section> base_sections = RunSections(base, nullptr);
   config::LoadConfig(path, sets, base_sections, {"sweep"});
   if (plan.seeds.empty()) plan.seeds = {base.run.seed};
   plan.config_toml = config::ToToml(base_sections) + SweepTable(plan);
+  return plan;
+}
 
+std::string ExpandSweep(const SweepPlan& plan, const std::vector<std::string>& sets,
+                        const std::function<void(PlannedRun&&)>& on_run) {
   // For each group, the cartesian product of the shared axes and the group's, the first axis
   // outermost, seeds innermost.
-  std::set<std::string> ids;
-  std::string all_ids;
+  auto rates = std::make_shared<ModelCache>();  // one model load for all runs
+  Expansion e;
   std::vector<SweepGroup> groups = plan.groups;
   if (groups.empty()) groups.push_back({});
   for (const SweepGroup& group : groups) {
     std::vector<SweepAxis> product = plan.axes;
     product.insert(product.end(), group.axes.begin(), group.axes.end());
-    ExpandProduct(path, sets, product, rates, plan, ids, all_ids);
+    ExpandProduct(plan.file, sets, product, rates, plan, e, on_run);
   }
-  plan.id = StableId(all_ids);
+  return e.sweep_id.Hex();
+}
+
+SweepPlan PlanSweep(const std::string& path, const std::vector<std::string>& sets) {
+  SweepPlan plan = ReadSweep(path, sets);
+  plan.id = ExpandSweep(plan, sets, [&](PlannedRun&& run) { plan.runs.push_back(std::move(run)); });
   return plan;
 }
 

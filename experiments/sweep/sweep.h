@@ -4,6 +4,8 @@
 // the Slurm script work from.
 #pragma once
 
+#include <cstdint>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -48,18 +50,32 @@ struct PlannedRun {
 struct SweepPlan {
   std::string file;
   std::string name;
-  std::string id;           // a hash of the runs' ids in order
+  std::string id;           // a hash of the runs' ids in order (once expanded)
   std::string config_toml;  // resolved base config + the [sweep] table: re-expands to the same runs
   std::vector<SweepAxis> axes;     // shared by every group, outermost
   std::vector<SweepGroup> groups;  // none: one product of the shared axes
   std::vector<int> seeds;
   SlurmSettings slurm;
+  int64_t max_runs = 100000;  // [sweep] max_runs: a larger sweep is refused before expanding
+  int64_t run_count = 0;      // counted from the axes, groups and seeds, not expanded
   std::vector<PlannedRun> runs;
 };
 
-// Reads and expands the sweep file; `sets` apply to every run (after the file, before the axes).
-// Every run is resolved and validated here, so bad input fails before anything runs:
-// config::ConfigError naming file:line:column (or the axis value) otherwise.
+// Reads the sweep file without expanding it: name, axes, groups, seeds, settings, the resolved
+// base config and the number of runs. config::ConfigError naming the file and sweep.max_runs
+// when the count passes it, so a million-run typo fails at once instead of filling memory.
+SweepPlan ReadSweep(const std::string& path, const std::vector<std::string>& sets);
+
+// Expands the runs of a ReadSweep plan one at a time, in order (first axis outermost, seeds
+// innermost), resolving and validating each; `on_run` gets each before the next is expanded, so
+// a caller that does not keep them holds one run at a time. Returns the sweep id.
+// config::ConfigError naming file:line:column (or the axis value) for a bad run.
+std::string ExpandSweep(const SweepPlan& plan, const std::vector<std::string>& sets,
+                        const std::function<void(PlannedRun&&)>& on_run);
+
+// ReadSweep, then every run expanded into `runs`; `sets` apply to every run (after the file,
+// before the axes). Every run is resolved and validated here, so bad input fails before anything
+// runs: config::ConfigError naming file:line:column (or the axis value) otherwise.
 SweepPlan PlanSweep(const std::string& path, const std::vector<std::string>& sets);
 
 // What every run derives from [run]: the seeds of the policy and envs, and the action mode of
@@ -77,6 +93,16 @@ RunConfig LoadResolvedRunConfig(const std::string& toml, const std::string& sour
 
 // 16 hex digits of FNV-1a 64 of text: the run and sweep ids.
 std::string StableId(const std::string& text);
+
+// FNV-1a 64 fed piece by piece: StableId of the concatenation, without holding it.
+class StableHash {
+ public:
+  void Add(const std::string& text);
+  std::string Hex() const;
+
+ private:
+  uint64_t h_ = 1469598103934665603ull;
+};
 
 // "i/N" -> (i, N); std::invalid_argument unless 0 <= i < N.
 std::pair<int, int> ParseShard(const std::string& text);

@@ -2,6 +2,7 @@
 // overrides, stable ids, and config errors that name the file, line and column.
 #include "experiments/sweep/sweep.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -245,6 +246,103 @@ TEST_F(SweepTest, ConfigErrorsNameTheLine) {
   EXPECT_NE(ErrorOf(Write("n.toml", "base = \"m.toml\"\n")).find("cycle"), std::string::npos);
   EXPECT_NE(ErrorOf(Write("o.toml", "[sweep.slurm]\ncpus_per_task = 0\n")).find("o.toml:2:"),
             std::string::npos);
+}
+
+// 3 axes of 10 values x 1000 seeds: 10^6 runs, counted from the sizes and refused before a
+// single run is expanded (expanding them filled memory past 1 GB without finishing).
+std::string MillionRuns(const std::string& sweep_keys) {
+  std::string text = "[sweep]\nseeds = 1000\n" + sweep_keys + "[sweep.axes]\n";
+  for (const char* key : {"cascade.MPC_XY_P", "cascade.MPC_Z_P", "cascade.MPC_XY_VEL_P_ACC"}) {
+    text += fmt::format("\"{}\" = [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0]\n", key);
+  }
+  return text;
+}
+
+TEST_F(SweepTest, AMillionRunSweepIsRefusedWithItsCountBeforeExpanding) {
+  const std::string path = Write("million.toml", MillionRuns(""));
+  try {
+    ReadSweep(path, {});
+    FAIL() << "a sweep of 10^6 runs must be refused";
+  } catch (const config::ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("million.toml"), std::string::npos) << what;
+    EXPECT_NE(what.find("1000000 runs"), std::string::npos) << what;
+    EXPECT_NE(what.find("sweep.max_runs = 100000"), std::string::npos) << what;
+  }
+  EXPECT_NE(ErrorOf(path).find("1000000 runs"), std::string::npos);  // PlanSweep as well
+  // Raised, the limit lets it through, counted without expanding (that would take hours).
+  const SweepPlan raised = ReadSweep(Write("raised.toml", MillionRuns("max_runs = 1000000\n")), {});
+  EXPECT_EQ(raised.run_count, 1000000);
+  EXPECT_TRUE(raised.runs.empty());
+  EXPECT_NE(raised.config_toml.find("max_runs = 1000000"), std::string::npos);
+}
+
+// The count is the expansion's size, groups included, and max_runs is its inclusive bound.
+TEST_F(SweepTest, MaxRunsBoundsTheCountedRuns) {
+  const std::string twelve =
+      std::string(kTwoAxes).insert(std::string(kTwoAxes).find("seeds"), "max_runs = 12\n");
+  const SweepPlan plan = PlanSweep(Write("twelve.toml", twelve), {});
+  EXPECT_EQ(plan.run_count, 12);
+  EXPECT_EQ(plan.runs.size(), 12u);
+  std::string eleven = twelve;
+  eleven.replace(eleven.find("max_runs = 12"), 13, "max_runs = 11");
+  const std::string refused = ErrorOf(Write("eleven.toml", eleven));
+  EXPECT_NE(refused.find("12 runs, more than sweep.max_runs = 11"), std::string::npos) << refused;
+  // Groups: 2 shared x (2 x 3 + 1) x 2 seeds = 28, the sum of the groups' products.
+  const std::string groups = ErrorOf(Write("g.toml", R"([sweep]
+seeds = 2
+max_runs = 27
+[sweep.axes]
+"evaluation.targets" = ["fixed", "random"]
+[sweep.groups.policies]
+"run.controller" = ["steady-state", "airpilot"]
+"train.timesteps" = [2048, 4096, 8192]
+[sweep.groups.fixed]
+"run.controller" = ["px4-default"]
+)"));
+  EXPECT_NE(groups.find("28 runs, more than sweep.max_runs = 27"), std::string::npos) << groups;
+  // A count past int64 saturates and is still refused: 19 axes of 10 values.
+  std::string huge = "[sweep.axes]\n";
+  for (int i = 0; i < 19; ++i)
+    huge += fmt::format("\"cascade.K{}\" = [{}]\n", i, "0,1,2,3,4,5,6,7,8,9");
+  EXPECT_NE(ErrorOf(Write("huge.toml", huge)).find("more than 9223372036854775807 runs"),
+            std::string::npos);
+  // The limit itself is validated where it is written.
+  const std::string zero = ErrorOf(Write("zero.toml", "[sweep]\nmax_runs = 0\n"));
+  EXPECT_NE(zero.find("zero.toml:2:12"), std::string::npos) << zero;
+  EXPECT_NE(zero.find("sweep.max_runs must be an integer in [1, 2147483647]"), std::string::npos)
+      << zero;
+  EXPECT_NE(ErrorOf(Write("text.toml", "[sweep]\nmax_runs = \"many\"\n")).find("text.toml:2:12"),
+            std::string::npos);
+}
+
+// ExpandSweep hands each run over before expanding the next: `--list` prints as it goes and a
+// caller that keeps none holds one run at a time. A bad value stops it where it is written.
+TEST_F(SweepTest, RunsAreExpandedOneAtATime) {
+  const std::string path = Write("stream.toml", R"([sweep]
+[sweep.axes]
+"reward.variant" = ["paper", "dense",
+  "fancy"]
+)");
+  const SweepPlan plan = ReadSweep(path, {});
+  EXPECT_EQ(plan.run_count, 3);
+  std::vector<int> seen;
+  try {
+    ExpandSweep(plan, {}, [&](PlannedRun&& r) { seen.push_back(r.index); });
+    FAIL() << "the third run is invalid";
+  } catch (const config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("stream.toml:4:3"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(seen, (std::vector<int>{0, 1}));
+  // The streamed sweep id is the planned one.
+  const std::string good = Write("good.toml", kTwoAxes);
+  std::vector<std::string> ids;
+  const std::string id =
+      ExpandSweep(ReadSweep(good, {}), {}, [&](PlannedRun&& r) { ids.push_back(r.id); });
+  const SweepPlan planned = PlanSweep(good, {});
+  EXPECT_EQ(id, planned.id);
+  ASSERT_EQ(ids.size(), planned.runs.size());
+  for (size_t i = 0; i < ids.size(); ++i) EXPECT_EQ(ids[i], planned.runs[i].id);
 }
 
 TEST_F(SweepTest, ShardArguments) {
