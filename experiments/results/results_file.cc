@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <stdexcept>
 
 #include "airpilot_git_commit.h"
@@ -96,7 +97,15 @@ void WriteSummaryAttributes(h5::Group& group, const EvaluationSummary& s) {
 
 EvaluationSummary ReadSummaryAttributes(const h5::Group& group) {
   EvaluationSummary s;
-  for (const auto& f : SummaryFields()) f.set(s, group.DoubleAttribute(f.name));
+  for (const auto& f : SummaryFields()) {
+    // A file written before a rate existed (diverged_rate, invalid_action_rate) still reports:
+    // the missing value is NaN, unknown rather than 0. A missing count stays an error.
+    if (f.kind == FieldKind::kReal && !group.HasAttribute(f.name)) {
+      f.set(s, std::numeric_limits<double>::quiet_NaN());
+      continue;
+    }
+    f.set(s, group.DoubleAttribute(f.name));
+  }
   return s;
 }
 

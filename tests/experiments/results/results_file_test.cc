@@ -4,7 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <limits>
+
+#include "experiments/results/record_fields.h"
 
 namespace airpilot {
 namespace {
@@ -29,10 +34,15 @@ RunRecord FullRecord() {
   leg.crashed = false;
   LegMetrics unsettled;
   unsettled.settled = false;  // settling time stays infinite
+  unsettled.diverged = true;  // and its errors NaN
+  unsettled.nav_error_m = unsettled.final_error_m = std::numeric_limits<double>::quiet_NaN();
+  unsettled.invalid_actions = 4;
   r.evaluation.legs = {leg, unsettled};
   r.evaluation.returns = {10.5, -3.0};
   r.evaluation.summary.legs = 2;
   r.evaluation.summary.effective_speed_mps = 0.485;
+  r.evaluation.summary.diverged_rate = 0.5;
+  r.evaluation.summary.invalid_action_rate = 0.5;
   TrainingCurves c;
   c.episodes.push_back({512, 0, 42.0, 250});
   LegRecord lr;
@@ -116,6 +126,12 @@ TEST_F(ResultsFileTest, EveryPartOfARunRoundTrips) {
   EXPECT_EQ(r.evaluation.legs[0].settling_time_s, 7.25);
   EXPECT_TRUE(std::isinf(r.evaluation.legs[1].settling_time_s));
   EXPECT_FALSE(r.evaluation.legs[1].settled);
+  EXPECT_FALSE(r.evaluation.legs[0].diverged);
+  EXPECT_TRUE(r.evaluation.legs[1].diverged);
+  EXPECT_TRUE(std::isnan(r.evaluation.legs[1].nav_error_m));
+  EXPECT_EQ(r.evaluation.legs[1].invalid_actions, 4);
+  EXPECT_EQ(r.evaluation.summary.diverged_rate, 0.5);
+  EXPECT_EQ(r.evaluation.summary.invalid_action_rate, 0.5);
   EXPECT_EQ(r.evaluation.returns, w.evaluation.returns);
   EXPECT_EQ(r.evaluation.summary.effective_speed_mps, 0.485);
   ASSERT_TRUE(r.training.has_value());
@@ -144,6 +160,44 @@ TEST_F(ResultsFileTest, EveryPartOfARunRoundTrips) {
   EXPECT_EQ(fr.status, "failed");
   EXPECT_EQ(fr.error, "exit code 1: boom");
   EXPECT_FALSE(root.OpenGroup("runs").OpenGroup("ffffffffffffffff").Has("evaluation"));
+}
+
+// A file written before diverged_rate and invalid_action_rate existed still reads: the missing
+// rates are NaN (unknown, which the report shows as n/a), never 0; a missing count is an error.
+TEST_F(ResultsFileTest, ASummaryWithoutTheLaterRatesReadsThemAsUnknown) {
+  // A run group as the earlier writer left it: every summary attribute but the two rates.
+  const auto write = [&](const std::vector<std::string>& left_out) {
+    h5::File f = h5::File::Create(path_);
+    h5::Group run = f.root().CreateGroup("run");
+    run.SetAttribute("id", "00112233aabbccdd");
+    run.SetAttribute("index", 0);
+    run.SetAttribute("status", "complete");
+    run.SetAttribute("error", "");
+    run.SetAttribute("controller", "px4-default");
+    run.SetAttribute("seed", 0);
+    run.SetAttribute("wall_s", 1.0);
+    run.WriteString("config_toml", "x");
+    run.CreateGroup("axes");
+    h5::Group summary = run.CreateGroup("evaluation").CreateGroup("summary");
+    for (const auto& field : SummaryFields()) {
+      if (std::find(left_out.begin(), left_out.end(), field.name) == left_out.end()) {
+        summary.SetAttribute(field.name, field.name == "effective_speed_mps" ? 0.485 : 1.0);
+      }
+    }
+  };
+  write({"diverged_rate", "invalid_action_rate"});
+  {
+    h5::File f = h5::File::OpenReadOnly(path_);
+    const RunRecord r = ReadRun(f.root().OpenGroup("run"), /*with_data=*/false);
+    EXPECT_TRUE(std::isnan(r.evaluation.summary.diverged_rate));
+    EXPECT_TRUE(std::isnan(r.evaluation.summary.invalid_action_rate));
+    EXPECT_EQ(r.evaluation.summary.effective_speed_mps, 0.485);
+    EXPECT_EQ(r.evaluation.summary.crash_rate, 1.0);
+  }
+  fs::remove(path_);
+  write({"legs"});
+  h5::File f = h5::File::OpenReadOnly(path_);
+  EXPECT_THROW(ReadRun(f.root().OpenGroup("run"), false), std::runtime_error);
 }
 
 TEST_F(ResultsFileTest, AFileOfAnotherKindIsRefused) {
