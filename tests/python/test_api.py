@@ -4,6 +4,7 @@ import gc
 import json
 import os
 import resource
+import shutil
 import subprocess
 import threading
 import time
@@ -12,7 +13,7 @@ import numpy as np
 import pytest
 
 import airpilot
-from support import AIRPILOT
+from support import AIRPILOT, ROOT
 
 
 def test_resolve_config_is_the_toml_the_command_prints_and_overrides_apply():
@@ -86,6 +87,32 @@ def test_actions_of_the_wrong_shape_raise_and_nan_actions_are_flagged():
     vec.reset()
     with pytest.raises(ValueError, match="shape"):
         vec._core.step(np.zeros((3, 3), np.float32))
+
+
+def test_a_leg_counts_its_invalid_actions_and_a_diverged_leg_has_no_error(tmp_path):
+    """The leg metrics in info["leg"] are the evaluation's (docs/metrics.md): the steps whose
+    action was non-finite (replaced, the flight goes on), and a leg whose physics diverged (a
+    1e-9 kg Clover on its first step) reported with nav_error_m None, never 0."""
+    env = airpilot.make_env(overrides={"task.episode_steps": 60})
+    env.reset(seed=0)
+    actions = [[np.nan, 0, 0], [0, 0, 0], [0, np.inf, 0], [np.nan] * 3] + [[0, 0, 0]] * 56
+    for a in actions:
+        _, _, terminated, truncated, info = env.step(np.array(a, np.float32))
+    assert truncated and not terminated and info["leg_done"]
+    assert info["leg"]["invalid_actions"] == 3 and info["leg"]["diverged"] is False
+    assert np.isfinite(info["leg"]["nav_error_m"])
+    models = os.path.join(ROOT, "models", "clover4")
+    shutil.copy(os.path.join(models, "scene.xml"), tmp_path)
+    with open(os.path.join(models, "clover4.xml")) as f:
+        drone = f.read()
+    assert 'mass="1.5"' in drone
+    (tmp_path / "clover4.xml").write_text(drone.replace('mass="1.5"', 'mass="1e-9"', 1))
+    env = airpilot.make_env(overrides={"model.path": str(tmp_path / "scene.xml")})
+    env.reset(seed=0)
+    _, reward, terminated, truncated, info = env.step(np.zeros(3, np.float32))
+    assert truncated and not terminated and info["diverged"] and reward == 0.0
+    assert info["leg_done"] and info["leg"]["diverged"] is True
+    assert info["leg"]["nav_error_m"] is None and info["leg"]["final_error_m"] is None
 
 
 def rollout(threads, steps=120, env="clover", seed=7):
