@@ -1,5 +1,6 @@
 #include "envs/render/frame_writers.h"
 
+#include <fcntl.h>
 #include <png.h>
 #include <stdlib.h>
 #include <sys/stat.h>
@@ -28,6 +29,17 @@ std::string HiddenName(const std::string& name, const char* suffix) {
   std::string hidden = ".";
   hidden.append(name).append(suffix);
   return hidden;
+}
+
+// The video's bytes on disk before its name is: a crash after the rename cannot leave it empty.
+void SyncToDisk(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0 || ::fsync(fd) != 0) {
+    const int error = errno;
+    if (fd >= 0) ::close(fd);
+    throw std::runtime_error("cannot sync " + path + " to disk: " + std::strerror(error));
+  }
+  ::close(fd);
 }
 
 std::string FormatFps(double fps) {
@@ -226,12 +238,19 @@ void Mp4Writer::Finish() {
     throw std::runtime_error("encoding " + path_ + ": ffmpeg (" + ffmpeg_->program() + ") " +
                              result.Describe());
   }
+  // ffmpeg exits 0 even when it could not write the file (a full disk: "Error writing trailer");
+  // at -loglevel error anything it says is an error.
+  if (!result.err.empty()) {
+    throw std::runtime_error("encoding " + path_ + ": ffmpeg (" + ffmpeg_->program() +
+                             ") exited 0 but reported: " + result.err);
+  }
   std::error_code ec;
   // A program that exits 0 without encoding (a wrong render.ffmpeg) must not leave an empty video.
   if (fs::file_size(temp_, ec) == 0 || ec) {
     throw std::runtime_error("encoding " + path_ + ": ffmpeg (" + ffmpeg_->program() +
                              ") exited 0 but wrote no video");
   }
+  SyncToDisk(temp_);
   fs::rename(temp_, path_, ec);
   if (ec) throw std::runtime_error("cannot rename " + temp_ + " to " + path_ + ": " + ec.message());
   finished_ = true;

@@ -190,6 +190,13 @@ int RunSweepCommand(const SweepCommandOptions& o, const CLI::App& cmd) {
         .EndObject();
     fmt::print("{}\n", j.str());
   }
+  if (!r.commit_error.empty()) {
+    log->error(
+        "cannot write the results file: {}. Nothing is lost: {} stays as it was, the runs "
+        "completed since are kept in {}; free some space, then rerun with --resume",
+        r.commit_error, o.out, PartsFolder(o.out));
+    return kExitFailure;
+  }
   log->info("{}: {} of {} runs complete, {} failed{}", o.out, r.complete, r.selected, r.failed,
             r.interrupted ? "; interrupted: rerun with --resume to finish" : "");
   if (r.interrupted || r.failed > 0) return kExitFailure;

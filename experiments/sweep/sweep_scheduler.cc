@@ -131,6 +131,9 @@ class SweepExecution {
   void ReapFinished();
   void Commit();
   void CommitWhenDue();
+  // Commit() (the last one also makes an empty sweep's file), recording a failure in
+  // outcome_.commit_error.
+  void TryCommit(bool last = false);
 
   const SweepPlan& plan_;
   const SweepOptions& o_;
@@ -290,7 +293,18 @@ void SweepExecution::CommitWhenDue() {
   // Replacing the file costs a copy of it: commit at most every 20 x that cost.
   const double since =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - last_commit_).count();
-  if (since >= std::max(o_.commit_interval_s, 20 * commit_cost_s_)) Commit();
+  if (since >= std::max(o_.commit_interval_s, 20 * commit_cost_s_)) TryCommit();
+}
+
+void SweepExecution::TryCommit(bool last) {
+  try {
+    Commit();
+    if (last && !fs::exists(o_.out)) CommitRuns(o_.out, header_, {}, {});  // even an empty sweep
+  } catch (const std::exception& e) {
+    // The old results file stands (h5::File::Commit) and the finished parts stay where they
+    // are: nothing is lost, but nothing more is scheduled onto a disk that cannot take it.
+    outcome_.commit_error = e.what();
+  }
 }
 
 void SweepExecution::RunChildren() {
@@ -305,10 +319,11 @@ void SweepExecution::RunChildren() {
 
   bool stopping = false;
   while (held_ > 0 || (!queue_.empty() && !stopping)) {
-    if (g_stop_signal && !stopping) {
+    if ((g_stop_signal || !outcome_.commit_error.empty()) && !stopping) {
       stopping = true;
       progress_.Clear();
-      log_.warn("{}: stopping; completed runs are kept", strsignal(g_stop_signal));
+      log_.warn("{}: stopping; completed runs are kept",
+                g_stop_signal ? strsignal(g_stop_signal) : "cannot write the results file");
       for (auto& worker : workers_) worker->Stop();
     }
     if (!stopping) {
@@ -343,9 +358,12 @@ void SweepExecution::RunChildren() {
 }
 
 SweepOutcome SweepExecution::Finish() {
-  Commit();
-  if (!fs::exists(o_.out)) CommitRuns(o_.out, header_, {}, {});  // an empty sweep gets its file
+  if (outcome_.commit_error.empty()) TryCommit(/*last=*/true);
   progress_.Clear();
+  if (!outcome_.commit_error.empty()) {
+    outcome_.interrupted = true;
+    return outcome_;  // the parts folder keeps what the results file could not take
+  }
   if (!outcome_.interrupted && outcome_.failed == 0) {
     std::error_code ec;
     fs::remove_all(parts_dir_, ec);

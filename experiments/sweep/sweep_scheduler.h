@@ -35,6 +35,9 @@ struct SweepOutcome {
   int complete = 0;  // complete now, skipped ones included
   int failed = 0;
   bool interrupted = false;
+  // Why the results file could not be written (a full disk, say), or "" if it could: the sweep
+  // then stopped scheduling; every completed run stays in the parts folder for --resume.
+  std::string commit_error;
 };
 
 // The folder beside the output where runs are prepared: <out>.parts
