@@ -1,10 +1,15 @@
 #include "experiments/hdf5/h5.h"
 
+#include <fcntl.h>
+#include <poll.h>
+#include <sys/wait.h>
 #include <unistd.h>
 #include <zlib.h>
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
+#include <csignal>
 #include <cstring>
 #include <filesystem>
 #include <numeric>
@@ -508,6 +513,45 @@ std::string LocateDamage(const std::string& path, std::string bytes) {
          "damage is in a text or in unused space";
 }
 
+// LocateDamage in a child process: HDF5 trusts the lengths in its (unchecksummed) global heap,
+// so walking damaged bytes can crash it; the child's crash then only means "not located".
+std::string LocateDamageInChild(const std::string& path, std::string bytes) {
+  int fds[2];
+  if (::pipe2(fds, O_CLOEXEC) != 0) return "the damaged object could not be located";
+  const pid_t child = ::fork();
+  if (child == 0) {
+    ::close(fds[0]);
+    const std::string where = LocateDamage(path, std::move(bytes));
+    [[maybe_unused]] const ssize_t n = ::write(fds[1], where.data(), where.size());
+    ::_exit(0);
+  }
+  ::close(fds[1]);
+  std::string where;
+  if (child > 0) {
+    // A bounded wait: a child stuck on a lock another thread held at the fork is killed.
+    char buffer[4096];
+    for (;;) {
+      pollfd fd{fds[0], POLLIN, 0};
+      if (::poll(&fd, 1, 10000) <= 0) {
+        ::kill(child, SIGKILL);
+        break;
+      }
+      const ssize_t n = ::read(fds[0], buffer, sizeof(buffer));
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) break;
+      where.append(buffer, static_cast<size_t>(n));
+    }
+    int status = 0;
+    while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
+    }
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) where.clear();
+  }
+  ::close(fds[0]);
+  return where.empty() ? "the damage is in HDF5's own structure or a text, where HDF5 keeps no "
+                         "checksum of its own"
+                       : where;
+}
+
 // `path`'s bytes, checked against their seal, opened in memory.
 Handle OpenImage(const std::string& path, unsigned flags) {
   Silence();
@@ -520,7 +564,7 @@ Handle OpenImage(const std::string& path, unsigned flags) {
     throw CorruptFileError(path +
                            " is corrupt: its bytes do not match the checksum airpilot sealed it "
                            "with; " +
-                           LocateDamage(path, std::move(bytes)));
+                           LocateDamageInChild(path, std::move(bytes)));
   }
   return OpenBytes(path, std::move(bytes), flags);
 }
