@@ -95,13 +95,28 @@ airpilot_tests(cli_test DEPS airpilot_cli
 # needs root), the generated scenes and the layering rule. Once, in the plain build: they test
 # the command and the tree, not the sanitizers.
 if(NOT AIRPILOT_SANITIZE)
+  # The reliability suite (full disks, corrupted files, hostile input: docs/reliability.md) runs
+  # apart from the rest of tests/experiments, so that ctest -j runs the two side by side.
+  set(reliability experiments/cli/test_full_disk.py experiments/cli/test_corrupt_files.py
+      experiments/cli/test_bad_input.py)
+  set(args_experiments "")
+  foreach(file ${reliability})
+    list(APPEND args_experiments --ignore=${PROJECT_SOURCE_DIR}/tests/${file})
+    list(APPEND args_reliability ${PROJECT_SOURCE_DIR}/tests/${file})
+  endforeach()
   foreach(suite analysis experiments models tree)
     add_test(NAME pytest_${suite}
              COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/${suite}
+                     ${args_${suite}}
              WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
     set_tests_properties(pytest_${suite} PROPERTIES TIMEOUT 1200
                          ENVIRONMENT "AIRPILOT_BIN=${PROJECT_BINARY_DIR}/bin/airpilot")
   endforeach()
+  add_test(NAME pytest_reliability
+           COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${args_reliability}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/tests)
+  set_tests_properties(pytest_reliability PROPERTIES TIMEOUT 1200
+                       ENVIRONMENT "AIRPILOT_BIN=${PROJECT_BINARY_DIR}/bin/airpilot")
   if(AIRPILOT_BUILD_PYTHON)
     # The Python package against Gymnasium and SB3 (../shared/pydeps, where it exists).
     add_test(NAME pytest_python

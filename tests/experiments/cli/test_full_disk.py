@@ -139,6 +139,7 @@ def test_train_on_a_full_disk_keeps_the_last_good_checkpoint(airpilot, tmp_path)
         assert r.returncode == 0, r.stderr
         policies = [run(airpilot, "eval", "--controller", "airpilot", "--episodes", "2",
                         "--checkpoint", os.path.join(folder, "final.ckpt")).stdout
+                    .split("\n", 1)[1]  # the metrics, below the line that gives the wall time
                     for folder in (out, roomy)]
         assert policies[0] == policies[1] and "legs 2" in policies[0]
 
