@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "common/atomic_file.h"
 #include "common/output_lock.h"
 #include "experiments/cli/cli_common.h"
 #include "experiments/results/json_writer.h"
@@ -80,14 +81,8 @@ std::string EmitSlurm(const SweepPlan& plan, const SweepCommandOptions& o, const
       ShellQuote(binary), ShellQuote(fs::absolute(o.file).string()), shards, dir.string(), stem,
       o.log_level, sets);
   const std::string path = o.emit_slurm;
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp);
-    f << script;
-    if (!f) throw std::invalid_argument(path + ": cannot write the sbatch script");
-  }
-  fs::permissions(tmp, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add);
-  fs::rename(tmp, path);
+  WriteFileAtomically(path, script);
+  fs::permissions(path, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add);
   return path;
 }
 

@@ -61,9 +61,9 @@ void CheckRead(herr_t status, const std::string& what) {
 }
 
 Handle StringType() {
-  Handle type(H5Tcopy(H5T_C_S1));
-  H5Tset_size(type.get(), H5T_VARIABLE);
-  H5Tset_cset(type.get(), H5T_CSET_UTF8);
+  Handle type(Check(H5Tcopy(H5T_C_S1), "cannot make a string type"));
+  CheckStatus(H5Tset_size(type.get(), H5T_VARIABLE), "cannot make a string type");
+  CheckStatus(H5Tset_cset(type.get(), H5T_CSET_UTF8), "cannot make a string type");
   return type;
 }
 
@@ -154,7 +154,9 @@ void Group::Remove(const std::string& name) {
 namespace {
 
 void DeleteAttributeIfPresent(hid_t object, const std::string& name) {
-  if (H5Aexists(object, name.c_str()) > 0) H5Adelete(object, name.c_str());
+  if (H5Aexists(object, name.c_str()) > 0) {
+    CheckStatus(H5Adelete(object, name.c_str()), "cannot replace attribute " + name);
+  }
 }
 
 void WriteScalarAttribute(hid_t object, const std::string& name, hid_t type, const void* value,
@@ -192,8 +194,8 @@ std::string ReadStringAttributeOf(hid_t object, const std::string& name, const s
   // Fixed-length strings (as numpy's bytes attributes from h5py are written).
   const size_t size = H5Tget_size(file_type.get());
   std::string value(size, '\0');
-  Handle type(H5Tcopy(H5T_C_S1));
-  H5Tset_size(type.get(), size);
+  Handle type(Check(H5Tcopy(H5T_C_S1), "cannot make a string type for " + where));
+  CheckStatus(H5Tset_size(type.get(), size), "cannot make a string type for " + where);
   CheckRead(H5Aread(attr.get(), type.get(), value.data()), "cannot read attribute " + where);
   value.resize(std::strlen(value.c_str()));
   return value;
@@ -278,8 +280,8 @@ void WriteNumeric(hid_t group, const std::string& name, hid_t type, const void* 
   const std::vector<hsize_t> chunk = ChunkShape(shape, element_size);
   CheckStatus(H5Pset_chunk(props.get(), static_cast<int>(chunk.size()), chunk.data()),
               "cannot chunk " + where);
-  H5Pset_shuffle(props.get());
-  H5Pset_deflate(props.get(), 4);
+  CheckStatus(H5Pset_shuffle(props.get()), "cannot shuffle " + where);
+  CheckStatus(H5Pset_deflate(props.get(), 4), "cannot compress " + where);
   // Last, so the checksum covers the bytes as stored: a flipped chunk fails on read.
   CheckStatus(H5Pset_fletcher32(props.get()), "cannot checksum " + where);
   Handle set(Check(

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <filesystem>
 
+#include "common/atomic_file.h"
 #include "envs/render/render_trajectory.h"
 #include "experiments/config/controllers.h"
 #include "experiments/run/baselines.h"
@@ -44,7 +45,7 @@ RunRecord ExecuteRun(RunConfig config, const std::string& config_toml, const Run
       const std::string best = store->BestSnapshot(config.train.timesteps);
       if (!best.empty()) {
         std::filesystem::create_directories(options.work_dir);
-        std::filesystem::copy_file(best, own, std::filesystem::copy_options::overwrite_existing);
+        WriteFileAtomically(own.string(), ReadFileBytes(best));  // whole, or not at all
       }
       train.snapshot_dir = store->dir();
     }
