@@ -45,6 +45,31 @@ TEST(GainLawTest, PerAxisNormalisationActsOnEachComponent) {
             NormalizeVelocity(Vector3d(3, 0, 0), 1.0, VelocityNorm::kVector));
 }
 
+TEST(GainLawTest, PerAxisNormalisationScalesWithTheLimit) {
+  // v_i L / (|v_i| + L) at L = 2: the knee moves with the limit, as in the vector reading.
+  const Vector3d v = NormalizeVelocity(Vector3d(2.0, -6.0, 0.0), 2.0, VelocityNorm::kPerAxis);
+  EXPECT_NEAR(v.x(), 1.0, 1e-15);
+  EXPECT_NEAR(v.y(), -1.5, 1e-15);
+  EXPECT_EQ(v.z(), 0.0);
+}
+
+TEST(GainLawTest, GainLawVelocityOnHandComputedNumbers) {
+  // Eq. 6 gives (Kp e_x, Kd rate_y, Ki int_z) = (2, 3, 6), |.| = 7; Eq. 7: / (7 + 1). A Ki <-> Kd
+  // swap gives (2, 6, 3) / 8, a dropped +1 gives / 7.
+  const PidGains g{2.0, 6.0, 3.0};  // Kp, Ki, Kd
+  const Vector3d v =
+      GainLawVelocity(g, Vector3d(1, 0, 0), Vector3d(0, 1, 0), Vector3d(0, 0, 1), 1.0);
+  EXPECT_DOUBLE_EQ(v.x(), 0.25);
+  EXPECT_DOUBLE_EQ(v.y(), 0.375);
+  EXPECT_DOUBLE_EQ(v.z(), 0.75);
+  // Per axis: 2 / 3, 3 / 4, 6 / 7.
+  const Vector3d a = GainLawVelocity(g, Vector3d(1, 0, 0), Vector3d(0, 1, 0), Vector3d(0, 0, 1),
+                                     1.0, VelocityNorm::kPerAxis);
+  EXPECT_DOUBLE_EQ(a.x(), 2.0 / 3.0);
+  EXPECT_DOUBLE_EQ(a.y(), 0.75);
+  EXPECT_DOUBLE_EQ(a.z(), 6.0 / 7.0);
+}
+
 TEST(GainLawTest, GainLawVelocityIsEq6ThenEq7) {
   const PidGains g{1.5, 0.2, 0.6};
   const Vector3d e(3.0, -1.0, 0.5), rate(-0.4, 0.1, 0.0), integral(0.3, 0.0, -0.2);

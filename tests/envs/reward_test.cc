@@ -42,6 +42,17 @@ TEST(RewardTest, LargeAnglesArePenalisedInEveryVariant) {
   }
 }
 
+TEST(RewardTest, TiltExactlyAtTheLimitIsNotPenalised) {
+  // "Beyond" the limit: at 30 degrees the step is free, the next representable tilt above is not.
+  const RewardParams p = Variant("paper");
+  StepSummary at = Quiet();
+  at.max_tilt_deg = p.tilt_limit;
+  EXPECT_DOUBLE_EQ(ComputeReward(p, at), 0.0);
+  StepSummary beyond = Quiet();
+  beyond.max_tilt_deg = std::nextafter(p.tilt_limit, 90.0);
+  EXPECT_DOUBLE_EQ(ComputeReward(p, beyond), -p.tilt_penalty);
+}
+
 TEST(RewardTest, DenseRewardsProgress) {
   const RewardParams p = Variant("dense");
   EXPECT_NEAR(ComputeReward(p, Quiet()), p.progress_weight * 0.1, 1e-12);
