@@ -256,7 +256,10 @@ class ScriptedEnv : public VectorEnv {
   }
   const core::EnvSpec& spec() const override { return spec_; }
   int num_envs() const override { return 2; }
-  void Reset() override { Fill(); }
+  void Reset() override {
+    Fill();
+    observed.push_back(obs_);
+  }
   void Step(const BatchMatrix& actions) override {
     received.push_back(actions);
     ++t_;
@@ -268,6 +271,7 @@ class ScriptedEnv : public VectorEnv {
     if (terminated_[1]) final_.row(1) << -5.0f, 0.2f * t_;
     finals.push_back(final_);
     Fill();
+    observed.push_back(obs_);
   }
   const BatchMatrix& observations() const override { return obs_; }
   const BatchMatrix& final_observations() const override { return final_; }
@@ -275,7 +279,8 @@ class ScriptedEnv : public VectorEnv {
   const std::vector<uint8_t>& terminated() const override { return terminated_; }
   const std::vector<uint8_t>& truncated() const override { return truncated_; }
 
-  std::vector<BatchMatrix> received, finals;
+  // Actions sent, final observations and observations after the reset and after each step.
+  std::vector<BatchMatrix> received, finals, observed;
 
  private:
   void Fill() {
@@ -321,6 +326,48 @@ TEST(PpoTrainerTest, BootstrapsTruncationFromTheFinalObservationAndClipsActions)
     }
   }
   EXPECT_GT(outside, 0) << "the buffer must keep the unclipped samples";
+}
+
+TEST(PpoTrainerTest, NormalisedBootstrapSeesTheFinalObservationAsThePolicyDoes) {
+  // With normalize_observations the value of a truncated episode's final observation is taken
+  // on that observation normalised by the statistics of that step (reset and step observations
+  // folded in so far, as VecNormalize), never on the raw one.
+  PpoParams p;
+  p.n_steps = 12;
+  p.batch_size = 8;
+  p.gamma = 0.9;
+  p.hidden_size = 8;
+  p.normalize_observations = true;
+  ScriptedEnv env;
+  PpoTrainer trainer(2, 1, 2, p);
+  trainer.CollectRollout(env);
+  // The same network without normalisation: its values are V of what it is handed.
+  PpoParams raw_params = p;
+  raw_params.normalize_observations = false;
+  PpoTrainer raw(2, 1, 2, raw_params);
+  raw.SetParameters(trainer.parameters());
+
+  const RolloutBuffer& b = trainer.rollout();
+  RunningMeanStd rms = MakeRunningMeanStd(2);
+  UpdateRunningMeanStd(env.observed[0], rms);
+  int bootstraps = 0;
+  for (int t = 0; t < 12; ++t) {
+    UpdateRunningMeanStd(env.observed[t + 1], rms);
+    if ((t + 1) % 3 != 0) continue;  // env 0 is truncated every third step
+    const int row = t * 2;
+    const float reward = 1.0f + 0.1f * (t + 1);
+    const BatchMatrix final_obs = env.finals[t].row(0);
+    BatchMatrix normalised(1, 2);
+    NormalizeObservations(rms, final_obs, normalised);
+    const float v = raw.PredictValues(normalised)(0);
+    EXPECT_NEAR(b.rewards(row), reward + 0.9f * v, 1e-5) << row;
+    // The raw final observation (5, ...) is far from its normalised self, so a bootstrap on it
+    // would miss by much more than the tolerance.
+    const float v_unnormalised = raw.PredictValues(final_obs)(0);
+    EXPECT_GT(std::abs(0.9f * (v_unnormalised - v)), 1e-3f) << row;
+    ++bootstraps;
+  }
+  EXPECT_EQ(bootstraps, 4);
 }
 
 TEST(PpoTrainerTest, ResetEnvOnNextRolloutResetsAFreshEnv) {
