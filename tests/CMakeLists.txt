@@ -68,7 +68,8 @@ airpilot_tests(baselines_test DEPS airpilot_agents
       agents/baselines/paper_pid_controller_test.cc)
 airpilot_tests(planning_test DEPS airpilot_planning
   SOURCES agents/planning/grid_astar_test.cc agents/planning/occupancy_grid_test.cc
-      agents/planning/path_tools_test.cc agents/planning/planner_test.cc)
+      agents/planning/path_tools_test.cc agents/planning/planner_params_test.cc
+      agents/planning/planner_test.cc)
 airpilot_tests(config_test DEPS airpilot_config
   SOURCES experiments/config/config_loader_test.cc experiments/config/edit_distance_test.cc
       experiments/config/env_setup_test.cc experiments/config/toml_writer_test.cc
