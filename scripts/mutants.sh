@@ -253,9 +253,10 @@ for pair in "${pairs[@]}"; do
   fi
   grep -q '^\[  PASSED  \] [1-9]' "$work/baseline.log" || { echo "mutants: no tests ran for $target $filter" >&2; exit 1; }
 done
-echo "mutants: the unmutated tests pass; $((${#selected[@]})) mutants"
+setup=$((SECONDS - start_time))
+echo "mutants: the unmutated tests pass ($setup s to copy, build and check); ${#selected[@]} mutants"
 
-results=() caught=0 survived=0
+results=() caught=0 survived=0 slowest="${selected[0]}" slowest_s=-1
 for k in "${selected[@]}"; do
   id="${ids[k]}" file="$src/${files[k]}" t0=$SECONDS
   cp -p "$file" "$work/original"
@@ -274,7 +275,8 @@ for k in "${selected[@]}"; do
     verdict="survived" by="" survived=$((survived + 1))
   else
     caught=$((caught + 1)) verdict="caught"
-    failing="$(grep -o '[0-9]* FAILED TEST' "$work/test.log" | grep -o '^[0-9]*' || true)"
+    # --gtest_brief prints one FAILED line per failing test (and no summary list).
+    failing="$(grep -c '^\[  FAILED  \] ' "$work/test.log" || true)"
     first="$(grep -m1 -o '^\[  FAILED  \] [A-Za-z][^ ,]*' "$work/test.log" | sed 's/^\[  FAILED  \] //' || true)"
     if ((status == 124)); then
       by="timed out (900 s)"
@@ -285,7 +287,9 @@ for k in "${selected[@]}"; do
       by="exit $status"
     fi
   fi
-  printf 'mutants: %-24s %-8s %4ds  %s\n' "$id" "$verdict" $((SECONDS - t0)) "$by"
+  took=$((SECONDS - t0))
+  ((took > slowest_s)) && slowest="$k" slowest_s="$took"
+  printf 'mutants: %-24s %-8s %4ds  %s\n' "$id" "$verdict" "$took" "$by"
   results+=("$k|$verdict|$by")
 done
 elapsed=$((SECONDS - start_time))
@@ -313,9 +317,11 @@ if [[ -z "$only" ]]; then
     echo "\`--list\` lists them, \`--check\` only checks that each original text is still in its file once."
     echo
     echo "Last run of \`bash scripts/mutants.sh\`: $(date -u '+%Y-%m-%d %H:%M UTC'), tree at $commit,"
-    echo "$(nproc) cores, $((elapsed / 60)) min $((elapsed % 60)) s: **$caught of ${#selected[@]} mutants caught**, $survived survived."
+    echo "$(nproc) cores, $((elapsed / 60)) min $((elapsed % 60)) s ($setup s of them to copy, build and run the unmutated tests;"
+    echo "the slowest mutant, \`${ids[slowest]}\` in \`${files[slowest]}\`, $slowest_s s to rebuild and test: a header that"
+    echo "many files include costs minutes, a \`.cc\` file seconds): **$caught of ${#selected[@]} mutants caught**, $survived survived."
     echo
-    echo "| mutant | file | original → replacement | bug | tests run | result | first failing test |"
+    echo "| mutant | file | original → replacement | bug | tests run | result | failing tests |"
     echo "|---|---|---|---|---|---|---|"
     for r in "${results[@]}"; do
       IFS='|' read -r k verdict by <<<"$r"
