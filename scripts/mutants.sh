@@ -202,6 +202,10 @@ EOF
 
 # Every original must occur exactly once in the working tree before anything is built.
 for k in "${selected[@]}"; do
+  if [[ ! -f "$repo/${files[k]}" ]]; then
+    echo "mutants.sh: mutant ${ids[k]}: no such file ${files[k]}" >&2
+    exit 2
+  fi
   n="$(edit "$repo/${files[k]}" "${originals[k]}")"
   if [[ "$n" != 1 ]]; then
     echo "mutants.sh: mutant ${ids[k]}: its original text occurs $n times in ${files[k]} (exactly once needed): '${originals[k]}'" >&2

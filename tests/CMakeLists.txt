@@ -90,10 +90,10 @@ airpilot_tests(cli_test DEPS airpilot_cli
 
 # The Python side (Debian's python3, not a virtualenv's): the analysis scripts, the HDF5 schema
 # from h5py and pandas, sweeps under kills, the Slurm array (which starts a local Slurm and
-# needs root), the generated scenes and the layering rule. Once, in the plain build: they test
-# the command and the tree, not the sanitizers.
+# needs root), the generated scenes, the mutant list of scripts/mutants.sh and the layering rule.
+# Once, in the plain build: they test the command and the tree, not the sanitizers.
 if(NOT AIRPILOT_SANITIZE)
-  foreach(suite analysis experiments models tree)
+  foreach(suite analysis experiments models scripts tree)
     add_test(NAME pytest_${suite}
              COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/${suite}
              WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
