@@ -69,7 +69,8 @@ airpilot_tests(baselines_test DEPS airpilot_agents
       agents/baselines/paper_pid_controller_test.cc)
 airpilot_tests(planning_test DEPS airpilot_planning
   SOURCES agents/planning/grid_astar_test.cc agents/planning/occupancy_grid_test.cc
-      agents/planning/path_tools_test.cc agents/planning/planner_test.cc)
+      agents/planning/path_tools_test.cc agents/planning/planner_params_test.cc
+      agents/planning/planner_test.cc)
 airpilot_tests(config_test DEPS airpilot_config
   SOURCES experiments/config/config_loader_test.cc experiments/config/edit_distance_test.cc
       experiments/config/env_setup_test.cc experiments/config/toml_writer_test.cc
@@ -92,8 +93,8 @@ airpilot_tests(cli_test DEPS airpilot_cli
 
 # The Python side (Debian's python3, not a virtualenv's): the analysis scripts, the HDF5 schema
 # from h5py and pandas, sweeps under kills, the Slurm array (which starts a local Slurm and
-# needs root), the generated scenes and the layering rule. Once, in the plain build: they test
-# the command and the tree, not the sanitizers.
+# needs root), the generated scenes, the mutant list of scripts/mutants.sh and the layering rule.
+# Once, in the plain build: they test the command and the tree, not the sanitizers.
 if(NOT AIRPILOT_SANITIZE)
   # The reliability suite (full disks, corrupted files, hostile input: docs/reliability.md) runs
   # apart from the rest of tests/experiments, so that ctest -j runs the two side by side.
@@ -104,7 +105,7 @@ if(NOT AIRPILOT_SANITIZE)
     list(APPEND args_experiments --ignore=${PROJECT_SOURCE_DIR}/tests/${file})
     list(APPEND args_reliability ${PROJECT_SOURCE_DIR}/tests/${file})
   endforeach()
-  foreach(suite analysis experiments models tree)
+  foreach(suite analysis experiments models scripts tree)
     add_test(NAME pytest_${suite}
              COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/${suite}
                      ${args_${suite}}
