@@ -22,3 +22,19 @@ def tiny_results(airpilot, tmp_path_factory):
     subprocess.run([airpilot, "sweep", os.path.join(ROOT, "tests/data/sweeps/tiny.toml"),
                     "--out", str(out), "--jobs", "2"], check=True, capture_output=True)
     return str(out)
+
+
+@pytest.fixture(scope="session")
+def tiny_shards(airpilot, tmp_path_factory):
+    """tiny.toml's two shards (--shard 0/2, 1/2) and their merge."""
+    folder = tmp_path_factory.mktemp("tiny_shards")
+    config = os.path.join(ROOT, "tests/data/sweeps/tiny.toml")
+    paths = []
+    for i in range(2):
+        out = str(folder / f"shard{i}.h5")
+        subprocess.run([airpilot, "sweep", config, "--shard", f"{i}/2", "--out", out, "--jobs", "2"],
+                       check=True, capture_output=True)
+        paths.append(out)
+    merged = str(folder / "merged.h5")
+    subprocess.run([airpilot, "merge", *paths, "--out", merged], check=True, capture_output=True)
+    return paths, merged

@@ -9,13 +9,10 @@ import subprocess
 import sys
 
 import h5py
-import pytest
-
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 sys.path.insert(0, os.path.join(ROOT, "analysis"))
 from compare import compare  # noqa: E402
 
-TINY = os.path.join(ROOT, "tests/data/sweeps/tiny.toml")
 MUTANTS = 200
 
 
@@ -51,22 +48,8 @@ def check(result, offset, accepted, refused):
         accepted.append(offset)
 
 
-@pytest.fixture(scope="module")
-def shards(airpilot, tmp_path_factory):
-    folder = tmp_path_factory.mktemp("fuzz_shards")
-    paths = []
-    for i in range(2):
-        out = folder / f"shard{i}.h5"
-        r = run(airpilot, "sweep", TINY, "--shard", f"{i}/2", "--out", out, "--jobs", "2")
-        assert r.returncode == 0, r.stderr
-        paths.append(str(out))
-    merged = folder / "merged.h5"
-    assert run(airpilot, "merge", *paths, "--out", merged).returncode == 0
-    return paths, str(merged)
-
-
-def test_a_damaged_results_file_is_refused_or_reads_back_equal(airpilot, shards, tmp_path):
-    _, original = shards
+def test_a_damaged_results_file_is_refused_or_reads_back_equal(airpilot, tiny_shards, tmp_path):
+    _, original = tiny_shards
     expected = run(airpilot, "report", original)
     assert expected.returncode == 0, expected.stderr
     accepted, refused = [], []
@@ -82,8 +65,8 @@ def test_a_damaged_results_file_is_refused_or_reads_back_equal(airpilot, shards,
     assert len(refused) >= MUTANTS * 0.9, (len(accepted), accepted)  # only the seal's magic is free
 
 
-def test_a_damaged_shard_is_refused_by_merge_or_merges_equal(airpilot, shards, tmp_path):
-    (first, second), original = shards
+def test_a_damaged_shard_is_refused_by_merge_or_merges_equal(airpilot, tiny_shards, tmp_path):
+    (first, second), original = tiny_shards
     accepted, refused = [], []
     for offset, mutant in mutants(first, tmp_path, seed=2):
         out = os.path.join(tmp_path, "merged.h5")

@@ -44,18 +44,6 @@ def reference(airpilot, twelve_runs):
     return str(out)
 
 
-@pytest.fixture(scope="module")
-def shards(airpilot, tmp_path_factory):
-    folder = tmp_path_factory.mktemp("shards")
-    paths = []
-    for i in range(2):
-        out = folder / f"shard{i}.h5"
-        r = run(airpilot, "sweep", TINY, "--shard", f"{i}/2", "--out", out, "--jobs", "2")
-        assert r.returncode == 0, r.stderr
-        paths.append(str(out))
-    return paths
-
-
 def same_runs(path, reference, ids=None):
     with h5py.File(path, "r") as a, h5py.File(reference, "r") as b:
         ids = list(a["runs"]) if ids is None else ids
@@ -106,11 +94,11 @@ def test_mission_on_a_full_disk(airpilot, tmp_path):
         assert not os.path.exists(out)
 
 
-def test_merge_on_a_full_disk(airpilot, shards, tmp_path):
+def test_merge_on_a_full_disk(airpilot, tiny_shards, tmp_path):
     with small_disk(tmp_path, 1024) as mnt:
         fill(mnt, 100_000)
         out = os.path.join(mnt, "merged.h5")
-        r = run(airpilot, "merge", *shards, "--out", out)
+        r = run(airpilot, "merge", *tiny_shards[0], "--out", out)
         assert_failed_cleanly(r, mnt)
         assert not os.path.exists(out)
 
