@@ -55,10 +55,13 @@ class ParamList {
   std::vector<Param> params_;
 };
 
-// A failed cross-field check: the key it concerns and why.
+// A failed cross-field check: the key it concerns, why, and the other keys the check compared it
+// with (names in the key's section, or "section.key"): the config loader blames whichever input
+// set one of them last, so an error that one override causes names that override.
 struct ParamError {
   std::string key;
   std::string message;
+  std::vector<std::string> related = {};
 };
 
 // Every field of a ParamList against its own range (finite, lo <= v <= hi, for doubles, ints and

@@ -27,8 +27,9 @@ std::vector<ParamError> ValidateTaskRates(const EnvConfig& config, double physic
   const double pos_rate = config.cascade.position_loop_hz;
   const double ratio = pos_rate / config.task.agent_rate_hz;
   if (config.task.agent_rate_hz > pos_rate || std::abs(ratio - std::round(ratio)) > 1e-9) {
-    errors.push_back({"agent_rate_hz", "must divide cascade.position_loop_hz (" +
-                                           std::to_string(pos_rate) + " Hz)"});
+    errors.push_back({"agent_rate_hz",
+                      "must divide cascade.position_loop_hz (" + std::to_string(pos_rate) + " Hz)",
+                      {"cascade.position_loop_hz"}});
   }
   return errors;
 }
@@ -44,7 +45,12 @@ std::vector<ParamError> ValidateDisturbanceRates(const EnvConfig& config, double
 std::vector<ParamError> ValidateRates(const EnvConfig& config, double physics_rate_hz) {
   std::vector<ParamError> errors;
   auto add = [&](const std::string& section, std::vector<ParamError> found) {
-    for (ParamError& e : found) errors.push_back({section + "." + e.key, e.message});
+    for (ParamError& e : found) {
+      for (std::string& r : e.related) {
+        if (r.find('.') == std::string::npos) r = section + "." + r;
+      }
+      errors.push_back({section + "." + e.key, e.message, e.related});
+    }
   };
   add("cascade", config.cascade.Validate(physics_rate_hz));
   add("task", ValidateTaskRates(config, physics_rate_hz));

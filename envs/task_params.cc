@@ -64,35 +64,40 @@ ActionSquash TaskParams::ActionSquashKind() const {
   return action_squash == "tanh" ? ActionSquash::kTanh : ActionSquash::kClip;
 }
 
+bool TaskParams::InsideArena(const Vec3Param& p) const {
+  for (int i = 0; i < 3; ++i) {
+    if (p[i] <= arena_min[i] || p[i] >= arena_max[i]) return false;
+  }
+  return true;
+}
+
 std::vector<ParamError> TaskParams::Validate() const {
   std::vector<ParamError> errors;
-  auto box_ok = [&](const Vec3Param& lo, const Vec3Param& hi, const char* key) {
+  auto box_ok = [&](const Vec3Param& lo, const Vec3Param& hi, const char* key, const char* other) {
     for (int i = 0; i < 3; ++i) {
       if (lo[i] > hi[i]) {
-        errors.push_back({key, "every component of the minimum must be <= the maximum"});
+        errors.push_back({key, "every component of the minimum must be <= the maximum", {other}});
         return;
       }
     }
   };
-  box_ok(target_box_min, target_box_max, "target_box_min");
-  box_ok(arena_min, arena_max, "arena_min");
+  box_ok(target_box_min, target_box_max, "target_box_min", "target_box_max");
+  box_ok(arena_min, arena_max, "arena_min", "arena_max");
   auto inside_arena = [&](const Vec3Param& v, const char* key) {
-    for (int i = 0; i < 3; ++i) {
-      if (v[i] <= arena_min[i] || v[i] >= arena_max[i]) {
-        errors.push_back({key, "must lie inside the arena (arena_min, arena_max)"});
-        return;
-      }
+    if (!InsideArena(v)) {
+      errors.push_back(
+          {key, "must lie inside the arena (arena_min, arena_max)", {"arena_min", "arena_max"}});
     }
   };
   inside_arena(start, "start");
   inside_arena(first_target, "first_target");
   inside_arena(target_box_min, "target_box_min");
   inside_arena(target_box_max, "target_box_max");
-  if (kp_min > kp_max) errors.push_back({"kp_min", "must be <= kp_max"});
-  if (ki_min > ki_max) errors.push_back({"ki_min", "must be <= ki_max"});
-  if (kd_min > kd_max) errors.push_back({"kd_min", "must be <= kd_max"});
+  if (kp_min > kp_max) errors.push_back({"kp_min", "must be <= kp_max", {"kp_max"}});
+  if (ki_min > ki_max) errors.push_back({"ki_min", "must be <= ki_max", {"ki_max"}});
+  if (kd_min > kd_max) errors.push_back({"kd_min", "must be <= kd_max", {"kd_max"}});
   if (settle_steps >= episode_steps) {
-    errors.push_back({"settle_steps", "must be smaller than episode_steps"});
+    errors.push_back({"settle_steps", "must be smaller than episode_steps", {"episode_steps"}});
   }
   return errors;
 }

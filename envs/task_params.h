@@ -48,6 +48,8 @@ struct TaskParams {
 
   void Describe(ParamList& p);
   std::vector<ParamError> Validate() const;
+  // Strictly inside the arena, as start and targets must be (a point on its face terminates).
+  bool InsideArena(const Vec3Param& p) const;
 
   // The choices as enums. An unknown string maps to the default; the schema reports it.
   ObservationSet ObservationSetKind() const;

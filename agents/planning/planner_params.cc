@@ -28,7 +28,8 @@ std::vector<ParamError> PlannerParams::Validate() const {
   if (safety_margin < half_diagonal) {
     return {{"safety_margin",
              "must be at least sqrt(3)/2 x resolution = " + std::to_string(half_diagonal) +
-                 " m, or paths may pass closer than drone_radius"}};
+                 " m, or paths may pass closer than drone_radius",
+             {"resolution"}}};
   }
   return {};
 }

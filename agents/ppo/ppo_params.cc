@@ -51,7 +51,9 @@ std::vector<ParamError> PpoParams::Validate(int n_envs) const {
   if (max_grad_norm == 0.0) errors.push_back({"max_grad_norm", "must be positive"});
   // One sample has no standard deviation (SB3 asserts the same).
   if (normalize_advantage && batch_size == 1) {
-    errors.push_back({"batch_size", "must be greater than 1 when normalize_advantage is on"});
+    errors.push_back({"batch_size",
+                      "must be greater than 1 when normalize_advantage is on",
+                      {"normalize_advantage"}});
   }
   if (n_envs < 1) {
     errors.push_back({"n_envs", "must be at least 1"});
@@ -61,10 +63,12 @@ std::vector<ParamError> PpoParams::Validate(int n_envs) const {
   if (batch_size > samples) {
     std::ostringstream s;
     s << "batch_size " << batch_size << " exceeds the rollout size n_steps * n_envs = " << samples;
-    errors.push_back({"batch_size", s.str()});
+    errors.push_back({"batch_size", s.str(), {"n_steps", "vec_env.num_envs", "pendulum.num_envs"}});
   }
   if (samples > (1LL << 30)) {
-    errors.push_back({"n_steps", "n_steps * n_envs must be at most 2^30 samples"});
+    errors.push_back({"n_steps",
+                      "n_steps * n_envs must be at most 2^30 samples",
+                      {"vec_env.num_envs", "pendulum.num_envs"}});
   }
   return errors;
 }

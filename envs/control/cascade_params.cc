@@ -112,8 +112,10 @@ bool DividesExactly(double physics_hz, double hz) {
 
 std::vector<ParamError> CascadeParams::Validate(double physics_rate_hz) const {
   std::vector<ParamError> errors;
-  auto fail = [&errors](const std::string& key, const std::string& msg) {
-    errors.push_back({key, msg});
+  // related: the other keys the check compares (the loader blames whichever was set last).
+  auto fail = [&errors](const std::string& key, const std::string& msg,
+                        std::vector<std::string> related = {}) {
+    errors.push_back({key, msg, std::move(related)});
   };
 
   // Per-field ranges and finiteness, from the one list Describe() writes.
@@ -141,39 +143,52 @@ std::vector<ParamError> CascadeParams::Validate(double physics_rate_hz) const {
     }
   }
   if (attitude_loop_hz > rate_loop_hz) {
-    fail("attitude_loop_hz", "must be <= rate_loop_hz");
+    fail("attitude_loop_hz", "must be <= rate_loop_hz", {"rate_loop_hz"});
   }
   if (position_loop_hz > attitude_loop_hz) {
-    fail("position_loop_hz", "must be <= attitude_loop_hz");
+    fail("position_loop_hz", "must be <= attitude_loop_hz", {"attitude_loop_hz"});
   }
 
   if (Px4VersionKind() == Px4Version::kV1_14 && MPC_ACC_DECOUPLE != 1) {
     fail("MPC_ACC_DECOUPLE",
          "exists only in PX4 main: set px4_version = \"main\" for 0 (v1.14 "
-         "always decouples, as 1)");
+         "always decouples, as 1)",
+         {"px4_version"});
   }
 
   // Thrust ordering: a hover thrust outside (min, max) cannot be held.
-  if (!(MPC_THR_MIN < MPC_THR_HOVER)) fail("MPC_THR_HOVER", "must be > MPC_THR_MIN");
-  if (!(MPC_THR_HOVER < MPC_THR_MAX)) fail("MPC_THR_HOVER", "must be < MPC_THR_MAX");
+  if (!(MPC_THR_MIN < MPC_THR_HOVER)) {
+    fail("MPC_THR_HOVER", "must be > MPC_THR_MIN", {"MPC_THR_MIN"});
+  }
+  if (!(MPC_THR_HOVER < MPC_THR_MAX)) {
+    fail("MPC_THR_HOVER", "must be < MPC_THR_MAX", {"MPC_THR_MAX"});
+  }
   if (!(MPC_THR_MAX <= 1.0)) fail("MPC_THR_MAX", "must be <= 1");
-  if (!(MPC_THR_XY_MARG < MPC_THR_MAX)) fail("MPC_THR_XY_MARG", "must be < MPC_THR_MAX");
+  if (!(MPC_THR_XY_MARG < MPC_THR_MAX)) {
+    fail("MPC_THR_XY_MARG", "must be < MPC_THR_MAX", {"MPC_THR_MAX"});
+  }
   if (!(MPC_TILTMAX_AIR > 0.0 && MPC_TILTMAX_AIR <= 90.0)) {
     fail("MPC_TILTMAX_AIR", "must be in (0, 90] deg");
   }
 
   // Filters must sit below the Nyquist frequency of the loop that samples them.
   if (position_loop_hz > 0.0 && !(MPC_VELD_LP < 0.5 * position_loop_hz)) {
-    fail("MPC_VELD_LP", "must be below the position loop's Nyquist frequency " +
-                            std::to_string(0.5 * position_loop_hz) + " Hz");
+    fail("MPC_VELD_LP",
+         "must be below the position loop's Nyquist frequency " +
+             std::to_string(0.5 * position_loop_hz) + " Hz",
+         {"position_loop_hz"});
   }
   if (rate_loop_hz > 0.0 && !(IMU_DGYRO_CUTOFF < 0.5 * rate_loop_hz)) {
-    fail("IMU_DGYRO_CUTOFF", "must be below the rate loop's Nyquist frequency " +
-                                 std::to_string(0.5 * rate_loop_hz) + " Hz");
+    fail("IMU_DGYRO_CUTOFF",
+         "must be below the rate loop's Nyquist frequency " + std::to_string(0.5 * rate_loop_hz) +
+             " Hz",
+         {"rate_loop_hz"});
   }
   if (rate_loop_hz > 0.0 && !(MC_YAW_TQ_CUTOFF < 0.5 * rate_loop_hz)) {
-    fail("MC_YAW_TQ_CUTOFF", "must be below the rate loop's Nyquist frequency " +
-                                 std::to_string(0.5 * rate_loop_hz) + " Hz");
+    fail("MC_YAW_TQ_CUTOFF",
+         "must be below the rate loop's Nyquist frequency " + std::to_string(0.5 * rate_loop_hz) +
+             " Hz",
+         {"rate_loop_hz"});
   }
   return errors;
 }

@@ -46,7 +46,8 @@ void RenderParams::Describe(ParamList& p) {
 std::vector<ParamError> RenderParams::Validate() const {
   std::vector<ParamError> errors;
   if (end_time >= 0 && end_time < start_time) {
-    errors.push_back({"end_time", "must be >= start_time (or negative for the end)"});
+    errors.push_back(
+        {"end_time", "must be >= start_time (or negative for the end)", {"start_time"}});
   }
   if (camera.empty()) errors.push_back({"camera", "must name a camera"});
   if (ffmpeg.empty()) errors.push_back({"ffmpeg", "must name the ffmpeg program"});

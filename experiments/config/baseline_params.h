@@ -47,7 +47,8 @@ struct BaselineParams {
     p.Add("tune_seed", tune_seed, "", 0, 2147483647, "tuned-pid: seed of targets and search");
   }
   std::vector<ParamError> Validate() const {
-    if (tune_elites > tune_population) return {{"tune_elites", "must be <= tune_population"}};
+    if (tune_elites > tune_population)
+      return {{"tune_elites", "must be <= tune_population", {"tune_population"}}};
     return {};
   }
 };

@@ -92,13 +92,22 @@ class Loader {
     file_issues_.clear();
   }
 
-  void ApplySet(const std::string& arg) {
-    const std::string where = SetWhere(arg);
+  // One override; where names it in messages ("--set k=v", or the flag that stands for it). A
+  // flag standing for several keys is reported once: its later overrides are skipped after one
+  // fails.
+  void ApplySet(const std::string& arg, const std::string& where) {
+    if (failed_.count(where)) return;
+    const size_t issues_before = issues_.size();
+    ApplyOne(arg, where);
+    if (issues_.size() > issues_before) failed_.insert(where);
+  }
+
+  void ApplyOne(const std::string& arg, const std::string& where) {
     SetArgument set;
     try {
       set = SplitSetArgument(arg);
     } catch (const ConfigError& e) {
-      issues_.insert(issues_.end(), e.issues().begin(), e.issues().end());
+      for (const ConfigIssue& issue : e.issues()) issues_.push_back({where, issue.message});
       return;
     }
     const Section* section = FindSection(set.section);
@@ -127,7 +136,7 @@ class Loader {
       issues_.push_back({where, qualified + e->key_suffix + ": " + e->message});
       return;
     }
-    origin_[qualified] = where;
+    SetOrigin(qualified, where);
   }
 
   // Cross-field checks only make sense on values that all passed their own checks; a rejected
@@ -140,9 +149,7 @@ class Loader {
         std::string key = e.key;
         if (key.rfind(s.name + ".", 0) == 0) key = key.substr(s.name.size() + 1);
         const std::string qualified = key.empty() ? s.name : s.name + "." + key;
-        const auto origin = origin_.find(qualified);
-        issues_.push_back(
-            {origin == origin_.end() ? "(default)" : origin->second, qualified + ": " + e.message});
+        issues_.push_back({Blame(s, qualified, e.related), qualified + ": " + e.message});
       }
     }
   }
@@ -150,6 +157,34 @@ class Loader {
   const std::vector<ConfigIssue>& issues() const { return issues_; }
 
  private:
+  struct Origin {
+    std::string where;
+    int sequence = 0;  // the order of the inputs: a later one overrode an earlier one
+  };
+
+  void SetOrigin(const std::string& qualified, const std::string& where) {
+    origin_[qualified] = {where, ++origin_sequence_};
+  }
+
+  // The input that last set the key or one of the keys its check compared it with: the one that
+  // made the values disagree ("--set task.episode_steps=10" for settle_steps >= episode_steps).
+  std::string Blame(const Section& section, const std::string& qualified,
+                    const std::vector<std::string>& related) const {
+    const Origin* latest = nullptr;
+    auto consider = [&](const std::string& key) {
+      const auto it = origin_.find(key);
+      if (it != origin_.end() && (!latest || it->second.sequence > latest->sequence)) {
+        latest = &it->second;
+      }
+    };
+    consider(qualified);
+    for (const std::string& r : related) {
+      consider(r);
+      if (r.find('.') == std::string::npos) consider(section.name + "." + r);
+    }
+    return latest ? latest->where : "(default)";
+  }
+
   std::string Where(const toml::source_region& at) const {
     const std::string& file = at.path ? *at.path : source_name_;
     return fmt::format("{}:{}:{}", file, at.begin.line, at.begin.column);
@@ -229,7 +264,7 @@ class Loader {
           if (auto e = ReadParam(*param, node)) {
             AddFileIssue(e->region, full + e->key_suffix + ": " + e->message);
           } else {
-            origin_[full] = Where(toml_key.source());
+            SetOrigin(full, Where(toml_key.source()));
           }
           continue;
         }
@@ -280,7 +315,9 @@ class Loader {
   std::vector<Section>& sections_;
   std::string source_name_;
   std::map<std::string, Section*> by_name_;
-  std::map<std::string, std::string> origin_;  // "section.key" -> where it was last set
+  std::map<std::string, Origin> origin_;  // "section.key" -> where it was last set
+  int origin_sequence_ = 0;
+  std::set<std::string> failed_;  // the wheres of overrides that failed
   std::vector<FileIssue> file_issues_;
   int file_sequence_ = 0;
   std::vector<std::string> chain_;  // the files being loaded, for cycles of bases
@@ -291,7 +328,7 @@ class Loader {
 
 void LoadConfigText(std::string_view toml_text, const std::string& source_name,
                     const std::vector<std::string>& sets, std::vector<Section>& sections,
-                    const std::set<std::string>& skip_tables) {
+                    const std::set<std::string>& skip_tables, const std::vector<Override>& flags) {
   Loader loader(sections, source_name);
   const ParamSnapshot before(sections);
   try {
@@ -301,7 +338,8 @@ void LoadConfigText(std::string_view toml_text, const std::string& source_name,
     throw;
   }
   loader.SortFileIssues();
-  for (const std::string& arg : sets) loader.ApplySet(arg);
+  for (const std::string& arg : sets) loader.ApplySet(arg, SetWhere(arg));
+  for (const Override& flag : flags) loader.ApplySet(flag.arg, flag.where);
   loader.Validate();
   if (!loader.issues().empty()) {
     before.Restore();
@@ -325,12 +363,13 @@ std::string ReadConfigFile(const std::string& path) {
 }
 
 void LoadConfig(const std::string& path, const std::vector<std::string>& sets,
-                std::vector<Section>& sections, const std::set<std::string>& skip_tables) {
+                std::vector<Section>& sections, const std::set<std::string>& skip_tables,
+                const std::vector<Override>& flags) {
   if (path.empty()) {
-    LoadConfigText("", "(defaults)", sets, sections, skip_tables);
+    LoadConfigText("", "(defaults)", sets, sections, skip_tables, flags);
     return;
   }
-  LoadConfigText(ReadConfigFile(path), path, sets, sections, skip_tables);
+  LoadConfigText(ReadConfigFile(path), path, sets, sections, skip_tables, flags);
 }
 
 }  // namespace airpilot::config

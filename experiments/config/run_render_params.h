@@ -21,7 +21,9 @@ struct RunRenderParams {
   std::vector<ParamError> Validate(int stored_trajectories) const {
     std::vector<ParamError> errors = video.Validate();
     if (videos > stored_trajectories) {
-      errors.push_back({"videos", "renders stored flights: at most evaluation.trajectories"});
+      errors.push_back({"videos",
+                        "renders stored flights: at most evaluation.trajectories",
+                        {"evaluation.trajectories", "evaluation.episodes"}});
     }
     return errors;
   }

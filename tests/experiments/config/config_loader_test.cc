@@ -315,13 +315,49 @@ TEST(ConfigLoaderTest, ValidationListsAllProblemsWithOrigins) {
   TestConfig config;
   const ConfigError e = LoadError(config, "[cascade]\nMPC_XY_VEL_MAX = 3.0\n  MPC_LOOPS = 3\n",
                                   {"task.target=[0, 0, 0.05]", "task.tolerance=0.5"});
-  // CRUISE (default 5) now exceeds VEL_MAX; LOOPS was set in the file; target by --set.
+  // CRUISE (default 5) now exceeds VEL_MAX, which the file set: the file's line is blamed, not
+  // "(default)". LOOPS was set in the file; target and then tolerance by --set: the later one,
+  // which made them disagree, is blamed.
   EXPECT_EQ(std::string(e.what()),
-            "(default): cascade.MPC_XY_CRUISE: must not exceed MPC_XY_VEL_MAX\n"
+            "t.toml:2:1: cascade.MPC_XY_CRUISE: must not exceed MPC_XY_VEL_MAX\n"
             "t.toml:3:3: cascade.MPC_LOOPS: must be even\n"
-            "--set task.target=[0, 0, 0.05]: task.target: z must be at least tolerance");
-  EXPECT_EQ(e.where(), "(default)");
+            "--set task.tolerance=0.5: task.target: z must be at least tolerance");
+  EXPECT_EQ(e.where(), "t.toml:2:1");
   EXPECT_EQ(config.gains.MPC_XY_VEL_MAX, 12.0);  // restored after the failed load
+}
+
+// A flag's override is checked like a --set, after the sets, and named by the flag as typed.
+TEST(ConfigLoaderTest, FlagOverridesAreCheckedLikeSetsAndNamedByTheirFlag) {
+  TestConfig config;
+  LoadConfigText("", "t.toml", {"cascade.MPC_XY_P=1"}, config.sections, {},
+                 {{"cascade.MPC_XY_P=2", "--gain 2"}});
+  EXPECT_EQ(config.gains.MPC_XY_P, 2.0);  // the flag comes after the --set
+  try {
+    LoadConfigText("", "t.toml", {}, config.sections, {},
+                   {{"cascade.MPC_XY_P=nan", "--gain nan"},
+                    {"cascade.MPC_XY_CRUISE=nan", "--gain nan"},
+                    {"task.target=[0, 0, -inf]", "--target 0,0,-inf"}});
+    ADD_FAILURE() << "no ConfigError";
+  } catch (const ConfigError& e) {
+    // One flag standing for two keys is reported once, on the first.
+    EXPECT_EQ(std::string(e.what()),
+              "--gain nan: cascade.MPC_XY_P: value nan is not finite\n"
+              "--target 0,0,-inf: task.target[2]: value -inf is not finite");
+  }
+  EXPECT_EQ(config.gains.MPC_XY_P, 2.0);  // restored after the failed load
+}
+
+// A cross-key check that a flag broke names the flag, though the key it reports was not set.
+TEST(ConfigLoaderTest, CrossKeyErrorsNameTheFlagThatBrokeThem) {
+  TestConfig config;
+  try {
+    LoadConfigText("[cascade]\nMPC_XY_CRUISE = 5.0\n", "t.toml", {"cascade.MPC_XY_P=1"},
+                   config.sections, {}, {{"cascade.MPC_XY_VEL_MAX=2", "--speed 2"}});
+    ADD_FAILURE() << "no ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "--speed 2: cascade.MPC_XY_CRUISE: must not exceed MPC_XY_VEL_MAX");
+  }
 }
 
 TEST(ConfigLoaderTest, ValidationSkippedWhileValuesAreBad) {

@@ -27,7 +27,7 @@ struct GainsParams {
   std::vector<ParamError> Validate() const {
     std::vector<ParamError> errors;
     if (MPC_XY_CRUISE > MPC_XY_VEL_MAX) {
-      errors.push_back({"MPC_XY_CRUISE", "must not exceed MPC_XY_VEL_MAX"});
+      errors.push_back({"MPC_XY_CRUISE", "must not exceed MPC_XY_VEL_MAX", {"MPC_XY_VEL_MAX"}});
     }
     if (MPC_LOOPS % 2 != 0) errors.push_back({"MPC_LOOPS", "must be even"});
     return errors;
@@ -52,7 +52,9 @@ struct TaskParams {
   }
   std::vector<ParamError> Validate() const {
     std::vector<ParamError> errors;
-    if (target[2] < tolerance) errors.push_back({"target", "z must be at least tolerance"});
+    if (target[2] < tolerance) {
+      errors.push_back({"target", "z must be at least tolerance", {"tolerance"}});
+    }
     return errors;
   }
 };
