@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "experiments/config/config_loader.h"
+#include "experiments/config/run_checks.h"
 
 namespace airpilot {
 namespace {
@@ -88,16 +89,24 @@ std::vector<config::Section> EnvSections(EnvConfig& c, std::shared_ptr<ModelCach
 
 std::vector<config::Section> RunSections(RunConfig& c, std::shared_ptr<ModelCache> cache) {
   std::vector<config::Section> sections = EnvSections(c.env, std::move(cache));
-  sections.push_back(
-      MakeSection("baselines", c.baselines, [&c] { return c.baselines.Validate(); }));
+  sections.push_back(MakeSection("baselines", c.baselines, [&c] {
+    std::vector<ParamError> errors = c.baselines.Validate();
+    for (ParamError& e : ValidateBaselineGains(c.baselines, c.env.task, c.run.controller))
+      errors.push_back(std::move(e));
+    return errors;
+  }));
   sections.push_back(MakeSection("baselines.paper_pid", c.baselines.paper_pid,
                                  [] { return std::vector<ParamError>{}; }));
   sections.push_back(MakeSection("ppo", c.ppo, [&c] { return c.ppo.Validate(c.num_envs()); }));
   sections.push_back(MakeSection("train", c.train, [&c] { return c.train.Validate(); }));
   sections.push_back(MakeSection("pendulum", c.pendulum, [&c] { return c.pendulum.Validate(); }));
   sections.push_back(MakeSection("run", c.run, [&c] { return c.run.Validate(); }));
-  sections.push_back(
-      MakeSection("evaluation", c.evaluation, [&c] { return c.evaluation.Validate(); }));
+  sections.push_back(MakeSection("evaluation", c.evaluation, [&c] {
+    std::vector<ParamError> errors = c.evaluation.Validate();
+    for (ParamError& e : ValidateEvaluationTarget(c.evaluation, c.env.task))
+      errors.push_back(std::move(e));
+    return errors;
+  }));
   sections.push_back(MakeSection("render", c.render, [&c] {
     return c.render.Validate(std::min(c.evaluation.trajectories, c.evaluation.episodes));
   }));
