@@ -84,8 +84,8 @@ airpilot_tests(results_test DEPS airpilot_results
 airpilot_tests(sweep_test DEPS airpilot_sweep
   SOURCES experiments/sweep/sweep_test.cc experiments/sweep/training_store_test.cc)
 airpilot_tests(cli_test DEPS airpilot_cli
-  SOURCES experiments/cli/cli_test.cc experiments/cli/plan_command_test.cc
-      experiments/cli/train_cli_test.cc)
+  SOURCES experiments/cli/cli_test.cc experiments/cli/flag_overrides_test.cc
+      experiments/cli/plan_command_test.cc experiments/cli/train_cli_test.cc)
 
 # The Python side (Debian's python3, not a virtualenv's): the analysis scripts, the HDF5 schema
 # from h5py and pandas, sweeps under kills, the Slurm array (which starts a local Slurm and

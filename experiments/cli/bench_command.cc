@@ -5,7 +5,10 @@
 #include <memory>
 
 #include "experiments/cli/cli_common.h"
+#include "experiments/cli/flag_overrides.h"
+#include "experiments/config/config_loader.h"
 #include "experiments/config/env_setup.h"
+#include "experiments/config/param_format.h"
 #include "experiments/results/json_writer.h"
 #include "experiments/run/bench.h"
 #include "experiments/sweep/sweep_bench.h"
@@ -57,24 +60,37 @@ void RegisterBenchCommand(CLI::App& app, int* exit_code) {
   CLI::App* cmd = app.add_subcommand(
       "bench", "step a VecEnv with the full cascade and compare with bare mj_step");
   AddCommonOptions(cmd, options->common);
+  // --model, --envs and --threads stand for model.path, vec_env.num_envs and vec_env.threads,
+  // whose rules check them (flag_overrides.h); --seconds and --repeats are the bench's own.
   cmd->add_option("--model", options->model, "MJCF scene (default: the config's model.path)");
-  cmd->add_option("--envs", options->bench.envs, "environments in the VecEnv")
-      ->check(CLI::Range(1, 1 << 16));
-  cmd->add_option("--threads", options->bench.max_threads, "measure 1..T threads")
-      ->check(CLI::Range(1, 256));
-  cmd->add_option("--seconds", options->bench.seconds, "seconds per measurement")
-      ->check(CLI::Range(0.01, 3600.0));
+  cmd->add_option("--envs", "environments in the VecEnv (vec_env.num_envs; default 8)")
+      ->type_name("N");
+  cmd->add_option("--threads", "measure 1..T threads (vec_env.threads; default 2)")->type_name("T");
+  cmd->add_option("--seconds", options->bench.seconds,
+                  "seconds per measurement (at least one step of every env); building the envs "
+                  "comes on top, once per thread count (setup_s: about 3 ms per env)")
+      ->check(FiniteRange(0.01, 3600.0));
   cmd->add_option("--repeats", options->bench.repeats, "alternating rounds (median reported)")
       ->check(CLI::Range(1, 100));
   cmd->add_option("--sweep", options->sweep,
                   "instead: time a sweep file's runs back to back in one process against "
                   "`airpilot sweep FILE --jobs 1` (the sweep overhead)");
-  cmd->callback([options, exit_code] {
+  cmd->callback([options, exit_code, cmd] {
     *exit_code = RunGuarded("bench", [&] {
       if (!options->sweep.empty()) return BenchSweepCommand(*options);
-      std::vector<std::string> sets = options->common.sets;
-      if (!options->model.empty()) sets.push_back("model.path=\"" + options->model + "\"");
-      const EnvConfig config = LoadEnvConfig(options->common.config, sets);
+      FlagOverrides flags(*cmd);
+      if (!options->model.empty()) {
+        flags.AddDerived(flags.Named("--model"),
+                         "model.path=" + config::QuoteTomlString(options->model));
+      }
+      const bool envs = flags.Add("--envs", {"vec_env.num_envs"});
+      const bool threads = flags.Add("--threads", {"vec_env.threads"});
+      RunConfig run;
+      std::vector<config::Section> sections = RunSections(run);
+      config::LoadConfig(options->common.config, options->common.sets, sections, {}, flags.list());
+      const EnvConfig& config = run.env;
+      if (envs) options->bench.envs = config.vec_env.num_envs;
+      if (threads) options->bench.max_threads = config.vec_env.threads;
       const std::vector<BenchResult> results = RunBench(config, options->bench);
       if (options->common.json) {
         JsonWriter j;
@@ -90,7 +106,8 @@ void RegisterBenchCommand(CLI::App& app, int* exit_code) {
               .Value("env_steps_per_s", r.env_steps_per_s)
               .Value("physics_steps_per_s", r.physics_steps_per_s)
               .Value("raw_mj_step_per_s", r.raw_mj_step_per_s)
-              .Value("ratio", r.ratio);
+              .Value("ratio", r.ratio)
+              .Value("setup_s", r.setup_s);
           if (r.threads > 1) {
             j.Value("physics_scaling", r.physics_steps_per_s / results[0].physics_steps_per_s)
                 .Value("raw_scaling", r.raw_mj_step_per_s / results[0].raw_mj_step_per_s);
@@ -100,11 +117,12 @@ void RegisterBenchCommand(CLI::App& app, int* exit_code) {
         j.EndArray().EndObject();
         fmt::print("{}\n", j.str());
       } else {
-        fmt::print("{:>7} {:>15} {:>19} {:>17} {:>7}\n", "threads", "env_steps/s",
-                   "physics_steps/s", "raw_mj_step/s", "ratio");
+        fmt::print("{:>7} {:>15} {:>19} {:>17} {:>7} {:>9}\n", "threads", "env_steps/s",
+                   "physics_steps/s", "raw_mj_step/s", "ratio", "setup_s");
         for (const BenchResult& r : results) {
-          fmt::print("{:>7} {:>15.0f} {:>19.0f} {:>17.0f} {:>7.3f}\n", r.threads, r.env_steps_per_s,
-                     r.physics_steps_per_s, r.raw_mj_step_per_s, r.ratio);
+          fmt::print("{:>7} {:>15.0f} {:>19.0f} {:>17.0f} {:>7.3f} {:>9.2f}\n", r.threads,
+                     r.env_steps_per_s, r.physics_steps_per_s, r.raw_mj_step_per_s, r.ratio,
+                     r.setup_s);
         }
       }
       return kExitOk;

@@ -3,9 +3,13 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <stdexcept>
+#include <system_error>
 
 #include "envs/clover_model.h"
 #include "experiments/config/config_error.h"
@@ -31,9 +35,26 @@ void AddControllerOptions(CLI::App* cmd, std::string& controller, std::string& c
   cmd->add_option("--checkpoint", checkpoint, "a trained policy (a training run's OUT/final.ckpt)");
 }
 
-int RunGuarded(const std::string& command, const std::function<int()>& body) {
+namespace {
+
+int StdoutFailure(const std::string& command, int error) {
+  fmt::print(stderr, "airpilot {}: cannot write to stdout: {}\n", command,
+             error ? std::strerror(error) : "write error");
+  return kExitFailure;
+}
+
+// *stdout_failed: a write to stdout failed and was reported here.
+int RunBody(const std::string& command, const std::function<int()>& body, bool* stdout_failed) {
   try {
     return body();
+  } catch (const std::system_error& e) {
+    // fmt::print throws this when a write to stdout fails on the way (long output).
+    if (std::ferror(stdout)) {
+      *stdout_failed = true;
+      return StdoutFailure(command, e.code().value());
+    }
+    fmt::print(stderr, "airpilot {}: error: {}\n", command, e.what());
+    return kExitFailure;
   } catch (const config::ConfigError& e) {
     fmt::print(stderr, "airpilot {}: invalid configuration:\n{}\n", command, e.what());
     return kExitBadInput;
@@ -47,6 +68,35 @@ int RunGuarded(const std::string& command, const std::function<int()>& body) {
     fmt::print(stderr, "airpilot {}: error: {}\n", command, e.what());
     return kExitFailure;
   }
+}
+
+}  // namespace
+
+int RunGuarded(const std::string& command, const std::function<int()>& body) {
+  bool stdout_failed = false;
+  const int code = RunBody(command, body, &stdout_failed);
+  if (stdout_failed) return code;
+  // stdout is buffered: short output fails only here, at the flush. Left unchecked, a result
+  // lost on the way would exit 0.
+  errno = 0;
+  const bool flushed = std::fflush(stdout) == 0;
+  const int error = errno;
+  if (flushed && !std::ferror(stdout)) return code;
+  return StdoutFailure(command, error);
+}
+
+CLI::Validator FiniteRange(double lo, double hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& text) -> std::string {
+        double v = 0.0;
+        if (!CLI::detail::lexical_cast(text, v)) return "'" + text + "' is not a number";
+        if (!std::isfinite(v)) return "value " + text + " is not finite";
+        if (v < lo || v > hi) {
+          return fmt::format("value {} is out of range [{}, {}]", text, lo, hi);
+        }
+        return "";
+      },
+      fmt::format("FLOAT in [{} - {}]", lo, hi));
 }
 
 }  // namespace airpilot

@@ -22,8 +22,14 @@ struct CommonOptions {
 void AddCommonOptions(CLI::App* command, CommonOptions& options);
 
 // Runs body; bad input (config, model, argument errors) -> message + kExitBadInput, any other
-// exception -> message + kExitFailure.
+// exception -> message + kExitFailure. Then flushes stdout: output that could not be written
+// (a full disk, a closed pipe) is a failure too, kExitFailure with a message naming stdout.
 int RunGuarded(const std::string& command, const std::function<int()>& body);
+
+// CLI11's Range for a number that has no config key, refusing NaN too (CLI::Range lets it
+// through: NaN compares false with both ends). Flags that stand for a key are checked by the key
+// instead (flag_overrides.h).
+CLI::Validator FiniteRange(double lo, double hi);
 
 // --controller NAME (the controllers of `airpilot eval`) and --checkpoint FILE (a trained policy,
 // for the controllers that fly one).

@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "experiments/cli/cli_common.h"
+#include "experiments/cli/flag_overrides.h"
 #include "experiments/config/config_loader.h"
 #include "experiments/config/controllers.h"
 #include "experiments/config/env_setup.h"
@@ -21,22 +22,18 @@
 namespace airpilot {
 namespace {
 
+// --target, --episodes, --seed and --wind stand for config keys (flag_overrides.h) and are read
+// back from the resolved config, so only the controller's flags are kept here.
 struct EvalOptions {
   CommonOptions common;
   std::string controller = "px4-default";
-  std::string checkpoint;      // for airpilot, pure-drl and steady-state
-  std::vector<double> target;  // empty: the seeded evaluation targets
-  int episodes = 10;
-  double wind = 0.0;  // m/s, mean wind from a random heading per episode
-  uint64_t seed = 1000;
+  std::string checkpoint;  // for airpilot, pure-drl and steady-state
 };
 
-int RunEval(const EvalOptions& o) {
-  std::vector<std::string> sets = o.common.sets;
-  if (o.wind > 0) {
-    sets.push_back("disturbances.wind_mode=random_heading");
-    sets.push_back(fmt::format("disturbances.wind_speed_max={}", o.wind));
-  }
+int RunEval(const EvalOptions& o, const CLI::App& cmd) {
+  FlagOverrides flags(cmd);
+  // The controller is the run's: the stored or printed config then describes this evaluation.
+  flags.AddDerived("--controller " + o.controller, "run.controller=" + o.controller);
   RunConfig config;
   std::vector<config::Section> sections = RunSections(config);
   LoadedPolicy loaded;
@@ -47,22 +44,33 @@ int RunEval(const EvalOptions& o) {
     }
     loaded = LoadPolicy(o.checkpoint);
   } else {
-    sets.push_back("task.action_mode=" + controller.action_mode);
+    flags.AddDerived("--controller " + o.controller, "task.action_mode=" + controller.action_mode);
   }
+  flags.Add("--episodes", {"evaluation.episodes"});
+  flags.Add("--seed", {"evaluation.seed"});
+  if (flags.Add("--target", {"evaluation.target"})) {
+    flags.AddDerived(flags.Named("--target"), "evaluation.targets=fixed");
+  }
+  const bool wind = flags.Add("--wind", {"disturbances.wind_speed_max"});
+  if (wind) flags.AddDerived(flags.Named("--wind"), "disturbances.wind_mode=random_heading");
   if (o.common.config.empty() && !loaded.config_toml.empty()) {
     // The policy's own training config, so that observations and actions mean what they meant.
-    config::LoadConfigText(loaded.config_toml, o.checkpoint, sets, sections);
+    config::LoadConfigText(loaded.config_toml, o.checkpoint, o.common.sets, sections, {},
+                           flags.list());
   } else {
-    config::LoadConfig(o.common.config, sets, sections);
+    config::LoadConfig(o.common.config, o.common.sets, sections, {}, flags.list());
   }
   std::shared_ptr<const CloverModel> model = LoadModel(config.env);
+  const EvaluationParams& e = config.evaluation;
   std::optional<Eigen::Vector3d> target;
-  if (!o.target.empty()) target = Eigen::Vector3d(o.target[0], o.target[1], o.target[2]);
+  if (e.targets == "fixed") target = Eigen::Vector3d(e.target[0], e.target[1], e.target[2]);
+  const double wind_mps = wind ? config.env.disturbances.wind_speed_max : 0.0;
+  const uint64_t seed = static_cast<uint64_t>(e.seed);
   const ControllerFactory factory =
       loaded.policy ? MakePolicyBaseline(o.controller, loaded.policy, config, model)
                     : MakeBaseline(o.controller, model, config.env, config.baselines);
   const EvaluationReport report = RunEvaluationReport(o.controller, factory, config.env, model,
-                                                      o.episodes, o.seed, o.wind, target);
+                                                      e.episodes, seed, wind_mps, target);
   const EvaluationResult& r = report.result;
   const double wall_s = report.wall_s;
   if (o.common.json) {
@@ -70,8 +78,8 @@ int RunEval(const EvalOptions& o) {
     return kExitOk;
   }
   fmt::print("controller {}: {} episode(s) from ({}, {}, {}), wind {} m/s, seed {} ({:.2f} s)\n",
-             o.controller, o.episodes, config.env.task.start[0], config.env.task.start[1],
-             config.env.task.start[2], o.wind, o.seed, wall_s);
+             o.controller, e.episodes, config.env.task.start[0], config.env.task.start[1],
+             config.env.task.start[2], wind_mps, seed, wall_s);
   fmt::print("{}mean: {}\n", LegTable(r.legs), SummaryLine(r.summary));
   return kExitOk;
 }
@@ -84,16 +92,23 @@ void RegisterEvalCommand(CLI::App& app, int* exit_code) {
       "eval", "fly one controller over the seeded evaluation targets and print the metrics");
   AddCommonOptions(cmd, options->common);
   AddControllerOptions(cmd, options->controller, options->checkpoint);
-  cmd->add_option("--target", options->target, "one target x,y,z in m (ENU) for every episode")
+  // Each stands for its config key, whose rules check it (flag_overrides.h).
+  cmd->add_option("--target",
+                  "one target x,y,z in m (ENU) for every episode, inside the arena "
+                  "(evaluation.target with evaluation.targets = fixed)")
       ->delimiter(',')
-      ->expected(3);
-  cmd->add_option("--episodes", options->episodes, "episodes (one leg each)")
-      ->check(CLI::Range(1, 1000000));
-  cmd->add_option("--wind", options->wind, "mean wind in m/s from a random heading per episode")
-      ->check(CLI::Range(0.0, 30.0));
-  cmd->add_option("--seed", options->seed, "evaluation seed: targets and env seeds");
-  cmd->callback(
-      [options, exit_code] { *exit_code = RunGuarded("eval", [&] { return RunEval(*options); }); });
+      ->expected(3)
+      ->type_name("X,Y,Z");
+  cmd->add_option("--episodes", "episodes, one leg each (evaluation.episodes)")->type_name("K");
+  cmd->add_option("--wind",
+                  "mean wind in m/s from a random heading per episode "
+                  "(disturbances.wind_speed_max with wind_mode = random_heading)")
+      ->type_name("M");
+  cmd->add_option("--seed", "evaluation seed: targets and env seeds (evaluation.seed)")
+      ->type_name("S");
+  cmd->callback([options, exit_code, cmd] {
+    *exit_code = RunGuarded("eval", [&] { return RunEval(*options, *cmd); });
+  });
 }
 
 }  // namespace airpilot

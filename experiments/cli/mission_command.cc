@@ -3,11 +3,14 @@
 // path-following error and time, as text or one JSON object.
 #include <fmt/format.h>
 
+#include <chrono>
 #include <memory>
 
 #include "experiments/cli/cli_common.h"
+#include "experiments/cli/flag_overrides.h"
 #include "experiments/config/config_loader.h"
 #include "experiments/config/controllers.h"
+#include "experiments/config/param_format.h"
 #include "experiments/config/toml_writer.h"
 #include "experiments/results/json_writer.h"
 #include "experiments/results/results_file.h"
@@ -20,30 +23,29 @@
 namespace airpilot {
 namespace {
 
+// --start, --goal and --seed stand for mission.start, mission.goal and mission.seed, --scene for
+// model.path, --controller for run.controller (flag_overrides.h): the flight's stored config
+// names everything that flew it.
 struct MissionOptions {
   CommonOptions common;
   std::string scene;
-  std::string controller = "fixed-pid";
+  std::string controller;  // required: a mission flies what the user chose, never a default
   std::string checkpoint;
-  std::vector<double> start = {0.5, 0.5, 1.0};
-  std::vector<double> goal = {9.5, 9.5, 1.5};
-  uint64_t seed = 0;
   std::string out;  // HDF5 file of the flight, for `airpilot render`
 };
 
 // The flight as a one-run results file: the run's trajectory (with the planned path) under
 // /runs/<id>/trajectories/leg_0, the mission's outcome as attributes of /runs/<id>/mission.
 void WriteMissionFile(const std::string& out, const std::string& config_toml,
-                      const MissionOptions& o, const ScenePlan& plan, const MissionResult& r) {
+                      const MissionOptions& o, const MissionConfig& config, const ScenePlan& plan,
+                      const MissionResult& r, double wall_s) {
   RunRecord record;
-  record.id =
-      StableId(config_toml + fmt::format("start={}\ngoal={}\nseed={}\n", fmt::join(o.start, ","),
-                                         fmt::join(o.goal, ","), o.seed));
+  record.id = StableId(config_toml);  // start, goal, seed and controller are in the config
   record.status = "complete";
   record.controller = o.controller;
-  record.seed = static_cast<int64_t>(o.seed);
+  record.seed = config.mission.seed;
   record.config_toml = config_toml;
-  record.wall_s = 0.0;
+  record.wall_s = wall_s;
   record.trajectories = {r.trajectory};
   record.trajectory_legs = {0};
   const ResultsHeader header =
@@ -65,11 +67,13 @@ void WriteMissionFile(const std::string& out, const std::string& config_toml,
   });
 }
 
-int RunMission(const MissionOptions& o) {
+int RunMission(const MissionOptions& o, const CLI::App& cmd) {
+  const auto started = std::chrono::steady_clock::now();
   const std::string path = ResolveScenePath(o.scene);
   if (!o.out.empty()) CheckNewOutputFile(o.out);  // before anything is flown
-  std::vector<std::string> sets = o.common.sets;
-  sets.push_back("model.path=\"" + path + "\"");
+  FlagOverrides flags(cmd);
+  flags.AddDerived(flags.Named("--scene"), "model.path=" + config::QuoteTomlString(path));
+  flags.AddDerived("--controller " + o.controller, "run.controller=" + o.controller);
   const ControllerInfo& info = FindController(o.controller);
   LoadedPolicy loaded;
   if (info.needs_policy) {
@@ -78,28 +82,37 @@ int RunMission(const MissionOptions& o) {
     }
     loaded = LoadPolicy(o.checkpoint);
   } else {
-    sets.push_back("task.action_mode=" + info.action_mode);
+    flags.AddDerived("--controller " + o.controller, "task.action_mode=" + info.action_mode);
   }
+  flags.Add("--start", {"mission.start"});
+  flags.Add("--goal", {"mission.goal"});
+  flags.Add("--seed", {"mission.seed"});
   MissionConfig config;
   auto cache = std::make_shared<ModelCache>();
   std::vector<config::Section> sections = MissionSections(config, cache);
   if (o.common.config.empty() && !loaded.config_toml.empty()) {
     // The policy's own training config, so that observations and actions mean what they meant.
-    config::LoadConfigText(loaded.config_toml, o.checkpoint, sets, sections);
+    config::LoadConfigText(loaded.config_toml, o.checkpoint, o.common.sets, sections, {},
+                           flags.list());
   } else {
-    config::LoadConfig(o.common.config, sets, sections);
+    config::LoadConfig(o.common.config, o.common.sets, sections, {}, flags.list());
   }
   const std::shared_ptr<const CloverModel> model = LoadModel(config.run.env, cache);
-  const Eigen::Vector3d start(o.start.data()), goal(o.goal.data());
+  const Eigen::Vector3d start(config.mission.start.data()), goal(config.mission.goal.data());
   // Planned before any controller is built or tuned: bad input stops here, nothing flown.
   const ScenePlan plan = PlanInScene(model->model(), path, config.planner, start, goal);
   const ControllerFactory factory =
       loaded.policy ? MakePolicyBaseline(o.controller, loaded.policy, config.run, model)
                     : MakeBaseline(o.controller, model, config.run.env, config.run.baselines);
   const std::unique_ptr<agents::Controller> controller = factory();
-  const MissionResult r =
-      FlyMission(model, config.run.env, config.mission, plan.scene, plan.plan, *controller, o.seed);
-  if (!o.out.empty()) WriteMissionFile(o.out, config::ToToml(sections), o, plan, r);
+  MissionResult r = FlyMission(model, config.run.env, config.mission, plan.scene, plan.plan,
+                               *controller, static_cast<uint64_t>(config.mission.seed));
+  r.trajectory.controller = o.controller;  // tuned-pid flies a controller named fixed-pid
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  if (!o.out.empty()) {
+    WriteMissionFile(o.out, config::ToToml(sections), o, config, plan, r, wall_s);
+  }
   if (o.common.json) {
     JsonWriter j;
     j.BeginObject()
@@ -157,15 +170,24 @@ void RegisterMissionCommand(CLI::App& app, int* exit_code) {
                   "MJCF scene with the Clover, obstacle_* geoms and "
                   "room numerics (models/scenes/*.xml)")
       ->required();
-  cmd->add_option("--start", options->start, "start x,y,z in m (ENU)")->delimiter(',')->expected(3);
-  cmd->add_option("--goal", options->goal, "goal x,y,z in m (ENU)")->delimiter(',')->expected(3);
+  // Each stands for its config key, whose rules check it (flag_overrides.h).
+  cmd->add_option("--start", "start x,y,z in m (ENU) (mission.start)")
+      ->delimiter(',')
+      ->expected(3)
+      ->type_name("X,Y,Z");
+  cmd->add_option("--goal", "goal x,y,z in m (ENU) (mission.goal)")
+      ->delimiter(',')
+      ->expected(3)
+      ->type_name("X,Y,Z");
   AddControllerOptions(cmd, options->controller, options->checkpoint);
-  cmd->add_option("--seed", options->seed, "env seed (sensor noise, wind, randomisation)");
+  cmd->get_option("--controller")->required();
+  cmd->add_option("--seed", "env seed: sensor noise, wind, randomisation (mission.seed)")
+      ->type_name("S");
   cmd->add_option(
       "--out", options->out,
       "write the flight (with the planned path) to this HDF5 file, for airpilot render");
-  cmd->callback([options, exit_code] {
-    *exit_code = RunGuarded("mission", [&] { return RunMission(*options); });
+  cmd->callback([options, exit_code, cmd] {
+    *exit_code = RunGuarded("mission", [&] { return RunMission(*options, *cmd); });
   });
 }
 

@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "experiments/cli/cli_common.h"
+#include "experiments/cli/flag_overrides.h"
 #include "experiments/config/config_loader.h"
 #include "experiments/results/json_writer.h"
 #include "experiments/run/mission.h"
@@ -12,12 +13,11 @@
 namespace airpilot {
 namespace {
 
+// --start, --goal and --resolution stand for mission.start, mission.goal and planner.resolution
+// (flag_overrides.h).
 struct PlanOptions {
   CommonOptions common;
   std::string scene;
-  std::vector<double> start = {0.5, 0.5, 1.0};
-  std::vector<double> goal = {9.5, 9.5, 1.5};
-  double resolution = 0.0;  // 0: the config's planner.resolution
 };
 
 void WritePoints(JsonWriter& j, const char* key, const planning::Polyline& points) {
@@ -26,15 +26,17 @@ void WritePoints(JsonWriter& j, const char* key, const planning::Polyline& point
   j.EndArray();
 }
 
-int RunPlan(const PlanOptions& o) {
-  std::vector<std::string> sets = o.common.sets;
-  if (o.resolution > 0) sets.push_back(fmt::format("planner.resolution={}", o.resolution));
+int RunPlan(const PlanOptions& o, const CLI::App& cmd) {
+  FlagOverrides flags(cmd);
+  flags.Add("--start", {"mission.start"});
+  flags.Add("--goal", {"mission.goal"});
+  flags.Add("--resolution", {"planner.resolution"});
   MissionConfig config;
   std::vector<config::Section> sections = MissionSections(config);
-  config::LoadConfig(o.common.config, sets, sections);
+  config::LoadConfig(o.common.config, o.common.sets, sections, {}, flags.list());
   const std::string path = ResolveScenePath(o.scene);
   const ModelPtr model = LoadSceneModel(path);  // any scene: the drone is not needed to plan
-  const Eigen::Vector3d start(o.start.data()), goal(o.goal.data());
+  const Eigen::Vector3d start(config.mission.start.data()), goal(config.mission.goal.data());
   const ScenePlan p = PlanInScene(model.get(), path, config.planner, start, goal);
   const planning::PlanResult& r = p.plan;
   if (o.common.json) {
@@ -87,12 +89,19 @@ void RegisterPlanCommand(CLI::App& app, int* exit_code) {
   AddCommonOptions(cmd, options->common);
   cmd->add_option("--scene", options->scene, "MJCF scene with obstacle_* geoms and room numerics")
       ->required();
-  cmd->add_option("--start", options->start, "start x,y,z in m (ENU)")->delimiter(',')->expected(3);
-  cmd->add_option("--goal", options->goal, "goal x,y,z in m (ENU)")->delimiter(',')->expected(3);
-  cmd->add_option("--resolution", options->resolution, "grid cell in m (planner.resolution)")
-      ->check(CLI::PositiveNumber);
-  cmd->callback(
-      [options, exit_code] { *exit_code = RunGuarded("plan", [&] { return RunPlan(*options); }); });
+  // Each stands for its config key, whose rules check it (flag_overrides.h).
+  cmd->add_option("--start", "start x,y,z in m (ENU) (mission.start)")
+      ->delimiter(',')
+      ->expected(3)
+      ->type_name("X,Y,Z");
+  cmd->add_option("--goal", "goal x,y,z in m (ENU) (mission.goal)")
+      ->delimiter(',')
+      ->expected(3)
+      ->type_name("X,Y,Z");
+  cmd->add_option("--resolution", "grid cell in m (planner.resolution)")->type_name("M");
+  cmd->callback([options, exit_code, cmd] {
+    *exit_code = RunGuarded("plan", [&] { return RunPlan(*options, *cmd); });
+  });
 }
 
 }  // namespace airpilot

@@ -208,7 +208,7 @@ void RegisterSweepCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--commit-interval", options->commit_interval_s,
                   "seconds between rewrites of the results file with the runs finished since "
                   "(also at most every 20 x the cost of a rewrite)")
-      ->check(CLI::Range(0.0, 86400.0));
+      ->check(FiniteRange(0.0, 86400.0));
   cmd->add_flag("--list", options->list, "print the expanded runs and their ids, run nothing");
   cmd->add_option("--log-level", options->log_level, "trace, debug, info, warn, error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));

@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "experiments/cli/cli_common.h"
+#include "experiments/cli/flag_overrides.h"
 #include "experiments/config/config_loader.h"
 #include "experiments/config/env_setup.h"
 #include "experiments/config/toml_writer.h"
@@ -17,12 +18,9 @@
 namespace airpilot {
 namespace {
 
+// --env, --timesteps, --seed and --threads stand for config keys (flag_overrides.h).
 struct TrainCommandOptions {
   CommonOptions common;
-  std::string env;
-  long timesteps = -1;
-  long seed = -1;
-  int threads = 0;
   TrainOptions train;
 };
 
@@ -37,16 +35,12 @@ void WriteEvaluation(JsonWriter& j, const EvaluationSummary& s, bool pendulum) {
   });
 }
 
-int RunTrain(const TrainCommandOptions& o) {
-  std::vector<std::string> sets = o.common.sets;
-  if (!o.env.empty()) sets.push_back("train.env=" + o.env);
-  if (o.timesteps >= 0) sets.push_back(fmt::format("train.timesteps={}", o.timesteps));
-  if (o.seed >= 0) {
-    for (const char* key : {"ppo.seed", "vec_env.seed", "pendulum.seed"}) {
-      sets.push_back(fmt::format("{}={}", key, o.seed));
-    }
-  }
-  if (o.threads > 0) sets.push_back(fmt::format("vec_env.threads={}", o.threads));
+int RunTrain(const TrainCommandOptions& o, const CLI::App& cmd) {
+  FlagOverrides flags(cmd);
+  flags.Add("--env", {"train.env"});
+  flags.Add("--timesteps", {"train.timesteps"});
+  flags.Add("--seed", {"ppo.seed", "vec_env.seed", "pendulum.seed"});
+  flags.Add("--threads", {"vec_env.threads"});
   RunConfig config;
   std::vector<config::Section> sections = RunSections(config);
   if (o.train.resume && o.common.config.empty()) {
@@ -54,9 +48,9 @@ int RunTrain(const TrainCommandOptions& o) {
     const std::string path = o.train.out_dir + "/checkpoint.ckpt";
     const std::string stored = ReadCheckpointFile(
         path, [](std::istream&) {}, false);
-    config::LoadConfigText(stored, path, sets, sections);
+    config::LoadConfigText(stored, path, o.common.sets, sections, {}, flags.list());
   } else {
-    config::LoadConfig(o.common.config, sets, sections);
+    config::LoadConfig(o.common.config, o.common.sets, sections, {}, flags.list());
   }
   const TrainResult r = RunTraining(config, config::ToToml(sections), o.train);
   const bool pendulum = config.train.env == "pendulum";
@@ -94,18 +88,17 @@ void RegisterTrainCommand(CLI::App& app, int* exit_code) {
   auto options = std::make_shared<TrainCommandOptions>();
   CLI::App* cmd = app.add_subcommand("train", "train a PPO policy (the AirPilot gain policy)");
   AddCommonOptions(cmd, options->common);
-  cmd->add_option("--env", options->env, "clover or pendulum")
-      ->check(CLI::IsMember({"clover", "pendulum"}));
-  cmd->add_option("--timesteps", options->timesteps, "env steps in all")
-      ->check(CLI::Range(1L, 2000000000L));
-  cmd->add_option("--seed", options->seed, "seed of the policy and the envs")
-      ->check(CLI::Range(0L, 2147483647L));
-  cmd->add_option("--threads", options->threads, "threads stepping the envs")
-      ->check(CLI::Range(1, 1024));
+  // Each stands for its config keys, whose rules check it (flag_overrides.h).
+  cmd->add_option("--env", "clover or pendulum (train.env)")->type_name("ENV");
+  cmd->add_option("--timesteps", "env steps in all (train.timesteps)")->type_name("N");
+  cmd->add_option("--seed",
+                  "seed of the policy and the envs (ppo.seed, vec_env.seed, pendulum.seed)")
+      ->type_name("S");
+  cmd->add_option("--threads", "threads stepping the envs (vec_env.threads)")->type_name("T");
   cmd->add_option("--out", options->train.out_dir, "output folder (checkpoints, final.ckpt)");
   cmd->add_flag("--resume", options->train.resume, "continue the run in --out from its checkpoint");
-  cmd->callback([options, exit_code] {
-    *exit_code = RunGuarded("train", [&] { return RunTrain(*options); });
+  cmd->callback([options, exit_code, cmd] {
+    *exit_code = RunGuarded("train", [&] { return RunTrain(*options, *cmd); });
   });
 }
 

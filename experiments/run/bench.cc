@@ -104,10 +104,12 @@ std::vector<BenchResult> RunBench(const EnvConfig& config, const BenchOptions& o
       static_cast<int>(std::lround(model->physics_rate_hz() / config.task.agent_rate_hz));
   std::vector<BenchResult> results;
   for (int threads = 1; threads <= options.max_threads; ++threads) {
+    const Clock::time_point setup = Clock::now();
     RawStepper raw(*model, threads);
     EnvStepper env(model, config, threads, options.envs);
     raw.Slice();  // warm both up
     env.Slice();
+    const double setup_s = Seconds(setup);
     std::vector<double> raw_rates, env_rates;
     for (int r = 0; r < options.repeats; ++r) {
       // Slices of ~10 ms, alternated, so that the VM's changes of speed state hit both alike.
@@ -130,6 +132,7 @@ std::vector<BenchResult> RunBench(const EnvConfig& config, const BenchOptions& o
     b.physics_steps_per_s = b.env_steps_per_s * per_agent_step;
     b.raw_mj_step_per_s = Median(raw_rates);
     b.ratio = b.physics_steps_per_s / b.raw_mj_step_per_s;
+    b.setup_s = setup_s;
     results.push_back(b);
   }
   return results;

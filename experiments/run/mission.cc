@@ -24,6 +24,14 @@ void CopyTo(const Eigen::Vector3d& v, Vec3Param& p) {
 }  // namespace
 
 void MissionParams::Describe(ParamList& p) {
+  p.Add("start", start, "m", -1e3, 1e3,
+        "ENU start of the path (plan and mission --start); inside the scene's room, not in an "
+        "obstacle");
+  p.Add("goal", goal, "m", -1e3, 1e3,
+        "ENU goal of the path (plan and mission --goal); inside the scene's room, not in an "
+        "obstacle");
+  p.Add("seed", seed, "", 0, 2147483647,
+        "env seed of the mission's flight: sensor noise, wind, randomisation (mission --seed)");
   p.AddChoice("setpoints", setpoints, {"reach", "timed"},
               "reach: next waypoint once within acceptance_radius; timed: waypoint k at k s "
               "(the paper's 1 Hz setpoints)");

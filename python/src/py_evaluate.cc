@@ -19,7 +19,8 @@ std::string EvaluateJson(py::object policy, const std::string& config_path,
                          int episodes, uint64_t seed, const std::string& targets, double wind) {
   const ControllerInfo& controller = FindController(controller_name);
   sets.push_back("task.action_mode=" + controller.action_mode);
-  if (wind > 0) {  // as `airpilot eval --wind`
+  // As `airpilot eval --wind`; any value but 0 goes to the key, whose check refuses NaN and < 0.
+  if (wind != 0.0) {
     sets.push_back("disturbances.wind_mode=random_heading");
     sets.push_back("disturbances.wind_speed_max=" + std::to_string(wind));
   }

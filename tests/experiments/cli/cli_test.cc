@@ -8,6 +8,7 @@
 #include <string>
 
 #include "tests/support/airpilot_command.h"
+#include "tests/support/temp_dir.h"
 
 namespace {
 
@@ -42,7 +43,7 @@ TEST(CliTest, MissingModelIsBadInputNamingTheFile) {
 }
 
 TEST(CliTest, ModelWithoutTheNeededElementsIsBadInput) {
-  const auto path = std::filesystem::temp_directory_path() / "airpilot_cli_box.xml";
+  const auto path = airpilot::testing::TestTempFolder() / "box.xml";
   std::ofstream(path) << "<mujoco><worldbody><body name=\"box\"><freejoint/>"
                          "<geom type=\"box\" size=\"0.1 0.1 0.1\"/></body></worldbody></mujoco>";
   const CommandRun r = Airpilot("eval --set model.path=" + path.string());
@@ -76,11 +77,26 @@ TEST(CliTest, BenchJsonHasTheRatesPerThreadCount) {
 TEST(CliTest, ConfigPrintsTomlThatLoadsBack) {
   const CommandRun r = Airpilot("config --set reward.variant=energy");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const auto path = std::filesystem::temp_directory_path() / "airpilot_cli_resolved.toml";
+  const auto path = airpilot::testing::TestTempFolder() / "resolved.toml";
   std::ofstream(path) << r.output;
   const CommandRun again = Airpilot("config --config " + path.string());
   EXPECT_EQ(again.exit_code, 0) << again.output;
   EXPECT_EQ(again.output, r.output);
+}
+
+// Output that cannot be written (here /dev/full: every write fails with ENOSPC) is a failure naming
+// stdout and the cause, never a silent exit 0: short output that only fails at the final flush
+// (eval --json, config) as much as long output whose writes fail on the way (metrics).
+TEST(CliTest, AFullStdoutIsAFailureNamingStdout) {
+  for (const std::string args :
+       {"eval --episodes 1 --set task.episode_steps=60 --json", "config", "metrics"}) {
+    const CommandRun r =
+        Sh("{ " + std::string(AIRPILOT_BINARY_DIR) + "/bin/airpilot " + args + " >/dev/full; }");
+    EXPECT_EQ(r.exit_code, 1) << args << "\n" << r.output;
+    EXPECT_NE(r.output.find("cannot write to stdout: No space left on device"), std::string::npos)
+        << args << "\n"
+        << r.output;
+  }
 }
 
 // docs/metrics.md carries the metric tables: they must be the code's one metric table.
