@@ -1,7 +1,8 @@
 // `airpilot render results.h5 --run SEL [--leg K] --out flight.mp4`: a stored evaluation flight
 // (or two, side by side with --versus) -> replayed from its recorded states, never re-simulated
-// -> an MP4 and/or PNG frames. SEL is a run id, a unique prefix of one, or key=value[,key=value]
-// over the run's controller, seed and swept keys (controller=airpilot,seed=0).
+// -> an MP4 and/or PNG frames. SEL is a run id, a prefix of one (any length; one that fits several
+// runs is refused with their list), or key=value[,key=value] over the run's controller, seed and
+// swept keys (controller=airpilot,seed=0).
 #include <fmt/format.h>
 
 #include <filesystem>
@@ -50,8 +51,8 @@ std::string FindRun(const h5::Group& root, const std::string& selector, const st
   std::vector<std::string> hits;
   if (selector.find('=') == std::string::npos) {
     for (const std::string& id : ids) {
-      if (id == selector || (selector.size() >= 4 && id.rfind(selector, 0) == 0))
-        hits.push_back(id);
+      // Any prefix selects: one that fits several runs is refused below with their list.
+      if (id.rfind(selector, 0) == 0) hits.push_back(id);
     }
   } else {
     std::vector<std::pair<std::string, std::string>> want;
@@ -185,7 +186,7 @@ void RegisterRenderCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("file", o->file, "results file (HDF5)")->required();
   AddCommonOptions(cmd, o->common);
   cmd->add_option("--run", o->run,
-                  "run id, a unique id prefix, or key=value[,key=value] "
+                  "run id, an id prefix of any length that fits one run, or key=value[,key=value] "
                   "(e.g. controller=airpilot,seed=0,targets=fixed)")
       ->required();
   cmd->add_option("--leg", o->leg, "stored evaluation flight (leg) of the run")

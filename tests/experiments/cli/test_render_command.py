@@ -118,3 +118,24 @@ def test_bad_input(airpilot, tiny_results, tmp_path):
         g = next(g for g in f["runs"].values() if g.attrs["controller"] == "airpilot" and g.attrs["seed"] == 0)
         del g["trajectories/leg_0/attitude"]
     assert "no 'attitude' dataset" in bad(airpilot, tmp_path, str(broken), "--run", "controller=airpilot,seed=0")
+
+
+def test_any_prefix_that_fits_one_run_selects_it(airpilot, tiny_results, tmp_path):
+    with h5py.File(tiny_results, "r") as f:
+        ids = sorted(f["runs"].keys())
+
+    def shortest_unique_prefix(run_id):
+        return next(run_id[:n] for n in range(1, len(run_id) + 1)
+                    if sum(i.startswith(run_id[:n]) for i in ids) == 1)
+
+    # The leg check comes after the selection: its message names the run the prefix chose.
+    for run_id in ids:
+        prefix = shortest_unique_prefix(run_id)
+        assert f"run {run_id} has no stored flight of leg 99" in bad(
+            airpilot, tmp_path, tiny_results, "--run", prefix, "--leg", "99")
+    # A prefix that fits several runs is refused, naming each of them.
+    shared = max((a[:n] for a in ids for b in ids if a != b
+                  for n in range(len(a)) if b.startswith(a[:n])), key=len)
+    fits = [i for i in ids if i.startswith(shared)]
+    message = bad(airpilot, tmp_path, tiny_results, "--run", shared)
+    assert f"matches {len(fits)} runs" in message and all(i in message for i in fits)
