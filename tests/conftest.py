@@ -1,5 +1,6 @@
 """Shared pytest fixtures: the built airpilot binary and a small real results file made by it."""
 import os
+import shutil
 import subprocess
 
 import pytest
@@ -22,3 +23,20 @@ def tiny_results(airpilot, tmp_path_factory):
     subprocess.run([airpilot, "sweep", os.path.join(ROOT, "tests/data/sweeps/tiny.toml"),
                     "--out", str(out), "--jobs", "2"], check=True, capture_output=True)
     return str(out)
+
+
+@pytest.fixture(autouse=True)
+def _remove_tmp_path(request):
+    """Each test's tmp_path goes when the test ends: pytest itself keeps the last three runs'
+    folders, and a test leaves nothing behind."""
+    yield
+    path = request.node.funcargs.get("tmp_path")
+    if path is not None:
+        shutil.rmtree(path, ignore_errors=True)
+
+
+@pytest.fixture(scope="session", autouse=True)
+def _remove_session_tmp(tmp_path_factory):
+    """The session's folders (tiny_results' sweep, say) go when the session ends."""
+    yield
+    shutil.rmtree(tmp_path_factory.getbasetemp(), ignore_errors=True)

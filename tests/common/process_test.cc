@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "tests/support/temp_dir.h"
+
 namespace airpilot {
 namespace {
 
@@ -56,7 +58,7 @@ TEST(SubprocessTest, WritingToAChildThatExitedFailsInsteadOfKillingUs) {
 }
 
 TEST(SubprocessTest, PipedStdoutIsReadAsTheChildWritesAndStderrGoesToAFile) {
-  const std::string log = ::testing::TempDir() + "process_test_stderr.log";
+  const std::string log = (airpilot::testing::TestTempFolder() / "stderr.log").string();
   ProcessOptions o;
   o.out = ProcessOptions::Stream::kPipe;
   o.err = ProcessOptions::Stream::kFile;

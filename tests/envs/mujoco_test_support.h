@@ -13,6 +13,7 @@
 
 #include "envs/clover_env.h"
 #include "envs/clover_model.h"
+#include "tests/support/temp_dir.h"
 
 namespace airpilot::testing {
 
@@ -29,14 +30,10 @@ inline std::string ReadFile(const std::string& path) {
   return s.str();
 }
 
-// Writes text to a fresh file in a per-test temporary directory and returns its path.
+// Writes text to a fresh file in the test's temporary folder (removed when the test ends) and
+// returns its path.
 inline std::string WriteTemp(const std::string& name, const std::string& text) {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() /
-      (std::string("airpilot_") + info->test_suite_name() + "_" + info->name());
-  std::filesystem::create_directories(dir);
-  const std::filesystem::path p = dir / name;
+  const std::filesystem::path p = TestTempFolder() / name;
   std::ofstream(p) << text;
   return p.string();
 }

@@ -114,12 +114,9 @@ inline bool IsTrail(const uint8_t* p) {
   return p[0] > 230 && p[1] > 170 && p[1] < 215 && p[2] < 30;
 }
 
-// An empty directory for this test's outputs.
+// An empty directory for this test's outputs, removed when the test ends.
 inline std::filesystem::path TestDir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() /
-      (std::string("airpilot_render_") + info->test_suite_name() + "_" + info->name());
+  const std::filesystem::path dir = airpilot::testing::TestTempFolder() / "render";
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "tests/support/airpilot_command.h"
+#include "tests/support/temp_dir.h"
 
 namespace {
 
@@ -22,7 +23,7 @@ namespace fs = std::filesystem;
 std::string Bin() { return std::string(AIRPILOT_BINARY_DIR) + "/bin/airpilot "; }
 
 std::string Fresh(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("airpilot_train_" + name);
+  const fs::path dir = airpilot::testing::TestTempFolder() / name;  // removed when the test ends
   fs::remove_all(dir);
   return dir.string();
 }

@@ -8,12 +8,13 @@
 #include "experiments/config/config_error.h"
 #include "experiments/config/config_loader.h"
 #include "experiments/config/toml_writer.h"
+#include "tests/support/temp_dir.h"
 
 namespace airpilot {
 namespace {
 
 std::string WriteToml(const std::string& name, const std::string& text) {
-  const auto path = std::filesystem::temp_directory_path() / ("airpilot_env_setup_" + name);
+  const auto path = airpilot::testing::TestTempFolder() / name;  // removed when the test ends
   std::ofstream(path) << text;
   return path.string();
 }

@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "agents/planning/planner.h"
+#include "tests/support/temp_dir.h"
 
 namespace airpilot {
 namespace {
@@ -24,7 +25,7 @@ std::string WriteScene(const std::string& name, const std::string& worldbody,
                        const std::string& custom =
                            "<numeric name=\"room_min\" data=\"0 0 0\"/>"
                            "<numeric name=\"room_max\" data=\"4 4 2\"/>") {
-  const auto path = std::filesystem::temp_directory_path() / ("airpilot_scene_" + name + ".xml");
+  const auto path = airpilot::testing::TestTempFolder() / (name + ".xml");
   std::ofstream(path) << "<mujoco><custom>" << custom << "</custom><worldbody>" << worldbody
                       << "</worldbody></mujoco>";
   return path.string();
