@@ -16,6 +16,7 @@ import torch
 from torch import nn
 
 from stable_baselines3 import PPO
+from stable_baselines3.common.logger import Logger
 from stable_baselines3.common.torch_layers import BaseFeaturesExtractor
 from stable_baselines3.common.vec_env import VecNormalize
 
@@ -92,6 +93,9 @@ class RecordingPPO(PPO):
 def make_ppo(env, ppo, threads=1):
     torch.set_num_threads(max(1, int(threads)))
     model = RecordingPPO("MlpPolicy", env, device="cpu", verbose=0, **ppo_arguments(ppo))
+    # SB3's default logger makes a folder /tmp/SB3-<time> at every learn(), even when it writes
+    # nothing; ours keeps the values (on_update reads them) and writes nowhere.
+    model.set_logger(Logger(folder=None, output_formats=[]))
     initial = [float(x) for x in ppo.get("initial_action", [0.0, 0.0, 0.0])]
     bias = model.policy.action_net.bias
     with torch.no_grad():

@@ -36,7 +36,9 @@ def test_make_vec_env_is_an_sb3_vec_env_and_sb3_ppo_trains_on_it():
     assert isinstance(vec, VecEnv)
     assert vec.env_is_wrapped(object) == [False] * 4
     assert len(vec.get_attr("env_name")) == 4
+    from stable_baselines3.common.logger import Logger
     model = sb3.PPO("MlpPolicy", vec, n_steps=64, batch_size=64, n_epochs=2, seed=0, device="cpu")
+    model.set_logger(Logger(folder=None, output_formats=[]))  # SB3's own makes /tmp/SB3-<time>
     model.learn(total_timesteps=512)
     assert model.num_timesteps >= 512
     obs = vec.reset()
