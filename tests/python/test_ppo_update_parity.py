@@ -77,8 +77,10 @@ def test_one_update_matches_sb3(shared, epochs):
     rb.returns[:] = returns.reshape(N_STEPS, 1)
     rb.values[:] = values.reshape(N_STEPS, 1)
     rb.pos, rb.full = N_STEPS, True
-    from stable_baselines3.common.logger import configure
-    model.set_logger(configure(None, []))  # learn() would make it; train() alone needs one
+    from stable_baselines3.common.logger import Logger
+    # learn() would make one; train() alone needs one. Not configure(None, []): that makes a
+    # /tmp/SB3-<time> folder even when it writes nothing.
+    model.set_logger(Logger(folder=None, output_formats=[]))
     model.train()
     sb3 = model.logger.name_to_value
 
