@@ -98,7 +98,7 @@ void RegisterEvalCommand(CLI::App& app, int* exit_code) {
                   "(evaluation.target with evaluation.targets = fixed)")
       ->delimiter(',')
       ->expected(3)
-      ->type_name("X,Y,Z");
+      ->type_name("FLOAT");
   cmd->add_option("--episodes", "episodes, one leg each (evaluation.episodes)")->type_name("K");
   cmd->add_option("--wind",
                   "mean wind in m/s from a random heading per episode "

@@ -174,11 +174,11 @@ void RegisterMissionCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--start", "start x,y,z in m (ENU) (mission.start)")
       ->delimiter(',')
       ->expected(3)
-      ->type_name("X,Y,Z");
+      ->type_name("FLOAT");
   cmd->add_option("--goal", "goal x,y,z in m (ENU) (mission.goal)")
       ->delimiter(',')
       ->expected(3)
-      ->type_name("X,Y,Z");
+      ->type_name("FLOAT");
   AddControllerOptions(cmd, options->controller, options->checkpoint);
   cmd->get_option("--controller")->required();
   cmd->add_option("--seed", "env seed: sensor noise, wind, randomisation (mission.seed)")

@@ -93,11 +93,11 @@ void RegisterPlanCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--start", "start x,y,z in m (ENU) (mission.start)")
       ->delimiter(',')
       ->expected(3)
-      ->type_name("X,Y,Z");
+      ->type_name("FLOAT");
   cmd->add_option("--goal", "goal x,y,z in m (ENU) (mission.goal)")
       ->delimiter(',')
       ->expected(3)
-      ->type_name("X,Y,Z");
+      ->type_name("FLOAT");
   cmd->add_option("--resolution", "grid cell in m (planner.resolution)")->type_name("M");
   cmd->callback([options, exit_code, cmd] {
     *exit_code = RunGuarded("plan", [&] { return RunPlan(*options, *cmd); });
