@@ -38,13 +38,13 @@ std::vector<ParamError> ValidateBaselineGains(const BaselineParams& baselines,
   std::vector<ParamError> errors;
   for (const Gain& g : gains) {
     if (g.value >= g.lo && g.value <= g.hi) continue;
-    const std::string lo = fmt::format("task.{}_min", g.name), hi = fmt::format("task.{}_max", g.name);
+    const std::string lo = fmt::format("task.{}_min", g.name),
+                      hi = fmt::format("task.{}_max", g.name);
     errors.push_back({g.name,
                       fmt::format("{} is outside {}..{} = [{}, {}], the env's gain range that {} "
                                   "flies in",
-                                  config::FormatNumber(g.value), lo, hi,
-                                  config::FormatNumber(g.lo), config::FormatNumber(g.hi),
-                                  controller),
+                                  config::FormatNumber(g.value), lo, hi, config::FormatNumber(g.lo),
+                                  config::FormatNumber(g.hi), controller),
                       {lo, hi}});  // run.controller only decides that the check applies
   }
   return errors;

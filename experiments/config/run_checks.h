@@ -20,6 +20,7 @@ std::vector<ParamError> ValidateEvaluationTarget(const EvaluationParams& evaluat
 // fixed-pid flies baselines.kp, ki, kd, and tuned-pid starts its search from them, as actions of
 // the env's gain box: each must lie in task.kp_min..kp_max (ki, kd alike) for those controllers.
 std::vector<ParamError> ValidateBaselineGains(const BaselineParams& baselines,
-                                              const TaskParams& task, const std::string& controller);
+                                              const TaskParams& task,
+                                              const std::string& controller);
 
 }  // namespace airpilot
