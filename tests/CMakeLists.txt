@@ -74,7 +74,7 @@ airpilot_tests(planning_test DEPS airpilot_planning
 airpilot_tests(config_test DEPS airpilot_config
   SOURCES experiments/config/config_loader_test.cc experiments/config/edit_distance_test.cc
       experiments/config/env_setup_test.cc experiments/config/toml_writer_test.cc
-      experiments/config/controllers_test.cc)
+      experiments/config/controllers_test.cc experiments/config/run_checks_test.cc)
 airpilot_tests(hdf5_test DEPS airpilot_hdf5
   SOURCES experiments/hdf5/h5_test.cc)
 airpilot_tests(run_test DEPS airpilot_run
@@ -88,8 +88,8 @@ airpilot_tests(results_test DEPS airpilot_results
 airpilot_tests(sweep_test DEPS airpilot_sweep
   SOURCES experiments/sweep/sweep_test.cc experiments/sweep/training_store_test.cc)
 airpilot_tests(cli_test DEPS airpilot_cli
-  SOURCES experiments/cli/cli_test.cc experiments/cli/plan_command_test.cc
-      experiments/cli/train_cli_test.cc)
+  SOURCES experiments/cli/cli_test.cc experiments/cli/flag_overrides_test.cc
+      experiments/cli/plan_command_test.cc experiments/cli/train_cli_test.cc)
 
 # The Python side (Debian's python3, not a virtualenv's): the analysis scripts, the HDF5 schema
 # from h5py and pandas, sweeps under kills, the Slurm array (which starts a local Slurm and
