@@ -68,7 +68,7 @@ void RegisterBenchCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--threads", "measure 1..T threads (vec_env.threads; default 2)")->type_name("T");
   cmd->add_option("--seconds", options->bench.seconds,
                   "seconds per measurement (at least one step of every env); building the envs "
-                  "comes on top, once per thread count (setup_s: about 3 ms per env)")
+                  "comes on top, once per thread count (setup_s: about 0.6 ms per env)")
       ->check(FiniteRange(0.01, 3600.0));
   cmd->add_option("--repeats", options->bench.repeats, "alternating rounds (median reported)")
       ->check(CLI::Range(1, 100));

@@ -22,8 +22,8 @@ struct BenchResult {
   double raw_mj_step_per_s = 0.0;    // bare mj_step, one mjData per thread, same model
   double ratio = 0.0;                // physics / raw
   // Building the envs and the warm-up step, outside the measured seconds: it grows with the env
-  // count (MuJoCo clears each env's memory when it is made and reset: about 3 ms per env on the
-  // project's machine), so many envs take far longer than --seconds.
+  // count (MuJoCo clears each env's memory when it is made and reset: about 0.6 ms per env on the
+  // project's machine), so many envs take longer than --seconds.
   double setup_s = 0.0;
 };
 

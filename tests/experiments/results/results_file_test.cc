@@ -184,6 +184,7 @@ TEST_F(ResultsFileTest, ASummaryWithoutTheLaterRatesReadsThemAsUnknown) {
         summary.SetAttribute(field.name, field.name == "effective_speed_mps" ? 0.485 : 1.0);
       }
     }
+    f.Commit();
   };
   write({"diverged_rate", "invalid_action_rate"});
   {
