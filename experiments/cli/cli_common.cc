@@ -35,6 +35,16 @@ void AddControllerOptions(CLI::App* cmd, std::string& controller, std::string& c
   cmd->add_option("--checkpoint", checkpoint, "a trained policy (a training run's OUT/final.ckpt)");
 }
 
+void AddStartGoalOptions(CLI::App* cmd) {
+  for (const std::string end : {"start", "goal"}) {
+    cmd->add_option("--" + end)
+        ->description(end + " x,y,z in m (ENU) (mission." + end + ")")
+        ->delimiter(',')
+        ->expected(3)
+        ->type_name("FLOAT");
+  }
+}
+
 namespace {
 
 int StdoutFailure(const std::string& command, int error) {

@@ -35,6 +35,10 @@ CLI::Validator FiniteRange(double lo, double hi);
 // for the controllers that fly one).
 void AddControllerOptions(CLI::App* command, std::string& controller, std::string& checkpoint);
 
+// --start x,y,z and --goal x,y,z (plan, mission): unbound, they stand for mission.start and
+// mission.goal, whose rules check them (flag_overrides.h).
+void AddStartGoalOptions(CLI::App* command);
+
 // Each subcommand registers itself and writes its exit code to *exit_code when it runs.
 void RegisterBenchCommand(CLI::App& app, int* exit_code);
 void RegisterEvalCommand(CLI::App& app, int* exit_code);

@@ -176,15 +176,7 @@ void RegisterMissionCommand(CLI::App& app, int* exit_code) {
                   "MJCF scene with the Clover, obstacle_* geoms and "
                   "room numerics (models/scenes/*.xml)")
       ->required();
-  // Each stands for its config key, whose rules check it (flag_overrides.h).
-  cmd->add_option("--start", "start x,y,z in m (ENU) (mission.start)")
-      ->delimiter(',')
-      ->expected(3)
-      ->type_name("FLOAT");
-  cmd->add_option("--goal", "goal x,y,z in m (ENU) (mission.goal)")
-      ->delimiter(',')
-      ->expected(3)
-      ->type_name("FLOAT");
+  AddStartGoalOptions(cmd);
   AddControllerOptions(cmd, options->controller, options->checkpoint);
   cmd->get_option("--controller")->required();
   cmd->add_option("--seed", "env seed: sensor noise, wind, randomisation (mission.seed)")

@@ -89,15 +89,7 @@ void RegisterPlanCommand(CLI::App& app, int* exit_code) {
   AddCommonOptions(cmd, options->common);
   cmd->add_option("--scene", options->scene, "MJCF scene with obstacle_* geoms and room numerics")
       ->required();
-  // Each stands for its config key, whose rules check it (flag_overrides.h).
-  cmd->add_option("--start", "start x,y,z in m (ENU) (mission.start)")
-      ->delimiter(',')
-      ->expected(3)
-      ->type_name("FLOAT");
-  cmd->add_option("--goal", "goal x,y,z in m (ENU) (mission.goal)")
-      ->delimiter(',')
-      ->expected(3)
-      ->type_name("FLOAT");
+  AddStartGoalOptions(cmd);
   cmd->add_option("--resolution", "grid cell in m (planner.resolution)")->type_name("M");
   cmd->callback([options, exit_code, cmd] {
     *exit_code = RunGuarded("plan", [&] { return RunPlan(*options, *cmd); });
