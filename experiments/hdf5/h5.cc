@@ -557,11 +557,17 @@ std::string LocateDamageInChild(const std::string& path, std::string bytes) {
 // `path`'s bytes, checked against their seal, opened in memory.
 Handle OpenImage(const std::string& path, unsigned flags) {
   Silence();
+  // What cannot be an HDF5 file at all is bad input (exit 2), named for what it is.
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    throw std::runtime_error("no such file: " + path);
+  const std::filesystem::file_status status = std::filesystem::status(path, ec);
+  if (!std::filesystem::exists(status)) throw std::invalid_argument(path + ": no such file");
+  if (!std::filesystem::is_regular_file(status)) {
+    throw std::invalid_argument(path +
+                                " is not a regular file (a folder or a device), not an "
+                                "HDF5 file");
   }
   std::string bytes = ReadFileBytes(path);
+  if (bytes.empty()) throw std::invalid_argument(path + " is empty (0 bytes), not an HDF5 file");
   if (SealOf(bytes) == SealState::kBroken) {
     throw CorruptFileError(path +
                            " is corrupt: its bytes do not match the checksum airpilot sealed it "

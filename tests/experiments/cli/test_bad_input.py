@@ -1,5 +1,6 @@
 """Hostile input the commands must refuse or report, losing nothing (docs/reliability.md):
-a diverging training, a NaN checkpoint, two writers on one output."""
+a diverging training, a NaN checkpoint, two writers on one output, a results path that is no
+HDF5 file."""
 import os
 import struct
 import subprocess
@@ -89,3 +90,20 @@ def test_two_resumes_of_one_sweep_do_not_run_at_once(airpilot, tmp_path):
     assert first.returncode == 0, err  # the first sweep was not disturbed: every run complete
     assert "6 of 6 runs complete, 0 failed" in err
     assert not os.path.exists(str(out) + ".lock")
+
+
+def test_a_path_that_is_no_hdf5_file_is_refused_naming_what_it_is(airpilot, tmp_path, tiny_shards):
+    (tmp_path / "empty.h5").write_bytes(b"")
+    (tmp_path / "text.h5").write_text("not hdf5\n")
+    cases = {str(tmp_path / "none.h5"): "no such file", str(tmp_path): "is not a regular file",
+             "/dev/null": "is not a regular file", str(tmp_path / "empty.h5"): "is empty (0 bytes)",
+             str(tmp_path / "text.h5"): "is not an HDF5 file"}
+    shard = tiny_shards[0][0]  # a good shard beside the bad one
+    for path, what in cases.items():
+        for args in (["report", path], ["merge", path, shard, "--out", tmp_path / "m.h5"],
+                     ["render", path, "--run", "0", "--out", tmp_path / "v.mp4"]):
+            r = run(airpilot, *args)
+            assert r.returncode == 2, (args, r.stderr)
+            assert path in r.stderr and what in r.stderr, (args, r.stderr)
+            assert "Traceback" not in r.stderr and "HDF5-DIAG" not in r.stderr, r.stderr
+        assert not (tmp_path / "m.h5").exists() and not (tmp_path / "v.mp4").exists()

@@ -85,7 +85,7 @@ TEST_F(H5Test, FailuresNameTheFileAndObject) {
   try {
     File::OpenReadOnly(Path("missing.h5"));
     FAIL();
-  } catch (const std::runtime_error& e) {
+  } catch (const std::invalid_argument& e) {  // bad input: exit 2
     EXPECT_NE(std::string(e.what()).find("missing.h5"), std::string::npos);
   }
   std::ofstream(Path("junk.h5")) << "not an HDF5 file";
@@ -116,6 +116,31 @@ TEST_F(H5Test, AFileCutShortIsNotReadable) {
   const auto size = fs::file_size(Path("d.h5"));
   fs::resize_file(Path("d.h5"), size / 2);
   EXPECT_FALSE(IsReadableHdf5(Path("d.h5")));
+}
+
+// What cannot be an HDF5 file at all (nothing there, a folder, a device, an empty or a text file)
+// is bad input, std::invalid_argument (exit 2), named for what it is.
+TEST_F(H5Test, WhatIsNoHdf5FileAtAllIsRefusedNamingWhatItIs) {
+  const auto message = [](const std::string& path) {
+    try {
+      File::OpenReadOnly(path);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("opened or failed otherwise");
+  };
+  std::ofstream(Path("empty.h5")).close();
+  std::ofstream(Path("text.h5")) << "not hdf5\n";
+  EXPECT_EQ(message(Path("none.h5")), Path("none.h5") + ": no such file");
+  EXPECT_EQ(message(dir_.string()),
+            dir_.string() + " is not a regular file (a folder or a device), not an HDF5 file");
+  EXPECT_EQ(message("/dev/null"),
+            "/dev/null is not a regular file (a folder or a device), not an HDF5 file");
+  EXPECT_EQ(message(Path("empty.h5")), Path("empty.h5") + " is empty (0 bytes), not an HDF5 file");
+  EXPECT_NE(message(Path("text.h5")).find(Path("text.h5") + " is not an HDF5 file"),
+            std::string::npos)
+      << message(Path("text.h5"));
+  EXPECT_THROW(File::OpenForUpdate(Path("empty.h5")), std::invalid_argument);
 }
 
 // A file of one large dataset, committed; returns the offset of a byte inside its data.
