@@ -61,6 +61,7 @@ void WriteMissionFile(const std::string& out, const std::string& config_toml,
     m.SetAttribute("collisions", int64_t{r.obstacle_contacts});
     m.SetAttribute("obstacles_touched", fmt::format("{}", fmt::join(r.obstacles_touched, ",")));
     m.SetAttribute("crashed", int64_t{r.crashed});
+    m.SetAttribute("diverged", int64_t{r.diverged});
     m.SetAttribute("mean_path_error_m", r.mean_path_error_m);
     m.SetAttribute("max_path_error_m", r.max_path_error_m);
     m.SetAttribute("flown_m", r.flown_m);
@@ -136,6 +137,7 @@ int RunMission(const MissionOptions& o, const CLI::App& cmd) {
     j.EndArray()
         .Value("crashed", r.crashed)
         .Value("out_of_bounds", r.out_of_bounds)
+        .Value("diverged", r.diverged)
         .Value("mean_path_error_m", r.mean_path_error_m)
         .Value("max_path_error_m", r.max_path_error_m)
         .Value("flown_m", r.flown_m)
@@ -153,7 +155,7 @@ int RunMission(const MissionOptions& o, const CLI::App& cmd) {
              plan.plan.length_m, plan.scene.shapes.size(), path, plan.plan_ms,
              plan.plan.waypoints.size());
   fmt::print(
-      "{} flew it ({} setpoints): {} after {:.2f} s; {} collision(s){}{}; path error "
+      "{} flew it ({} setpoints): {} after {:.2f} s; {} collision(s){}{}{}; path error "
       "mean {:.3f} m, max {:.3f} m; flown {:.2f} m\n",
       o.controller, config.mission.setpoints,
       r.reached_goal ? "settled at the goal" : "did NOT reach the goal", r.time_s,
@@ -161,7 +163,8 @@ int RunMission(const MissionOptions& o, const CLI::App& cmd) {
       r.obstacles_touched.empty()
           ? ""
           : " with " + fmt::format("{}", fmt::join(r.obstacles_touched, ", ")),
-      r.crashed ? ", crashed" : "", r.mean_path_error_m, r.max_path_error_m, r.flown_m);
+      r.crashed ? ", crashed" : "", r.diverged ? ", the physics DIVERGED" : "", r.mean_path_error_m,
+      r.max_path_error_m, r.flown_m);
   return kExitOk;
 }
 

@@ -132,6 +132,7 @@ MissionResult FlyMission(std::shared_ptr<const CloverModel> model, EnvConfig con
     }
     r.crashed = r.crashed || (info.flags & kCrashed);
     r.out_of_bounds = r.out_of_bounds || (info.flags & kOutOfBounds);
+    r.diverged = r.diverged || (info.flags & kDiverged);
     if (current == last && (info.flags & kSettled)) {
       r.reached_goal = true;
       r.time_s = env.time() - info.leg.duration_s + info.leg.settling_time_s;
@@ -156,6 +157,9 @@ MissionResult FlyMission(std::shared_ptr<const CloverModel> model, EnvConfig con
   r.flight_s = env.time();
   if (!r.reached_goal) r.time_s = r.flight_s;
   r.mean_path_error_m = steps > 0 ? error_sum / steps : 0.0;
+  if (r.diverged) {
+    r.mean_path_error_m = r.max_path_error_m = r.flown_m = std::nan("");
+  }
   return r;
 }
 

@@ -77,6 +77,9 @@ struct MissionResult {
   std::vector<std::string> obstacles_touched;  // their names, in order of first contact
   bool crashed = false;  // any contact (floor included) or tilt past task.crash_tilt
   bool out_of_bounds = false;
+  // The physics went non-finite (or ran away): the flight ended there, and the path errors and the
+  // flown length are NaN (JSON null), not the numbers of a state that is no flight.
+  bool diverged = false;
   double mean_path_error_m = 0.0;  // distance from the drone to the planned polyline
   double max_path_error_m = 0.0;
   double flown_m = 0.0;  // length of the flown trajectory

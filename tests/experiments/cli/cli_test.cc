@@ -2,11 +2,13 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
+#include "experiments/hdf5/h5.h"
 #include "tests/support/airpilot_command.h"
 #include "tests/support/temp_dir.h"
 
@@ -68,20 +70,31 @@ TEST(CliTest, EvalPrintsThePaperMetricsAsJson) {
 // A drone of 1e-9 kg: the first thrust throws it kilometres in one step and the physics diverge.
 // The evaluation must say so (every leg diverged, no navigation error), not report 0 legs with a
 // navigation error of 0 and no crash, as if the flight were perfect.
-TEST(CliTest, EvalOfADivergingModelReportsDivergenceNotAPerfectFlight) {
-  airpilot::testing::TempDir dir("cli_diverging_model");
-  const std::string models = std::string(AIRPILOT_SOURCE_DIR) + "/models/clover4/";
-  std::filesystem::copy_file(models + "scene.xml", dir / "scene.xml");
-  std::ifstream in(models + "clover4.xml");
+// The models' folders copied into `dir` with the Clover's mass set to 1e-9 kg: clover4/scene.xml
+// and scenes/empty_lab.xml there fly that drone.
+void WriteDivergingModels(const std::filesystem::path& dir) {
+  const std::filesystem::path models = std::filesystem::path(AIRPILOT_SOURCE_DIR) / "models";
+  std::filesystem::create_directories(dir / "clover4");
+  std::filesystem::create_directories(dir / "scenes");
+  std::filesystem::copy_file(models / "clover4/scene.xml", dir / "clover4/scene.xml");
+  for (const char* scene : {"empty_lab.xml", "room_common.xml"}) {
+    std::filesystem::copy_file(models / "scenes" / scene, dir / "scenes" / scene);
+  }
+  std::ifstream in(models / "clover4/clover4.xml");
   std::string drone((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   const std::string mass = "mass=\"1.5\"";
   ASSERT_NE(drone.find(mass), std::string::npos);
   drone.replace(drone.find(mass), mass.size(), "mass=\"1e-9\"");
-  std::ofstream(dir / "clover4.xml") << drone;
+  std::ofstream(dir / "clover4/clover4.xml") << drone;
+}
+
+TEST(CliTest, EvalOfADivergingModelReportsDivergenceNotAPerfectFlight) {
+  airpilot::testing::TempDir dir("cli_diverging_model");
+  WriteDivergingModels(dir.path());
 
   const CommandRun r =
       Airpilot("eval --controller px4-default --episodes 2 --json --set model.path=" +
-               (dir / "scene.xml").string());
+               (dir / "clover4/scene.xml").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("\"legs\":2,"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("\"diverged_rate\":1,"), std::string::npos) << r.output;
@@ -91,6 +104,34 @@ TEST(CliTest, EvalOfADivergingModelReportsDivergenceNotAPerfectFlight) {
   EXPECT_NE(r.output.find("\"nav_error_m\":null"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("\"diverged\":true"), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find("\"diverged\":false"), std::string::npos) << r.output;
+}
+
+// A mission of that drone says it diverged, with no path error and no flown length (JSON null),
+// in its output and in its file, rather than the numbers of a drone kilometres away.
+TEST(CliTest, AMissionOfADivergingModelReportsDivergence) {
+  airpilot::testing::TempDir dir("cli_diverging_mission");
+  WriteDivergingModels(dir.path());
+  const std::string scene = (dir / "scenes/empty_lab.xml").string();
+  const CommandRun r = Airpilot("mission --controller px4-default --scene " + scene +
+                                " --goal 3,3,1.5 --json --out " + (dir / "m.h5").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* part :
+       {"\"reached_goal\":false", "\"diverged\":true", "\"mean_path_error_m\":null",
+        "\"max_path_error_m\":null", "\"flown_m\":null"}) {
+    EXPECT_NE(r.output.find(part), std::string::npos) << part << " not in\n" << r.output;
+  }
+  airpilot::h5::File f = airpilot::h5::File::OpenReadOnly((dir / "m.h5").string());
+  const std::vector<std::string> runs = f.root().OpenGroup("runs").Children();
+  ASSERT_EQ(runs.size(), 1u);
+  const airpilot::h5::Group mission =
+      f.root().OpenGroup("runs").OpenGroup(runs[0]).OpenGroup("mission");
+  EXPECT_EQ(mission.IntAttribute("diverged"), 1);
+  EXPECT_TRUE(std::isnan(mission.DoubleAttribute("mean_path_error_m")));
+  // The same mission with the real drone did not diverge.
+  const CommandRun fine = Airpilot(
+      "mission --controller px4-default --scene models/scenes/empty_lab.xml --goal 3,3,1.5 --json");
+  ASSERT_EQ(fine.exit_code, 0) << fine.output;
+  EXPECT_NE(fine.output.find("\"diverged\":false"), std::string::npos) << fine.output;
 }
 
 TEST(CliTest, BenchJsonHasTheRatesPerThreadCount) {
