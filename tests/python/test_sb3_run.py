@@ -1,6 +1,8 @@
 """train.learner = "sb3": an SB3 run beside a PPO run in one small sweep lands in the results file
 in the same schema, in the report, the figures and render; --resume finds it finished and --shard splits it like any
 run; without SB3 importable it fails as bad input, nothing written."""
+import json
+import math
 import os
 import subprocess
 import sys
@@ -213,3 +215,29 @@ def test_sb3_runs_share_a_training_store_and_equal_runs_trained_alone(tmp_path):
         "half_alone", "train.timesteps=256", shared=False)
     assert half == half_alone
     assert len(half["updates"]) == 2 and half["updates"] == first["updates"][:2]
+
+
+def test_a_diverging_sb3_run_reports_no_navigation_error_rather_than_a_number(tmp_path):
+    """A Clover of 1e-9 kg diverges in its first step: the SB3 run completes, its --json has
+    nav_error_m null (JSON has no NaN) and its file diverged_rate 1, never an error of 0."""
+    if not os.path.isdir(os.path.join(PYDEPS, "stable_baselines3")):
+        pytest.skip(NO_PYDEPS)
+    models = os.path.join(ROOT, "models", "clover4")
+    (tmp_path / "scene.xml").write_text(open(os.path.join(models, "scene.xml")).read())
+    drone = open(os.path.join(models, "clover4.xml")).read()
+    assert drone.count('mass="1.5"') == 1
+    (tmp_path / "clover4.xml").write_text(drone.replace('mass="1.5"', 'mass="1e-9"'))
+    config = SWEEP.split("[sweep]")[0].replace('[train]', '[train]\nlearner = "sb3"')
+    path = tmp_path / "diverging.toml"
+    path.write_text(f'[model]\npath = "{tmp_path / "scene.xml"}"\n' + config)
+    out = tmp_path / "run.h5"
+    r = subprocess.run([AIRPILOT, "run", str(path), "--out", str(out), "--json"],
+                       env=environment(), capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    printed = json.loads(r.stdout)
+    assert printed["nav_error_m"] is None and printed["success_rate"] == 0, printed
+    with h5py.File(out, "r") as f:
+        (run,) = f["runs"].values()
+        summary = run["evaluation/summary"].attrs
+        assert run.attrs["status"] == "complete"
+        assert summary["diverged_rate"] == 1 and math.isnan(summary["nav_error_m"])
