@@ -1,6 +1,7 @@
 #include "common/atomic_file.h"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -95,9 +96,17 @@ void WriteFileAtomically(const std::string& path, std::string_view bytes) {
 }
 
 std::string ReadFileBytes(const std::string& path) {
-  Fd fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC));
+  // O_NONBLOCK: a FIFO opens at once (to be refused below) instead of waiting for a writer.
+  Fd fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK));
   if (fd.get() < 0) Fail(path, "cannot open", errno);
+  // A folder, a device (/dev/zero never ends) or a pipe is no file to read whole: bad input.
+  struct stat info {};
+  if (::fstat(fd.get(), &info) != 0) Fail(path, "cannot stat", errno);
+  if (!S_ISREG(info.st_mode)) {
+    throw std::invalid_argument(path + " is not a regular file (a folder or a device)");
+  }
   std::string bytes;
+  bytes.reserve(static_cast<size_t>(info.st_size));
   char buffer[1 << 16];
   for (;;) {
     const ssize_t n = ::read(fd.get(), buffer, sizeof(buffer));

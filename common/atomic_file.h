@@ -12,7 +12,8 @@ namespace airpilot {
 // error; the old file then stays as it was.
 void WriteFileAtomically(const std::string& path, std::string_view bytes);
 
-// The whole content of a file; throws std::runtime_error naming the path and the cause.
+// The whole content of a regular file; throws std::runtime_error naming the path and the cause,
+// std::invalid_argument for a folder or a device.
 std::string ReadFileBytes(const std::string& path);
 
 }  // namespace airpilot

@@ -355,6 +355,11 @@ std::string ReadConfigFile(const std::string& path) {
   if (!std::filesystem::is_regular_file(path, ec)) {
     throw ConfigError(path, "cannot read config file: not a regular file");
   }
+  // A config is a few kB; a huge file is a mistake, not to be read whole into memory.
+  constexpr uintmax_t kMaxConfigBytes = 16u << 20;
+  if (std::filesystem::file_size(path, ec) > kMaxConfigBytes) {
+    throw ConfigError(path, "cannot read config file: larger than 16 MB, not a config");
+  }
   std::ifstream in(path, std::ios::binary);
   std::ostringstream text;
   text << in.rdbuf();

@@ -43,7 +43,7 @@ std::string ReadCheckpointFile(const std::string& path,
   try {
     bytes = ReadFileBytes(path);
   } catch (const std::runtime_error& e) {
-    throw std::invalid_argument(path + ": no such checkpoint (" + e.what() + ")");
+    throw std::invalid_argument("cannot read the checkpoint: " + std::string(e.what()));
   }
   try {
     std::istringstream in(bytes, std::ios::binary);
