@@ -7,6 +7,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <stdexcept>
 
 namespace airpilot {
@@ -31,12 +32,18 @@ bool SameFile(int fd, const std::string& path) {
 
 OutputLock::OutputLock(const std::string& output, const std::string& command)
     : path_(output + ".lock") {
+  if (output.empty()) throw std::invalid_argument("the output path (--out) is empty");
   // The holder removes the file when it ends: a lock taken on a file that was removed (or
   // replaced) meanwhile is not the lock; take it again on the file now under the name.
   for (;;) {
     fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
     if (fd_ < 0) {
-      throw std::runtime_error(path_ + ": cannot create the lock file: " + std::strerror(errno));
+      const int error = errno;
+      if (error == ENOENT || error == ENOTDIR) {  // where the output would go is no folder
+        const std::string folder = std::filesystem::absolute(output).parent_path().string();
+        throw std::invalid_argument(output + ": no such folder " + folder);
+      }
+      throw std::runtime_error(path_ + ": cannot create the lock file: " + std::strerror(error));
     }
     if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
       const int error = errno;

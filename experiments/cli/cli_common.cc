@@ -95,6 +95,11 @@ int RunGuarded(const std::string& command, const std::function<int()>& body) {
   return StdoutFailure(command, error);
 }
 
+CLI::Validator NonEmptyPath() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string { return text.empty() ? "an empty path" : ""; }, "");
+}
+
 CLI::Validator FiniteRange(double lo, double hi) {
   return CLI::Validator(
       [lo, hi](std::string& text) -> std::string {

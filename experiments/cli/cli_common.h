@@ -31,6 +31,9 @@ int RunGuarded(const std::string& command, const std::function<int()>& body);
 // instead (flag_overrides.h).
 CLI::Validator FiniteRange(double lo, double hi);
 
+// Refuses an empty value: `--out ''` names no file (and must not mean "no output").
+CLI::Validator NonEmptyPath();
+
 // --controller NAME (the controllers of `airpilot eval`) and --checkpoint FILE (a trained policy,
 // for the controllers that fly one).
 void AddControllerOptions(CLI::App* command, std::string& controller, std::string& checkpoint);

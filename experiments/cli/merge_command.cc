@@ -93,7 +93,7 @@ void RegisterMergeCommand(CLI::App& app, int* exit_code) {
   auto options = std::make_shared<MergeOptions>();
   CLI::App* cmd = app.add_subcommand("merge", "combine the shard files of one sweep");
   cmd->add_option("shards", options->inputs, "shard files (HDF5)")->required();
-  cmd->add_option("--out", options->out, "merged results file")->required();
+  cmd->add_option("--out", options->out, "merged results file")->required()->check(NonEmptyPath());
   cmd->callback([options, exit_code] {
     *exit_code = RunGuarded("merge", [&] { return RunMerge(*options); });
   });

@@ -184,9 +184,9 @@ void RegisterMissionCommand(CLI::App& app, int* exit_code) {
   cmd->get_option("--controller")->required();
   cmd->add_option("--seed", "env seed: sensor noise, wind, randomisation (mission.seed)")
       ->type_name("S");
-  cmd->add_option(
-      "--out", options->out,
-      "write the flight (with the planned path) to this HDF5 file, for airpilot render");
+  cmd->add_option("--out", options->out,
+                  "write the flight (with the planned path) to this HDF5 file, for airpilot render")
+      ->check(NonEmptyPath());
   cmd->callback([options, exit_code, cmd] {
     *exit_code = RunGuarded("mission", [&] { return RunMission(*options, *cmd); });
   });

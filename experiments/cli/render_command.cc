@@ -192,8 +192,8 @@ void RegisterRenderCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--versus", o->versus, "a second run, rendered beside the first (side by side)");
   cmd->add_option("--versus-leg", o->versus_leg, "its leg (default: --leg)")
       ->check(CLI::Range(0, 1000000));
-  cmd->add_option("--out", o->out, "MP4 to write (H.264, yuv420p)");
-  cmd->add_option("--frames", o->frames, "folder for PNG frames");
+  cmd->add_option("--out", o->out, "MP4 to write (H.264, yuv420p)")->check(NonEmptyPath());
+  cmd->add_option("--frames", o->frames, "folder for PNG frames")->check(NonEmptyPath());
   cmd->callback(
       [o, exit_code] { *exit_code = RunGuarded("render", [&] { return RunRender(*o); }); });
 }

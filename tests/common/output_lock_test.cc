@@ -43,14 +43,18 @@ TEST(OutputLockTest, AStaleLockFileIsNotALock) {
   EXPECT_NO_THROW(OutputLock(out, "run"));
 }
 
-TEST(OutputLockTest, AnUnwritableFolderIsNamed) {
+// An output in a folder that does not exist, or with no name, is bad input (exit 2) named as such.
+TEST(OutputLockTest, AMissingFolderOrAnEmptyPathIsBadInput) {
   const testing::TempDir dir("output_lock_test");
+  const std::string output = (dir.path() / "missing" / "r.h5").string();
   try {
-    const OutputLock lock((dir.path() / "missing" / "r.h5").string(), "run");
+    const OutputLock lock(output, "run");
     FAIL();
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("missing/r.h5.lock"), std::string::npos) << e.what();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()),
+              output + ": no such folder " + (dir.path() / "missing").string());
   }
+  EXPECT_THROW(OutputLock("", "run"), std::invalid_argument);
 }
 
 }  // namespace
