@@ -74,9 +74,15 @@ int RunOne(const RunCommandOptions& o) {
     prctl(PR_SET_PDEATHSIG, SIGTERM);
     if (getppid() == 1) return kExitFailure;
   }
+  // The run's config is FILE or --config (as for eval and train), never silently neither.
+  if (!o.common.config.empty() && !o.file.empty()) {
+    throw std::invalid_argument("run: the config given twice (FILE " + o.file + " and --config " +
+                                o.common.config + "); give it once");
+  }
+  const std::string& file = o.file.empty() ? o.common.config : o.file;
   auto models = o.models ? o.models : std::make_shared<ModelCache>();
   std::string toml;
-  RunConfig config = LoadRunConfig(o.file, o.common.sets, models, toml);
+  RunConfig config = LoadRunConfig(file, o.common.sets, models, toml);
   const std::string id = StableId(toml);
   namespace fs = std::filesystem;
   OutputLock lock(o.out, "run");  // one writer per output: before the check that it is new
@@ -121,7 +127,9 @@ void RegisterRunCommand(CLI::App& app, int* exit_code) {
       "run", "one experiment run: train if the controller needs it, evaluate, write an HDF5 file");
   cmd->add_option("file", options->file, "run config (TOML; a sweep file runs its base)");
   AddCommonOptions(cmd, options->common);
-  cmd->add_option("--out", options->out, "results file to write (HDF5)")->required();
+  cmd->add_option("--out", options->out, "results file to write (HDF5)")
+      ->required()
+      ->check(NonEmptyPath());
   cmd->add_option("--work-dir", options->work_dir, "folder for training checkpoints (kept)");
   cmd->add_option("--videos-dir", options->videos_dir,
                   "folder for the [render] videos (default: beside --out, OUT.videos)");

@@ -2,8 +2,10 @@
 // and the final evaluation, as text or one JSON object (metric names of docs/metrics.md).
 #include <fmt/format.h>
 
+#include <filesystem>
 #include <memory>
 
+#include "common/output_lock.h"
 #include "experiments/cli/cli_common.h"
 #include "experiments/cli/flag_overrides.h"
 #include "experiments/config/config_loader.h"
@@ -41,6 +43,16 @@ int RunTrain(const TrainCommandOptions& o, const CLI::App& cmd) {
   flags.Add("--timesteps", {"train.timesteps"});
   flags.Add("--seed", {"ppo.seed", "vec_env.seed", "pendulum.seed"});
   flags.Add("--threads", {"vec_env.threads"});
+  // One training per folder, and a finished one is not replaced (a run's own work folder, which
+  // a sweep may retrain into, is the sweep's to lock).
+  std::filesystem::create_directories(std::filesystem::absolute(o.train.out_dir).parent_path());
+  OutputLock lock(o.train.out_dir, "train");
+  const std::string final_path = o.train.out_dir + "/final.ckpt";
+  const bool resumable = std::filesystem::exists(o.train.out_dir + "/checkpoint.ckpt");
+  if (!o.train.resume && !resumable && std::filesystem::exists(final_path)) {
+    throw std::invalid_argument(final_path +
+                                " exists: choose another --out (nothing was overwritten)");
+  }
   RunConfig config;
   std::vector<config::Section> sections = RunSections(config);
   if (o.train.resume && o.common.config.empty()) {
@@ -95,7 +107,8 @@ void RegisterTrainCommand(CLI::App& app, int* exit_code) {
                   "seed of the policy and the envs (ppo.seed, vec_env.seed, pendulum.seed)")
       ->type_name("S");
   cmd->add_option("--threads", "threads stepping the envs (vec_env.threads)")->type_name("T");
-  cmd->add_option("--out", options->train.out_dir, "output folder (checkpoints, final.ckpt)");
+  cmd->add_option("--out", options->train.out_dir, "output folder (checkpoints, final.ckpt)")
+      ->check(NonEmptyPath());
   cmd->add_flag("--resume", options->train.resume, "continue the run in --out from its checkpoint");
   cmd->callback([options, exit_code, cmd] {
     *exit_code = RunGuarded("train", [&] { return RunTrain(*options, *cmd); });

@@ -84,7 +84,8 @@ TrainResult RunTraining(const RunConfig& config, const std::string& config_toml,
   std::error_code ec;
   fs::create_directories(options.out_dir, ec);
   if (ec || !fs::is_directory(options.out_dir)) {
-    throw std::invalid_argument(options.out_dir + ": cannot create the output folder");
+    throw std::invalid_argument(options.out_dir + ": cannot create the output folder (" +
+                                (ec ? ec.message() : "a file of that name exists") + ")");
   }
   const std::string checkpoint = (fs::path(options.out_dir) / "checkpoint.ckpt").string();
   const std::string final_path = (fs::path(options.out_dir) / "final.ckpt").string();
