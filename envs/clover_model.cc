@@ -1,6 +1,7 @@
 #include "envs/clover_model.h"
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 
@@ -116,6 +117,12 @@ CloverModel::CloverModel(const std::string& path) : path_(path) {
                        ") for its spin and moment_constant");
     }
   }
+}
+
+void RouteMuJoCoWarningsToStderr() {
+  mju_user_warning = [](const char* message) {
+    std::fprintf(stderr, "MuJoCo warning: %s\n", message);
+  };
 }
 
 }  // namespace airpilot

@@ -1,11 +1,13 @@
 // The airpilot command: parses the subcommand and its flags, runs it, returns its exit code.
 #include <CLI/CLI.hpp>
 
+#include "envs/clover_model.h"
 #include "experiments/cli/cli_common.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"airpilot: a C++ gym for learned drone control (the AirPilot paper on MuJoCo)"};
   app.require_subcommand(1);
+  airpilot::RouteMuJoCoWarningsToStderr();
   int exit_code = airpilot::kExitOk;
   airpilot::RegisterBenchCommand(app, &exit_code);
   airpilot::RegisterEvalCommand(app, &exit_code);

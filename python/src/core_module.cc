@@ -20,6 +20,7 @@ namespace py = pybind11;
 PYBIND11_MODULE(_core, m) {
   using namespace airpilot;
   using namespace airpilot::python;
+  RouteMuJoCoWarningsToStderr();
   m.doc() = "The AirPilot gym's C++ core (use the airpilot package's functions, not this module)";
   // The command line's messages (RunGuarded), as ValueError: every one is bad input.
   py::register_exception_translator([](std::exception_ptr p) {
