@@ -7,6 +7,7 @@ import subprocess
 import time
 import zlib
 
+import h5py
 import pytest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
@@ -107,3 +108,92 @@ def test_a_path_that_is_no_hdf5_file_is_refused_naming_what_it_is(airpilot, tmp_
             assert path in r.stderr and what in r.stderr, (args, r.stderr)
             assert "Traceback" not in r.stderr and "HDF5-DIAG" not in r.stderr, r.stderr
         assert not (tmp_path / "m.h5").exists() and not (tmp_path / "v.mp4").exists()
+
+
+def test_run_takes_its_config_from_file_or_config_once(airpilot, tmp_path):
+    config = tmp_path / "fixed.toml"
+    config.write_text('[run]\ncontroller = "fixed-pid"\n[evaluation]\nepisodes = 1\n'
+                      '[task]\nepisode_steps = 60\n')
+    out = tmp_path / "r.h5"
+    r = run(airpilot, "run", "--config", config, "--out", out)
+    assert r.returncode == 0, r.stderr
+    with h5py.File(out, "r") as f:
+        (g,) = f["runs"].values()
+        assert g.attrs["controller"] == "fixed-pid"  # the file's, not the default airpilot
+    missing = run(airpilot, "run", "--config", tmp_path / "none.toml", "--out", tmp_path / "m.h5")
+    assert missing.returncode == 2 and "none.toml" in missing.stderr, missing.stderr
+    twice = run(airpilot, "run", config, "--config", config, "--out", tmp_path / "t.h5")
+    assert twice.returncode == 2 and "given twice" in twice.stderr, twice.stderr
+    assert not (tmp_path / "m.h5").exists() and not (tmp_path / "t.h5").exists()
+
+
+def test_two_trainings_into_one_folder_do_not_run_at_once_and_a_finished_one_stays(airpilot,
+                                                                                   tmp_path):
+    out = tmp_path / "t"
+    first = subprocess.Popen([airpilot, "train", "--timesteps", "8192", "--out", str(out)],
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        wait_for(str(out) + ".lock", first)
+        second = run(airpilot, "train", "--timesteps", "2048", "--seed", "5", "--out", out)
+        assert second.returncode == 2, second.stderr
+        assert f"airpilot train (PID {first.pid})" in second.stderr, second.stderr
+    finally:
+        _, err = first.communicate(timeout=600)
+    assert first.returncode == 0, err
+    # Only final.ckpt left (no checkpoint to resume): a new training there is refused.
+    os.remove(out / "checkpoint.ckpt")
+    before = (out / "final.ckpt").read_bytes()
+    again = run(airpilot, "train", "--timesteps", "2048", "--out", out)
+    assert again.returncode == 2 and "final.ckpt exists" in again.stderr, again.stderr
+    assert (out / "final.ckpt").read_bytes() == before
+    assert not os.path.exists(str(out) + ".lock")
+
+
+def test_an_output_that_names_no_file_or_no_folder_is_refused(airpilot, tmp_path, tiny_shards):
+    shards = tiny_shards[0]
+    scene = os.path.join(ROOT, "models/scenes/empty_lab.xml")
+    mission = ["mission", "--scene", scene, "--controller", "px4-default", "--goal", "2,1,1"]
+    render = ["render", shards[0], "--run", "0"]
+    commands = {"run": ["run", "--set", "run.controller=px4-default"],
+                "merge": ["merge", *shards], "mission": mission, "train": ["train"]}
+    for name, args in commands.items():
+        r = run(airpilot, *args, "--out", "")
+        assert r.returncode == 2 and "--out: an empty path" in r.stderr, (name, r.stderr)
+    for flag in ("--out", "--frames"):
+        r = run(airpilot, *render, flag, "")
+        assert r.returncode == 2 and f"{flag}: an empty path" in r.stderr, (flag, r.stderr)
+    for name in ("run", "merge", "mission"):
+        target = tmp_path / "nofolder" / "x.h5"
+        r = run(airpilot, *commands[name], "--out", target)
+        assert r.returncode == 2, (name, r.stderr)
+        assert f"no such folder {tmp_path / 'nofolder'}" in r.stderr, (name, r.stderr)
+    assert os.listdir(tmp_path) == []
+
+
+def test_a_device_or_a_huge_file_is_refused_without_reading_it(airpilot, tmp_path):
+    # /dev/zero never ends: a reader that took it whole would grow until killed (the timeout
+    # only keeps a regression from hanging the suite).
+    for args in (["eval", "--controller", "airpilot", "--checkpoint", "/dev/zero"],
+                 ["eval", "--controller", "airpilot", "--checkpoint", tmp_path],
+                 ["train", "--resume", "--out", tmp_path / "t"], ["config", "--config", "/dev/zero"]):
+        if args[0] == "train":
+            (tmp_path / "t").mkdir()
+            os.mkfifo(tmp_path / "t" / "checkpoint.ckpt")
+        r = run(airpilot, *args, timeout=120)
+        assert r.returncode == 2, (args, r.stderr)
+        assert "not a regular file" in r.stderr, (args, r.stderr)
+    huge = tmp_path / "huge.toml"
+    with open(huge, "wb") as f:
+        f.truncate(1 << 30)  # sparse: no disk used
+    r = run(airpilot, "config", "--config", huge, timeout=120)
+    assert r.returncode == 2 and "larger than 16 MB" in r.stderr, r.stderr
+
+
+def test_mujoco_warnings_go_to_stderr_and_leave_no_log_file(airpilot, tmp_path):
+    scene = tmp_path / "nan.xml"
+    scene.write_text('<mujoco><custom><numeric name="room_min" data="0 0 0"/>'
+                     '<numeric name="room_max" data="nan 10 3"/></custom><worldbody/></mujoco>')
+    r = run(os.path.abspath(airpilot), "plan", "--scene", scene, "--json", cwd=tmp_path)
+    assert r.returncode == 2 and "room_max" in r.stderr, r.stderr
+    assert "MuJoCo warning: XML contains a 'NaN'" in r.stderr and r.stdout == ""
+    assert sorted(os.listdir(tmp_path)) == ["nan.xml"]  # no MUJOCO_LOG.TXT
