@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include "envs/render/render_trajectory.h"
@@ -129,9 +130,24 @@ LoadedFlight LoadFlight(const h5::Group& root, const std::string& selector, int 
   return f;
 }
 
+// Re-rendering replaces an earlier video (scripts/main.sh renders again when rerun); any other
+// file under that name (a results file given by mistake, say) is not written over.
+void CheckVideoOutput(const std::string& out) {
+  std::error_code ec;
+  if (out.empty() || !fs::exists(out, ec)) return;
+  char head[8] = {0};
+  std::ifstream in(out, std::ios::binary);
+  in.read(head, sizeof(head));
+  if (!fs::is_regular_file(out, ec) || std::string(head + 4, 4) != "ftyp") {
+    throw std::invalid_argument("--out " + out +
+                                " exists and is not an MP4 video (nothing was overwritten)");
+  }
+}
+
 int RunRender(const RenderCommandOptions& o) {
   if (o.out.empty() && o.frames.empty())
     throw std::invalid_argument("give --out FILE.mp4, --frames DIR, or both");
+  CheckVideoOutput(o.out);
   if (!fs::exists(o.file)) throw std::invalid_argument(o.file + ": no such file");
   h5::File file = h5::File::OpenReadOnly(o.file);
   const h5::Group root = file.root();

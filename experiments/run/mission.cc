@@ -58,6 +58,10 @@ std::string ResolveScenePath(const std::string& scene) {
   }
   const std::string from_root = ResolveModelPath(scene);
   if (std::filesystem::is_regular_file(from_root, ec)) return from_root;
+  if (std::filesystem::exists(scene, ec)) {
+    throw std::invalid_argument("--scene " + scene +
+                                " is not a regular file (a folder or a device)");
+  }
   throw std::invalid_argument("--scene " + scene + ": no such file (relative paths are tried " +
                               "from the working directory, then from the project root)");
 }

@@ -139,3 +139,21 @@ def test_any_prefix_that_fits_one_run_selects_it(airpilot, tiny_results, tmp_pat
     fits = [i for i in ids if i.startswith(shared)]
     message = bad(airpilot, tmp_path, tiny_results, "--run", shared)
     assert f"matches {len(fits)} runs" in message and all(i in message for i in fits)
+
+
+def test_an_existing_video_is_rendered_again_but_no_other_file_is_written_over(airpilot,
+                                                                              tiny_results,
+                                                                              tmp_path):
+    args = [airpilot, "render", tiny_results, "--run", "controller=px4-default,seed=0", *SMALL,
+            "--set", "render.end_time=1"]
+    video = tmp_path / "v.mp4"
+    for _ in range(2):  # the second replaces the first (scripts/main.sh renders again on a rerun)
+        r = subprocess.run([*args, "--out", str(video)], capture_output=True, text=True)
+        assert r.returncode == 0, r.stderr
+        assert probe(str(video))[0]["codec_name"] == "h264"
+    for name, content in (("results.h5", open(tiny_results, "rb").read()), ("notes.txt", b"x\n")):
+        other = tmp_path / name
+        other.write_bytes(content)
+        r = subprocess.run([*args, "--out", str(other)], capture_output=True, text=True)
+        assert r.returncode == 2 and "is not an MP4 video (nothing was overwritten)" in r.stderr
+        assert other.read_bytes() == content
