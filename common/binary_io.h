@@ -82,7 +82,10 @@ class BinaryReader {
     char got[4];
     Bytes(got, 4, tag);
     if (std::memcmp(got, tag, 4) != 0) {
-      throw std::runtime_error(std::string("checkpoint corrupt: expected section \"") + tag + "\"");
+      // The checksum has passed by now: a wrong section is another kind of checkpoint (another
+      // env's, say), not damage.
+      throw std::runtime_error(std::string("expected section \"") + tag + "\", found \"" +
+                               std::string(got, 4) + "\": a checkpoint of another env or kind");
     }
   }
   // Reads a vector whose length must be `expected` (the architecture fixes every length).

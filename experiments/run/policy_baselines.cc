@@ -70,10 +70,12 @@ ControllerFactory MakePolicyBaseline(const std::string& name,
       shape.action_size != TaskParams::kActionSize) {
     throw std::invalid_argument("the policy takes " + std::to_string(shape.observation_size) +
                                 " observations and gives " + std::to_string(shape.action_size) +
-                                " actions; the config's task has " +
+                                " actions; the config's task takes " +
                                 std::to_string(config.env.task.ObservationSize()) +
-                                " (task.observation = " + config.env.task.observation +
-                                "): evaluate with the config it was trained with");
+                                " observations (task.observation = " + config.env.task.observation +
+                                ") and " + std::to_string(TaskParams::kActionSize) +
+                                " actions (the gains): a policy of another env or task; evaluate "
+                                "with the config it was trained with");
   }
   return MakePolicyBaseline(name, PolicyOf(std::move(policy)), config, std::move(model));
 }
