@@ -4,9 +4,11 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <charconv>
 #include <filesystem>
 #include <set>
 #include <sstream>
+#include <string_view>
 
 #include "experiments/config/config_loader.h"
 #include "experiments/config/controllers.h"
@@ -119,6 +121,11 @@ void ReadSlurm(const toml::table& t, SlurmSettings& s) {
       if (!node.is_string())
         throw ConfigError(Where(node), "sweep.slurm." + key + " must be a string");
       out = node.as_string()->get();
+      if (HasControlCharacter(out)) {
+        throw ConfigError(Where(node), "sweep.slurm." + key +
+                                           " must not hold a newline or other control character "
+                                           "(it goes into an #SBATCH line of --emit-slurm)");
+      }
     };
     auto number = [&](int& out, int lo, int hi) {
       const auto* i = node.as_integer();
@@ -165,6 +172,13 @@ void ReadSweepTables(const std::vector<std::pair<std::string, toml::table>>& cha
       if (key == "name") {
         if (!v.is_string()) throw ConfigError(Where(v), "sweep.name must be a string");
         plan.name = v.as_string()->get();
+        // The name goes into file names, the results file and the Slurm script's lines.
+        if (plan.name.empty() || plan.name.find('/') != std::string::npos ||
+            HasControlCharacter(plan.name)) {
+          throw ConfigError(Where(v),
+                            "sweep.name must be a non-empty name without '/', newlines or other "
+                            "control characters (it names the Slurm job and goes into scripts)");
+        }
       } else if (key == "seeds") {
         plan.seeds = ReadSeeds(v);
       } else if (key == "max_runs") {
@@ -250,7 +264,17 @@ std::string AxisLine(const SweepAxis& a) {
 
 std::string SweepTable(const SweepPlan& plan) {
   std::string t = "\n[sweep]\n";
-  t += fmt::format("name = \"{}\"\n", plan.name);
+  // A TOML basic string (a default name, the file's stem, may hold anything).
+  std::string name;
+  for (char c : plan.name) {
+    if (c == '"' || c == '\\')
+      name += std::string{'\\', c};
+    else if (HasControlCharacter(std::string_view(&c, 1)))
+      name += fmt::format("\\u{:04x}", static_cast<unsigned char>(c));
+    else
+      name += c;
+  }
+  t += fmt::format("name = \"{}\"\n", name);
   std::string seeds;
   for (int s : plan.seeds) seeds += (seeds.empty() ? "" : ", ") + std::to_string(s);
   t += "seeds = [" + seeds + "]\n";
@@ -330,14 +354,37 @@ RunConfig LoadResolvedRunConfig(const std::string& toml, const std::string& sour
   return config;
 }
 
+bool HasControlCharacter(std::string_view text) {
+  return std::any_of(text.begin(), text.end(),
+                     [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; });
+}
+
 std::pair<int, int> ParseShard(const std::string& text) {
-  int i = -1, n = -1;
-  char slash = 0, extra = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &i, &slash, &n, &extra) != 3 || slash != '/' || n < 1 ||
-      i < 0 || i >= n) {
-    throw std::invalid_argument("--shard '" + text + "': expected i/N with 0 <= i < N, e.g. 0/4");
-  }
-  return {i, n};
+  // Digits only, read whole into 64 bits (from_chars reports what does not fit), then range
+  // checked: sscanf's %d wrapped 4294967298 to 2.
+  const auto bad = [&text](const std::string& why) {
+    return std::invalid_argument("--shard '" + text + "': " + why +
+                                 "; expected i/N with 0 <= i < N <= 2147483647, e.g. 0/4");
+  };
+  const size_t slash = text.find('/');
+  if (slash == std::string::npos) throw bad("no '/'");
+  auto number = [&](std::string_view digits, const char* what) {
+    if (digits.empty() ||
+        !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+      throw bad(std::string(what) + " is not a non-negative integer");
+    }
+    int64_t v = 0;
+    const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), v);
+    if (ec != std::errc() || end != digits.data() + digits.size() || v > 2147483647)
+      throw bad(std::string(what) + " is past 2147483647");
+    return v;
+  };
+  const std::string_view all(text);
+  const int64_t i = number(all.substr(0, slash), "i");
+  const int64_t n = number(all.substr(slash + 1), "N");
+  if (n < 1) throw bad("N must be at least 1");
+  if (i >= n) throw bad("i must be below N");
+  return {static_cast<int>(i), static_cast<int>(n)};
 }
 
 namespace {
@@ -427,6 +474,15 @@ SweepPlan ReadSweep(const std::string& path, const std::vector<std::string>& set
   RunConfig base;
   std::vector<config::Section> base_sections = RunSections(base, nullptr);
   config::LoadConfig(path, sets, base_sections, {"sweep"});
+  // After the config's own errors, which name their line: a file that has no [sweep] table, in
+  // itself or a base, is a run config (or nothing), not a sweep of one default run.
+  if (std::none_of(chain.begin(), chain.end(),
+                   [](const auto& file) { return file.second.contains("sweep"); })) {
+    throw ConfigError(path,
+                      "no [sweep] table (in the file or its bases): not a sweep file; give it "
+                      "[sweep] with a name, seeds or axes (docs/experiments.md), or run one "
+                      "config with `airpilot run FILE`");
+  }
   if (plan.seeds.empty()) plan.seeds = {base.run.seed};
   plan.config_toml = config::ToToml(base_sections) + SweepTable(plan);
   return plan;

@@ -8,6 +8,7 @@
 #include <functional>
 #include <map>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "experiments/config/env_setup.h"
@@ -63,7 +64,10 @@ struct SweepPlan {
 
 // Reads the sweep file without expanding it: name, axes, groups, seeds, settings, the resolved
 // base config and the number of runs. config::ConfigError naming the file and sweep.max_runs
-// when the count passes it, so a million-run typo fails at once instead of filling memory.
+// when the count passes it, so a million-run typo fails at once instead of filling memory; one
+// naming the file for a file without a [sweep] table (in itself or a base), after the config's
+// own errors; one naming the line of a sweep.name that is empty or holds '/' or a control
+// character, or of a [sweep.slurm] text with a control character.
 SweepPlan ReadSweep(const std::string& path, const std::vector<std::string>& sets);
 
 // Expands the runs of a ReadSweep plan one at a time, in order (first axis outermost, seeds
@@ -104,7 +108,12 @@ class StableHash {
   uint64_t h_ = 1469598103934665603ull;
 };
 
-// "i/N" -> (i, N); std::invalid_argument unless 0 <= i < N.
+// Whether text holds a byte below 0x20 or 0x7f: a newline, a tab, an escape... (what must not go
+// into a line of a script or a name).
+bool HasControlCharacter(std::string_view text);
+
+// "i/N" -> (i, N); std::invalid_argument naming --shard and the text unless both are plain
+// decimal integers with 0 <= i < N <= 2147483647 (nothing wraps: 1/4294967298 is refused).
 std::pair<int, int> ParseShard(const std::string& text);
 
 }  // namespace airpilot

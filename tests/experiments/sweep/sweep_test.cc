@@ -345,6 +345,56 @@ TEST_F(SweepTest, RunsAreExpandedOneAtATime) {
   for (size_t i = 0; i < ids.size(); ++i) EXPECT_EQ(ids[i], planned.runs[i].id);
 }
 
+// A file with no [sweep] table, in itself or a base, is no sweep: refused naming the file (it ran
+// one default run before), after the config's own errors (ConfigErrorsNameTheLine).
+TEST_F(SweepTest, AFileWithoutASweepTableIsRefused) {
+  for (const auto& [name, text] : std::vector<std::pair<std::string, std::string>>{
+           {"empty.toml", ""}, {"plain.toml", "[evaluation]\nepisodes = 3\n"}}) {
+    const std::string path = Write(name, text);
+    const std::string what = ErrorOf(path);
+    EXPECT_NE(what.find(path + ": no [sweep] table"), std::string::npos) << what;
+    EXPECT_NE(what.find("airpilot run FILE"), std::string::npos) << what;
+    EXPECT_THROW(ReadSweep(path, {}), config::ConfigError);  // --list reads it so
+  }
+  // A base's [sweep] table makes a sweep of the file that bases on it.
+  Write("base.toml", kTwoAxes);
+  const SweepPlan plan = PlanSweep(Write("on_base.toml", "base = \"base.toml\"\n"), {});
+  EXPECT_EQ(plan.name, "two");
+  EXPECT_EQ(plan.runs.size(), 12u);
+}
+
+// sweep.name goes into file names and the Slurm script: empty, '/' and control characters are
+// refused at the key's line; other characters survive the stored sweep config.
+TEST_F(SweepTest, SweepNamesThatCannotNameAFileAreRefused) {
+  int k = 0;
+  for (const char* value : {R"("")", R"("a/b")", R"("a\nb")", R"("a\tb")", R"("a\u007fb")"}) {
+    const std::string file = fmt::format("name{}.toml", k++);
+    const std::string what = ErrorOf(Write(file, fmt::format("\n[sweep]\nname = {}\n", value)));
+    EXPECT_NE(what.find(file + ":3:8: sweep.name must be a non-empty name"), std::string::npos)
+        << value << ": " << what;
+  }
+  const SweepPlan odd = PlanSweep(Write("odd.toml", "[sweep]\nname = 'it\"s a \\ $(x)'\n"), {});
+  EXPECT_EQ(odd.name, "it\"s a \\ $(x)");
+  EXPECT_EQ(PlanSweep(Write("odd_stored.toml", odd.config_toml), {}).name, odd.name);
+  // Without a name the file's stem names the sweep.
+  EXPECT_EQ(PlanSweep(Write("stem.toml", "[sweep]\nseeds = 1\n"), {}).name, "stem");
+}
+
+// A [sweep.slurm] text goes into an #SBATCH line: a newline there would start a shell line.
+TEST_F(SweepTest, SlurmTextsWithControlCharactersAreRefused) {
+  for (const char* key : {"time", "mem", "partition", "account"}) {
+    const std::string file = fmt::format("slurm_{}.toml", key);
+    const std::string what =
+        ErrorOf(Write(file, fmt::format("[sweep.slurm]\n{} = \"x\\nrm -rf y\"\n", key)));
+    EXPECT_NE(what.find(fmt::format("{}:2:", file)), std::string::npos) << what;
+    EXPECT_NE(what.find(fmt::format("sweep.slurm.{} must not hold a newline", key)),
+              std::string::npos)
+        << what;
+  }
+  const SweepPlan fine = ReadSweep(Write("fine.toml", "[sweep.slurm]\ntime = \"00:05:00\"\n"), {});
+  EXPECT_EQ(fine.slurm.time, "00:05:00");
+}
+
 TEST_F(SweepTest, ShardArguments) {
   EXPECT_EQ(ParseShard("0/4"), std::make_pair(0, 4));
   EXPECT_EQ(ParseShard("3/4"), std::make_pair(3, 4));
@@ -353,6 +403,26 @@ TEST_F(SweepTest, ShardArguments) {
   EXPECT_THROW(ParseShard("1/0"), std::invalid_argument);
   EXPECT_THROW(ParseShard("1/4x"), std::invalid_argument);
   EXPECT_THROW(ParseShard("1"), std::invalid_argument);
+  EXPECT_THROW(ParseShard(""), std::invalid_argument);
+  EXPECT_THROW(ParseShard("/4"), std::invalid_argument);
+  EXPECT_THROW(ParseShard("1/"), std::invalid_argument);
+  EXPECT_THROW(ParseShard(" 1/4"), std::invalid_argument);
+  EXPECT_THROW(ParseShard("+1/4"), std::invalid_argument);
+  EXPECT_THROW(ParseShard("1/2/3"), std::invalid_argument);
+  // The full range of N, and nothing past it wraps around into it.
+  EXPECT_EQ(ParseShard("2147483646/2147483647"), std::make_pair(2147483646, 2147483647));
+  EXPECT_EQ(ParseShard("0/1"), std::make_pair(0, 1));
+  for (const char* wraps : {"1/4294967298", "0/99999999999", "4294967296/4294967297",
+                            "0/2147483648", "0/18446744073709551617", "1/-4294967295"}) {
+    try {
+      ParseShard(wraps);
+      ADD_FAILURE() << wraps << " was accepted";
+    } catch (const std::invalid_argument& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(std::string("--shard '") + wraps + "'"), std::string::npos) << what;
+      EXPECT_NE(what.find("2147483647"), std::string::npos) << what;
+    }
+  }
 }
 
 }  // namespace
