@@ -7,8 +7,11 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 
 #include "common/atomic_file.h"
 #include "common/output_lock.h"
@@ -43,8 +46,63 @@ std::string ShellQuote(const std::string& s) {
   return q + "'";
 }
 
+// A value that goes into one line of the script (an #SBATCH line, a comment): a newline would
+// start a shell line of its own, so any control character is refused, naming where it came from.
+void RefuseControlCharacters(const std::string& what, const std::string& value) {
+  if (HasControlCharacter(value)) {
+    throw std::invalid_argument(what + " " + ShellQuote(value) +
+                                ": holds a newline or other control character, which cannot go "
+                                "into a line of the Slurm script (nothing was written)");
+  }
+}
+
+// The script file, checked before anything is written: a non-empty path, not there yet, in a
+// folder that exists and is writable.
+void CheckScriptPath(const std::string& path) {
+  if (path.empty())
+    throw std::invalid_argument("--emit-slurm: an empty path; give the script's file name");
+  std::error_code ec;
+  if (fs::symlink_status(path, ec).type() != fs::file_type::not_found) {
+    throw std::invalid_argument("--emit-slurm " + path +
+                                ": exists (nothing was overwritten); choose another name");
+  }
+  const fs::path folder = fs::absolute(path).parent_path();
+  if (!fs::is_directory(folder))
+    throw std::invalid_argument("--emit-slurm " + path + ": no such folder " + folder.string());
+  if (access(folder.c_str(), W_OK) != 0) {
+    throw std::invalid_argument("--emit-slurm " + path + ": folder " + folder.string() +
+                                " is not writable");
+  }
+}
+
+// Writes the script to `path` only if nothing is there: it is written whole under a temporary
+// name, then hard-linked to `path`, which fails rather than replace a file that appeared since
+// the check (renamed where the file system has no hard links: the check then stands alone).
+void WriteNewScript(const std::string& path, const std::string& script) {
+  const std::string tmp = path + ".new." + std::to_string(getpid());
+  WriteFileAtomically(tmp, script);
+  std::error_code ec;
+  fs::permissions(tmp, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add, ec);
+  int error = ec ? ec.value() : 0;
+  if (!error && ::link(tmp.c_str(), path.c_str()) == 0) {
+    ::unlink(tmp.c_str());
+    return;
+  }
+  if (!error) error = errno;
+  if (error == EPERM || error == EOPNOTSUPP || error == ENOSYS || error == EMLINK) {
+    if (::rename(tmp.c_str(), path.c_str()) == 0) return;
+    error = errno;
+  }
+  ::unlink(tmp.c_str());
+  if (error == EEXIST) {
+    throw std::invalid_argument("--emit-slurm " + path +
+                                ": exists (nothing was overwritten); choose another name");
+  }
+  throw std::runtime_error("--emit-slurm " + path + ": cannot create it: " + std::strerror(error));
+}
+
 std::string EmitSlurm(const SweepPlan& plan, const SweepCommandOptions& o, const CLI::App& cmd) {
-  SlurmSettings s = plan.slurm;
+  SlurmSettings s = plan.slurm;  // [sweep.slurm]'s texts were checked where they are written
   if (cmd.count("--partition")) s.partition = o.slurm_flags.partition;
   if (cmd.count("--time")) s.time = o.slurm_flags.time;
   if (cmd.count("--cpus-per-task")) s.cpus_per_task = o.slurm_flags.cpus_per_task;
@@ -57,11 +115,28 @@ std::string EmitSlurm(const SweepPlan& plan, const SweepCommandOptions& o, const
   const std::string stem = out.stem().string();
   const fs::path dir = out.parent_path();
   const std::string binary = fs::read_symlink("/proc/self/exe").string();
+  if (HasControlCharacter(binary))
+    throw std::runtime_error("the airpilot binary's path " + ShellQuote(binary) +
+                             " holds a control character: cannot write it into a script");
+  // Every value that goes into a line of its own. A name from the file's stem has not been
+  // checked by the sweep reader (a [sweep] name has).
+  RefuseControlCharacters("--out", out.string());
+  RefuseControlCharacters("the sweep's name (sweep.name, or the file's name without one)",
+                          plan.name);
+  RefuseControlCharacters("--time", s.time);
+  RefuseControlCharacters("--mem", s.mem);
+  RefuseControlCharacters("--partition", s.partition);
+  RefuseControlCharacters("--account", s.account);
+  const std::string path = o.emit_slurm;
+  CheckScriptPath(path);
+  // Every path is single-quoted, so that no shell expansion happens in it: only
+  // ${SLURM_ARRAY_TASK_ID}, which stands outside the quotes, is expanded.
+  const std::string shards_prefix = (dir / stem).string() + ".shard";
   std::string script = "#!/bin/bash\n";
-  script += fmt::format("# airpilot sweep '{}' ({}): {} runs in {} shards; merge the shards with\n",
-                        plan.name, plan.id, runs, shards);
-  script += fmt::format("#   {} merge {}/{}.shard*.h5 --out {}\n", binary, dir.string(), stem,
-                        out.string());
+  script += fmt::format("# airpilot sweep {} ({}): {} runs in {} shards; merge the shards with\n",
+                        ShellQuote(plan.name), plan.id, runs, shards);
+  script += fmt::format("#   {} merge {}*.h5 --out {}\n", ShellQuote(binary),
+                        ShellQuote(shards_prefix), ShellQuote(out.string()));
   script += fmt::format("#SBATCH --job-name=airpilot-{}\n", plan.name);
   script += fmt::format("#SBATCH --array=0-{}{}\n", shards - 1,
                         s.max_parallel > 0 ? fmt::format("%{}", s.max_parallel) : "");
@@ -76,13 +151,11 @@ std::string EmitSlurm(const SweepPlan& plan, const SweepCommandOptions& o, const
   // --resume: a requeued or restarted task continues its shard instead of refusing.
   script += fmt::format(
       "exec {} sweep {} --shard \"${{SLURM_ARRAY_TASK_ID}}/{}\" --out "
-      "\"{}/{}.shard${{SLURM_ARRAY_TASK_ID}}.h5\" "
+      "{}\"${{SLURM_ARRAY_TASK_ID}}\"{} "
       "--jobs 1 --resume --log-level {}{}\n",
-      ShellQuote(binary), ShellQuote(fs::absolute(o.file).string()), shards, dir.string(), stem,
-      o.log_level, sets);
-  const std::string path = o.emit_slurm;
-  WriteFileAtomically(path, script);
-  fs::permissions(path, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add);
+      ShellQuote(binary), ShellQuote(fs::absolute(o.file).string()), shards,
+      ShellQuote(shards_prefix), ShellQuote(".h5"), ShellQuote(o.log_level), sets);
+  WriteNewScript(path, script);
   return path;
 }
 
@@ -136,11 +209,17 @@ int ListSweep(const SweepCommandOptions& o) {
 
 int RunSweepCommand(const SweepCommandOptions& o, const CLI::App& cmd) {
   if (o.list) return ListSweep(o);
+  // The flags first (given, even empty, they count): an empty --emit-slurm or --shard ran the
+  // whole sweep here.
+  const bool emit = cmd.count("--emit-slurm") > 0;
+  if (emit) CheckScriptPath(o.emit_slurm);
+  std::optional<std::pair<int, int>> shard;
+  if (cmd.count("--shard")) shard = ParseShard(o.shard);
   const SweepPlan plan = PlanSweep(o.file, o.common.sets);
   if (o.out.empty())
     throw std::invalid_argument(
         "--out FILE is required (the results file, or the shards' name with --emit-slurm)");
-  if (!o.emit_slurm.empty()) {
+  if (emit) {
     const std::string path = EmitSlurm(plan, o, cmd);
     fmt::print("wrote {} (submit with: sbatch {})\n", path, path);
     return kExitOk;
@@ -154,7 +233,7 @@ int RunSweepCommand(const SweepCommandOptions& o, const CLI::App& cmd) {
   options.out = o.out;
   options.jobs = o.jobs;
   options.resume = o.resume;
-  if (!o.shard.empty()) options.shard = ParseShard(o.shard);
+  options.shard = shard;
   options.log_level = o.log_level;
   options.commit_interval_s = o.commit_interval_s;
   // One sweep per output (two resumes of one sweep would race for its runs), held to the end.
@@ -211,7 +290,7 @@ void RegisterSweepCommand(CLI::App& app, int* exit_code) {
   cmd->add_flag("--resume", options->resume, "skip runs already complete in --out, run the rest");
   cmd->add_option("--shard", options->shard, "i/N: run only the runs with index % N == i");
   cmd->add_option("--emit-slurm", options->emit_slurm,
-                  "write an sbatch job-array script to this path instead of running");
+                  "write an sbatch job-array script to this new file instead of running");
   cmd->add_option("--shards", options->shards,
                   "with --emit-slurm: array tasks (default: one per run)")
       ->check(CLI::Range(1, 1000000));
