@@ -208,6 +208,13 @@ int ListSweep(const SweepCommandOptions& o) {
 }
 
 int RunSweepCommand(const SweepCommandOptions& o, const CLI::App& cmd) {
+  // A sweep's config is its file (with `base = ...` for a shared one): a --config beside it
+  // would be silently ignored.
+  if (!o.common.config.empty()) {
+    throw std::invalid_argument("--config " + o.common.config +
+                                ": a sweep takes its config from FILE (put shared tables in a "
+                                "base: base = \"other.toml\"); --set still applies to every run");
+  }
   if (o.list) return ListSweep(o);
   // The flags first (given, even empty, they count): an empty --emit-slurm or --shard ran the
   // whole sweep here.
@@ -284,7 +291,8 @@ void RegisterSweepCommand(CLI::App& app, int* exit_code) {
   CLI::App* cmd = app.add_subcommand("sweep", "run every run of a sweep file into one HDF5 file");
   cmd->add_option("file", options->file, "sweep file (TOML with a [sweep] table)")->required();
   AddCommonOptions(cmd, options->common);
-  cmd->add_option("--out", options->out, "results file (HDF5); a log file is written beside it");
+  cmd->add_option("--out", options->out, "results file (HDF5); a log file is written beside it")
+      ->check(NonEmptyPath());
   cmd->add_option("--jobs,-j", options->jobs, "runs at a time; the cores are shared between them")
       ->check(CLI::Range(1, 1024));
   cmd->add_flag("--resume", options->resume, "skip runs already complete in --out, run the rest");

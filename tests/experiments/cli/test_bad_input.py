@@ -197,3 +197,14 @@ def test_mujoco_warnings_go_to_stderr_and_leave_no_log_file(airpilot, tmp_path):
     assert r.returncode == 2 and "room_max" in r.stderr, r.stderr
     assert "MuJoCo warning: XML contains a 'NaN'" in r.stderr and r.stdout == ""
     assert sorted(os.listdir(tmp_path)) == ["nan.xml"]  # no MUJOCO_LOG.TXT
+
+
+def test_a_sweep_refuses_a_config_beside_its_file(airpilot, tmp_path):
+    config = tmp_path / "c.toml"
+    config.write_text('[evaluation]\nepisodes = 1\n')
+    for extra in (["--out", tmp_path / "s.h5"], ["--list"]):
+        r = run(airpilot, "sweep", TINY, "--config", config, *extra)
+        assert r.returncode == 2, r.stderr
+        assert f"--config {config}: a sweep takes its config from FILE" in r.stderr, r.stderr
+        assert r.stdout == ""
+    assert sorted(os.listdir(tmp_path)) == ["c.toml"]
