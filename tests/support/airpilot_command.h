@@ -1,9 +1,13 @@
 // Runs the built airpilot command (or any shell command) as a user would and captures its exit
-// code and output (stdout and stderr together): the CLI tests' one way to call the binary.
+// code and output (stdout and stderr together): the CLI tests' one way to call the binary, and
+// their one check of bad input (exit code 2 and every part of the message).
 #pragma once
+
+#include <gtest/gtest.h>
 
 #include <array>
 #include <cstdio>
+#include <initializer_list>
 #include <string>
 
 namespace airpilot::testing {
@@ -24,6 +28,18 @@ inline CommandRun Sh(const std::string& cmd) {
 
 inline CommandRun Airpilot(const std::string& args) {
   return Sh(std::string(AIRPILOT_BINARY_DIR) + "/bin/airpilot " + args);
+}
+
+// `airpilot args` exits 2 with every part in its output; returns the run for further checks.
+inline CommandRun ExpectBadInput(const std::string& args,
+                                 std::initializer_list<std::string> parts) {
+  const CommandRun r = Airpilot(args);
+  EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.output;
+  for (const std::string& part : parts) {
+    EXPECT_NE(r.output.find(part), std::string::npos) << args << ": no '" << part << "' in\n"
+                                                      << r.output;
+  }
+  return r;
 }
 
 }  // namespace airpilot::testing

@@ -11,16 +11,7 @@ namespace {
 
 using airpilot::testing::Airpilot;
 using airpilot::testing::CommandRun;
-
-// Exit code 2, and every part in the output.
-void ExpectBadInput(const std::string& args, std::initializer_list<std::string> parts) {
-  const CommandRun r = Airpilot(args);
-  EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.output;
-  for (const std::string& part : parts) {
-    EXPECT_NE(r.output.find(part), std::string::npos) << args << ": no '" << part << "' in\n"
-                                                      << r.output;
-  }
-}
+using airpilot::testing::ExpectBadInput;
 
 TEST(FlagOverridesTest, EvalTargetMustBeFiniteAndInsideTheArena) {
   ExpectBadInput("eval --target nan,1,1", {"--target nan,1,1: evaluation.target[0]", "not finite"});

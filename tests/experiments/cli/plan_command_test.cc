@@ -20,9 +20,7 @@ using airpilot::testing::Sh;
 const std::string kForest = std::string(AIRPILOT_SOURCE_DIR) + "/models/scenes/forest.xml";
 
 void ExpectBadInput(const std::string& args, const std::string& message) {
-  const CommandRun r = Airpilot(args);
-  EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.output;
-  EXPECT_NE(r.output.find(message), std::string::npos) << args << "\n" << r.output;
+  const CommandRun r = airpilot::testing::ExpectBadInput(args, {message});
   // Nothing planned or flown is reported.
   EXPECT_EQ(r.output.find("flew it"), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find("\"path\""), std::string::npos) << r.output;
