@@ -92,6 +92,7 @@ class Drone {
   const DroneState& state() const { return state_; }
   const CloverModel& clover_model() const { return *model_; }
   const mjModel* mj_model() const { return m_; }
+  const mjData* data() const { return data_; }
   mjData* mutable_data() { return data_; }  // for tests that inject faults
   int physics_steps_per_step() const { return physics_per_step_; }
 

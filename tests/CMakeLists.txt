@@ -36,7 +36,8 @@ airpilot_tests(common_test DEPS airpilot_common
 airpilot_tests(control_test DEPS airpilot_control
   SOURCES envs/control/acceleration_to_thrust_test.cc envs/control/attitude_control_test.cc
       envs/control/cascade_params_test.cc envs/control/cascade_test.cc
-      envs/control/control_allocation_test.cc envs/control/motor_model_test.cc
+      envs/control/control_allocation_test.cc envs/control/fast_trig_test.cc
+      envs/control/motor_model_test.cc
       envs/control/position_control_test.cc envs/control/rate_control_test.cc
       envs/control/velocity_control_test.cc)
 airpilot_tests(envcore_test COUNT_ALLOCATIONS DEPS airpilot_envcore

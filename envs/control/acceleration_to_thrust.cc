@@ -28,12 +28,15 @@ Eigen::Quaterniond BodyzToAttitude(Eigen::Vector3d body_z, double yaw) {
   r.col(0) = body_x;
   r.col(1) = body_y;
   r.col(2) = body_z;
-  return Eigen::Quaterniond(r).normalized();
+  return Normalized(Eigen::Quaterniond(r));
 }
 
 Eigen::Vector3d LimitTilt(const Eigen::Vector3d& body_unit, const Eigen::Vector3d& world_unit,
-                          double max_angle) {
+                          double max_angle, double cos_max_angle) {
   const double dot = Constrain(body_unit.dot(world_unit), -1.0, 1.0);
+  // Within the limit PX4's rotation by the angle itself gives body_unit back (to rounding):
+  // no acos, sin and cos for the common case.
+  if (dot >= cos_max_angle) return body_unit;
   const double angle = std::min(std::acos(dot), max_angle);
   Eigen::Vector3d rejection = body_unit - dot * world_unit;
   // Exactly parallel: any horizontal direction will do; PX4 takes x.
@@ -43,6 +46,7 @@ Eigen::Vector3d LimitTilt(const Eigen::Vector3d& body_unit, const Eigen::Vector3
 
 AccelerationToThrust::AccelerationToThrust(const CascadeParams& params)
     : tilt_max_(params.MPC_TILTMAX_AIR * M_PI / 180.0),
+      cos_tilt_max_(std::cos(tilt_max_)),
       // PX4 keeps a minimal thrust so that the thrust vector always defines an attitude.
       thr_min_(std::max(params.MPC_THR_MIN, 1e-3)),
       thr_max_(params.MPC_THR_MAX),
@@ -64,7 +68,7 @@ Eigen::Vector3d AccelerationToThrust::Convert(const Eigen::Vector3d& acc) const 
   const Eigen::Vector3d e_z = Eigen::Vector3d::UnitZ();
   Eigen::Vector3d body_z(-acc(0), -acc(1), -z_specific_force);
   body_z = body_z.squaredNorm() > 1e-12 ? body_z.normalized() : e_z;
-  body_z = LimitTilt(body_z, e_z, tilt_max_);
+  body_z = LimitTilt(body_z, e_z, tilt_max_, cos_tilt_max_);
 
   // Hover thrust makes exactly g: T_z = az Th / g - Th (NED, negative lifts).
   const double thrust_ned_z = acc(2) * (hover_thrust_ / kGravity) - hover_thrust_;

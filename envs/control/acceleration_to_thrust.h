@@ -20,9 +20,10 @@ inline Eigen::Quaterniond ThrustToAttitude(const Eigen::Vector3d& thrust_ned, do
 }
 
 // Rotates unit vector body_unit towards world_unit until the angle between them is at most
-// max_angle (rad) (PX4 ControlMath::limitTilt).
+// max_angle (rad) (PX4 ControlMath::limitTilt); cos_max_angle = cos(max_angle), computed once by
+// the caller.
 Eigen::Vector3d LimitTilt(const Eigen::Vector3d& body_unit, const Eigen::Vector3d& world_unit,
-                          double max_angle);
+                          double max_angle, double cos_max_angle);
 
 class AccelerationToThrust {
  public:
@@ -53,6 +54,7 @@ class AccelerationToThrust {
 
  private:
   double tilt_max_;  // rad
+  double cos_tilt_max_;
   double thr_min_;
   double thr_max_;
   double thr_xy_margin_;

@@ -26,6 +26,10 @@ class AttitudeControl {
                          double yawspeed_ff = 0.0) const;
 
  private:
+  // The attitude error qe (canonical) by PX4's world-frame construction.
+  Eigen::Quaterniond ErrorWorldFrame(const Eigen::Quaterniond& q,
+                                     const Eigen::Quaterniond& qd) const;
+
   Eigen::Vector3d gain_p_;      // 1/s, yaw already divided by the yaw weight
   Eigen::Vector3d rate_limit_;  // rad/s
   double yaw_weight_;

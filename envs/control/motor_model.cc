@@ -32,11 +32,14 @@ void MotorModel::Update(const Eigen::Vector4d& command_u, double dt) {
         params_.time_constant_down > 0.0 ? std::exp(-dt / params_.time_constant_down) : 0.0;
     cached_dt_ = dt;
   }
+  // Branch-free: near hover w_ref falls either side of w at random, and a mispredicted branch
+  // per rotor cost more than the rest of this loop (it runs at the physics rate).
+  const double alpha[2] = {alpha_down_, alpha_up_};
   for (int i = 0; i < 4; ++i) {
     const double u = std::isfinite(command_u(i)) ? command_u(i) : 0.0;
-    const double w_ref = std::clamp(params_.command_scale * u + params_.command_offset, 0.0,
-                                    params_.max_rot_velocity);
-    const double a = w_ref > rot_velocity_(i) ? alpha_up_ : alpha_down_;
+    const double w_ref = std::min(std::max(params_.command_scale * u + params_.command_offset, 0.0),
+                                  params_.max_rot_velocity);
+    const double a = alpha[w_ref > rot_velocity_(i)];
     rot_velocity_(i) = a * rot_velocity_(i) + (1.0 - a) * w_ref;
   }
 }

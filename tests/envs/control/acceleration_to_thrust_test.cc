@@ -130,9 +130,26 @@ TEST(BodyzToAttitudeTest, DegenerateInputsGiveAValidAttitude) {
 
 TEST(LimitTiltTest, ParallelAndOpposite) {
   const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
-  EXPECT_TRUE(LimitTilt(up, up, 0.5).isApprox(up));
-  const Eigen::Vector3d r = LimitTilt(-up, up, M_PI / 4);
+  EXPECT_TRUE(LimitTilt(up, up, 0.5, std::cos(0.5)).isApprox(up));
+  const Eigen::Vector3d r = LimitTilt(-up, up, M_PI / 4, std::cos(M_PI / 4));
   EXPECT_NEAR(std::acos(r.dot(up)), M_PI / 4, 1e-12);
+}
+
+TEST(LimitTiltTest, InsideTheLimitIsUnchangedAndBeyondItLandsOnTheLimit) {
+  // PX4's rotation to min(angle, limit), as written there, for tilts either side of 35 deg.
+  const double limit = 35.0 * M_PI / 180.0;
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  for (double deg = 0.5; deg < 180.0; deg += 0.5) {
+    const double tilt = deg * M_PI / 180.0;
+    const Eigen::Vector3d body = Eigen::Vector3d(std::sin(tilt) * std::cos(deg),
+                                                 std::sin(tilt) * std::sin(deg), std::cos(tilt));
+    const double angle = std::min(std::acos(body.dot(up)), limit);
+    const Eigen::Vector3d px4 =
+        std::cos(angle) * up + std::sin(angle) * (body - body.dot(up) * up).normalized();
+    const Eigen::Vector3d ours = LimitTilt(body, up, limit, std::cos(limit));
+    EXPECT_LT((ours - px4).cwiseAbs().maxCoeff(), 1e-14) << deg << " deg";
+    if (tilt <= limit) EXPECT_EQ(ours, body) << deg << " deg";
+  }
 }
 
 }  // namespace
