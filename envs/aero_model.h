@@ -9,8 +9,11 @@
 
 namespace airpilot {
 
+// MuJoCo's own rotation matrix of the body (row-major, body FLU -> world ENU), read in place.
+using RotationMap = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>;
+
 struct AeroInput {
-  Eigen::Matrix3d rotation;      // body FLU -> world ENU
+  RotationMap rotation;          // body FLU -> world ENU
   Eigen::Vector3d air_velocity;  // m/s, ENU: drone velocity minus wind
   Eigen::Vector4d rot_velocity;  // rad/s per rotor
 };

@@ -170,8 +170,7 @@ void Drone::PhysicsStep(double& energy_j, double& min_cos_tilt) {
   state_.motors.Update(u, physics_dt_);
 
   // mj_step1 has the body's rotation matrix already (row-major, body FLU -> world ENU).
-  const Eigen::Matrix3d rotation =
-      Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(data_->xmat + 9 * ids.body);
+  const RotationMap rotation(data_->xmat + 9 * ids.body);
   const AeroInput aero_in{rotation, truth.velocity - state_.wind_velocity,
                           state_.motors.rot_velocity()};
   const AeroOutput aero = ComputeAero(aero_in, *model_, model_params_);

@@ -79,7 +79,8 @@ airpilot_tests(config_test DEPS airpilot_config
 airpilot_tests(hdf5_test DEPS airpilot_hdf5
   SOURCES experiments/hdf5/h5_test.cc)
 airpilot_tests(run_test DEPS airpilot_run
-  SOURCES experiments/run/baselines_test.cc experiments/run/checkpoint_test.cc
+  SOURCES experiments/run/baselines_test.cc experiments/run/bench_test.cc
+      experiments/run/checkpoint_test.cc
       experiments/run/evaluation_test.cc
       experiments/run/mission_test.cc
       experiments/run/scene_obstacles_test.cc)

@@ -18,7 +18,8 @@ inline double Atan2RightHalfPlane(double y, double x) {
   // first omitted term, t^11 / 11, is below 1e-19 t for |t| <= 1/64.
   if (ay <= 0.015625 * x) {
     const double t = ay / x, z = t * t;
-    const double series = t * z * (-1.0 / 3.0 + z * (1.0 / 5.0 + z * (-1.0 / 7.0 + z * (1.0 / 9.0))));
+    const double series =
+        t * z * (-1.0 / 3.0 + z * (1.0 / 5.0 + z * (-1.0 / 7.0 + z * (1.0 / 9.0))));
     return std::copysign(t + series, y);
   }
   // Range reduction to t = n / d with |t| <= 0.66.
@@ -41,12 +42,13 @@ inline double Atan2RightHalfPlane(double y, double x) {
                     1.228866684490136173410e2 * w3) *
                        u -
                    6.485021904942025371773e1 * w4;
-  const double q = ((((u + 2.485846490142306297962e1 * w) * u + 1.650270098316988542046e2 * w2) * u +
-                     4.328810604912902668951e2 * w3) *
-                        u +
-                    4.853903996359136964868e2 * w4) *
-                       u +
-                   1.945506571482613964425e2 * w5;
+  const double q =
+      ((((u + 2.485846490142306297962e1 * w) * u + 1.650270098316988542046e2 * w2) * u +
+        4.328810604912902668951e2 * w3) *
+           u +
+       4.853903996359136964868e2 * w4) *
+          u +
+      1.945506571482613964425e2 * w5;
   const double angle = base + (n * (q + u * p) / (d * q) + tail);
   return std::copysign(angle, y);
 }
@@ -74,17 +76,16 @@ inline void SinCosQuarterTurn(double a, double& s, double& c) {
                 8.33333333332211858878e-3) *
                    z -
                1.66666666666666307295e-1);
-  const double cos_x =
-      1.0 - 0.5 * z +
-      z * z *
-          (((((-1.13585365213876817300e-11 * z + 2.08757008419747316778e-9) * z -
-              2.75573141792967388112e-7) *
-                 z +
-             2.48015872888517045348e-5) *
-                z -
-            1.38888888888730564116e-3) *
-               z +
-           4.16666666666665929218e-2);
+  const double cos_x = 1.0 - 0.5 * z +
+                       z * z *
+                           (((((-1.13585365213876817300e-11 * z + 2.08757008419747316778e-9) * z -
+                               2.75573141792967388112e-7) *
+                                  z +
+                              2.48015872888517045348e-5) *
+                                 z -
+                             1.38888888888730564116e-3) *
+                                z +
+                            4.16666666666665929218e-2);
   s = std::copysign(far ? cos_x : sin_x, a);
   c = far ? sin_x : cos_x;
 }

@@ -19,6 +19,7 @@ struct BenchCommandOptions {
   CommonOptions common;
   std::string model;
   std::string sweep;
+  std::string reference = "flight";
   BenchOptions bench;
 };
 
@@ -72,6 +73,10 @@ void RegisterBenchCommand(CLI::App& app, int* exit_code) {
       ->check(FiniteRange(0.01, 3600.0));
   cmd->add_option("--repeats", options->bench.repeats, "alternating rounds (median reported)")
       ->check(CLI::Range(1, 100));
+  cmd->add_option("--reference", options->reference,
+                  "what bare mj_step steps: flight (the env's own states, default) or hover (the "
+                  "hover keyframe at 30 deg yaw, 1 deg roll: the reference before 2026-12-19)")
+      ->check(CLI::IsMember({"flight", "hover"}));
   cmd->add_option("--sweep", options->sweep,
                   "instead: time a sweep file's runs back to back in one process against "
                   "`airpilot sweep FILE --jobs 1` (the sweep overhead)");
@@ -91,6 +96,8 @@ void RegisterBenchCommand(CLI::App& app, int* exit_code) {
       const EnvConfig& config = run.env;
       if (envs) options->bench.envs = config.vec_env.num_envs;
       if (threads) options->bench.max_threads = config.vec_env.threads;
+      options->bench.reference =
+          options->reference == "hover" ? BenchReference::kHover : BenchReference::kFlight;
       const std::vector<BenchResult> results = RunBench(config, options->bench);
       if (options->common.json) {
         JsonWriter j;
@@ -99,6 +106,7 @@ void RegisterBenchCommand(CLI::App& app, int* exit_code) {
             .Value("envs", options->bench.envs)
             .Value("seconds", options->bench.seconds)
             .Value("repeats", options->bench.repeats)
+            .Value("reference", options->reference)
             .BeginArray("results");
         for (const BenchResult& r : results) {
           j.BeginObject()

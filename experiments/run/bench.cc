@@ -23,29 +23,32 @@ double Seconds(Clock::time_point since) {
   return std::chrono::duration<double>(Clock::now() - since).count();
 }
 
-// Bare mj_step as mujoco-testspeed runs it: one mjData per thread, from the hover keyframe
-// turned to a flying attitude (30 deg yaw, 1 deg roll). At the keyframe's exact identity
-// rotation MuJoCo takes shortcuts (quaternion-to-matrix, the broadphase's eigen-decomposition)
-// that no flight ever sees, which would flatter the reference by about 15 %.
+// Bare mj_step as mujoco-testspeed runs it: one mjData per thread, nothing else in the loop.
+// Its states come from the env (BenchReference::kFlight: each run of `segment` steps starts from
+// one of the env's current states, a copy of a few dozen numbers, inside the timing, about 0.02 %
+// of it) or from the hover keyframe turned to a flying attitude (kHover).
 class RawStepper {
  public:
-  RawStepper(const CloverModel& model, int threads) : model_(model), pool_(threads) {
+  RawStepper(const CloverModel& model, int threads, std::vector<const mjData*> flight, int segment)
+      : model_(model), pool_(threads), flight_(std::move(flight)), segment_(std::max(1, segment)) {
     for (int t = 0; t < threads; ++t) {
       data_.push_back(mj_makeData(model.model()));
-      Reset(data_.back());
+      ResetToHover(data_.back());
     }
     step_ = [this](int t) {
-      for (int i = 0; i < kSliceSteps; ++i) mj_step(model_.model(), data_[t]);
-      // Back to the start: a drone that drifted to the floor would add contacts.
-      Reset(data_[t]);
+      mjData* d = data_[t];
+      if (flight_.empty()) {
+        for (int i = 0; i < kSliceSteps; ++i) mj_step(model_.model(), d);
+        // Back to the start: a drone that drifted to the floor would add contacts.
+        ResetToHover(d);
+        return;
+      }
+      const size_t n = flight_.size();
+      for (int i = 0, k = t; i < kSliceSteps; i += segment_, k += static_cast<int>(data_.size())) {
+        CopyStepState(model_.model(), flight_[k % n], d);
+        for (int j = 0; j < segment_; ++j) mj_step(model_.model(), d);
+      }
     };
-  }
-  void Reset(mjData* d) const {
-    mj_resetDataKeyframe(model_.model(), d, model_.ids().hover_key);
-    const Eigen::Quaterniond q = Eigen::AngleAxisd(M_PI / 6, Eigen::Vector3d::UnitZ()) *
-                                 Eigen::AngleAxisd(M_PI / 180, Eigen::Vector3d::UnitX());
-    mjtNum* qpos = d->qpos + model_.ids().qpos_adr + 3;
-    qpos[0] = q.w(), qpos[1] = q.x(), qpos[2] = q.y(), qpos[3] = q.z();
   }
   ~RawStepper() {
     for (mjData* d : data_) mj_deleteData(d);
@@ -56,10 +59,19 @@ class RawStepper {
   }
 
  private:
+  void ResetToHover(mjData* d) const {
+    mj_resetDataKeyframe(model_.model(), d, model_.ids().hover_key);
+    const Eigen::Quaterniond q = Eigen::AngleAxisd(M_PI / 6, Eigen::Vector3d::UnitZ()) *
+                                 Eigen::AngleAxisd(M_PI / 180, Eigen::Vector3d::UnitX());
+    mjtNum* qpos = d->qpos + model_.ids().qpos_adr + 3;
+    qpos[0] = q.w(), qpos[1] = q.x(), qpos[2] = q.y(), qpos[3] = q.z();
+  }
   static constexpr int kSliceSteps = 4000;
   const CloverModel& model_;
   core::ThreadPool pool_;
   std::vector<mjData*> data_;
+  const std::vector<const mjData*> flight_;  // the env's drones (kFlight), or none
+  const int segment_;
   std::function<void(int)> step_;
 };
 
@@ -85,6 +97,11 @@ class EnvStepper {
     steps_per_slice_ =
         std::max(1, 4000 * threads / (envs * vec_.env(0).physics_steps_per_agent_step()));
   }
+  std::vector<const mjData*> FlightStates() const {
+    std::vector<const mjData*> states;
+    for (int i = 0; i < vec_.num_envs(); ++i) states.push_back(vec_.env(i).drone().data());
+    return states;
+  }
   long Slice() {  // env (agent) steps taken
     for (int k = 0; k < steps_per_slice_; ++k) vec_.Step(actions_);
     return static_cast<long>(steps_per_slice_) * vec_.num_envs();
@@ -98,6 +115,17 @@ class EnvStepper {
 
 }  // namespace
 
+void CopyStepState(const mjModel* m, const mjData* from, mjData* to) {
+  to->time = from->time;
+  std::copy_n(from->qpos, m->nq, to->qpos);
+  std::copy_n(from->qvel, m->nv, to->qvel);
+  std::copy_n(from->act, m->na, to->act);
+  std::copy_n(from->qacc_warmstart, m->nv, to->qacc_warmstart);
+  std::copy_n(from->ctrl, m->nu, to->ctrl);
+  std::copy_n(from->qfrc_applied, m->nv, to->qfrc_applied);
+  std::copy_n(from->xfrc_applied, 6 * m->nbody, to->xfrc_applied);
+}
+
 std::vector<BenchResult> RunBench(const EnvConfig& config, const BenchOptions& options) {
   std::shared_ptr<const CloverModel> model = LoadModel(config);
   const int per_agent_step =
@@ -105,8 +133,11 @@ std::vector<BenchResult> RunBench(const EnvConfig& config, const BenchOptions& o
   std::vector<BenchResult> results;
   for (int threads = 1; threads <= options.max_threads; ++threads) {
     const Clock::time_point setup = Clock::now();
-    RawStepper raw(*model, threads);
     EnvStepper env(model, config, threads, options.envs);
+    RawStepper raw(*model, threads,
+                   options.reference == BenchReference::kFlight ? env.FlightStates()
+                                                                : std::vector<const mjData*>{},
+                   per_agent_step);
     raw.Slice();  // warm both up
     env.Slice();
     const double setup_s = Seconds(setup);

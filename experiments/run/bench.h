@@ -2,14 +2,24 @@
 // the whole cascade, and of bare mj_step on the same model in the same process, per thread count.
 #pragma once
 
+#include <mujoco/mujoco.h>
+
 #include <vector>
 
 #include "envs/env_config.h"
 
 namespace airpilot {
 
+// What bare mj_step steps. kFlight: the states the env flies through (each run of one agent
+// step's physics steps starts from an env's current state, its controls held), so that both
+// sides pay for the same physics; kHover: the hover keyframe turned to 30 deg yaw and 1 deg roll,
+// the reference before 2026-12-19. MuJoCo's cost depends on the state: at the keyframe's exact
+// identity rotation it takes shortcuts worth some 15-20 %.
+enum class BenchReference { kFlight, kHover };
+
 struct BenchOptions {
   int envs = 8;
+  BenchReference reference = BenchReference::kFlight;
   int max_threads = 2;   // thread counts 1..max_threads are measured
   double seconds = 2.0;  // per measurement; at least one step of every env
   int repeats = 3;       // alternating rounds; the median is reported
@@ -26,6 +36,10 @@ struct BenchResult {
   // project's machine), so many envs take longer than --seconds.
   double setup_s = 0.0;
 };
+
+// Copies what mj_step reads of a state (time, qpos, qvel, act, the warm start, ctrl, the applied
+// forces) from one mjData of model m to another: stepping the copy then gives the same numbers.
+void CopyStepState(const mjModel* m, const mjData* from, mjData* to);
 
 std::vector<BenchResult> RunBench(const EnvConfig& config, const BenchOptions& options);
 

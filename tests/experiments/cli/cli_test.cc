@@ -138,9 +138,14 @@ TEST(CliTest, BenchJsonHasTheRatesPerThreadCount) {
   const CommandRun r = Airpilot("bench --envs 2 --threads 2 --seconds 0.05 --repeats 1 --json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   for (const char* key : {"\"env_steps_per_s\"", "\"physics_steps_per_s\"", "\"raw_mj_step_per_s\"",
-                          "\"ratio\"", "\"threads\":2"}) {
+                          "\"ratio\"", "\"threads\":2", "\"reference\":\"flight\""}) {
     EXPECT_NE(r.output.find(key), std::string::npos) << key << " in " << r.output;
   }
+  // The reference before 2026-12-19 stays available, for comparisons with older figures.
+  const CommandRun hover =
+      Airpilot("bench --envs 2 --threads 1 --seconds 0.05 --repeats 1 --json --reference hover");
+  ASSERT_EQ(hover.exit_code, 0) << hover.output;
+  EXPECT_NE(hover.output.find("\"reference\":\"hover\""), std::string::npos) << hover.output;
 }
 
 TEST(CliTest, ConfigPrintsTomlThatLoadsBack) {

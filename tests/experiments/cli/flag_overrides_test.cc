@@ -78,6 +78,7 @@ TEST(FlagOverridesTest, BenchAndSweepFlagsRefuseNaN) {
   ExpectBadInput("bench --seconds nan", {"--seconds", "not finite"});
   ExpectBadInput("bench --envs 0", {"--envs 0: vec_env.num_envs", "out of range"});
   ExpectBadInput("bench --threads 0", {"--threads 0: vec_env.threads"});
+  ExpectBadInput("bench --reference level", {"--reference", "level not in {flight,hover}"});
   ExpectBadInput("sweep x.toml --commit-interval nan", {"--commit-interval", "not finite"});
 }
 
