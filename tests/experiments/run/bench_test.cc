@@ -41,7 +41,8 @@ TEST(BenchTest, ACopiedStateStepsToTheSameNumbers) {
   for (int i = 0; i < m->nq; ++i) EXPECT_EQ(copy->qpos[i], flying->qpos[i]) << "qpos " << i;
   for (int i = 0; i < m->nv; ++i) EXPECT_EQ(copy->qvel[i], flying->qvel[i]) << "qvel " << i;
   double stale_gap = 0.0;
-  for (int i = 0; i < m->nv; ++i) stale_gap = std::max(stale_gap, std::abs(stale->qvel[i] - flying->qvel[i]));
+  for (int i = 0; i < m->nv; ++i)
+    stale_gap = std::max(stale_gap, std::abs(stale->qvel[i] - flying->qvel[i]));
   EXPECT_GT(stale_gap, 1e-6);
   mj_deleteData(flying);
   mj_deleteData(copy);
