@@ -98,6 +98,15 @@ mutant rate-saturation envs/control/rate_control.cc control_test 'RateControlTes
 mutant att-yaw-weight envs/control/attitude_control.cc control_test 'AttitudeControlTest.*' \
   'gain_p_(2) /= yaw_weight_;' 'gain_p_(2) *= yaw_weight_;' \
   'attitude loop: the yaw gain scaled by the yaw weight instead of compensated'
+mutant att-reduced-axis envs/control/attitude_control.cc control_test 'AttitudeControlTest.*' \
+  'const double a = 1.0 + vz, b = -vy, c = vx;' 'const double a = 1.0 + vz, b = vy, c = vx;' \
+  'attitude loop: the body-frame reduced rotation about the mirrored axis'
+mutant att-yaw-short-way envs/control/attitude_control.cc control_test 'AttitudeControlTest.*' \
+  'if (yaw_w < 0.0) yaw_w = -yaw_w, yaw_z = -yaw_z;' 'if (yaw_w < 0.0) yaw_w = -yaw_w;' \
+  'attitude loop: the remaining yaw made canonical in one component only'
+mutant limit-tilt-inside envs/control/acceleration_to_thrust.cc control_test 'LimitTiltTest.*' \
+  'if (dot >= cos_max_angle) return body_unit;' 'if (dot <= cos_max_angle) return body_unit;' \
+  'tilt limit: the thrust axis kept as it is beyond the limit instead of within it'
 
 # PPO: clipping, advantage normalisation, GAE, the truncation bootstrap.
 ppo='PpoLossTest.*:*PpoLossGradientTest.*:GaeTest.*:PpoTrainerTest.*'
