@@ -6,6 +6,7 @@
 
 #include "envs/aero_model.h"
 #include "envs/frames.h"
+#include "envs/step_state.h"
 
 namespace airpilot {
 namespace {
@@ -242,30 +243,13 @@ double Drone::tilt_deg() const {
 }
 
 void Drone::SaveData(std::vector<mjtNum>& mj) const {
-  const int n = 1 + m_->nq + 2 * m_->nv + m_->na + m_->nu;
-  mj.resize(n);
-  mjtNum* out = mj.data();
-  *out++ = data_->time;
-  out = std::copy_n(data_->qpos, m_->nq, out);
-  out = std::copy_n(data_->qvel, m_->nv, out);
-  out = std::copy_n(data_->act, m_->na, out);
-  out = std::copy_n(data_->qacc_warmstart, m_->nv, out);
-  std::copy_n(data_->ctrl, m_->nu, out);
+  mj.resize(StepStateSize(m_));
+  SaveStepState(m_, data_, mj.data());
 }
 
 void Drone::Restore(const DroneState& state, const std::vector<mjtNum>& mj) {
   state_ = state;
-  const mjtNum* in = mj.data();
-  data_->time = *in++;
-  std::copy_n(in, m_->nq, data_->qpos);
-  in += m_->nq;
-  std::copy_n(in, m_->nv, data_->qvel);
-  in += m_->nv;
-  std::copy_n(in, m_->na, data_->act);
-  in += m_->na;
-  std::copy_n(in, m_->nv, data_->qacc_warmstart);
-  in += m_->nv;
-  std::copy_n(in, m_->nu, data_->ctrl);
+  LoadStepState(m_, mj.data(), data_);
   // The episode's mass and inertia draw lives in the model copy: re-apply it.
   ApplyScalesToModel();
   mj_forward(m_, data_);

@@ -50,7 +50,7 @@ airpilot_tests(envs_test COUNT_ALLOCATIONS DEPS airpilot_envs
   SOURCES envs/airpilot_task_test.cc envs/cascade_flight_test.cc envs/clover_env_test.cc
       envs/clover_model_test.cc envs/clover_vec_env_test.cc envs/drone_test.cc
       envs/env_state_io_test.cc envs/frames_test.cc envs/gain_law_test.cc envs/leg_metrics_test.cc
-      envs/reward_test.cc)
+      envs/reward_test.cc envs/step_state_test.cc)
 airpilot_tests(pendulum_test DEPS airpilot_pendulum
   SOURCES envs/pendulum/pendulum_env_test.cc)
 airpilot_tests(render_test DEPS airpilot_render

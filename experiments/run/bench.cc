@@ -6,6 +6,7 @@
 
 #include "envs/clover_vec_env.h"
 #include "envs/core/thread_pool.h"
+#include "envs/step_state.h"
 #include "experiments/config/env_setup.h"
 
 namespace airpilot {
@@ -116,12 +117,13 @@ class EnvStepper {
 }  // namespace
 
 void CopyStepState(const mjModel* m, const mjData* from, mjData* to) {
-  to->time = from->time;
-  std::copy_n(from->qpos, m->nq, to->qpos);
-  std::copy_n(from->qvel, m->nv, to->qvel);
-  std::copy_n(from->act, m->na, to->act);
-  std::copy_n(from->qacc_warmstart, m->nv, to->qacc_warmstart);
-  std::copy_n(from->ctrl, m->nu, to->ctrl);
+  // Through the env snapshots' own list (envs/step_state.h); one buffer per thread, so that the
+  // copy allocates nothing inside the timing.
+  thread_local std::vector<mjtNum> buffer;
+  buffer.resize(StepStateSize(m));
+  SaveStepState(m, from, buffer.data());
+  LoadStepState(m, buffer.data(), to);
+  // Held, not state: the env's drones rewrite them before every mj_step2, bare mj_step reuses them.
   std::copy_n(from->qfrc_applied, m->nv, to->qfrc_applied);
   std::copy_n(from->xfrc_applied, 6 * m->nbody, to->xfrc_applied);
 }
