@@ -179,12 +179,16 @@ void Drone::PhysicsStep(double& energy_j, double& min_cos_tilt) {
       state_.motor_noise.Apply(state_.motors.Thrust(aero.axial_speed), state_.motor_rng);
   const Eigen::Vector4d& w = state_.motors.rot_velocity();
   const double km = state_.motors.params().moment_constant;
+  // A local sum: through the reference, every term waited for the last one's store and load.
+  double energy = energy_j;
   for (int i = 0; i < 4; ++i) {
     const int a = ids.actuator[i];
-    data_->ctrl[a] =
+    const double ctrl =
         std::clamp(thrust[i], m_->actuator_ctrlrange[2 * a], m_->actuator_ctrlrange[2 * a + 1]);
-    energy_j += km * data_->ctrl[a] * std::abs(w[i]) * physics_dt_;
+    data_->ctrl[a] = ctrl;
+    energy += km * ctrl * std::abs(w[i]) * physics_dt_;
   }
+  energy_j = energy;
   // The free joint's translational dofs take a world-frame force at the body origin, which is
   // the centre of mass here: qfrc_applied spares MuJoCo the Jacobian that xfrc_applied needs.
   for (int i = 0; i < 3; ++i) data_->qfrc_applied[ids.qvel_adr + i] = aero.force_world[i];

@@ -8,12 +8,16 @@
 namespace airpilot::control {
 
 Eigen::Quaterniond BodyzToAttitude(Eigen::Vector3d body_z, double yaw) {
-  if (!body_z.allFinite() || body_z.squaredNorm() < 1e-12) body_z = Eigen::Vector3d::UnitZ();
   if (!std::isfinite(yaw)) yaw = 0.0;
+  return BodyzToAttitude(body_z, std::sin(yaw), std::cos(yaw));
+}
+
+Eigen::Quaterniond BodyzToAttitude(Eigen::Vector3d body_z, double sin_yaw, double cos_yaw) {
+  if (!body_z.allFinite() || body_z.squaredNorm() < 1e-12) body_z = Eigen::Vector3d::UnitZ();
   body_z.normalize();
 
   // Desired heading's y axis in the horizontal plane; body x is orthogonal to it and to body z.
-  const Eigen::Vector3d y_c(-std::sin(yaw), std::cos(yaw), 0.0);
+  const Eigen::Vector3d y_c(-sin_yaw, cos_yaw, 0.0);
   Eigen::Vector3d body_x = y_c.cross(body_z);
   // Keep the nose to the front while inverted.
   if (body_z(2) < 0.0) body_x = -body_x;

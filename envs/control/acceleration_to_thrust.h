@@ -13,10 +13,17 @@ namespace airpilot::control {
 // Attitude (body FRD -> world NED) whose body z axis points along body_z (need not be unit) and
 // whose heading is yaw (rad, NED). A zero vector gives a level attitude.
 Eigen::Quaterniond BodyzToAttitude(Eigen::Vector3d body_z, double yaw);
+// The same with the heading given as sin(yaw) and cos(yaw) (finite): the cascade's heading
+// changes far less often than its position loop runs, so it keeps them.
+Eigen::Quaterniond BodyzToAttitude(Eigen::Vector3d body_z, double sin_yaw, double cos_yaw);
 
 // Attitude setpoint from a thrust vector (NED): the body z axis opposes the thrust.
 inline Eigen::Quaterniond ThrustToAttitude(const Eigen::Vector3d& thrust_ned, double yaw) {
   return BodyzToAttitude(-thrust_ned, yaw);
+}
+inline Eigen::Quaterniond ThrustToAttitude(const Eigen::Vector3d& thrust_ned, double sin_yaw,
+                                           double cos_yaw) {
+  return BodyzToAttitude(-thrust_ned, sin_yaw, cos_yaw);
 }
 
 // Rotates unit vector body_unit towards world_unit until the angle between them is at most

@@ -44,7 +44,7 @@ void Cascade::Reset() {
   allocation_.Reset();
   position_sp_.setZero();
   velocity_sp_.setZero();
-  yaw_sp_ = 0.0;
+  SetYaw(0.0);
   velocity_mode_ = false;
   hold_position_pending_ = true;
   hold_yaw_pending_ = true;
@@ -63,7 +63,7 @@ void Cascade::SetPositionSetpoint(const Eigen::Vector3d& position_ned, double ya
     hold_position_pending_ = true;
   }
   if (std::isfinite(yaw)) {
-    yaw_sp_ = WrapPi(yaw);
+    SetYaw(WrapPi(yaw));
     hold_yaw_pending_ = false;
   } else {
     hold_yaw_pending_ = true;
@@ -75,11 +75,17 @@ void Cascade::SetVelocitySetpoint(const Eigen::Vector3d& velocity_ned, double ya
   hold_position_pending_ = false;
   velocity_sp_ = velocity_ned.allFinite() ? velocity_ned : Eigen::Vector3d::Zero();
   if (std::isfinite(yaw)) {
-    yaw_sp_ = WrapPi(yaw);
+    SetYaw(WrapPi(yaw));
     hold_yaw_pending_ = false;
   } else {
     hold_yaw_pending_ = true;
   }
+}
+
+void Cascade::SetYaw(double yaw) {
+  yaw_sp_ = yaw;
+  yaw_sin_ = std::sin(yaw);
+  yaw_cos_ = std::cos(yaw);
 }
 
 void Cascade::SetHoverThrust(double hover_thrust) {
@@ -106,7 +112,7 @@ void Cascade::RunPositionLoop(const VehicleState& state) {
   outputs_.velocity_setpoint = vel_sp;
   outputs_.acceleration_setpoint = out.acceleration_sp;
   outputs_.thrust_setpoint = out.thrust_sp;
-  outputs_.attitude_setpoint = ThrustToAttitude(out.thrust_sp, yaw_sp_);
+  outputs_.attitude_setpoint = ThrustToAttitude(out.thrust_sp, yaw_sin_, yaw_cos_);
 }
 
 const Eigen::Vector4d& Cascade::Update(const VehicleState& state) {
@@ -116,7 +122,7 @@ const Eigen::Vector4d& Cascade::Update(const VehicleState& state) {
     hold_position_pending_ = false;
   }
   if (hold_yaw_pending_ && AllFinite(state.attitude) && state.attitude.squaredNorm() > 1e-12) {
-    yaw_sp_ = YawFromQuaternion(state.attitude.normalized());
+    SetYaw(YawFromQuaternion(state.attitude.normalized()));
     hold_yaw_pending_ = false;
   }
   outputs_.yaw_setpoint = yaw_sp_;

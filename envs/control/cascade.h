@@ -97,6 +97,8 @@ class Cascade {
 
  private:
   void RunPositionLoop(const VehicleState& state);
+  // Sets the yaw setpoint (finite, rad) with its sine and cosine.
+  void SetYaw(double yaw);
 
   double physics_rate_hz_;
   int rate_div_;
@@ -112,6 +114,8 @@ class Cascade {
   Eigen::Vector3d position_sp_ = Eigen::Vector3d::Zero();  // m, NED
   Eigen::Vector3d velocity_sp_ = Eigen::Vector3d::Zero();  // m/s, NED (velocity mode)
   double yaw_sp_ = 0.0;                                    // rad, NED
+  // sin and cos of yaw_sp_, for the attitude setpoint of every position-loop run.
+  double yaw_sin_ = 0.0, yaw_cos_ = 1.0;
   bool velocity_mode_ = false;
   bool hold_position_pending_ = true;
   bool hold_yaw_pending_ = true;

@@ -148,7 +148,9 @@ TEST(LimitTiltTest, InsideTheLimitIsUnchangedAndBeyondItLandsOnTheLimit) {
         std::cos(angle) * up + std::sin(angle) * (body - body.dot(up) * up).normalized();
     const Eigen::Vector3d ours = LimitTilt(body, up, limit, std::cos(limit));
     EXPECT_LT((ours - px4).cwiseAbs().maxCoeff(), 1e-14) << deg << " deg";
-    if (tilt <= limit) EXPECT_EQ(ours, body) << deg << " deg";
+    if (tilt <= limit) {
+      EXPECT_EQ(ours, body) << deg << " deg";
+    }
   }
 }
 

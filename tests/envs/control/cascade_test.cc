@@ -178,6 +178,8 @@ TEST(CascadeTest, ResetHoldsCurrentPositionAndYaw) {
   c.Update(s);
   EXPECT_EQ(c.outputs().velocity_setpoint, Eigen::Vector3d::Zero());
   EXPECT_NEAR(c.outputs().yaw_setpoint, 0.8, 1e-12);
+  // The attitude setpoint takes the held heading (the cascade keeps its sine and cosine).
+  EXPECT_NEAR(YawFromQuaternion(c.outputs().attitude_setpoint), 0.8, 1e-9);
 }
 
 TEST(CascadeTest, HoversInPlace) {
