@@ -3,34 +3,29 @@
 #include <algorithm>
 
 namespace airpilot {
-namespace {
 
-// Copies n numbers from in to `to` and returns where the next field starts.
-const mjtNum* Take(const mjtNum* in, int n, mjtNum* to) {
-  std::copy_n(in, n, to);
-  return in + n;
+int StepStateSize(const mjModel* m) {
+  int n = 1;  // time
+  ForEachStepArray(m, [&n](auto, int count) { n += count; });
+  return n;
 }
-
-}  // namespace
-
-int StepStateSize(const mjModel* m) { return 1 + m->nq + 2 * m->nv + m->na + m->nu; }
 
 void SaveStepState(const mjModel* m, const mjData* d, mjtNum* out) {
   *out++ = d->time;
-  out = std::copy_n(d->qpos, m->nq, out);
-  out = std::copy_n(d->qvel, m->nv, out);
-  out = std::copy_n(d->act, m->na, out);
-  out = std::copy_n(d->qacc_warmstart, m->nv, out);
-  std::copy_n(d->ctrl, m->nu, out);
+  ForEachStepArray(m, [&](auto field, int n) { out = std::copy_n(d->*field, n, out); });
 }
 
 void LoadStepState(const mjModel* m, const mjtNum* in, mjData* d) {
   d->time = *in++;
-  in = Take(in, m->nq, d->qpos);
-  in = Take(in, m->nv, d->qvel);
-  in = Take(in, m->na, d->act);
-  in = Take(in, m->nv, d->qacc_warmstart);
-  Take(in, m->nu, d->ctrl);
+  ForEachStepArray(m, [&](auto field, int n) {
+    std::copy_n(in, n, d->*field);
+    in += n;
+  });
+}
+
+void CopyStepState(const mjModel* m, const mjData* from, mjData* to) {
+  to->time = from->time;
+  ForEachStepArray(m, [&](auto field, int n) { std::copy_n(from->*field, n, to->*field); });
 }
 
 }  // namespace airpilot

@@ -46,7 +46,7 @@ class RawStepper {
       }
       const size_t n = flight_.size();
       for (int i = 0, k = t; i < kSliceSteps; i += segment_, k += static_cast<int>(data_.size())) {
-        CopyStepState(model_.model(), flight_[k % n], d);
+        CopyReferenceState(model_.model(), flight_[k % n], d);
         for (int j = 0; j < segment_; ++j) mj_step(model_.model(), d);
       }
     };
@@ -116,13 +116,8 @@ class EnvStepper {
 
 }  // namespace
 
-void CopyStepState(const mjModel* m, const mjData* from, mjData* to) {
-  // Through the env snapshots' own list (envs/step_state.h); one buffer per thread, so that the
-  // copy allocates nothing inside the timing.
-  thread_local std::vector<mjtNum> buffer;
-  buffer.resize(StepStateSize(m));
-  SaveStepState(m, from, buffer.data());
-  LoadStepState(m, buffer.data(), to);
+void CopyReferenceState(const mjModel* m, const mjData* from, mjData* to) {
+  CopyStepState(m, from, to);
   // Held, not state: the env's drones rewrite them before every mj_step2, bare mj_step reuses them.
   std::copy_n(from->qfrc_applied, m->nv, to->qfrc_applied);
   std::copy_n(from->xfrc_applied, 6 * m->nbody, to->xfrc_applied);

@@ -37,9 +37,9 @@ struct BenchResult {
   double setup_s = 0.0;
 };
 
-// Copies what mj_step reads of a state (time, qpos, qvel, act, the warm start, ctrl, the applied
+// Copies what mj_step reads of a state (the step state of envs/step_state.h and the applied
 // forces) from one mjData of model m to another: stepping the copy then gives the same numbers.
-void CopyStepState(const mjModel* m, const mjData* from, mjData* to);
+void CopyReferenceState(const mjModel* m, const mjData* from, mjData* to);
 
 std::vector<BenchResult> RunBench(const EnvConfig& config, const BenchOptions& options);
 

@@ -50,5 +50,27 @@ TEST_F(StepStateTest, EveryFieldRoundTripsIntoAnotherData) {
   mj_deleteData(to);
 }
 
+// Data to data, without the flat array: the same fields, and the flat arrays of both agree.
+TEST_F(StepStateTest, CopyMatchesSaveAndLoad) {
+  const mjModel* m = SharedScene()->model();
+  mjData* from = mj_makeData(m);
+  mjData* to = mj_makeData(m);
+  from->time = 0.5;
+  for (int i = 0; i < m->nq; ++i) from->qpos[i] = 1.0 + i;
+  for (int i = 0; i < m->nv; ++i) from->qvel[i] = 100.0 + i, from->qacc_warmstart[i] = 200.0 + i;
+  for (int i = 0; i < m->na; ++i) from->act[i] = 300.0 + i;
+  for (int i = 0; i < m->nu; ++i) from->ctrl[i] = 400.0 + i;
+  CopyStepState(m, from, to);
+  std::vector<mjtNum> a(StepStateSize(m)), b(StepStateSize(m));
+  SaveStepState(m, from, a.data());
+  SaveStepState(m, to, b.data());
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(b[0], 0.5);
+  EXPECT_EQ(b[1], 1.0);
+  EXPECT_EQ(b.back(), 400.0 + m->nu - 1);
+  mj_deleteData(from);
+  mj_deleteData(to);
+}
+
 }  // namespace
 }  // namespace airpilot

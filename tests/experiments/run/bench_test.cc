@@ -30,7 +30,7 @@ TEST(BenchTest, ACopiedStateStepsToTheSameNumbers) {
     mj_step(m, flying);
   }
   ASSERT_GT(flying->ncon, 0) << "the test wants contacts, for the warm start";
-  CopyStepState(m, flying, copy);
+  CopyReferenceState(m, flying, copy);
   // A data that only shares the positions and velocities drifts apart: the rest matters.
   mj_resetDataKeyframe(m, stale, model->ids().hover_key);
   std::copy_n(flying->qpos, m->nq, stale->qpos);
