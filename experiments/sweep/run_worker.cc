@@ -45,7 +45,7 @@ RunWorker::RunWorker(const std::string& binary, int threads, const std::string& 
 
 bool RunWorker::Queue(const PlannedRun& run, const std::string& parts_dir) {
   if (ended_ || jobs_.size() >= kDepth) return false;
-  Job job{&run, RunFiles(parts_dir, run.id)};
+  Job job{&run, RunFiles(parts_dir, run.id), false, std::nullopt};
   std::ofstream(job.files.toml) << run.config_toml;
   // Four NUL-terminated paths: `airpilot worker`'s job format (worker_command.cc).
   std::string text;
