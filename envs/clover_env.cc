@@ -43,17 +43,37 @@ void CloverEnv::SetTarget(const Eigen::Vector3d& target, float* observation) {
 }
 
 StepResult CloverEnv::Step(const float* action, float* observation) {
+  CloverEnv* self = this;
+  StepResult result;
+  StepTogether(&self, &action, &observation, &result, 1);
+  return result;
+}
+
+void CloverEnv::StepTogether(CloverEnv* const* envs, const float* const* actions,
+                             float* const* observations, StepResult* results, int n) {
+  if (n < 1 || n > kStepsTogether) {
+    throw std::invalid_argument("CloverEnv::StepTogether: 1 to kStepsTogether envs");
+  }
   // The stages of one agent step, as mj_step = mj_step1 + mj_step2: the task turns the action
   // into the drone's setpoint, the drone flies the physics steps, the task judges the result
   // and writes the agent's next observation.
-  info_.flags = 0;
-  task_.ApplyAction(action, drone_, info_.flags);
-  const double distance_before = task_.distance_to_target();
-  const DroneStepResult physics = drone_.Step();
-  last_contact_geom_ = physics.contact_geom;
-  const StepResult result = task_.Evaluate(drone_, physics, distance_before, info_);
-  task_.WriteObservation(drone_.measurement(), observation);
-  return result;
+  double distance_before[kStepsTogether];
+  Drone* drones[kStepsTogether];
+  DroneStepResult physics[kStepsTogether];
+  for (int i = 0; i < n; ++i) {
+    CloverEnv& env = *envs[i];
+    env.info_.flags = 0;
+    env.task_.ApplyAction(actions[i], env.drone_, env.info_.flags);
+    distance_before[i] = env.task_.distance_to_target();
+    drones[i] = &env.drone_;
+  }
+  Drone::StepTogether(drones, physics, n);
+  for (int i = 0; i < n; ++i) {
+    CloverEnv& env = *envs[i];
+    env.last_contact_geom_ = physics[i].contact_geom;
+    results[i] = env.task_.Evaluate(env.drone_, physics[i], distance_before[i], env.info_);
+    env.task_.WriteObservation(env.drone_.measurement(), observations[i]);
+  }
 }
 
 void CloverEnv::Save(EnvSnapshot& snapshot) const {

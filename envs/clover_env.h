@@ -58,6 +58,11 @@ class CloverEnv {
   void Reset(float* observation);
   // One agent step: `action` has action_size() values, `observation` receives the next one.
   StepResult Step(const float* action, float* observation);
+  // Step() of n envs (at most kStepsTogether) at once, their drones in lockstep
+  // (Drone::StepTogether): the same numbers as n calls of Step(), in less time.
+  static constexpr int kStepsTogether = Drone::kMaxTogether;
+  static void StepTogether(CloverEnv* const* envs, const float* const* actions,
+                           float* const* observations, StepResult* results, int n);
   const StepInfo& info() const { return info_; }
   // Starts a new leg toward `target` from where the drone is now, without a reset (missions
   // steer through waypoints this way), and rewrites `observation` for it.

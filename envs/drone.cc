@@ -154,25 +154,27 @@ bool Drone::StateIsFinite() const {
   return true;
 }
 
-void Drone::PhysicsStep(double& energy_j, double& min_cos_tilt) {
-  const CloverIds& ids = model_->ids();
+void Drone::SensePhysicsStep() {
   mj_step1(m_, data_);  // positions, velocities and sensors of the current state
-  const disturbances::Measurement truth = ReadTruth();
+  truth_ = ReadTruth();
   state_.wind_velocity =
-      state_.wind.Update(physics_dt_, truth.position, truth.velocity, state_.wind_rng);
-  state_.measurement = state_.sensors.Update(truth, state_.sensor_rng);
+      state_.wind.Update(physics_dt_, truth_.position, truth_.velocity, state_.wind_rng);
+  state_.measurement = state_.sensors.Update(truth_, state_.sensor_rng);
   const disturbances::Measurement& meas = state_.measurement;
-  control::VehicleState vehicle;
-  vehicle.position = frames::EnuToNed(meas.position);
-  vehicle.velocity = frames::EnuToNed(meas.velocity);
-  vehicle.attitude = frames::EnuFluToNedFrd(meas.attitude);
-  vehicle.body_rates = frames::FluToFrd(meas.body_rates);
-  const Eigen::Vector4d& u = state_.cascade.Update(vehicle);
-  state_.motors.Update(u, physics_dt_);
+  vehicle_.position = frames::EnuToNed(meas.position);
+  vehicle_.velocity = frames::EnuToNed(meas.velocity);
+  vehicle_.attitude = frames::EnuFluToNedFrd(meas.attitude);
+  vehicle_.body_rates = frames::FluToFrd(meas.body_rates);
+}
+
+void Drone::SpinRotors() { state_.motors.Update(state_.cascade.outputs().motors, physics_dt_); }
+
+void Drone::ApplyRotorForces(double& energy_j, double& min_cos_tilt) {
+  const CloverIds& ids = model_->ids();
 
   // mj_step1 has the body's rotation matrix already (row-major, body FLU -> world ENU).
   const RotationMap rotation(data_->xmat + 9 * ids.body);
-  const AeroInput aero_in{rotation, truth.velocity - state_.wind_velocity,
+  const AeroInput aero_in{rotation, truth_.velocity - state_.wind_velocity,
                           state_.motors.rot_velocity()};
   const AeroOutput aero = ComputeAero(aero_in, *model_, model_params_);
   const Eigen::Vector4d thrust =
@@ -194,7 +196,6 @@ void Drone::PhysicsStep(double& energy_j, double& min_cos_tilt) {
   for (int i = 0; i < 3; ++i) data_->qfrc_applied[ids.qvel_adr + i] = aero.force_world[i];
   // Tilt grows as cos(tilt) = R_zz shrinks; the angle itself is taken once per agent step.
   min_cos_tilt = std::min(min_cos_tilt, rotation(2, 2));
-  mj_step2(m_, data_);
 }
 
 int Drone::TouchedWorldGeom() const {
@@ -208,24 +209,70 @@ int Drone::TouchedWorldGeom() const {
 }
 
 DroneStepResult Drone::Step() {
+  Drone* self = this;
   DroneStepResult out;
-  double min_cos_tilt = 1.0;
-  for (int k = 0; k < physics_per_step_ && !state_.diverged; ++k) {
-    if (!StateIsFinite()) {
-      state_.diverged = true;
-      break;
-    }
-    PhysicsStep(out.energy_j, min_cos_tilt);
-    if (out.contact_geom < 0 && data_->ncon > 0) out.contact_geom = TouchedWorldGeom();
-  }
-  // MuJoCo's warning counters only grow: one look per agent step sees any of its steps'.
-  for (int w = 0; w < mjNWARNING; ++w) {
-    if (data_->warning[w].number > 0) state_.diverged = true;
-  }
-  if (!state_.diverged && !StateIsFinite()) state_.diverged = true;
-  out.max_tilt_deg = std::acos(std::clamp(min_cos_tilt, -1.0, 1.0)) * kRadToDeg;
-  out.diverged = state_.diverged;
+  StepTogether(&self, &out, 1);
   return out;
+}
+
+void Drone::StepTogether(Drone* const* drones, DroneStepResult* results, int n) {
+  if (n < 1 || n > kMaxTogether) {
+    throw std::invalid_argument("Drone::StepTogether: 1 to kMaxTogether drones");
+  }
+  double min_cos_tilt[kMaxTogether];
+  int steps = 0;
+  for (int i = 0; i < n; ++i) {
+    results[i] = DroneStepResult{};
+    min_cos_tilt[i] = 1.0;
+    steps = std::max(steps, drones[i]->physics_per_step_);
+  }
+  for (int k = 0; k < steps; ++k) {
+    // The drones that fly this physics step: still within their agent step, not diverged.
+    int m = 0;
+    int flying[kMaxTogether];
+    for (int i = 0; i < n; ++i) {
+      Drone& d = *drones[i];
+      if (k >= d.physics_per_step_ || d.state_.diverged) continue;
+      if (!d.StateIsFinite()) {
+        d.state_.diverged = true;
+        continue;
+      }
+      flying[m++] = i;
+    }
+    if (m == 0) break;
+    control::Cascade* cascades[kMaxTogether];
+    const control::VehicleState* vehicles[kMaxTogether];
+    for (int j = 0; j < m; ++j) {
+      Drone& d = *drones[flying[j]];
+      d.SensePhysicsStep();
+      cascades[j] = &d.state_.cascade;
+      vehicles[j] = &d.vehicle_;
+    }
+    control::Cascade::UpdateTogether(cascades, vehicles, m);
+    for (int j = 0; j < m; ++j) drones[flying[j]]->SpinRotors();
+    for (int j = 0; j < m; ++j) {
+      const int i = flying[j];
+      drones[i]->ApplyRotorForces(results[i].energy_j, min_cos_tilt[i]);
+    }
+    for (int j = 0; j < m; ++j) {
+      const int i = flying[j];
+      Drone& d = *drones[i];
+      mj_step2(d.m_, d.data_);  // accelerations and the integration, with the new controls
+      if (results[i].contact_geom < 0 && d.data_->ncon > 0) {
+        results[i].contact_geom = d.TouchedWorldGeom();
+      }
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    Drone& d = *drones[i];
+    // MuJoCo's warning counters only grow: one look per agent step sees any of its steps'.
+    for (int w = 0; w < mjNWARNING; ++w) {
+      if (d.data_->warning[w].number > 0) d.state_.diverged = true;
+    }
+    if (!d.state_.diverged && !d.StateIsFinite()) d.state_.diverged = true;
+    results[i].max_tilt_deg = std::acos(std::clamp(min_cos_tilt[i], -1.0, 1.0)) * kRadToDeg;
+    results[i].diverged = d.state_.diverged;
+  }
 }
 
 Eigen::Vector3d Drone::position() const {

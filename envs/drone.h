@@ -75,6 +75,12 @@ class Drone {
   void SetPositionSetpoint(const Eigen::Vector3d& position, double yaw);
   // The physics steps of one agent step (stops early once diverged).
   DroneStepResult Step();
+  // Step() of n drones (1 to kMaxTogether) at once, physics step by physics step and, within
+  // one, stage by stage across the drones: each computes exactly what its own Step() would, but
+  // the short chains of dependent arithmetic of several drones' cascades run side by side in the
+  // CPU, where one drone's would leave it waiting (docs/performance.md, 2026-12-22).
+  static constexpr int kMaxTogether = 8;
+  static void StepTogether(Drone* const* drones, DroneStepResult* results, int n);
 
   // Copies of mjData's changing part (time, qpos, qvel, act, qacc_warmstart, ctrl) and back.
   void SaveData(std::vector<mjtNum>& mj) const;
@@ -98,7 +104,13 @@ class Drone {
 
  private:
   void ApplyScalesToModel();
-  void PhysicsStep(double& energy_j, double& min_cos_tilt);
+  // The stages of one physics step, which StepTogether takes across the drones: mj_step1, then
+  // the truth, wind and sensors -> vehicle_; the cascade's update; its motor commands -> the
+  // rotor model's speeds; those and the drag -> MuJoCo's controls and applied force, with the
+  // energy and tilt summed into the agent step's; mj_step2.
+  void SensePhysicsStep();
+  void SpinRotors();
+  void ApplyRotorForces(double& energy_j, double& min_cos_tilt);
   disturbances::Measurement ReadTruth() const;
   bool StateIsFinite() const;
   int TouchedWorldGeom() const;  // -1 if none
@@ -113,6 +125,9 @@ class Drone {
   mjModel* own_model_ = nullptr;
   mjData* data_ = nullptr;
   DroneState state_;
+  // From SensePhysicsStep to ApplyRotorForces: the truth and the cascade's view of it (NED/FRD).
+  disturbances::Measurement truth_;
+  control::VehicleState vehicle_;
   int physics_per_step_ = 20;
   double physics_dt_ = 0.002;
   double nominal_mass_ = 1.5;

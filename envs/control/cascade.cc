@@ -116,6 +116,21 @@ void Cascade::RunPositionLoop(const VehicleState& state) {
 }
 
 const Eigen::Vector4d& Cascade::Update(const VehicleState& state) {
+  Cascade* self = this;
+  const VehicleState* states = &state;
+  UpdateTogether(&self, &states, 1);
+  return outputs_.motors;
+}
+
+void Cascade::UpdateTogether(Cascade* const* cascades, const VehicleState* const* states, int n) {
+  // Loop by loop across the cascades: each one's chain of dependent arithmetic is short enough
+  // for the CPU to run the next cascade's beside it.
+  for (int i = 0; i < n; ++i) cascades[i]->BeginUpdate(*states[i]);
+  for (int i = 0; i < n; ++i) cascades[i]->RunAttitudeLoop(*states[i]);
+  for (int i = 0; i < n; ++i) cascades[i]->RunRateLoop(*states[i]);
+}
+
+void Cascade::BeginUpdate(const VehicleState& state) {
   // Holds take the state of the first Update that has a finite one.
   if (hold_position_pending_ && !velocity_mode_ && state.position.allFinite()) {
     position_sp_ = state.position;
@@ -135,12 +150,16 @@ const Eigen::Vector4d& Cascade::Update(const VehicleState& state) {
   rate_countdown_ = (rate_countdown_ == 0 ? rate_div_ : rate_countdown_) - 1;
 
   if (outputs_.position_loop_ran) RunPositionLoop(state);
+}
 
+void Cascade::RunAttitudeLoop(const VehicleState& state) {
   if (outputs_.attitude_loop_ran) {
     // Yaw-rate feed-forward: zero, the yaw setpoint is a heading to hold.
     outputs_.rate_setpoint = attitude_.Update(state.attitude, outputs_.attitude_setpoint, 0.0);
   }
+}
 
+void Cascade::RunRateLoop(const VehicleState& state) {
   if (outputs_.rate_loop_ran) {
     const double dt = rate_dt_;
     // The allocator's verdict on the previous torque, as PX4's control_allocator_status.
@@ -152,9 +171,7 @@ const Eigen::Vector4d& Cascade::Update(const VehicleState& state) {
     outputs_.saturation_positive = allocation_.saturation_positive();
     outputs_.saturation_negative = allocation_.saturation_negative();
   }
-
   ++step_;
-  return outputs_.motors;
 }
 
 }  // namespace airpilot::control

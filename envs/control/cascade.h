@@ -1,6 +1,7 @@
 // Cascade: vehicle state (NED/FRD) + position or velocity setpoint -> position P -> velocity PID ->
 // thrust vector and attitude setpoint -> attitude P -> rate PID -> quad-X allocation -> motor
-// commands in [0, 1], each loop at its own rate, driven by Update() once per physics step.
+// commands in [0, 1], each loop at its own rate, driven by Update() once per physics step (or
+// UpdateTogether() for several cascades at once, loop by loop across them).
 #pragma once
 
 #include <Eigen/Core>
@@ -74,6 +75,8 @@ class Cascade {
 
   // Advances one physics step; runs each loop whose turn it is. Returns the motor commands.
   const Eigen::Vector4d& Update(const VehicleState& state);
+  // Update() of n cascades, each with its state: the same numbers, loop by loop across them.
+  static void UpdateTogether(Cascade* const* cascades, const VehicleState* const* states, int n);
 
   const CascadeOutputs& outputs() const { return outputs_; }
 
@@ -96,6 +99,11 @@ class Cascade {
   const ControlAllocation& control_allocation() const { return allocation_; }
 
  private:
+  // The stages of Update: holds, loop phases and the position loop; the attitude loop; the
+  // rate loop and allocation.
+  void BeginUpdate(const VehicleState& state);
+  void RunAttitudeLoop(const VehicleState& state);
+  void RunRateLoop(const VehicleState& state);
   void RunPositionLoop(const VehicleState& state);
   // Sets the yaw setpoint (finite, rad) with its sine and cosine.
   void SetYaw(double yaw);

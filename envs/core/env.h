@@ -72,4 +72,13 @@ concept Env = requires(E e, const E ce, const float* action, float* observation,
   e.ReadState(in);
 };
 
+// An env that can step several of its kind at once (E::kStepsTogether at most) computes exactly
+// what their Step() calls would; VecEnv then steps its envs in fixed groups of that size.
+template <typename E>
+concept StepsTogether = requires(E* const* envs, const float* const* actions,
+                                 float* const* observations, StepResult* results) {
+  { E::kStepsTogether } -> std::convertible_to<int>;
+  E::StepTogether(envs, actions, observations, results, 1);
+};
+
 }  // namespace airpilot::core

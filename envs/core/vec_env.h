@@ -1,10 +1,11 @@
-// VecEnv<E>: actions (N x A, row-major, one env per row) -> N E::Step calls on a persistent
-// thread pool -> observations, rewards, terminated/truncated flags and infos in contiguous batch
-// buffers; a finished env is reset at once and its final observation kept in
-// final_observations. Env i is built with seed + i. As EnvPool's core: one batching for every
-// env, so that no env re-implements auto-reset or seeding.
+// VecEnv<E>: actions (N x A, row-major, one env per row) -> N E::Step calls (or E::StepTogether
+// on fixed groups) on a persistent thread pool -> observations, rewards, terminated/truncated
+// flags and infos in contiguous batch buffers; a finished env is reset at once and its final
+// observation kept in final_observations. Env i is built with seed + i. As EnvPool's core: one
+// batching for every env, so that no env re-implements auto-reset or seeding.
 #pragma once
 
+#include <algorithm>
 #include <functional>
 #include <istream>
 #include <memory>
@@ -57,19 +58,32 @@ class VecEnv : public VectorEnv {
     truncated_.assign(n, 0);
     infos_.assign(n, Info{});
     // Built once: a std::function made per Step would allocate on the hot path.
-    step_one_ = [this](int i) {
-      E& env = *envs_[i];
-      float* obs = observations_.row(i).data();
-      const StepResult r = env.Step(actions_->row(i).data(), obs);
-      rewards_[i] = static_cast<float>(r.reward);
-      terminated_[i] = r.terminated;
-      truncated_[i] = r.truncated;
-      infos_[i] = env.info();  // before the reset clears it
-      if (r.terminated || r.truncated) {
-        final_observations_.row(i) = observations_.row(i);
-        env.Reset(obs);
-      }
-    };
+    if constexpr (StepsTogether<E>) {
+      // Envs group_ i ... group_ i + group_ - 1 step together: no more per group than leaves
+      // every thread a group. The groups change nothing but the time: each env computes what
+      // its own Step() would, so results stay the same whatever the thread count.
+      group_ = std::clamp(n / pool_.threads(), 1, static_cast<int>(E::kStepsTogether));
+      step_group_ = [this](int g) {
+        constexpr int kMax = E::kStepsTogether;
+        const int first = g * group_;
+        const int count = std::min(group_, num_envs() - first);
+        E* envs[kMax];
+        const float* actions[kMax];
+        float* observations[kMax];
+        StepResult results[kMax];
+        for (int j = 0; j < count; ++j) {
+          envs[j] = envs_[first + j].get();
+          actions[j] = actions_->row(first + j).data();
+          observations[j] = observations_.row(first + j).data();
+        }
+        E::StepTogether(envs, actions, observations, results, count);
+        for (int j = 0; j < count; ++j) Finish(first + j, results[j]);
+      };
+    } else {
+      step_group_ = [this](int i) {
+        Finish(i, envs_[i]->Step(actions_->row(i).data(), observations_.row(i).data()));
+      };
+    }
   }
   VecEnv(const VecEnv&) = delete;
   VecEnv& operator=(const VecEnv&) = delete;
@@ -77,6 +91,8 @@ class VecEnv : public VectorEnv {
   const EnvSpec& spec() const override { return spec_; }
   int num_envs() const override { return static_cast<int>(envs_.size()); }
   int threads() const { return pool_.threads(); }
+  // Envs that one work item of Step steps together (1 unless E has StepTogether).
+  int group_size() const { return group_; }
 
   void Reset() override {
     pool_.ParallelFor(num_envs(), [this](int i) {
@@ -92,7 +108,7 @@ class VecEnv : public VectorEnv {
       throw std::invalid_argument("VecEnv::Step: actions must be num_envs x action_size");
     }
     actions_ = &actions;
-    pool_.ParallelFor(num_envs(), step_one_);
+    pool_.ParallelFor((num_envs() + group_ - 1) / group_, step_group_);
     actions_ = nullptr;
     if (observer_) observer_->OnStep();
   }
@@ -145,6 +161,19 @@ class VecEnv : public VectorEnv {
   }
 
  private:
+  // After env i's step: its reward, flags and info into the batch; reset if the episode ended.
+  void Finish(int i, const StepResult& r) {
+    E& env = *envs_[i];
+    rewards_[i] = static_cast<float>(r.reward);
+    terminated_[i] = r.terminated;
+    truncated_[i] = r.truncated;
+    infos_[i] = env.info();  // before the reset clears it
+    if (r.terminated || r.truncated) {
+      final_observations_.row(i) = observations_.row(i);
+      env.Reset(observations_.row(i).data());
+    }
+  }
+
   std::vector<std::unique_ptr<E>> envs_;
   EnvSpec spec_;
   ThreadPool pool_;
@@ -153,7 +182,8 @@ class VecEnv : public VectorEnv {
   std::vector<uint8_t> terminated_, truncated_;
   std::vector<Info> infos_;
   const BatchMatrix* actions_ = nullptr;
-  std::function<void(int)> step_one_;
+  int group_ = 1;                        // envs per work item of Step
+  std::function<void(int)> step_group_;  // steps work item g: envs group_ g onwards
   VecEnvObserver* observer_ = nullptr;
 };
 

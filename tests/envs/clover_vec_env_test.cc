@@ -23,11 +23,12 @@ struct Trace {
   std::vector<uint8_t> flags;
 };
 
-Trace RunVec(int threads, int steps, EnvConfig c) {
+Trace RunVec(int threads, int steps, EnvConfig c, int* group_size = nullptr) {
   c.vec_env.num_envs = 5;
   c.vec_env.threads = threads;
   c.vec_env.seed = 42;
   CloverVecEnv vec(SharedScene(), c);
+  if (group_size) *group_size = vec.group_size();
   vec.Reset();
   Rng rng(9);
   BatchMatrix actions(vec.num_envs(), vec.action_size());
@@ -62,6 +63,26 @@ TEST_F(VecEnvTest, OneAndTwoThreadsGiveBitwiseEqualResults) {
   EXPECT_EQ(one.final_obs, two.final_obs);
   EXPECT_EQ(one.rewards, two.rewards);
   EXPECT_EQ(one.flags, two.flags);
+}
+
+TEST_F(VecEnvTest, EnvsSteppedTogetherGiveWhatEachGivesAlone) {
+  // One thread steps the 5 envs as one group; five threads give each env its own work item, each
+  // stepped by itself: the same numbers, auto-resets and disturbances included.
+  EnvConfig c = TestConfig();
+  c.task.episode_steps = 40;
+  c.disturbances.gusts = "dryden";
+  c.disturbances.wind_mode = "random";
+  c.disturbances.noise_level = "onboard";
+  int grouped = 0, single = 0;
+  const Trace together = RunVec(1, 120, c, &grouped);
+  const Trace alone = RunVec(5, 120, c, &single);
+  ASSERT_GE(CloverEnv::kStepsTogether, 5);
+  EXPECT_EQ(grouped, 5);
+  EXPECT_EQ(single, 1);
+  EXPECT_EQ(together.obs, alone.obs);
+  EXPECT_EQ(together.final_obs, alone.final_obs);
+  EXPECT_EQ(together.rewards, alone.rewards);
+  EXPECT_EQ(together.flags, alone.flags);
 }
 
 TEST_F(VecEnvTest, EnvIIsSeededSeedPlusI) {

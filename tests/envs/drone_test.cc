@@ -118,5 +118,64 @@ TEST_F(DroneTest, SaveAndRestoreReplayBitForBit) {
   }
 }
 
+TEST_F(DroneTest, StepTogetherComputesWhatEachStepWould) {
+  // Four drones as different as a batch gets: wind, gusts and sensor noise in one, another agent
+  // rate (10 physics steps, not 20) in another, and one that diverges half-way. Stepped together
+  // they must fly as they fly alone, to the bit, and the others must not notice the diverged one.
+  EnvConfig windy = TestConfig();
+  windy.disturbances.wind_mode = "random";
+  windy.disturbances.gusts = "dryden";
+  windy.disturbances.noise_level = "onboard";
+  EnvConfig fast = TestConfig();
+  fast.task.agent_rate_hz = 50.0;
+  const std::vector<EnvConfig> configs = {TestConfig(), windy, fast, TestConfig()};
+  std::vector<std::unique_ptr<Drone>> alone, together;
+  for (int i = 0; i < 4; ++i) {
+    for (auto* set : {&alone, &together}) {
+      set->push_back(MakeDrone(configs[i]));
+      Drone& d = *set->back();
+      d.Seed(11 + i);
+      Rng rng(5 + i);
+      d.Reset(Vector3d(0.5 * i, -0.3 * i, 1.0 + 0.2 * i), rng);
+      d.SetVelocitySetpoint(Vector3d(0.4 - 0.3 * i, 0.2 * i, 0.1), 0.3 * i);
+    }
+  }
+  ASSERT_EQ(alone[2]->physics_steps_per_step(), 10);
+  Drone* group[4] = {together[0].get(), together[1].get(), together[2].get(), together[3].get()};
+  for (int k = 0; k < 40; ++k) {
+    if (k == 20) {
+      alone[3]->mutable_data()->qvel[1] = std::numeric_limits<double>::quiet_NaN();
+      together[3]->mutable_data()->qvel[1] = std::numeric_limits<double>::quiet_NaN();
+    }
+    DroneStepResult results[4];
+    Drone::StepTogether(group, results, 4);
+    for (int i = 0; i < 4; ++i) {
+      const DroneStepResult r = alone[i]->Step();
+      EXPECT_EQ(r.energy_j, results[i].energy_j) << "drone " << i << ", step " << k;
+      EXPECT_EQ(r.max_tilt_deg, results[i].max_tilt_deg) << "drone " << i << ", step " << k;
+      EXPECT_EQ(r.contact_geom, results[i].contact_geom) << "drone " << i << ", step " << k;
+      EXPECT_EQ(r.diverged, results[i].diverged) << "drone " << i << ", step " << k;
+      if (i != 3) {
+        ASSERT_EQ(alone[i]->position(), together[i]->position()) << "drone " << i << ", " << k;
+        ASSERT_EQ(alone[i]->velocity(), together[i]->velocity()) << "drone " << i << ", " << k;
+        EXPECT_EQ(alone[i]->measurement().attitude.coeffs(),
+                  together[i]->measurement().attitude.coeffs());
+        EXPECT_EQ(alone[i]->time(), together[i]->time());
+      }
+    }
+  }
+  EXPECT_TRUE(together[3]->state().diverged);
+  for (int i = 0; i < 3; ++i) EXPECT_FALSE(together[i]->state().diverged);
+  // Half the physics steps per agent step: half the simulated time.
+  EXPECT_NEAR(together[2]->time(), 0.5 * together[0]->time(), 1e-9);
+  EXPECT_GT((together[0]->position() - Vector3d(0, 0, 1)).norm(), 0.2);  // it flew
+
+  EXPECT_THROW(Drone::StepTogether(group, nullptr, 0), std::invalid_argument);
+  Drone* too_many[Drone::kMaxTogether + 1] = {};
+  DroneStepResult results[Drone::kMaxTogether + 1];
+  EXPECT_THROW(Drone::StepTogether(too_many, results, Drone::kMaxTogether + 1),
+               std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace airpilot

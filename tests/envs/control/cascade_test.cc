@@ -314,6 +314,46 @@ TEST(CascadeTest, CopyContinuesBitwiseIdentically) {
   EXPECT_EQ(c.rate_control().integral(), copy.rate_control().integral());
 }
 
+TEST(CascadeTest, UpdateTogetherComputesWhatEachUpdateWould) {
+  // Three cascades with other setpoints, modes and loop rates: stepped together, stage by stage,
+  // each must give what it gives alone, to the bit.
+  CascadeParams slow_rate;
+  slow_rate.rate_loop_hz = 250.0;
+  slow_rate.attitude_loop_hz = 250.0;
+  std::vector<Cascade> alone = {MakeCascade(), MakeCascade(kPhysicsHz, slow_rate), MakeCascade()};
+  std::vector<QuadSim> sims(3);
+  alone[0].SetPositionSetpoint(Eigen::Vector3d(2.0, 1.0, -3.0), 0.7);
+  alone[1].SetPositionSetpoint(Eigen::Vector3d(-1.0, 0.5, -2.5), -2.0);
+  alone[2].SetVelocitySetpoint(Eigen::Vector3d(0.8, -0.4, 0.3), 1.5);
+  for (int i = 0; i < 3; ++i) alone[i].SetHoverThrust(sims[i].HoverCommand());
+  std::vector<Cascade> together = alone;
+  std::vector<QuadSim> sims_together = sims;
+  for (int step = 0; step < 1200; ++step) {
+    Cascade* cascades[3] = {&together[0], &together[1], &together[2]};
+    const VehicleState* states[3] = {&sims_together[0].state, &sims_together[1].state,
+                                     &sims_together[2].state};
+    Cascade::UpdateTogether(cascades, states, 3);
+    for (int i = 0; i < 3; ++i) {
+      const Eigen::Vector4d u = alone[i].Update(sims[i].state);
+      const Eigen::Vector4d& v = together[i].outputs().motors;
+      ASSERT_EQ(std::memcmp(u.data(), v.data(), sizeof(double) * 4), 0)
+          << "cascade " << i << ", step " << step;
+      sims[i].Step(u, kDt);
+      sims_together[i].Step(v, kDt);
+    }
+  }
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(alone[i].step_count(), together[i].step_count());
+    EXPECT_EQ(alone[i].outputs().rate_setpoint, together[i].outputs().rate_setpoint);
+    EXPECT_EQ(alone[i].outputs().torque_setpoint, together[i].outputs().torque_setpoint);
+    EXPECT_EQ(alone[i].velocity_control().integral(), together[i].velocity_control().integral());
+    EXPECT_EQ(alone[i].rate_control().integral(), together[i].rate_control().integral());
+  }
+  // The flights went somewhere: the comparison above is not between three idle hovers.
+  EXPECT_GT((sims[0].state.position - Eigen::Vector3d(0.0, 0.0, -2.0)).norm(), 0.5);
+  EXPECT_GT(sims[2].state.velocity.norm(), 0.3);
+}
+
 TEST(CascadeTest, UpdateDoesNotAllocate) {
   QuadSim sim;
   Cascade c = MakeCascade();

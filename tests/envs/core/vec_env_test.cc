@@ -74,7 +74,8 @@ struct Trace {
   std::vector<uint8_t> flags;
 };
 
-void Record(const WalkVec& vec, Trace& t) {
+template <typename Vec>
+void Record(const Vec& vec, Trace& t) {
   const auto append = [](std::vector<float>& v, const auto& m) {
     v.insert(v.end(), m.data(), m.data() + m.size());
   };
@@ -85,7 +86,8 @@ void Record(const WalkVec& vec, Trace& t) {
   t.flags.insert(t.flags.end(), vec.truncated().begin(), vec.truncated().end());
 }
 
-Trace Fly(WalkVec& vec, Rng& actions_rng, int steps) {
+template <typename Vec>
+Trace Fly(Vec& vec, Rng& actions_rng, int steps) {
   BatchMatrix actions(vec.num_envs(), 1);
   Trace t;
   for (int k = 0; k < steps; ++k) {
@@ -157,6 +159,53 @@ TEST(VecEnvTest, ResultsDoNotDependOnTheThreadCount) {
     EXPECT_EQ(traces[k].final_obs, traces[0].final_obs);
     EXPECT_EQ(traces[k].rewards, traces[0].rewards);
     EXPECT_EQ(traces[k].flags, traces[0].flags);
+  }
+}
+
+// WalkEnv that steps up to three at once, and remembers how many it was stepped with.
+class GroupWalkEnv : public WalkEnv {
+ public:
+  using WalkEnv::WalkEnv;
+  static constexpr int kStepsTogether = 3;
+  static void StepTogether(GroupWalkEnv* const* envs, const float* const* actions,
+                           float* const* observations, StepResult* results, int n) {
+    ASSERT_GE(n, 1);
+    ASSERT_LE(n, kStepsTogether);
+    for (int i = 0; i < n; ++i) {
+      results[i] = envs[i]->Step(actions[i], observations[i]);
+      envs[i]->last_group_ = n;
+    }
+  }
+  int last_group() const { return last_group_; }
+
+ private:
+  int last_group_ = 0;
+};
+static_assert(StepsTogether<GroupWalkEnv>);
+static_assert(!StepsTogether<WalkEnv>);
+
+TEST(VecEnvTest, StepsInFixedGroupsThatLeaveEveryThreadWork) {
+  // 7 envs: one thread takes groups of 3 (3 + 3 + 1), two threads too (7 / 2 = 3), four threads
+  // groups of 1. Every grouping gives the trace of the plain WalkEnv.
+  WalkVec plain(VecEnvOptions{7, 1, 42}, 20);
+  EXPECT_EQ(plain.group_size(), 1);
+  plain.Reset();
+  Rng plain_actions(3);
+  const Trace reference = Fly(plain, plain_actions, 100);
+  const int expected_group[] = {3, 3, 1};
+  const int threads_of[] = {1, 2, 4};
+  for (int k = 0; k < 3; ++k) {
+    VecEnv<GroupWalkEnv> vec(VecEnvOptions{7, threads_of[k], 42}, 20);
+    EXPECT_EQ(vec.group_size(), expected_group[k]) << threads_of[k] << " threads";
+    vec.Reset();
+    Rng actions_rng(3);
+    const Trace t = Fly(vec, actions_rng, 100);
+    EXPECT_EQ(t.obs, reference.obs) << threads_of[k] << " threads";
+    EXPECT_EQ(t.final_obs, reference.final_obs);
+    EXPECT_EQ(t.rewards, reference.rewards);
+    EXPECT_EQ(t.flags, reference.flags);
+    EXPECT_EQ(vec.env(6).last_group(), 1);  // the 7th: a group of its own either way
+    for (int i = 0; i < 6; ++i) EXPECT_EQ(vec.env(i).last_group(), expected_group[k]) << i;
   }
 }
 
