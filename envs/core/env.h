@@ -73,7 +73,8 @@ concept Env = requires(E e, const E ce, const float* action, float* observation,
 };
 
 // An env that can step several of its kind at once (E::kStepsTogether at most) computes exactly
-// what their Step() calls would; VecEnv then steps its envs in fixed groups of that size.
+// what their Step() calls would; VecEnv then steps its envs in fixed groups of up to that size
+// (fewer where threads would otherwise wait: VecEnv::group_size()).
 template <typename E>
 concept StepsTogether = requires(E* const* envs, const float* const* actions,
                                  float* const* observations, StepResult* results) {
