@@ -10,6 +10,8 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "common/atomic_file.h"
+
 namespace airpilot {
 namespace {
 
@@ -28,11 +30,22 @@ bool SameFile(int fd, const std::string& path) {
          open_file.st_dev == named.st_dev && open_file.st_ino == named.st_ino;
 }
 
+// The lock of the file a write to `output` lands on (its symlinks followed, its folder's too), so
+// that two spellings of one file, a link among them, share one lock.
+std::string LockPath(const std::string& output) {
+  namespace fs = std::filesystem;
+  const fs::path target(FollowSymlinks(output));
+  std::error_code ec;
+  const fs::path folder = fs::weakly_canonical(fs::absolute(target, ec).parent_path(), ec);
+  if (ec) return target.string() + ".lock";
+  return (folder / target.filename()).string() + ".lock";
+}
+
 }  // namespace
 
-OutputLock::OutputLock(const std::string& output, const std::string& command)
-    : path_(output + ".lock") {
+OutputLock::OutputLock(const std::string& output, const std::string& command) {
   if (output.empty()) throw std::invalid_argument("the output path (--out) is empty");
+  path_ = LockPath(output);
   // The holder removes the file when it ends: a lock taken on a file that was removed (or
   // replaced) meanwhile is not the lock; take it again on the file now under the name.
   for (;;) {

@@ -1,6 +1,8 @@
-// OutputLock: one writer per output file. flock on "<output>.lock" (which holds the holder's PID)
-// for the lock's lifetime; a second command on the same output is refused naming that PID. The
-// kernel drops the lock when its holder dies, so a killed command never leaves it held.
+// OutputLock: one writer per output file. flock on "<file>.lock" (which holds the holder's PID)
+// for the lock's lifetime, <file> being the output resolved (symlinks followed, the folder made
+// canonical: a link to a file and the file share one lock); a second command on the same file is
+// refused naming that PID. The kernel drops the lock when its holder dies, so a killed command
+// never leaves it held.
 #pragma once
 
 #include <string>

@@ -12,6 +12,9 @@
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
+#include <string_view>
+
+#include "common/atomic_file.h"
 
 namespace airpilot::render {
 namespace fs = std::filesystem;
@@ -102,6 +105,9 @@ void PrepareOutputDirectory(const std::string& dir, const std::string& what) {
 PngFrameWriter::PngFrameWriter(const std::string& dir, int width, int height)
     : dir_(dir), width_(width), height_(height) {
   PrepareOutputDirectory(dir, "PNG frames");
+  // The hidden temporaries of frames a killed writer (of any earlier run) left here.
+  RemoveDeadTemps(dir.empty() ? "." : dir,
+                  [](std::string_view stem) { return stem.rfind(".frame_", 0) == 0; });
 }
 
 PngFrameWriter::~PngFrameWriter() {
@@ -118,7 +124,7 @@ std::string PngFrameWriter::FrameName(int index) {
 
 void PngFrameWriter::Write(const uint8_t* rgb) {
   const fs::path final_path = fs::path(dir_) / FrameName(count_);
-  const fs::path temp = fs::path(dir_) / HiddenName(FrameName(count_), ".tmp");
+  const fs::path temp = fs::path(dir_) / TempName(HiddenName(FrameName(count_), ""));
   try {
     WritePng(temp.string(), rgb, width_, height_, /*bottom_up=*/true);
   } catch (...) {
@@ -176,28 +182,30 @@ Mp4Writer::Mp4Writer(const std::string& path, const Mp4Settings& settings)
         "got " +
         std::to_string(settings.width) + "x" + std::to_string(settings.height));
   }
-  const fs::path out(path);
-  if (out.filename().empty()) {
+  if (fs::path(path).filename().empty()) {
     throw std::invalid_argument("MP4 output '" + path + "' names no file");
   }
+  // Through a symlink, its file is replaced and the link stays.
+  const fs::path out(FollowSymlinks(path));
+  target_ = out.string();
   std::error_code ec;
   if (fs::is_directory(out, ec)) {
     throw std::invalid_argument("MP4 output '" + path + "' is a directory");
   }
   const fs::path dir = out.has_parent_path() ? out.parent_path() : fs::path(".");
   PrepareOutputDirectory(dir.string(), "MP4 output");
-  // A unique hidden name beside the output: the rename at the end stays on one file system, and
-  // a reader of `path` never sees a half-written video.
-  std::string pattern = (dir / HiddenName(out.filename().string(), ".XXXXXX.tmp")).string();
-  const int fd = mkstemps(pattern.data(), 4);
+  // A hidden name of this process beside the output: the rename at the end stays on one file
+  // system, a reader of `path` never sees a half-written video, and the next render of `path`
+  // removes it if a kill left it.
+  const std::string hidden = (dir / HiddenName(out.filename().string(), "")).string();
+  RemoveDeadTemps(hidden);
+  temp_ = TempName(hidden);
+  const int fd = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) {
     throw std::invalid_argument("MP4 output: cannot create a file in '" + dir.string() +
                                 "': " + std::strerror(errno));
   }
-  // mkstemps makes the file 0600; a video is for sharing.
-  fchmod(fd, 0644);
   close(fd);
-  temp_ = pattern;
   try {
     ffmpeg_ = std::make_unique<Subprocess>(FfmpegArguments(settings, temp_), /*pipe_stdin=*/true,
                                            /*capture_stdout=*/false);
@@ -251,7 +259,7 @@ void Mp4Writer::Finish() {
                              ") exited 0 but wrote no video");
   }
   SyncToDisk(temp_);
-  fs::rename(temp_, path_, ec);
+  fs::rename(temp_, target_, ec);
   if (ec) throw std::runtime_error("cannot rename " + temp_ + " to " + path_ + ": " + ec.message());
   finished_ = true;
 }

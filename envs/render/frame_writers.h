@@ -67,10 +67,11 @@ struct Mp4Settings {
 // yuv420p, moov atom first so that browsers start playing before the download ends).
 std::vector<std::string> FfmpegArguments(const Mp4Settings& settings, const std::string& output);
 
-// Writes frames to an ffmpeg child encoding to a temporary file beside `path`; Finish() waits for
-// ffmpeg, checks its exit status and renames the file to `path`. Throws std::invalid_argument
-// for odd sizes, an output directory that cannot be written or an ffmpeg that cannot be run,
-// std::runtime_error when ffmpeg fails (with its stderr).
+// Writes frames to an ffmpeg child encoding to a temporary file beside `path` (".NAME.tmp.<host>.
+// <pid>", one a kill left removed first); Finish() waits for ffmpeg, checks its exit status and
+// renames the file to `path` (through a symlink: to its file, the link kept). Throws
+// std::invalid_argument for odd sizes, an output directory that cannot be written or an ffmpeg that
+// cannot be run, std::runtime_error when ffmpeg fails (with its stderr).
 class Mp4Writer : public FrameSink {
  public:
   Mp4Writer(const std::string& path, const Mp4Settings& settings);
@@ -84,6 +85,7 @@ class Mp4Writer : public FrameSink {
   [[noreturn]] void Fail(const std::string& what);
 
   std::string path_, temp_;
+  std::string target_;  // path_, or the file its symlink leads to
   int width_, height_;
   std::vector<iovec> rows_;  // reused: the rows of a frame, top first, for one writev
   std::unique_ptr<Subprocess> ffmpeg_;

@@ -79,7 +79,8 @@ void CheckScriptPath(const std::string& path) {
 // name, then hard-linked to `path`, which fails rather than replace a file that appeared since
 // the check (renamed where the file system has no hard links: the check then stands alone).
 void WriteNewScript(const std::string& path, const std::string& script) {
-  const std::string tmp = path + ".new." + std::to_string(getpid());
+  RemoveDeadTemps(path);  // a killed --emit-slurm's
+  const std::string tmp = TempName(path);
   WriteFileAtomically(tmp, script);
   std::error_code ec;
   fs::permissions(tmp, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add, ec);
@@ -231,13 +232,16 @@ int RunSweepCommand(const SweepCommandOptions& o, const CLI::App& cmd) {
     fmt::print("wrote {} (submit with: sbatch {})\n", path, path);
     return kExitOk;
   }
-  const fs::path parent = fs::absolute(o.out).parent_path();
+  // Through a symlink, the file it leads to: its parts folder and log go beside it, so the sweep
+  // is one whichever name a resume gives it (and the link stays a link).
+  const std::string out = FollowSymlinks(o.out);
+  const fs::path parent = fs::absolute(out).parent_path();
   if (!fs::is_directory(parent))
     throw std::invalid_argument(o.out + ": no such folder " + parent.string());
   if (access(parent.c_str(), W_OK) != 0)
     throw std::invalid_argument(o.out + ": folder " + parent.string() + " is not writable");
   SweepOptions options;
-  options.out = o.out;
+  options.out = out;
   options.jobs = o.jobs;
   options.resume = o.resume;
   options.shard = shard;
@@ -246,12 +250,12 @@ int RunSweepCommand(const SweepCommandOptions& o, const CLI::App& cmd) {
   // One sweep per output (two resumes of one sweep would race for its runs), held to the end.
   const OutputLock lock(o.out, "sweep");
   // The output check comes first, so that a refused sweep leaves no log file behind either.
-  if (!o.resume && (fs::exists(o.out) || fs::exists(PartsFolder(o.out)))) {
+  if (!o.resume && (fs::exists(out) || fs::exists(PartsFolder(out)))) {
     throw std::invalid_argument(o.out +
                                 " exists (or its .parts folder): pass --resume to continue "
                                 "that sweep, or choose another --out (nothing was overwritten)");
   }
-  auto log = MakeLogger(o.out, o.log_level);
+  auto log = MakeLogger(out, o.log_level);
   int selected = 0;
   for (const PlannedRun& r : plan.runs)
     selected += !options.shard || r.index % options.shard->second == options.shard->first;
@@ -275,7 +279,7 @@ int RunSweepCommand(const SweepCommandOptions& o, const CLI::App& cmd) {
     log->error(
         "cannot write the results file: {}. Nothing is lost: {} stays as it was, the runs "
         "completed since are kept in {}; free some space, then rerun with --resume",
-        r.commit_error, o.out, PartsFolder(o.out));
+        r.commit_error, o.out, PartsFolder(out));
     return kExitFailure;
   }
   log->info("{}: {} of {} runs complete, {} failed{}", o.out, r.complete, r.selected, r.failed,

@@ -5,18 +5,18 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <optional>
 #include <set>
-#include <sstream>
 #include <stdexcept>
 #include <tuple>
 
+#include "common/atomic_file.h"
 #include "experiments/config/edit_distance.h"
 #include "experiments/config/param_reader.h"
 #include "experiments/config/param_snapshot.h"
 #include "experiments/config/set_argument.h"
+#include "experiments/config/toml_parse.h"
 
 namespace airpilot::config {
 namespace {
@@ -38,6 +38,20 @@ std::string Suggest(const std::string& name, const std::vector<std::string>& val
   if (!close.empty()) return fmt::format("; did you mean {}?", Join(close, left, right));
   if (valid.empty()) return fmt::format("; there are no {}", what);
   return fmt::format("; valid {}: {}", what, Join(valid, left, right));
+}
+
+// The text of a config file, through the one checked open (a folder, a device or a FIFO is
+// refused without reading it): std::invalid_argument for that or a huge file, std::runtime_error
+// for one that cannot be read; each message names the path.
+std::string ReadConfigBytes(const std::string& path) {
+  // A config is a few kB; a huge file is a mistake, not to be read whole into memory.
+  constexpr uintmax_t kMaxConfigBytes = 16u << 20;
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(path, ec) &&
+      std::filesystem::file_size(path, ec) > kMaxConfigBytes) {
+    throw std::invalid_argument(path + " is larger than 16 MB, not a config");
+  }
+  return ReadFileBytes(path);
 }
 
 // A file issue keeps its position so that issues can be reported in file order: toml++ tables
@@ -75,7 +89,7 @@ class Loader {
                 const std::set<std::string>& skip_tables) {
     toml::table root;
     try {
-      root = toml::parse(text, source_name);
+      root = ParseToml(text, source_name);
     } catch (const toml::parse_error& e) {
       throw ConfigError(Where(e.source()), std::string(e.description()));
     }
@@ -196,25 +210,48 @@ class Loader {
 
   void LoadBase(const toml::node& node, const std::string& source_name,
                 const std::set<std::string>& skip_tables) {
+    const std::string where = Where(node.source());
     const std::optional<std::string> name = node.value<std::string>();
-    if (!name) throw ConfigError(Where(node.source()), "base must be a file name (a string)");
+    if (!name) throw ConfigError(where, "base must be a file name (a string)");
     namespace fs = std::filesystem;
     fs::path path(*name);
     if (path.is_relative()) path = fs::path(source_name).parent_path() / path;
     const std::string file = path.lexically_normal().string();
-    if (std::find(chain_.begin(), chain_.end(), file) != chain_.end() || chain_.size() > 16) {
-      throw ConfigError(Where(node.source()), "base '" + *name + "' makes a cycle of bases");
+    if (chain_.empty()) chain_.push_back({source_name, Identity(source_name)});  // the first file
+    const std::string id = Identity(file);
+    const auto seen =
+        std::find_if(chain_.begin(), chain_.end(), [&](const ChainFile& f) { return f.id == id; });
+    if (seen != chain_.end()) {
+      std::string cycle;
+      for (auto f = seen; f != chain_.end(); ++f) cycle += f->file + " -> ";
+      throw ConfigError(where,
+                        fmt::format("base '{}' makes a cycle of bases: {}{}", *name, cycle, file));
+    }
+    if (chain_.size() >= static_cast<size_t>(kMaxBaseFiles)) {
+      throw ConfigError(where, fmt::format("base '{}': the chain of bases is too deep (more than "
+                                           "{} files, counting the first)",
+                                           *name, kMaxBaseFiles));
     }
     std::error_code ec;
-    if (!fs::is_regular_file(file, ec)) {
-      throw ConfigError(Where(node.source()), "base '" + *name + "': no such file (" + file + ")");
+    if (!fs::exists(file, ec)) {
+      throw ConfigError(where, "base '" + *name + "': no such file (" + file + ")");
     }
-    std::ifstream in(file, std::ios::binary);
-    std::ostringstream text;
-    text << in.rdbuf();
-    chain_.push_back(file);
-    LoadText(text.str(), file, skip_tables);
+    std::string text;
+    try {
+      text = ReadConfigBytes(file);
+    } catch (const std::exception& e) {  // a folder, a device, a huge or an unreadable file
+      throw ConfigError(where, "base '" + *name + "': " + e.what());
+    }
+    chain_.push_back({file, id});
+    LoadText(text, file, skip_tables);
     chain_.pop_back();
+  }
+
+  // The same file under two spellings ("a.toml", "./sub/../a.toml", a link) is one file.
+  static std::string Identity(const std::string& file) {
+    std::error_code ec;
+    const std::filesystem::path canonical = std::filesystem::weakly_canonical(file, ec);
+    return ec ? std::filesystem::path(file).lexically_normal().string() : canonical.string();
   }
 
   Section* FindSection(const std::string& name) const {
@@ -320,7 +357,11 @@ class Loader {
   std::set<std::string> failed_;  // the wheres of overrides that failed
   std::vector<FileIssue> file_issues_;
   int file_sequence_ = 0;
-  std::vector<std::string> chain_;  // the files being loaded, for cycles of bases
+  struct ChainFile {
+    std::string file;  // as messages name it
+    std::string id;    // Identity(file)
+  };
+  std::vector<ChainFile> chain_;  // the files being loaded, the first one first, for cycles
   std::vector<ConfigIssue> issues_;
 };
 
@@ -352,19 +393,11 @@ std::string ReadConfigFile(const std::string& path) {
   if (!std::filesystem::exists(path, ec)) {
     throw ConfigError(path, "cannot read config file: no such file");
   }
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    throw ConfigError(path, "cannot read config file: not a regular file");
+  try {
+    return ReadConfigBytes(path);
+  } catch (const std::exception& e) {
+    throw ConfigError(path, std::string("cannot read config file: ") + e.what());
   }
-  // A config is a few kB; a huge file is a mistake, not to be read whole into memory.
-  constexpr uintmax_t kMaxConfigBytes = 16u << 20;
-  if (std::filesystem::file_size(path, ec) > kMaxConfigBytes) {
-    throw ConfigError(path, "cannot read config file: larger than 16 MB, not a config");
-  }
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (!in) throw ConfigError(path, "cannot read config file");
-  return text.str();
 }
 
 void LoadConfig(const std::string& path, const std::vector<std::string>& sets,

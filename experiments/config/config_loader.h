@@ -22,13 +22,19 @@ struct Override {
   std::string where;
 };
 
+// The most files a chain of bases may have, the file that starts it included: a longer chain is
+// refused as too deep, naming the `base` key that goes past it.
+constexpr int kMaxBaseFiles = 16;
+
 // Reads the TOML file at path (an empty path means defaults only), then applies sets in order.
 // On ConfigError every field is restored to the value it had before the call. Throws
 // std::invalid_argument for programming errors (two sections or keys with the same name).
 // A file may start from another: a top-level `base = "other.toml"` (relative to the file) is
-// loaded first, then the file's own values override it; bases may have bases. Top-level tables
-// named in skip_tables are ignored here (they belong to another reader, e.g. [sweep]). The flags'
-// overrides come last, after the sets. A cross-key check that fails blames the input (file line,
+// loaded first, then the file's own values override it; bases may have bases (a cycle, a chain
+// of more than kMaxBaseFiles files, or a base that is no regular file is a ConfigError naming
+// the `base` key's file and line). Top-level tables named in skip_tables are ignored here (they
+// belong to another reader, e.g. [sweep]). The flags' overrides come last, after the sets. A
+// cross-key check that fails blames the input (file line,
 // --set or flag) that set one of the keys it compares last, "(default)" when none was set.
 void LoadConfig(const std::string& path, const std::vector<std::string>& sets,
                 std::vector<Section>& sections, const std::set<std::string>& skip_tables = {},

@@ -4,6 +4,7 @@
 
 #include "experiments/config/config_error.h"
 #include "experiments/config/param_format.h"
+#include "experiments/config/toml_parse.h"
 
 namespace airpilot::config {
 namespace {
@@ -47,7 +48,7 @@ std::optional<toml::table> ParseSetValue(const Param& param, std::string_view va
     return table;
   }
   try {
-    toml::table table = toml::parse("v = " + std::string(value) + "\n", std::string_view("--set"));
+    toml::table table = ParseToml("v = " + std::string(value) + "\n", "--set");
     // More than one entry means the text smuggled in a second key ("1\nx = 2").
     if (table.size() != 1 || !table.contains("v")) {
       *error =

@@ -12,6 +12,7 @@
 
 #include "experiments/config/config_loader.h"
 #include "experiments/config/controllers.h"
+#include "experiments/config/toml_parse.h"
 #include "experiments/config/toml_writer.h"
 #include "experiments/run/baselines.h"
 
@@ -43,7 +44,7 @@ std::vector<std::pair<std::string, toml::table>> BaseChain(const std::string& pa
   while (true) {
     toml::table root;
     try {
-      root = toml::parse(config::ReadConfigFile(file), file);
+      root = config::ParseToml(config::ReadConfigFile(file), file);
     } catch (const toml::parse_error& e) {
       throw ConfigError(
           fmt::format("{}:{}:{}", file, e.source().begin.line, e.source().begin.column),
@@ -51,7 +52,8 @@ std::vector<std::pair<std::string, toml::table>> BaseChain(const std::string& pa
     }
     const toml::node* base = root.get("base");
     chain.insert(chain.begin(), {file, std::move(root)});
-    if (!base || !base->is_string() || chain.size() > 16) break;  // the loader reports bad bases
+    // The loader reports bad bases (and a chain too deep).
+    if (!base || !base->is_string() || chain.size() > config::kMaxBaseFiles) break;
     fs::path next(base->as_string()->get());
     if (next.is_relative()) next = fs::path(file).parent_path() / next;
     file = next.lexically_normal().string();

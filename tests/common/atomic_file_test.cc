@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 #include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <csignal>
 #include <filesystem>
@@ -86,6 +88,79 @@ TEST(AtomicFileTest, AMissingFolderIsNamed) {
     EXPECT_NE(std::string(e.what()).find("No such file or directory"), std::string::npos);
   }
   EXPECT_THROW(ReadFileBytes(path), std::runtime_error);
+}
+
+// A write through a symlink replaces the file the link leads to (relative to the link's folder;
+// a dangling link: the file it names is created) and leaves the link a link.
+TEST(AtomicFileTest, AWriteThroughASymlinkReplacesItsFileAndKeepsTheLink) {
+  const testing::TempDir dir("atomic_file_test");
+  fs::create_directories(dir / "data");
+  WriteFileAtomically((dir / "data" / "r.h5").string(), "old");
+  fs::create_symlink("data/r.h5", dir / "link.h5");
+  fs::create_symlink("link.h5", dir / "link2.h5");  // a link to a link
+  fs::create_symlink("data/new.h5", dir / "dangling.h5");
+  EXPECT_EQ(FollowSymlinks((dir / "link2.h5").string()), (dir / "data/r.h5").string());
+
+  WriteFileAtomically((dir / "link2.h5").string(), "new");
+  WriteFileAtomically((dir / "dangling.h5").string(), "made");
+  EXPECT_TRUE(fs::is_symlink(dir / "link.h5"));
+  EXPECT_TRUE(fs::is_symlink(dir / "link2.h5"));
+  EXPECT_TRUE(fs::is_symlink(dir / "dangling.h5"));
+  EXPECT_EQ(ReadFileBytes((dir / "data" / "r.h5").string()), "new");
+  EXPECT_EQ(ReadFileBytes((dir / "data" / "new.h5").string()), "made");
+  EXPECT_EQ(Names(dir / "data"), (std::vector<std::string>{"new.h5", "r.h5"}));
+
+  fs::create_symlink("loop_b", dir / "loop_a");
+  fs::create_symlink("loop_a", dir / "loop_b");
+  EXPECT_THROW(WriteFileAtomically((dir / "loop_a").string(), "x"), std::invalid_argument);
+}
+
+// The PID of a process that has ended: one started here and reaped.
+pid_t DeadPid() {
+  const pid_t pid = ::fork();
+  if (pid == 0) ::_exit(0);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return pid;
+}
+
+// TempName(path) as the process `pid` of this host would name it.
+std::string TempNameOf(const std::string& path, pid_t pid) {
+  const std::string own = TempName(path);
+  return own.substr(0, own.rfind('.') + 1) + std::to_string(pid);
+}
+
+// A kill leaves a temporary file behind; the next write of the same file removes those of ended
+// processes of this host, never one of a running process, another host's or another file's.
+TEST(AtomicFileTest, TheNextWriteRemovesTheTemporariesOfEndedProcessesOnly) {
+  const testing::TempDir dir("atomic_file_test");
+  const std::string path = (dir / "r.h5").string();
+  const std::string own = TempName(path);
+  ASSERT_EQ(own, path + own.substr(path.size()));
+  ASSERT_EQ(own.substr(own.rfind('.') + 1), std::to_string(::getpid()));
+  const std::string dead = TempNameOf(path, DeadPid());
+  const std::string live = TempNameOf(path, ::getppid());  // the process that started the test
+  const std::string other_host = path + ".tmp.elsewhere." + std::to_string(DeadPid());
+  const std::string other_file = TempNameOf((dir / "s.h5").string(), DeadPid());
+  for (const std::string& name : {dead, live, other_host, other_file}) {
+    WriteFileAtomically(name, "left");
+  }
+  WriteFileAtomically(path, "result");
+  EXPECT_FALSE(fs::exists(dead));
+  EXPECT_TRUE(fs::exists(live));
+  EXPECT_TRUE(fs::exists(other_host));
+  EXPECT_TRUE(fs::exists(other_file));
+  EXPECT_EQ(ReadFileBytes(path), "result");
+
+  // Many names at once (PNG frames): the stems the writer claims.
+  const std::string frame = TempNameOf((dir / ".frame_000001.png").string(), DeadPid());
+  WriteFileAtomically(frame, "left");
+  RemoveDeadTemps(dir.path().string(),
+                  [](std::string_view stem) { return stem.rfind(".frame_", 0) == 0; });
+  EXPECT_FALSE(fs::exists(frame));
+  EXPECT_TRUE(fs::exists(other_file));
+  RemoveDeadTemps(own);  // this process is running: its own temporary names stay its own
+  EXPECT_TRUE(fs::exists(live));
 }
 
 }  // namespace

@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "tests/support/temp_dir.h"
 
@@ -55,6 +57,28 @@ TEST(OutputLockTest, AMissingFolderOrAnEmptyPathIsBadInput) {
               output + ": no such folder " + (dir.path() / "missing").string());
   }
   EXPECT_THROW(OutputLock("", "run"), std::invalid_argument);
+}
+
+// The lock is the file's, not the name's: a symlink to the output (existing or not yet), or a
+// path through a linked folder, meets the same lock as the output's own name.
+TEST(OutputLockTest, ALinkToTheOutputMeetsItsLock) {
+  const testing::TempDir dir("output_lock_test");
+  std::filesystem::create_directories(dir / "real");
+  std::filesystem::create_symlink("real/r.h5", dir / "link.h5");  // dangling: r.h5 is not there
+  std::filesystem::create_symlink("real", dir / "folder");
+  const std::string out = (dir / "real" / "r.h5").string();
+  const std::vector<std::string> names = {out, (dir / "link.h5").string(),
+                                          (dir / "folder" / "r.h5").string(),
+                                          (dir / "real" / ".." / "real" / "r.h5").string()};
+  for (const std::string& first : names) {
+    const OutputLock held(first, "sweep");
+    EXPECT_EQ(held.path(), std::filesystem::canonical(dir / "real").string() + "/r.h5.lock");
+    for (const std::string& second : names) {
+      EXPECT_THROW(OutputLock(second, "sweep"), std::invalid_argument) << first << " " << second;
+    }
+  }
+  EXPECT_TRUE(std::filesystem::is_symlink(dir / "link.h5"));
+  EXPECT_NO_THROW(OutputLock(out + "x", "run"));  // another file: another lock
 }
 
 }  // namespace

@@ -1,11 +1,15 @@
 #include "experiments/config/config_loader.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
 #include "tests/experiments/config/test_params.h"
+#include "tests/support/temp_dir.h"
 
 namespace airpilot::config {
 namespace {
@@ -30,6 +34,17 @@ ConfigError LoadError(TestConfig& config, std::string_view text,
 ::testing::AssertionResult Contains(const std::string& text, const std::string& part) {
   if (text.find(part) != std::string::npos) return ::testing::AssertionSuccess();
   return ::testing::AssertionFailure() << "'" << text << "'\n does not contain '" << part << "'";
+}
+
+// The message of loading a file that must fail.
+std::string LoadErrorOfFile(TestConfig& config, const std::string& path) {
+  try {
+    LoadConfig(path, {}, config.sections);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "expected a ConfigError for " << path;
+  return "";
 }
 
 std::string Message(TestConfig& config, std::string_view text,
@@ -396,6 +411,81 @@ TEST(ConfigLoaderTest, DuplicateNamesAreProgrammingErrors) {
   sections[0].params.Add("x", a, "", 0, 1, "");
   sections[0].params.Add("x", b, "", 0, 1, "");
   EXPECT_THROW(LoadConfigText("", "d.toml", {}, sections), std::invalid_argument);
+}
+
+// toml++ recursed once per part of a 40,000-part dotted key (a segfault): the depth is bounded
+// before it parses, and a text past the bound is bad input at its line, like a syntax error.
+TEST(ConfigLoaderTest, ATextNestedTooDeepIsRefusedAtItsLine) {
+  TestConfig config;
+  std::string key = "a";
+  for (int i = 1; i < 40000; ++i) key += ".a";
+  const ConfigError e = LoadError(config, "[cascade]\n" + key + " = 1\n");
+  EXPECT_EQ(e.where(), "t.toml:2:62");
+  EXPECT_TRUE(Contains(e.what(), "nested deeper than 32 levels"));
+  // A --set value is TOML too.
+  const std::string deep(40000, '[');
+  EXPECT_TRUE(Contains(Message(config, "", {"task.target=" + deep}), "nested deeper than 32"));
+}
+
+std::string WriteFile(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+// A chain of bases longer than kMaxBaseFiles is too deep, not a cycle; a cycle names its files;
+// each is bad input at the file and line of the `base` key that goes too far.
+TEST(ConfigLoaderTest, ABaseChainTooDeepOrInACycleNamesTheBaseKey) {
+  const airpilot::testing::TempDir dir("config_loader_test");
+  TestConfig config;
+  for (int i = 0; i <= kMaxBaseFiles; ++i) {  // f0 -> f1 -> ... -> f16: 17 files
+    const std::string base = i < kMaxBaseFiles ? fmt::format("base = \"f{}.toml\"\n", i + 1) : "";
+    WriteFile(dir / fmt::format("f{}.toml", i),
+              base + fmt::format("[cascade]\nMPC_LOOPS = {}\n", i + 1));
+  }
+  LoadConfig((dir / "f1.toml").string(), {}, config.sections);  // 16 files: the most there may be
+  EXPECT_EQ(config.gains.MPC_LOOPS, 2);
+  try {
+    LoadConfig((dir / "f0.toml").string(), {}, config.sections);
+    FAIL() << "17 files of bases were loaded";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.where(), (dir / "f15.toml").string() + ":1:8");
+    EXPECT_TRUE(
+        Contains(e.what(), "base 'f16.toml': the chain of bases is too deep (more than 16 files"));
+    EXPECT_FALSE(Contains(e.what(), "cycle"));
+  }
+  EXPECT_EQ(config.gains.MPC_LOOPS, 2);  // left as it was
+
+  WriteFile(dir / "a.toml", "base = \"b.toml\"\n");
+  WriteFile(dir / "b.toml", "base = \"./sub/../a.toml\"\n");
+  try {
+    LoadConfig((dir / "a.toml").string(), {}, config.sections);
+    FAIL() << "a cycle of bases was loaded";
+  } catch (const ConfigError& e) {
+    const std::string a = (dir / "a.toml").string(), b = (dir / "b.toml").string();
+    EXPECT_EQ(e.where(), b + ":1:8");
+    EXPECT_TRUE(Contains(e.what(), "makes a cycle of bases: " + a + " -> " + b + " -> " + a));
+  }
+}
+
+// A base that names a folder or a device is no regular file (the CLI's wording for any input
+// that is not one), not "no such file"; it is refused without being read.
+TEST(ConfigLoaderTest, ABaseThatIsAFolderOrADeviceIsNoRegularFile) {
+  const airpilot::testing::TempDir dir("config_loader_test");
+  std::filesystem::create_directories(dir / "sub");
+  TestConfig config;
+  for (const std::string& base : {std::string("sub"), std::string("/dev/zero")}) {
+    const std::string file = WriteFile(dir / "c.toml", "\nbase = \"" + base + "\"\n");
+    try {
+      LoadConfig(file, {}, config.sections);
+      FAIL() << base;
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.where(), file + ":2:8");
+      EXPECT_TRUE(Contains(e.what(), "is not a regular file (a folder or a device)"));
+      EXPECT_FALSE(Contains(e.what(), "no such file"));
+    }
+  }
+  const std::string missing = WriteFile(dir / "m.toml", "base = \"none.toml\"\n");
+  EXPECT_TRUE(Contains(LoadErrorOfFile(config, missing), "no such file"));
 }
 
 }  // namespace
