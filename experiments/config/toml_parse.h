@@ -15,7 +15,7 @@ namespace airpilot::config {
 // The deepest real config key has 3; a sweep's vector axis about 6.
 constexpr int kMaxTomlDepth = 32;
 
-// As toml::parse(text, source_name), but a text nested deeper than kMaxTomlDepth is refused
+// As toml++'s parse(text, source_name), but a text nested deeper than kMaxTomlDepth is refused
 // before toml++ sees it, with a toml::parse_error at the line and column where it gets too deep
 // (so callers report it as any other syntax error). The scan is linear in the text's length.
 toml::table ParseToml(std::string_view text, std::string_view source_name);

@@ -235,6 +235,14 @@ def test_a_bad_config_file_raises_value_error_with_the_command_lines_message(tmp
     assert cli.stderr == f"airpilot config: {e.value}\n"
 
 
+def test_a_config_nested_too_deep_raises_value_error_naming_its_line(tmp_path):
+    deep = tmp_path / "deep.toml"  # 100 KB: toml++ recursed once per part and crashed the process
+    deep.write_text("# deep\n" + ".".join(["a"] * 40000) + " = 1\n")
+    with pytest.raises(ValueError) as e:
+        airpilot.resolve_config(str(deep))
+    assert f"{deep}:2:" in str(e.value) and "nested deeper than 32 levels" in str(e.value)
+
+
 def test_evaluate_returns_what_airpilot_eval_json_prints():
     ours = airpilot.evaluate(None, controller="fixed-pid", episodes=2, seed=1000)
     cli = subprocess.run([AIRPILOT, "eval", "--controller", "fixed-pid", "--episodes", "2",

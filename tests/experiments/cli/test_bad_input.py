@@ -1,7 +1,10 @@
 """Hostile input the commands must refuse or report, losing nothing (docs/reliability.md):
 a diverging training, a NaN checkpoint, two writers on one output, a results path that is no
 HDF5 file."""
+import fcntl
 import os
+import re
+import socket
 import struct
 import subprocess
 import time
@@ -82,6 +85,14 @@ def test_two_resumes_of_one_sweep_do_not_run_at_once(airpilot, tmp_path):
                      "--set", "train.timesteps=8192")
         assert second.returncode == 2, second.stderr
         assert f"airpilot sweep (PID {first.pid})" in second.stderr, second.stderr
+        # The lock is the file's: a resume through a symlink to the output is refused alike
+        # (it ran alongside, every run done twice, and replaced the link by a file).
+        link = tmp_path / "link.h5"
+        os.symlink(out, link)
+        via_link = run(airpilot, "sweep", TINY, "--out", link, "--jobs", "1", "--resume",
+                       "--set", "train.timesteps=8192")
+        assert via_link.returncode == 2, via_link.stderr
+        assert f"airpilot sweep (PID {first.pid})" in via_link.stderr, via_link.stderr
         for command in (["merge", out, "--out", out],
                         ["run", "--set", "run.controller=px4-default", "--out", out]):
             r = run(airpilot, *command)
@@ -91,6 +102,7 @@ def test_two_resumes_of_one_sweep_do_not_run_at_once(airpilot, tmp_path):
     assert first.returncode == 0, err  # the first sweep was not disturbed: every run complete
     assert "6 of 6 runs complete, 0 failed" in err
     assert not os.path.exists(str(out) + ".lock")
+    assert os.path.islink(link)
 
 
 def test_a_path_that_is_no_hdf5_file_is_refused_naming_what_it_is(airpilot, tmp_path, tiny_shards):
@@ -208,3 +220,112 @@ def test_a_sweep_refuses_a_config_beside_its_file(airpilot, tmp_path):
         assert f"--config {config}: a sweep takes its config from FILE" in r.stderr, r.stderr
         assert r.stdout == ""
     assert sorted(os.listdir(tmp_path)) == ["c.toml"]
+
+
+def test_a_config_nested_too_deep_is_refused_naming_its_line(airpilot, tmp_path):
+    # A 100 KB dotted key of 40,000 parts: toml++ recursed once per part and crashed (SIGSEGV).
+    key = ".".join(["a"] * 40000)
+    deep = tmp_path / "deep.toml"
+    deep.write_text("# deep\n" + key + " = 1\n")
+    sweep = tmp_path / "sweep.toml"
+    sweep.write_text("[sweep]\nseeds = 1\n[sweep.axes]\n" + key + " = [1]\n")
+    arrays = tmp_path / "arrays.toml"
+    arrays.write_text("[task]\nfirst_target = " + "[" * 40000 + "\n")
+    for args, where in ((["config", "--config", deep], f"{deep}:2:"),
+                        (["sweep", deep, "--list"], f"{deep}:2:"),
+                        (["sweep", sweep, "--list"], f"{sweep}:4:"),
+                        (["config", "--config", arrays], f"{arrays}:2:"),
+                        (["config", "--set", "task.first_target=" + "[" * 40000], "--set task.first_target=")):
+        r = run(airpilot, *args)
+        assert r.returncode == 2, (args[:2], r.returncode, r.stderr[-300:])
+        assert where in r.stderr and "nested deeper than 32 levels" in r.stderr, r.stderr[-300:]
+
+
+def test_a_base_chain_too_deep_or_a_base_that_is_no_file_is_refused_at_its_key(airpilot, tmp_path):
+    for i in range(17):  # f0 -> f1 -> ... -> f16: 17 files, one more than a chain may have
+        (tmp_path / f"f{i}.toml").write_text(f'base = "f{i + 1}.toml"\n' if i < 16 else "")
+    (tmp_path / "a.toml").write_text('base = "b.toml"\n')
+    (tmp_path / "b.toml").write_text('base = "a.toml"\n')
+    (tmp_path / "sub").mkdir()
+    (tmp_path / "folder.toml").write_text('base = "sub"\n')
+    (tmp_path / "device.toml").write_text('\nbase = "/dev/zero"\n')
+    cases = {"f0.toml": (f"{tmp_path / 'f15.toml'}:1:8", "too deep (more than 16 files"),
+             "a.toml": (f"{tmp_path / 'b.toml'}:1:8",
+                        f"cycle of bases: {tmp_path / 'a.toml'} -> {tmp_path / 'b.toml'} -> "),
+             "folder.toml": (f"{tmp_path / 'folder.toml'}:1:8",
+                             "is not a regular file (a folder or a device)"),
+             "device.toml": (f"{tmp_path / 'device.toml'}:2:8",
+                             "is not a regular file (a folder or a device)")}
+    for name, (where, what) in cases.items():
+        r = run(airpilot, "config", "--config", tmp_path / name, timeout=120)
+        assert r.returncode == 2, (name, r.stderr)
+        assert where in r.stderr and what in r.stderr, (name, r.stderr)
+        assert "no such file" not in r.stderr and (name == "a.toml") == ("cycle" in r.stderr)
+    assert run(airpilot, "config", "--config", tmp_path / "f1.toml").returncode == 0  # 16 files
+
+
+def test_an_output_through_a_symlink_is_locked_and_written_as_its_file(airpilot, tmp_path,
+                                                                      tiny_shards):
+    shards, merged = tiny_shards
+    (tmp_path / "real").mkdir()
+    link = tmp_path / "link.h5"
+    os.symlink("real/m.h5", link)  # dangling until written
+    # A writer holding the file's lock (OutputLock's protocol: flock on <file>.lock) keeps a
+    # writer through the link out.
+    with open(tmp_path / "real" / "m.h5.lock", "w") as held:
+        fcntl.flock(held, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        held.write("airpilot sweep (PID 4242)\n")
+        held.flush()
+        r = run(airpilot, "merge", *shards, "--out", link)
+        assert r.returncode == 2 and "airpilot sweep (PID 4242)" in r.stderr, r.stderr
+        assert not (tmp_path / "real" / "m.h5").exists()
+    os.remove(tmp_path / "real" / "m.h5.lock")
+    r = run(airpilot, "merge", *shards, "--out", link)
+    assert r.returncode == 0, r.stderr
+    assert os.path.islink(link)  # was: replaced by a regular file
+    with h5py.File(tmp_path / "real" / "m.h5", "r") as f, h5py.File(merged, "r") as g:
+        assert sorted(f["runs"]) == sorted(g["runs"])
+    out = tmp_path / "run.h5"
+    os.symlink("real/r.h5", out)
+    r = run(airpilot, "run", "--set", "run.controller=px4-default", "--set",
+            "evaluation.episodes=1", "--out", out)
+    assert r.returncode == 0, r.stderr
+    assert os.path.islink(out) and h5py.is_hdf5(tmp_path / "real" / "r.h5")
+    assert sorted(os.listdir(tmp_path / "real")) == ["m.h5", "r.h5"]
+
+
+def dead_pid():
+    """The PID of a process that has ended: one started here and reaped."""
+    p = subprocess.Popen(["true"])
+    p.wait()
+    return p.pid
+
+
+def temp_name(path, pid):
+    """The temporary name process `pid` of this host writes `path` under (common/atomic_file.h)."""
+    host = re.sub(r"[^A-Za-z0-9.-]", "_", socket.gethostname())
+    return f"{path}.tmp.{host}.{pid}"
+
+
+def test_temporary_files_a_kill_left_are_removed_by_the_next_write_of_the_output(
+        airpilot, tmp_path, tiny_shards):
+    # SIGKILL leaves <out>.tmp.<host>.<pid> (merge, results, checkpoints) and .NAME.tmp.<host>.<pid>
+    # (render's video and frames); the next write of the same output removes those of ended
+    # processes, never one of a process still running (this test's own).
+    shards, _ = tiny_shards
+    out = tmp_path / "m.h5"
+    video = tmp_path / "v.mp4"
+    frame = tmp_path / "frames" / ".frame_000003.png"
+    (tmp_path / "frames").mkdir()
+    dead = [temp_name(p, dead_pid()) for p in (out, tmp_path / ".v.mp4", frame)]
+    live = [temp_name(p, os.getpid()) for p in (out, tmp_path / ".v.mp4", frame)]
+    for name in dead + live:
+        open(name, "w").write("left by a kill")
+    r = run(airpilot, "merge", *shards, "--out", out)
+    assert r.returncode == 0, r.stderr
+    r = run(airpilot, "render", shards[0], "--run", "controller=px4-default", "--out", video, "--frames",
+            tmp_path / "frames", "--set", "render.width=160", "--set", "render.height=120")
+    assert r.returncode == 0, r.stderr
+    assert [os.path.exists(n) for n in dead] == [False] * 3
+    assert [os.path.exists(n) for n in live] == [True] * 3
+    assert h5py.is_hdf5(out) and os.path.getsize(video) > 0
