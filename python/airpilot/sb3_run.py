@@ -77,12 +77,17 @@ class Snapshots:
     def save(self, model, steps):
         if not self.folder:
             return
-        tmp = self.path(steps, f".tmp{os.getpid()}")
-        model.save(tmp + ".zip")
-        os.replace(tmp + ".zip", self.path(steps, ".zip"))
-        if hasattr(self.env, "obs_rms"):
-            self.env.save(tmp + ".pkl")
-            os.replace(tmp + ".pkl", self.path(steps, ".norm.pkl"))
+        from . import _core
+        # Under the C++ writes' temporary names (host and PID), so that the next save of the same
+        # snapshot removes what a killed learner left.
+        for ext, save in ((".zip", model.save), (".norm.pkl", getattr(self.env, "save", None))):
+            if ext == ".norm.pkl" and not hasattr(self.env, "obs_rms"):
+                continue
+            path = self.path(steps, ext)
+            _core.remove_dead_temps(path)
+            tmp = _core.temp_name(path)
+            save(tmp)
+            os.replace(tmp, path)
         self.session.save_curves(self.path(steps, ".curves"))
 
     def load(self, steps, threads):

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/atomic_file.h"
 #include "envs/clover_model.h"
 #include "experiments/config/config_error.h"
 #include "py_config.h"
@@ -39,6 +40,10 @@ PYBIND11_MODULE(_core, m) {
   m.def("evaluate_json", &EvaluateJson, py::arg("policy"), py::arg("config"), py::arg("sets"),
         py::arg("controller"), py::arg("episodes"), py::arg("seed"), py::arg("targets"),
         py::arg("wind"));
+  // The atomic writes' temporary names and their clean-up, for the SB3 snapshots (sb3_run.py).
+  m.def("temp_name", &TempName, py::arg("path"));
+  m.def("remove_dead_temps", py::overload_cast<const std::string&>(&RemoveDeadTemps),
+        py::arg("path"));
   BindEnvs(m);
   BindSb3Run(m);
   BindPpoUpdate(m);

@@ -241,3 +241,42 @@ def test_a_diverging_sb3_run_reports_no_navigation_error_rather_than_a_number(tm
         summary = run["evaluation/summary"].attrs
         assert run.attrs["status"] == "complete"
         assert summary["diverged_rate"] == 1 and math.isnan(summary["nav_error_m"])
+
+
+def test_a_snapshot_save_removes_what_a_killed_learner_left(tmp_path):
+    # A learner killed while saving leaves its temporary files in the training store; they carry
+    # host and PID as the C++ writes' do, and the next save of the snapshot removes those whose
+    # process has ended (never one of a running process: here the test's parent).
+    from airpilot import _core, sb3_run
+
+    class Model:
+        def save(self, path):
+            open(path, "wb").write(b"zip")
+
+    class Env:
+        obs_rms = None
+
+        def save(self, path):
+            open(path, "wb").write(b"pkl")
+
+    class Session:
+        def save_curves(self, path):
+            open(path, "w").write("curves")
+
+    ended = subprocess.Popen(["true"])
+    ended.wait()
+
+    def left(ext, pid):
+        name = _core.temp_name(str(tmp_path / f"2048{ext}")).rsplit(".", 1)[0] + f".{pid}"
+        open(name, "w").write("left by a kill")
+        return name
+
+    dead = [left(ext, ended.pid) for ext in (".zip", ".norm.pkl")]
+    live = [left(ext, os.getppid()) for ext in (".zip", ".norm.pkl")]
+    sb3_run.Snapshots(str(tmp_path), Session(), Env()).save(Model(), 2048)
+    assert [os.path.exists(n) for n in dead] == [False, False]
+    assert [os.path.exists(n) for n in live] == [True, True]
+    assert (tmp_path / "2048.zip").read_bytes() == b"zip"
+    assert (tmp_path / "2048.norm.pkl").read_bytes() == b"pkl"
+    assert sorted(os.listdir(tmp_path)) == sorted(
+        ["2048.zip", "2048.norm.pkl", "2048.curves"] + [os.path.basename(n) for n in live])

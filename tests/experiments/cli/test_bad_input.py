@@ -235,7 +235,8 @@ def test_a_config_nested_too_deep_is_refused_naming_its_line(airpilot, tmp_path)
                         (["sweep", deep, "--list"], f"{deep}:2:"),
                         (["sweep", sweep, "--list"], f"{sweep}:4:"),
                         (["config", "--config", arrays], f"{arrays}:2:"),
-                        (["config", "--set", "task.first_target=" + "[" * 40000], "--set task.first_target=")):
+                        (["config", "--set", "task.first_target=" + "[" * 40000],
+                         "--set task.first_target=")):
         r = run(airpilot, *args)
         assert r.returncode == 2, (args[:2], r.returncode, r.stderr[-300:])
         assert where in r.stderr and "nested deeper than 32 levels" in r.stderr, r.stderr[-300:]
@@ -323,8 +324,9 @@ def test_temporary_files_a_kill_left_are_removed_by_the_next_write_of_the_output
         open(name, "w").write("left by a kill")
     r = run(airpilot, "merge", *shards, "--out", out)
     assert r.returncode == 0, r.stderr
-    r = run(airpilot, "render", shards[0], "--run", "controller=px4-default", "--out", video, "--frames",
-            tmp_path / "frames", "--set", "render.width=160", "--set", "render.height=120")
+    r = run(airpilot, "render", shards[0], "--run", "controller=px4-default", "--out", video,
+            "--frames", tmp_path / "frames", "--set", "render.width=160", "--set",
+            "render.height=120")
     assert r.returncode == 0, r.stderr
     assert [os.path.exists(n) for n in dead] == [False] * 3
     assert [os.path.exists(n) for n in live] == [True] * 3

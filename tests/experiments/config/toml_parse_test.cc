@@ -65,11 +65,11 @@ TEST(TomlParseTest, TheBoundIsExactForEachKindOfNesting) {
 
 TEST(TomlParseTest, WhatStringsAndCommentsHoldDoesNotCount) {
   const std::string deep = Repeat("[{.", 100);
-  const std::string text =
-      "s = \"" + deep + "\\\"" + deep + "\" # " + deep + "\n" + "l = '" + deep + "'\n" +
-      "m = \"\"\"\n" + deep + "\n\\\"\"\"" + deep + "\"\"\"\n" + "n = '''" + deep + "\n" + deep +
-      "''''\n" + "'" + DottedKey(100) + "' = 1\n" + "\"" + DottedKey(99) + "\".x = 2\n" + "[\"" +
-      DottedKey(98) + "\"]\n" + "k = {\"" + deep + "\" = [\"" + deep + "\"]}\n";
+  const std::string text = "s = \"" + deep + "\\\"" + deep + "\" # " + deep + "\n" + "l = '" +
+                           deep + "'\n" + "m = \"\"\"\n" + deep + "\n\\\"\"\"" + deep + "\"\"\"\n" +
+                           "n = '''" + deep + "\n" + deep + "''''\n" + "'" + DottedKey(100) +
+                           "' = 1\n" + "\"" + DottedKey(99) + "\".x = 2\n" + "[\"" + DottedKey(98) +
+                           "\"]\n" + "k = {\"" + deep + "\" = [\"" + deep + "\"]}\n";
   EXPECT_EQ(RefusedAt(text), "");
   const toml::table t = ParseToml(text, "t.toml");
   EXPECT_EQ(t["s"].value<std::string>(), deep + "\"" + deep);
