@@ -1,6 +1,6 @@
 // `airpilot merge shard*.h5 --out results.h5`: shard files of one sweep -> one results file
-// with every run, as the whole sweep would have written it; shards of different sweeps are
-// refused.
+// with every run, as the whole sweep would have written it; shards of different sweeps, and a
+// run complete in two files with different data, are refused.
 #include <fmt/format.h>
 
 #include <filesystem>
@@ -41,8 +41,11 @@ int RunMerge(const MergeOptions& o) {
           headers.front().sweep_id, headers.front().sweep_name));
     }
   }
-  // Each run from the file that has it complete (a failed copy only if none is complete).
+  // Each run from the file that has it complete (a failed copy, the first, only if none is
+  // complete). A run complete in two files must hold the same data in both, all but its wall_s
+  // (docs/hdf5.md): two different results under one id are refused, naming both files.
   std::map<std::string, size_t> source;
+  std::map<std::string, bool> source_complete;
   for (size_t f = 0; f < files.size(); ++f) {
     const h5::Group runs = files[f].root().OpenGroup("runs");
     for (const std::string& id : runs.Children()) {
@@ -50,8 +53,20 @@ int RunMerge(const MergeOptions& o) {
       auto it = source.find(id);
       if (it == source.end()) {
         source[id] = f;
-      } else if (complete) {
+        source_complete[id] = complete;
+      } else if (complete && !source_complete[id]) {
         it->second = f;
+        source_complete[id] = true;
+      } else if (complete) {
+        const size_t first = it->second;
+        const std::string difference = h5::FirstDifference(
+            files[first].root().OpenGroup("runs").OpenGroup(id), runs.OpenGroup(id), {"wall_s"});
+        if (!difference.empty()) {
+          throw std::invalid_argument(fmt::format(
+              "run {} is in {} and in {} with different data (first at {}): one run, two "
+              "results; leave one of the files out, or rerun the run; nothing was merged",
+              id, o.inputs[first], o.inputs[f], difference));
+        }
       }
     }
   }

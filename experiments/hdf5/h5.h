@@ -11,6 +11,7 @@
 #include <hdf5.h>
 
 #include <cstdint>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -147,6 +148,15 @@ bool IsReadableHdf5(const std::string& path);
 // Reads every attribute and dataset under `group` (decoding each chunk, so Fletcher-32 checks
 // every byte of data); throws CorruptFileError naming the first object that fails.
 void VerifyTree(const Group& group);
+
+// The first place where the trees under two groups differ, as its path below them ("/runs/X/
+// evaluation/returns", "/runs/X@seed", with "(in one only)" for a child or attribute that one
+// lacks); "" when they hold the same data: the same children, attributes and datasets, of the
+// same types and shapes, with the same values (bytes; NaNs of the same bits are equal).
+// Attributes named in skip_attributes are left out on the two groups themselves (not below).
+// Reads every byte of both (CorruptFileError naming the first object that fails).
+std::string FirstDifference(const Group& a, const Group& b,
+                            const std::set<std::string>& skip_attributes = {});
 
 // The seal File::Commit appends: absent (a file written by another program, or changed by one
 // since), matching, or broken (damaged bytes).

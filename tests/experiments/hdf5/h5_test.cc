@@ -226,5 +226,59 @@ TEST_F(H5Test, FletcherChecksumsCatchADamagedChunkInAnUnsealedFile) {
   }
 }
 
+// Two copies of a run: the same data but for the skipped attribute, then one difference at a time,
+// each named by its path below the first group (merge refuses a run whose copies differ, naming
+// the place).
+TEST_F(H5Test, FirstDifferenceNamesWhereTwoTreesDiffer) {
+  File f = File::Create(Path("d.h5"));
+  Group root = f.root();
+  auto make = [&root](const std::string& name, double wall_s) {
+    Group g = root.CreateGroup(name);
+    g.SetAttribute("wall_s", wall_s);
+    g.SetAttribute("status", "complete");
+    g.SetAttribute("seed", int64_t{3});
+    g.WriteString("config_toml", "[run]\nseed = 3\n");
+    Group e = g.CreateGroup("evaluation");
+    e.WriteDoubles("returns", {1.5, NAN, -2.0}, {3}, "1", "returns");
+    e.WriteInts("steps", {4, 5}, {2});
+    return g;
+  };
+  Group a = make("a", 1.0);
+  Group b = make("b", 2.0);
+  EXPECT_EQ(FirstDifference(a, b, {"wall_s"}), "");  // NaN equals NaN: same bytes
+  EXPECT_EQ(FirstDifference(a, b), "/a@wall_s");
+  b.SetAttribute("seed", int64_t{4});
+  EXPECT_EQ(FirstDifference(a, b, {"wall_s"}), "/a@seed");
+  b.SetAttribute("seed", int64_t{3});
+  b.SetAttribute("status", "complete ");
+  EXPECT_EQ(FirstDifference(a, b, {"wall_s"}), "/a@status");
+  b.SetAttribute("status", "complete");
+  b.SetAttribute("extra", "x");
+  EXPECT_EQ(FirstDifference(a, b, {"wall_s"}), "/a@extra (in one only)");
+  root.Remove("b");
+  b = make("b", 2.0);
+  Group e = b.OpenGroup("evaluation");
+  e.Remove("returns");
+  e.WriteDoubles("returns", {1.5, NAN, std::nextafter(-2.0, 0.0)}, {3}, "1", "returns");
+  EXPECT_EQ(FirstDifference(a, b, {"wall_s"}), "/a/evaluation/returns");
+  e.Remove("returns");
+  e.WriteDoubles("returns", {1.5, NAN, -2.0}, {1, 3}, "1", "returns");  // another shape
+  EXPECT_EQ(FirstDifference(a, b, {"wall_s"}), "/a/evaluation/returns");
+  e.Remove("returns");
+  e.WriteDoubles("returns", {1.5, NAN, -2.0}, {3}, "m", "returns");  // another unit
+  EXPECT_EQ(FirstDifference(a, b, {"wall_s"}), "/a/evaluation/returns@units");
+  e.Remove("returns");
+  EXPECT_EQ(FirstDifference(a, b, {"wall_s"}), "/a/evaluation/returns (in one only)");
+  root.Remove("b");
+  b = make("b", 2.0);
+  b.Remove("config_toml");
+  b.WriteString("config_toml", "[run]\nseed = 4\n");
+  EXPECT_EQ(FirstDifference(a, b, {"wall_s"}), "/a/config_toml");
+  root.Remove("b");
+  b = make("b", 2.0);
+  b.OpenGroup("evaluation").SetAttribute("wall_s", 9.0);  // skipped on the run's group only
+  EXPECT_EQ(FirstDifference(a, b, {"wall_s"}), "/a/evaluation@wall_s (in one only)");
+}
+
 }  // namespace
 }  // namespace airpilot::h5
