@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <set>
+#include <string_view>
 
 #include "experiments/hdf5/h5.h"
 #include "experiments/results/json_writer.h"
@@ -194,14 +195,26 @@ std::string ReportMarkdown(const Report& r) {
   return out;
 }
 
+std::string CsvField(std::string_view text) {
+  if (text.find_first_of(",\"\r\n") == std::string_view::npos) return std::string(text);
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
+
 std::string ReportCsv(const Report& r) {
+  // RFC 4180 with LF line ends: a field holding a comma, a quote, CR or LF (a vector axis value
+  // "[ 5, 5, 1.5 ]", any string) is quoted, its quotes doubled.
   std::string out;
-  for (const std::string& k : r.key_names) out += k + ",";
+  for (const std::string& k : r.key_names) out += CsvField(k) + ",";
   out += "metric,mean,ci95,n\n";
   for (const GroupStats& g : r.groups) {
     for (const auto& [name, m] : g.metrics) {
-      for (const std::string& k : r.key_names) out += g.keys.at(k) + ",";
-      out += fmt::format("{},{},{},{}\n", name, m.mean, m.ci95, m.n);
+      for (const std::string& k : r.key_names) out += CsvField(g.keys.at(k)) + ",";
+      out += fmt::format("{},{},{},{}\n", CsvField(name), m.mean, m.ci95, m.n);
     }
   }
   return out;

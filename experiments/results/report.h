@@ -5,6 +5,7 @@
 
 #include <map>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "experiments/results/statistics.h"
@@ -36,10 +37,15 @@ struct Report {
   std::vector<Comparison> comparisons;
 };
 
+// A CSV field (RFC 4180): as it is, or in double quotes with its quotes doubled when it holds a
+// comma, a quote, CR or LF.
+std::string CsvField(std::string_view text);
+
 // Throws std::invalid_argument for a missing file or one that is not a results file.
 Report BuildReport(const std::string& path);
 
 std::string ReportMarkdown(const Report& report);
+// RFC 4180 CSV, one row per group and metric, LF line ends; fields quoted by CsvField.
 std::string ReportCsv(const Report& report);
 std::string ReportJson(const Report& report);
 
