@@ -87,7 +87,7 @@ airpilot_tests(run_test DEPS airpilot_run
 airpilot_tests(results_test DEPS airpilot_results
   SOURCES experiments/results/report_test.cc experiments/results/results_file_test.cc
       experiments/results/statistics_test.cc experiments/results/json_writer_test.cc)
-airpilot_tests(sweep_test DEPS airpilot_sweep
+airpilot_tests(sweep_test COUNT_ALLOCATIONS DEPS airpilot_sweep
   SOURCES experiments/sweep/sweep_test.cc experiments/sweep/training_store_test.cc)
 airpilot_tests(cli_test DEPS airpilot_cli
   SOURCES experiments/cli/cli_test.cc experiments/cli/flag_overrides_test.cc

@@ -57,6 +57,28 @@ std::string ToToml(const std::vector<Section>& sections) {
   return out;
 }
 
+std::string FormatTomlNode(const toml::node& node) {
+  if (const auto* s = node.as_string()) return QuoteTomlString(s->get());
+  if (const auto* d = node.as_floating_point()) return FormatTomlDouble(d->get());
+  if (const auto* a = node.as_array()) {
+    std::string text = "[";
+    for (size_t i = 0; i < a->size(); ++i) text += (i ? ", " : "") + FormatTomlNode(*a->get(i));
+    return text + "]";
+  }
+  if (const auto* t = node.as_table()) {
+    std::string text = "{";
+    for (const auto& [key, value] : *t) {
+      text +=
+          (text.size() > 1 ? ", " : "") + FormatTomlKey(key.str()) + " = " + FormatTomlNode(value);
+    }
+    return text + "}";
+  }
+  // Integers, booleans, dates and times: toml++ writes them as TOML.
+  std::ostringstream out;
+  node.visit([&](const auto& v) { out << v; });
+  return out.str();
+}
+
 std::string TableOfLine(const std::string& line) {
   if (line.size() < 3 || line.front() != '[' || line.back() != ']' || line[1] == '[') return "";
   return line.substr(1, line.size() - 2);

@@ -2,9 +2,12 @@
 // giving unit, range and doc; the text loads back to the same values, bit for bit.
 #pragma once
 
+#include <toml++/toml.h>
+
 #include <string>
 #include <vector>
 
+#include "experiments/config/param_format.h"
 #include "experiments/config/section.h"
 
 namespace airpilot::config {
@@ -12,6 +15,11 @@ namespace airpilot::config {
 // Every section and key, in the order they were described. Runs store this text so that a run
 // can be repeated with exactly its config.
 std::string ToToml(const std::vector<Section>& sections);
+
+// A value read from a TOML file as TOML text that parses back to the same value: strings through
+// QuoteTomlString (escaped: "3d", "1.14", "a\"b" stay strings), floats through FormatTomlDouble,
+// arrays and inline tables element by element, keys through FormatTomlKey.
+std::string FormatTomlNode(const toml::node& node);
 
 // A line of that text that opens a table, "[name]" or "[name.sub]" -> "name" / "name.sub"; ""
 // for any other line.

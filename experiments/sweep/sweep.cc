@@ -81,6 +81,7 @@ void CollectAxes(const toml::table& table, const std::string& prefix,
     axis.key = key;
     for (const toml::node& v : *values) {
       axis.values.push_back(ValueText(v));
+      axis.toml.push_back(config::FormatTomlNode(v));
       axis.where.push_back(Where(v));
     }
     if (!axes.count(key)) order.push_back({{k.source().begin.line, k.source().begin.column}, key});
@@ -252,36 +253,24 @@ void ReadSweepTables(const std::vector<std::pair<std::string, toml::table>>& cha
   }
 }
 
+// The stored [sweep] table, through the config's TOML writer: it parses, and re-expands to the
+// same runs.
 std::string AxisLine(const SweepAxis& a) {
   std::string values;
-  for (const std::string& v : a.values) {
-    const bool bare = !v.empty() && (std::isdigit(static_cast<unsigned char>(v[0])) ||
-                                     v[0] == '-' || v[0] == '[' || v == "true" || v == "false");
-    values += (values.empty() ? "" : ", ") + (bare ? v : "\"" + v + "\"");
-  }
-  return fmt::format("\"{}\" = [{}]\n", a.key, values);
+  for (const std::string& v : a.toml) values += (values.empty() ? "" : ", ") + v;
+  return config::QuoteTomlString(a.key) + " = [" + values + "]\n";
 }
 
 std::string SweepTable(const SweepPlan& plan) {
   std::string t = "\n[sweep]\n";
-  // A TOML basic string (a default name, the file's stem, may hold anything).
-  std::string name;
-  for (char c : plan.name) {
-    if (c == '"' || c == '\\')
-      name += std::string{'\\', c};
-    else if (HasControlCharacter(std::string_view(&c, 1)))
-      name += fmt::format("\\u{:04x}", static_cast<unsigned char>(c));
-    else
-      name += c;
-  }
-  t += fmt::format("name = \"{}\"\n", name);
+  t += "name = " + config::QuoteTomlString(plan.name) + "\n";
   std::string seeds;
   for (int s : plan.seeds) seeds += (seeds.empty() ? "" : ", ") + std::to_string(s);
   t += "seeds = [" + seeds + "]\n";
   t += fmt::format("max_runs = {}\n\n[sweep.axes]\n", plan.max_runs);
   for (const SweepAxis& a : plan.axes) t += AxisLine(a);
   for (const SweepGroup& g : plan.groups) {
-    t += "\n[sweep.groups." + g.name + "]\n";
+    t += "\n[sweep.groups." + config::FormatTomlKey(g.name) + "]\n";
     for (const SweepAxis& a : g.axes) t += AxisLine(a);
   }
   return t;
@@ -389,9 +378,13 @@ std::pair<int, int> ParseShard(const std::string& text) {
 
 namespace {
 
-// What the expansion carries from run to run: the next index, the ids so far (to refuse
-// duplicates) and the sweep id's hash.
+// What the expansion carries from run to run: the file and sets resolved once, the next index,
+// the ids so far (to refuse duplicates) and the sweep id's hash.
 struct Expansion {
+  // The file (its [sweep] table left out) with the sets applied, loaded once: each run starts
+  // from a copy and loads its axes. Parsing the file per run made the expansion quadratic in an
+  // axis's length (the file holds every value of it).
+  RunConfig base;
   int next_index = 0;
   std::set<std::string> ids;
   StableHash sweep_id;
@@ -405,29 +398,41 @@ void ExpandProduct(const std::string& path, const std::vector<std::string>& sets
   std::vector<size_t> pick(axes.size(), 0);
   while (true) {
     for (int seed : plan.seeds) {
-      std::vector<std::string> run_sets = sets;
+      std::vector<std::string> axis_sets;
       std::map<std::string, std::string> where_of;  // "--set k=v" -> the axis value in the file
       PlannedRun run;
       for (size_t a = 0; a < axes.size(); ++a) {
         const SweepAxis& axis = axes[a];
-        const std::string arg = axis.key + "=" + axis.values[pick[a]];
-        run_sets.push_back(arg);
+        // TOML text: a string's quotes, spaces and escapes reach the value unchanged.
+        const std::string arg = axis.key + "=" + axis.toml[pick[a]];
+        axis_sets.push_back(arg);
         where_of["--set " + arg] = axis.where[pick[a]] + " (sweep axis '" + axis.key + "')";
         run.axes[axis.key] = axis.values[pick[a]];
       }
-      run_sets.push_back(fmt::format("run.seed={}", seed));
+      axis_sets.push_back(fmt::format("run.seed={}", seed));
       if (plan.seeds.size() > 1) run.axes["run.seed"] = std::to_string(seed);
-      RunConfig config;
+      RunConfig config = e.base;
       std::vector<config::Section> sections = RunSections(config, rates);
       try {
-        config::LoadConfig(path, run_sets, sections, {"sweep"});
-      } catch (const ConfigError& e) {
-        std::vector<ConfigIssue> issues = e.issues();
-        for (ConfigIssue& i : issues) {
-          const auto it = where_of.find(i.where);
-          if (it != where_of.end()) i.where = it->second;
+        config::LoadConfigText("", path, axis_sets, sections);
+      } catch (const ConfigError&) {
+        // A bad run: loaded again from the file itself, so that the message names the file's
+        // lines, the --set flags and the axis values as written.
+        std::vector<std::string> run_sets = sets;
+        run_sets.insert(run_sets.end(), axis_sets.begin(), axis_sets.end());
+        RunConfig again;
+        std::vector<config::Section> again_sections = RunSections(again, rates);
+        try {
+          config::LoadConfig(path, run_sets, again_sections, {"sweep"});
+        } catch (const ConfigError& error) {
+          std::vector<ConfigIssue> issues = error.issues();
+          for (ConfigIssue& i : issues) {
+            const auto it = where_of.find(i.where);
+            if (it != where_of.end()) i.where = it->second;
+          }
+          throw ConfigError(issues);
         }
-        throw ConfigError(issues);
+        throw;  // the base holds what the file and sets do: not reached
       }
       DeriveRunConfig(config);
       run.index = e.next_index++;
@@ -494,6 +499,10 @@ std::string ExpandSweep(const SweepPlan& plan, const std::vector<std::string>& s
   // outermost, seeds innermost.
   auto rates = std::make_shared<ModelCache>();  // one model load for all runs
   Expansion e;
+  {
+    std::vector<config::Section> base_sections = RunSections(e.base, rates);
+    config::LoadConfig(plan.file, sets, base_sections, {"sweep"});
+  }
   std::vector<SweepGroup> groups = plan.groups;
   if (groups.empty()) groups.push_back({});
   for (const SweepGroup& group : groups) {

@@ -16,9 +16,12 @@
 namespace airpilot {
 
 struct SweepAxis {
-  std::string key;                  // "section.key"
-  std::vector<std::string> values;  // TOML text of each value
-  std::vector<std::string> where;   // file:line:column of each value
+  std::string key;  // "section.key"
+  // Each value as `--set` takes it and the runs' axes/ attributes hold it: a string as itself
+  // (no quotes), any other value as TOML text.
+  std::vector<std::string> values;
+  std::vector<std::string> toml;   // each value as TOML text (strings quoted and escaped)
+  std::vector<std::string> where;  // file:line:column of each value
 };
 
 // [sweep.groups.NAME]: axes that apply to this group's runs only, inside the shared axes. A sweep

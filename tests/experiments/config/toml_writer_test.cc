@@ -108,6 +108,31 @@ TEST(TomlWriterTest, QuotesKeysAndNestedHeaders) {
       << text;
 }
 
+// A value read from a file, written back (the sweep's stored [sweep] table): strings stay strings
+// however they look, floats keep their bits, and the text parses back to the same value.
+TEST(TomlWriterTest, FormatsNodesThatParseBackToTheSameValue) {
+  const toml::table t = toml::parse(R"(a = ["3d", "1.14", "a\"b", "back\\slash", "\u00e9\u2708",
+  "new\nline", " spaced ", "\"quoted\"", "tab\tbell\u0007", "true", ""]
+b = [0.1, 1e-300, -0.0, 1.0, 1e22, inf, -inf, 42, -7, true, false]
+c = [[5, 5, 1.5], [], {x = 1, "y z" = "w"}]
+)");
+  for (const char* key : {"a", "b", "c"}) {
+    const std::string text = std::string("v = ") + FormatTomlNode(*t.get(key)) + "\n";
+    const toml::table back = toml::parse(text);
+    EXPECT_EQ(*back.get("v")->as_array(), *t.get(key)->as_array()) << text;
+  }
+  EXPECT_EQ(FormatTomlNode(*t.get("a")->as_array()->get(0)), "\"3d\"");
+  EXPECT_EQ(FormatTomlNode(*t.get("a")->as_array()->get(2)), "\"a\\\"b\"");
+  EXPECT_EQ(FormatTomlNode(*t.get("b")->as_array()->get(3)), "1.0");  // still a float
+  EXPECT_EQ(FormatTomlNode(*t.get("c")), "[[5, 5, 1.5], [], {x = 1, \"y z\" = \"w\"}]");
+  const double tiny = t.get("b")->as_array()->get(1)->value<double>().value();
+  const double again = toml::parse("v = " + FormatTomlNode(*t.get("b")->as_array()->get(1)))
+                           .get("v")
+                           ->value<double>()
+                           .value();
+  EXPECT_EQ(Bits(tiny), Bits(again));
+}
+
 TEST(MarkdownWriterTest, TableOfEveryParameter) {
   TestConfig config;
   const std::string md = ToMarkdown(config.sections);

@@ -11,6 +11,8 @@
 
 #include "experiments/config/config_error.h"
 #include "experiments/config/controllers.h"
+#include "experiments/config/param_format.h"
+#include "tests/support/allocation_counter.h"
 #include "tests/support/temp_dir.h"
 
 namespace airpilot {
@@ -343,6 +345,102 @@ TEST_F(SweepTest, RunsAreExpandedOneAtATime) {
   EXPECT_EQ(id, planned.id);
   ASSERT_EQ(ids.size(), planned.runs.size());
   for (size_t i = 0; i < ids.size(); ++i) EXPECT_EQ(ids[i], planned.runs[i].id);
+}
+
+// The stored sweep config (the results file's sweep_config_toml) goes through the config's TOML
+// writer: string axis values that look like numbers, quotes, backslashes, unicode, newlines and
+// spaces stay the strings they were, so the stored table parses and re-expands to the same runs
+// (issue 29: "3d" and 1.14 were written bare, a"b unescaped).
+TEST_F(SweepTest, TheStoredSweepTableReExpandsToTheSameRuns) {
+  Write("odd_base.toml", R"([evaluation]
+episodes = 2
+[sweep.groups."a b"]
+"reward.variant" = ["paper"]
+)");
+  const std::string path = Write("odd_values.toml", R"(base = "odd_base.toml"
+[sweep]
+name = "odd \"name\" \\ é"
+seeds = [3, 1]
+[sweep.axes]
+"render.ffmpeg" = ["3d", "1.14", "a\"b", "back\\slash", "ünïcödé ✈", "new\nline", " spaced ",
+                   "\"quoted\"", 'lit\eral', "tab\tx"]
+evaluation.target = [[5, 5, 1.5], [4.0, 4.5, 2.0]]
+[sweep.groups.c]
+"reward.variant" = ["dense"]
+)");
+  const std::vector<std::string> ffmpeg = {"3d",        "1.14",      "a\"b",     "back\\slash",
+                                           "ünïcödé ✈", "new\nline", " spaced ", "\"quoted\"",
+                                           "lit\\eral", "tab\tx"};
+  const std::vector<std::string> sets = {"evaluation.trajectories=1"};
+  const SweepPlan plan = PlanSweep(path, sets);
+  ASSERT_EQ(plan.runs.size(), 2u * ffmpeg.size() * 2 * 2);  // 2 groups x 10 x 2 targets x 2 seeds
+  for (size_t i = 0; i < plan.runs.size(); ++i) {
+    const PlannedRun& r = plan.runs[i];
+    const RunConfig c = LoadResolvedRunConfig(r.config_toml, r.id);
+    EXPECT_EQ(c.render.video.ffmpeg, ffmpeg[(i / 4) % ffmpeg.size()]) << i;
+    EXPECT_EQ(r.axes.at("render.ffmpeg"), c.render.video.ffmpeg);  // the axes/ attribute: itself
+    EXPECT_EQ(c.evaluation.trajectories, 1);
+  }
+  // Saved as a file, the stored config is the same sweep: its name, runs, ids and sweep id.
+  const SweepPlan again = PlanSweep(Write("stored.toml", plan.config_toml), {});
+  EXPECT_EQ(again.name, "odd \"name\" \\ é");
+  ASSERT_EQ(again.runs.size(), plan.runs.size());
+  for (size_t i = 0; i < plan.runs.size(); ++i) EXPECT_EQ(again.runs[i].id, plan.runs[i].id) << i;
+  EXPECT_EQ(again.id, plan.id);
+  EXPECT_EQ(again.config_toml, plan.config_toml);  // and stores itself unchanged
+}
+
+// Each run is its resolved base (the file and the sets, loaded once per sweep) with its axes:
+// the same config, to the byte, as loading the file with the sets, the axes and the seed as
+// `--set`s, which the expansion did per run (and so parsed the whole file, every axis value in
+// it, once per run).
+TEST_F(SweepTest, ARunIsTheFileWithTheSetsAndItsAxes) {
+  Write("chain_base.toml", std::string(kTwoAxes) + "[cascade]\nMPC_XY_P = 0.9\n");
+  const std::string path = Write("chain.toml", R"(base = "chain_base.toml"
+[evaluation]
+trajectories = 1
+[sweep.axes]
+"evaluation.targets" = ["fixed", "random"]
+"render.ffmpeg" = [" x\"y ", "z"]
+)");
+  const std::vector<std::string> sets = {"cascade.MPC_Z_P=0.8", "render.camera=free"};
+  const SweepPlan plan = PlanSweep(path, sets);
+  ASSERT_EQ(plan.runs.size(), 2u * 3 * 2 * 2 * 2);
+  for (const PlannedRun& r : plan.runs) {
+    std::vector<std::string> run_sets = sets;
+    for (const auto& [key, value] : r.axes) {
+      if (key == "run.seed") continue;
+      const bool text = key == "render.ffmpeg";
+      run_sets.push_back(key + "=" + (text ? config::QuoteTomlString(value) : value));
+    }
+    run_sets.push_back(fmt::format("run.seed={}", r.seed));
+    std::string toml;
+    LoadRunConfig(path, run_sets, nullptr, toml);
+    EXPECT_EQ(toml, r.config_toml) << r.index;
+  }
+}
+
+// Expansion is linear in an axis's length: the heap allocations per run are the same for an axis
+// of 1,000 values and one of 2,000 (counted, not timed). It parsed the whole file per run, so
+// they grew with the axis: a 100,000-value axis listed 12 runs/s.
+TEST_F(SweepTest, ExpansionIsLinearInAnAxissLength) {
+  auto per_run = [this](int values) {
+    std::string axis;
+    for (int i = 0; i < values; ++i) axis += fmt::format("{}{}", i ? ", " : "", 0.5 + i * 1e-5);
+    const std::string path =
+        Write(fmt::format("long{}.toml", values),
+              "[sweep]\n[sweep.axes]\n\"cascade.MPC_XY_P\" = [" + axis + "]\n");
+    const SweepPlan plan = ReadSweep(path, {});
+    int runs = 0;
+    airpilot::testing::AllocationCounter counter;
+    ExpandSweep(plan, {}, [&runs](PlannedRun&&) { ++runs; });
+    EXPECT_EQ(runs, values);
+    return static_cast<double>(counter.count()) / values;
+  };
+  const double short_axis = per_run(1000), long_axis = per_run(2000);
+  EXPECT_GT(short_axis, 0);
+  EXPECT_LT(long_axis, 1.02 * short_axis)
+      << short_axis << " allocations per run, then " << long_axis;
 }
 
 // A file with no [sweep] table, in itself or a base, is no sweep: refused naming the file (it ran
