@@ -77,3 +77,22 @@ def test_a_bad_max_runs_exits_2_naming_the_place(airpilot, tmp_path):
         assert r.returncode == 2, value
         assert f"{path}:2:12" in r.stderr, r.stderr
         assert "sweep.max_runs must be an integer in [1, 2147483647]" in r.stderr
+
+
+def test_a_100000_value_axis_lists_every_run(airpilot, tmp_path):
+    """Expansion is linear in an axis's length: an axis of 100,000 values (at max_runs) lists
+    every run, in order, then the sweep id. Each run parsed the whole file before, every value of
+    the axis in it: 12 runs/s, 2.3 h. No clock here: SweepTest.ExpansionIsLinearInAnAxissLength
+    counts the allocations per run."""
+    n = 100000
+    path = tmp_path / "long.toml"
+    values = ", ".join(repr(0.5 + i * 1e-6) for i in range(n))
+    path.write_text(f'[sweep]\n[sweep.axes]\n"cascade.MPC_XY_P" = [{values}]\n')
+    r = sweep(airpilot, str(path), "--list")
+    assert r.returncode == 0, r.stderr[-2000:]
+    lines = r.stdout.splitlines()
+    assert len(lines) == n + 2
+    assert lines[0] == f"sweep 'long': {n} runs"
+    assert [int(line.split()[0]) for line in lines[1:-1]] == list(range(n))
+    assert len({line.split()[1] for line in lines[1:-1]}) == n  # n distinct run ids
+    assert lines[-1].startswith("sweep id ")
