@@ -43,15 +43,41 @@ std::string Header(const std::string& name) {
 
 }  // namespace
 
-std::string ToToml(const std::vector<Section>& sections) {
+std::string ToToml(const std::vector<Section>& sections) { return TomlWriter().Write(sections); }
+
+std::string TomlWriter::Write(const std::vector<Section>& sections) {
+  size_t n = 0;
+  bool same = true;
+  for (const Section& section : sections) {
+    same = same && n < names_.size() && names_[n] == section.name;
+    ++n;
+    for (const Param& p : section.params.params()) {
+      same = same && n < names_.size() && names_[n] == p.name;
+      ++n;
+    }
+  }
+  if (!same || n != names_.size()) {
+    names_.clear();
+    texts_.clear();
+    for (const Section& section : sections) {
+      names_.push_back(section.name);
+      texts_.push_back("\n" + Header(section.name) + "\n");
+      for (const Param& p : section.params.params()) {
+        names_.push_back(p.name);
+        texts_.push_back(Comment(p) + "\n" + FormatTomlKey(p.name) + " = ");
+      }
+    }
+  }
   std::string out =
       "# Resolved configuration: every parameter with its current value.\n"
       "# Each comment gives what the key does, its unit and its valid range.\n";
+  size_t i = 0;
   for (const Section& section : sections) {
-    out += "\n" + Header(section.name) + "\n";
+    out += texts_[i++];
     for (const Param& p : section.params.params()) {
-      out += Comment(p) + "\n";
-      out += FormatTomlKey(p.name) + " = " + FormatTomlValue(p) + "\n";
+      out += texts_[i++];
+      out += FormatTomlValue(p);
+      out += '\n';
     }
   }
   return out;

@@ -16,6 +16,18 @@ namespace airpilot::config {
 // can be repeated with exactly its config.
 std::string ToToml(const std::vector<Section>& sections);
 
+// ToToml for many configs of one schema (a sweep's runs): each key's comment and "key = " are
+// made once and reused while the sections hold the same keys (same names in the same order), so
+// a config costs its values only. Write gives ToToml's text, byte for byte.
+class TomlWriter {
+ public:
+  std::string Write(const std::vector<Section>& sections);
+
+ private:
+  std::vector<std::string> names_;  // the section and key names the texts were made for
+  std::vector<std::string> texts_;  // a section's header, or a key's comment and "key = "
+};
+
 // A value read from a TOML file as TOML text that parses back to the same value: strings through
 // QuoteTomlString (escaped: "3d", "1.14", "a\"b" stay strings), floats through FormatTomlDouble,
 // arrays and inline tables element by element, keys through FormatTomlKey.

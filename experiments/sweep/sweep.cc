@@ -385,6 +385,7 @@ struct Expansion {
   // from a copy and loads its axes. Parsing the file per run made the expansion quadratic in an
   // axis's length (the file holds every value of it).
   RunConfig base;
+  config::TomlWriter toml;  // each run's resolved config, the comments made once
   int next_index = 0;
   std::set<std::string> ids;
   StableHash sweep_id;
@@ -438,7 +439,7 @@ void ExpandProduct(const std::string& path, const std::vector<std::string>& sets
       run.index = e.next_index++;
       run.seed = seed;
       run.controller = config.run.controller;
-      run.config_toml = config::ToToml(sections);
+      run.config_toml = e.toml.Write(sections);
       run.id = StableId(run.config_toml);
       if (!e.ids.insert(run.id).second) {
         throw ConfigError(path,

@@ -133,6 +133,24 @@ c = [[5, 5, 1.5], [], {x = 1, "y z" = "w"}]
   EXPECT_EQ(Bits(tiny), Bits(again));
 }
 
+// A TomlWriter reused over configs (a sweep's runs) writes what ToToml does for each, and starts
+// again for other sections.
+TEST(TomlWriterTest, AReusedWriterWritesWhatToTomlDoes) {
+  TomlWriter writer;
+  TestConfig a, b;
+  b.gains.MPC_XY_P = 0.25;
+  b.task.name = "other \"name\"";
+  EXPECT_EQ(writer.Write(a.sections), ToToml(a.sections));
+  EXPECT_EQ(writer.Write(b.sections), ToToml(b.sections));
+  EXPECT_NE(writer.Write(b.sections), ToToml(a.sections));
+  const std::vector<Section> fewer(b.sections.begin(), b.sections.end() - 1);
+  EXPECT_EQ(writer.Write(fewer), ToToml(fewer));
+  std::vector<Section> renamed = b.sections;
+  renamed.front().name = "renamed";
+  EXPECT_EQ(writer.Write(renamed), ToToml(renamed));
+  EXPECT_EQ(writer.Write(a.sections), ToToml(a.sections));
+}
+
 TEST(MarkdownWriterTest, TableOfEveryParameter) {
   TestConfig config;
   const std::string md = ToMarkdown(config.sections);
