@@ -228,6 +228,11 @@ TEST_F(SweepTest, ConfigErrorsNameTheLine) {
 )"));
   EXPECT_NE(axis.find("d.toml:4:3"), std::string::npos) << axis;
   EXPECT_NE(axis.find("reward.variant"), std::string::npos) << axis;
+  // An axis value has its key's type, as in the file: a string is no number (it was taken as one).
+  const std::string text =
+      ErrorOf(Write("s.toml", "[sweep.axes]\n\"cascade.MPC_XY_P\" = [\"0.5\"]\n"));
+  EXPECT_NE(text.find("s.toml:2:23"), std::string::npos) << text;
+  EXPECT_NE(text.find("expected double (a number), got string \"0.5\""), std::string::npos) << text;
   const std::string key = ErrorOf(Write("e.toml", "[sweep.axes]\n\"reward.flavour\" = [1]\n"));
   EXPECT_NE(key.find("e.toml:2:"), std::string::npos) << key;
   EXPECT_NE(key.find("unknown key 'flavour'"), std::string::npos) << key;
