@@ -7,9 +7,11 @@ Reads only the HDF5 file (docs/hdf5.md). Writes PNG and PDF of each figure the f
 for, and prints what it wrote:
   fig11_trajectories     3D paths of PID baselines and AirPilot to the same target (Fig. 11-13)
   fig12_position         x, y, z against time on that leg (Fig. 11-13)
-  fig14_effective_speed  EffectiveSpeed against training timesteps, mean and 95 % band over seeds
-  fig15_settling_time    settling time against training timesteps (Fig. 15)
-  fig16_overshoot        overshoot against training timesteps (Fig. 16)
+  fig14_effective_speed  EffectiveSpeed against training timesteps: one curve per training chain
+                         (the runs that share a training, analysis/chains.py), mean and 95 % band
+                         over seeds, its budgets marked, each budget's evaluation as points
+  fig15_settling_time    settling time, the same way (Fig. 15)
+  fig16_overshoot        overshoot, the same way (Fig. 16)
   fig17_gains            Kp, Ki, Kd against time on a leg, with the position error (Fig. 17)
   rewards_comparison     bars with 95 % CIs per reward variant and controller (a reward.variant axis)
   wind_robustness        metrics against mean wind speed per controller (a wind_speed_max axis)
@@ -17,6 +19,7 @@ for, and prints what it wrote:
 import argparse
 import os
 import sys
+import tomllib
 
 import h5py
 import matplotlib
@@ -26,6 +29,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import chains as C  # noqa: E402
 import results as R  # noqa: E402
 
 CONTROLLER_COLOURS = {"px4-default": "tab:red", "fixed-pid": "tab:orange", "tuned-pid": "tab:purple",
@@ -42,38 +46,71 @@ def save(fig, out_dir, name, written):
     plt.close(fig)
 
 
-def training_curves(f, out_dir, written):
-    """Fig. 14-16: one line per group of trained runs (other than the seed), band = 95 % CI."""
-    groups = {}
+TRAINING_FIGURES = (("fig14_effective_speed", "effective_speed_mps", "EffectiveSpeed", "m/s", 14),
+                    ("fig15_settling_time", "settling_time_s", "settling time", "s", 15),
+                    ("fig16_overshoot", "overshoot_m", "overshoot", "m", 16))
+
+
+def training_chains(f):
+    """The AirPilot runs by training chain (analysis/chains.py): chain key -> {"curves": {seed:
+    [(steps, table)]}, "points": {evaluation key: {budget: [summary per seed]}}, "budgets"}."""
+    out = {}
     for _, g, axes in R.runs(f):
         if axes["run.controller"] != "airpilot" or "training/evaluations" not in g:
             continue
         t = R.table(g["training/evaluations"])
         if len(t.get("timestep", [])) == 0:
             continue
-        # The evaluation settings do not change training: one curve per seed.
-        key = R.group_key(axes, drop=("run.seed", "evaluation.targets", "run.controller"))
-        groups.setdefault(key, {})[int(g.attrs["seed"])] = t
-    if not groups:
-        return
-    groups = {k: list(v.values()) for k, v in groups.items()}
-    for name, metric, unit, fig_no in (("fig14_effective_speed", "effective_speed_mps", "m/s", 14),
-                                       ("fig15_settling_time", "settling_time_s", "s", 15),
-                                       ("fig16_overshoot", "overshoot_m", "m", 16)):
-        fig, ax = plt.subplots(figsize=(6, 4))
-        for key, tables in groups.items():
-            steps = tables[0]["timestep"]
-            n = min(len(t["timestep"]) for t in tables)
-            values = np.array([t[metric][:n] for t in tables])
-            mean, half, _ = R.mean_ci95(values, axis=0)
-            line, = ax.plot(steps[:n], mean, marker="o", ms=3, label=f"{R.label(key)} ({len(tables)} seeds)")
-            ax.fill_between(steps[:n], mean - np.nan_to_num(half), mean + np.nan_to_num(half),
-                            color=line.get_color(), alpha=0.2)
-        ax.set_xlabel("training timesteps")
-        ax.set_ylabel(f"{metric} ({unit})")
+        config = tomllib.loads(R.text(g["config_toml"][()]))
+        budget = int(config["train"]["timesteps"])
+        key = tuple(sorted((k, v) for k, v in axes.items() if C.trains(k)))
+        evaluation = tuple(sorted((k, v) for k, v in axes.items() if k.startswith("evaluation.")))
+        chain = out.setdefault(key, {"curves": {}, "points": {}, "budgets": set()})
+        chain["curves"].setdefault(int(g.attrs["seed"]), []).append(t)
+        chain["points"].setdefault(evaluation, {}).setdefault(budget, []).append(R.summary(g))
+        chain["budgets"].add(budget)
+    return out
+
+
+def training_figures(f):
+    """Fig. 14-16 as (name, figure): per training chain one curve of the periodic evaluations
+    (mean and 95 % band over seeds) with its budgets marked, and each budget's evaluation of
+    its runs as points with 95 % intervals, one series per evaluation setting."""
+    chains = training_chains(f)
+    if not chains:
+        return []
+    budgets = sorted({b for c in chains.values() for b in c["budgets"]})
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    out = []
+    for name, metric, words, unit, fig_no in TRAINING_FIGURES:
+        fig, ax = plt.subplots(figsize=(7, 4.5))
+        series = sum(len(c["points"]) for c in chains.values())
+        offsets = iter(C.shifts(series, budgets))
+        for i, (key, chain) in enumerate(chains.items()):
+            colour = colours[i % len(colours)]
+            name_ = R.label(key) if key else "AirPilot"
+            steps, values = C.seed_curves({s: [(t["timestep"], t[metric]) for t in tables]
+                                           for s, tables in chain["curves"].items()})
+            C.draw_chain(ax, steps, values, sorted(chain["budgets"]), colour,
+                         f"{name_}: periodic evaluations in training",
+                         "the study's budgets" if i == 0 else None)
+            for j, (evaluation, per_budget) in enumerate(chain["points"].items()):
+                where = R.label(evaluation) if evaluation else "its evaluation"
+                C.draw_points(ax, {b: [s[metric] for s in v] for b, v in per_budget.items()},
+                              colour, f"{name_}: final evaluation at each budget, {where}",
+                              C.POINT_MARKERS[j % len(C.POINT_MARKERS)], next(offsets))
+        C.mark_budget_axis(ax, budgets)
+        ax.set_xlabel("training timesteps (ticks at the study's budgets)")
+        ax.set_ylabel(f"{words} ({unit})")
         ax.set_title(f"AirPilot during training (cf. paper Fig. {fig_no})")
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=7)
+        ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=2)
+        out.append((name, fig))
+    return out
+
+
+def training_curves(f, out_dir, written):
+    for name, fig in training_figures(f):
         save(fig, out_dir, name, written)
 
 

@@ -25,6 +25,7 @@ import h5py
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from chains import draw_chain, draw_points, mark_budget_axis, seed_curves, shifts  # noqa: E402
 from results import mean_ci95, runs, summary, text  # noqa: E402
 
 # (id, metric, the paper's change in %, comparator, what the paper says)
@@ -136,7 +137,7 @@ def budgets(rows, variant="paper"):
 def comparator(rows, name, learner, wind, targets, budget, variant):
     """The comparator's runs by seed: a policy controller of the same learner and budget, or a
     fixed controller (learner and budget change nothing it does)."""
-    if name == "steady-state":
+    if name in ("steady-state", "airpilot"):
         return by_seed(rows, controller=name, learner=learner, timesteps=budget, wind=wind,
                        targets=targets, variant=variant)
     return by_seed(rows, controller=name, wind=wind, targets=targets, variant=variant)
@@ -269,73 +270,92 @@ def metric_cell(values, digits=3):
     return f"{mean:.{digits}f} ± {half:.{digits}f}" if np.isfinite(half) else f"{mean:.{digits}f}"
 
 
-def curves_section(rows, figure):
-    """Learning curves of the largest-budget AirPilot runs (calm, random targets unless absent)."""
-    lines = []
+def curve_panels(rows):
+    """The learning curves' panels, one per condition (random targets unless absent): (name,
+    steps, EffectiveSpeed per seed and step of the training chain that its AirPilot runs share
+    (analysis/chains.py: every budget of a seed is one training), {"airpilot", "steady-state"}:
+    {budget: EffectiveSpeed per seed of that budget's runs}, the tuned PID's per seed)."""
     bs = budgets(rows)
     if not bs:
-        return lines
+        return []
     top = bs[-1]
     panels = []
     for learner, wind, targets in conditions(rows):
         if targets != "random" and any(c[2] == "random" for c in conditions(rows)):
             continue
         ours = [r for r in rows if r["controller"] == "airpilot" and r["learner"] == learner
-                and r["wind"] == wind and r["targets"] == targets and r["timesteps"] == top
-                and r["variant"] == "paper" and r["curve"] is not None]
+                and r["wind"] == wind and r["targets"] == targets and r["variant"] == "paper"
+                and r["curve"] is not None]
         if not ours:
             continue
-        steps = ours[0]["curve"][0]
-        speeds = np.array([r["curve"][1] for r in ours if len(r["curve"][1]) == len(steps)])
-        steady = {b: [s["effective_speed_mps"] for s in comparator(
-            rows, "steady-state", learner, wind, targets, b, "paper").values()] for b in bs}
+        by_seed_curves = {}
+        for r in ours:
+            by_seed_curves.setdefault(r["seed"], []).append(r["curve"])
+        steps, speeds = seed_curves(by_seed_curves)
+        points = {name: {b: [s["effective_speed_mps"] for s in comparator(
+            rows, name, learner, wind, targets, b, "paper").values()] for b in bs}
+            for name in ("airpilot", "steady-state")}
         tuned = [s["effective_speed_mps"] for s in comparator(
             rows, "tuned-pid", learner, wind, targets, top, "paper").values()]
-        panels.append((condition_label((learner, wind, targets)), steps, speeds, steady, tuned))
+        panels.append((condition_label((learner, wind, targets)), steps, speeds, points, tuned))
+    return panels
+
+
+def curves_section(rows, figure):
+    """Learning curves: per condition the training chain of its AirPilot runs, beside each
+    budget's evaluation of AirPilot and of its steady-state PID, and the tuned PID."""
+    lines = []
+    panels = curve_panels(rows)
     if not panels:
         return lines
     lines += ["## Learning curves", "",
               "EffectiveSpeed of the deterministic policy during training (the periodic "
-              "evaluations of the largest-budget runs: `train.eval_episodes` random targets), mean "
-              "± 95 % CI over seeds, beside the steady-state PID of the same policy at each budget "
-              "and the tuned PID.", ""]
-    for name, steps, speeds, steady, tuned in panels:
+              "evaluations, `train.eval_episodes` random targets, of the one training chain that "
+              "the budgets of a seed share), mean ± 95 % CI over seeds, beside each budget's "
+              "evaluation of AirPilot and of the steady-state PID of the same policy, and the "
+              "tuned PID.", ""]
+    for name, steps, speeds, points, tuned in panels:
         lines += [f"**{name}** (n = {len(speeds)} seeds)", "",
-                  "| steps | AirPilot (training evaluation) | steady-state PID at this budget |",
-                  "|---|---|---|"]
+                  "| steps | AirPilot (training evaluation) | AirPilot at this budget "
+                  "| steady-state PID at this budget |", "|---|---|---|---|"]
         for k, s in enumerate(steps):
-            st = metric_cell(steady[int(s)]) if int(s) in steady and steady[int(s)] else ""
-            lines.append(f"| {int(s):,} | {metric_cell(speeds[:, k])} | {st} |")
+            at = [metric_cell(points[c][int(s)]) if points[c].get(int(s)) else ""
+                  for c in ("airpilot", "steady-state")]
+            lines.append(f"| {int(s):,} | {metric_cell(speeds[:, k])} | {at[0]} | {at[1]} |")
         lines += ["", f"Tuned PID: {metric_cell(tuned)} m/s.", ""]
     if figure:
-        draw_curves(panels, figure)
+        fig = curves_figure(panels, budgets(rows))
+        fig.savefig(figure, dpi=110)
         lines += [f"![learning curves]({os.path.basename(figure)})", ""]
     return lines
 
 
-def draw_curves(panels, path):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    fig, axes = plt.subplots(1, len(panels), figsize=(4.5 * len(panels), 3.4), squeeze=False)
-    for ax, (name, steps, speeds, steady, tuned) in zip(axes[0], panels):
-        mean, half, _ = mean_ci95(speeds, axis=0)
-        ax.plot(steps, mean, color="tab:blue", label="AirPilot")
-        ax.fill_between(steps, mean - half, mean + half, color="tab:blue", alpha=0.25)
-        bs = sorted(b for b in steady if steady[b])
-        ax.errorbar(bs, [np.mean(steady[b]) for b in bs],
-                    yerr=[np.nan_to_num(mean_ci95(steady[b])[1]) for b in bs], fmt="s",
-                    color="tab:orange", label="steady-state PID")
+def curves_figure(panels, bs):
+    """The panels drawn by analysis/chains.py, as a matplotlib figure."""
+    from matplotlib.figure import Figure
+    # The legend below the panels: one row under four panels, more under fewer.
+    ncol = 5 if len(panels) >= 3 else 2 * len(panels)
+    rows = -(-5 // ncol)
+    height = 3.4 + 0.22 * rows
+    fig = Figure(figsize=(4.5 * len(panels), height))
+    axes = fig.subplots(1, len(panels), squeeze=False)
+    offsets = shifts(2, bs)
+    for ax, (name, steps, speeds, points, tuned) in zip(axes[0], panels):
+        draw_chain(ax, steps, speeds, bs, "tab:blue", "AirPilot in training", "budgets")
+        draw_points(ax, points["airpilot"], "tab:blue", "AirPilot at the budget", "D", offsets[0])
+        draw_points(ax, points["steady-state"], "tab:orange", "steady-state PID at the budget",
+                    "s", offsets[1])
         if tuned:
             ax.axhline(np.mean(tuned), color="tab:green", ls="--", label="tuned PID")
+        mark_budget_axis(ax, bs)
         ax.set_title(name, fontsize=9)
-        ax.set_xlabel("training steps")
+        ax.set_xlabel("training steps (ticks at the budgets)")
         ax.set_ylabel("EffectiveSpeed (m/s)")
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    handles, labels = axes[0][0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=ncol, fontsize=8)
+    fig.tight_layout(rect=(0, (0.2 * rows + 0.05) / height, 1, 1))
+    return fig
 
 
 # Position-error bands of the gain schedule (m): far from the target, on the way, near it.
