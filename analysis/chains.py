@@ -61,9 +61,10 @@ def draw_points(ax, per_budget, colour, label, marker="D", shift=0.0):
     if not bs:
         return None
     stats = [mean_ci95(per_budget[b]) for b in bs]
-    bars = ax.errorbar(np.asarray(bs, dtype=float) + shift, [s[0] for s in stats],
-                       yerr=[np.nan_to_num(s[1]) for s in stats], fmt=marker, ms=5, color=colour,
-                       capsize=2, lw=1, label=label, zorder=4)
+    mean = np.array([s[0] for s in stats], dtype=float)
+    half = np.nan_to_num(np.array([s[1] for s in stats], dtype=float))
+    bars = ax.errorbar(np.asarray(bs, dtype=float) + shift, mean, yerr=half, fmt=marker, ms=5,
+                       color=colour, capsize=2, lw=1, label=label, zorder=4)
     bars.lines[0].set_gid("points")
     return bars
 

@@ -53,7 +53,8 @@ TRAINING_FIGURES = (("fig14_effective_speed", "effective_speed_mps", "EffectiveS
 
 def training_chains(f):
     """The AirPilot runs by training chain (analysis/chains.py): chain key -> {"curves": {seed:
-    [(steps, table)]}, "points": {evaluation key: {budget: [summary per seed]}}, "budgets"}."""
+    [training/evaluations table of each run]}, "points": {evaluation key: {budget: [summary of
+    each run]}}, "budgets": the runs' train.timesteps}."""
     out = {}
     for _, g, axes in R.runs(f):
         if axes["run.controller"] != "airpilot" or "training/evaluations" not in g:

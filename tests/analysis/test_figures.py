@@ -70,3 +70,97 @@ def test_ci_matches_the_t_distribution():
     mean, half, n = R.mean_ci95([1.0, 2.0, 3.0, float("inf")])
     assert n == 3 and mean == pytest.approx(2.0)
     assert half == pytest.approx(4.303 * 1.0 / np.sqrt(3), rel=1e-4)
+
+
+# A study whose runs share trainings (the training store): per wind speed one chain, its runs of
+# budget T holding the chain's periodic evaluations up to T, each flown to fixed and random
+# targets. Values are made so that every drawn number can be checked.
+BUDGETS = (256, 512, 1024)
+WINDS = ("0.0", "4.0")
+TARGETS = ("fixed", "random")
+STUDY_SEEDS = 3
+INTERVAL = 256
+SUMMARY = ("effective_speed_mps", "settling_time_s", "overshoot_m", "nav_error_m")
+
+
+def chain_value(wind, seed, step):
+    """A training evaluation: the same for every budget's run of the seed (one training)."""
+    return 0.3 + float(wind) * 0.05 + 0.01 * seed + step / 4096
+
+
+def final_value(wind, targets, seed, budget):
+    return 0.5 + float(wind) * 0.05 + (0.1 if targets == "fixed" else 0.0) + 0.02 * seed + budget / 8192
+
+
+def write_chain_study(path):
+    with h5py.File(path, "w") as f:
+        f.attrs["format"] = "airpilot-results"
+        runs = f.create_group("runs")
+        index = 0
+        for wind in WINDS:
+            for targets in TARGETS:
+                for budget in BUDGETS:
+                    for seed in range(STUDY_SEEDS):
+                        g = runs.create_group(f"{index:016x}")
+                        g.attrs.update(status="complete", index=index, controller="airpilot", seed=seed,
+                                       wall_s=1.0)
+                        g.create_group("axes").attrs.update({
+                            "disturbances.wind_speed_max": wind, "evaluation.targets": targets,
+                            "train.timesteps": str(budget), "run.seed": str(seed)})
+                        g["config_toml"] = (f"[train]\ntimesteps = {budget}\n[run]\nseed = {seed}\n"
+                                            f"controller = \"airpilot\"\n").encode()
+                        steps = np.arange(INTERVAL, budget + 1, INTERVAL, dtype=float)
+                        e = g.create_group("training/evaluations")
+                        e.attrs["columns"] = "timestep," + ",".join(SUMMARY)
+                        e["timestep"] = steps
+                        for m in SUMMARY:
+                            e[m] = np.array([chain_value(wind, seed, s) for s in steps])
+                        v = final_value(wind, targets, seed, budget)
+                        g.create_group("evaluation/summary").attrs.update({m: v for m in SUMMARY})
+                        index += 1
+
+
+def by_gid(ax, gid):
+    return [a for a in ax.get_children() if a.get_gid() == gid]
+
+
+def test_a_chain_is_one_curve_with_its_budgets_marked_and_each_budgets_evaluations_as_points(tmp_path):
+    import figures as F
+    path = tmp_path / "chains.h5"
+    write_chain_study(path)
+    with h5py.File(path, "r") as f:
+        drawn = F.training_figures(f)
+    assert [name for name, _ in drawn] == ["fig14_effective_speed", "fig15_settling_time",
+                                          "fig16_overshoot"]
+    all_steps = np.arange(INTERVAL, BUDGETS[-1] + 1, INTERVAL)
+    for name, fig in drawn:
+        ax = fig.axes[0]
+        chains = by_gid(ax, "chain")
+        # One line per chain (wind speed), not one per budget; its band; its budgets on it.
+        assert len(chains) == len(WINDS), name
+        assert len(by_gid(ax, "band")) == len(WINDS)
+        marks = by_gid(ax, "budgets")
+        assert len(marks) == len(WINDS)
+        points = by_gid(ax, "points")
+        assert len(points) == len(WINDS) * len(TARGETS)
+        for wind, line, mark in zip(WINDS, chains, marks):
+            assert f"wind_speed_max={wind}" in line.get_label()
+            np.testing.assert_array_equal(line.get_xdata(), all_steps)
+            expected = [np.mean([chain_value(wind, s, t) for s in range(STUDY_SEEDS)]) for t in all_steps]
+            np.testing.assert_allclose(line.get_ydata(), expected)
+            np.testing.assert_array_equal(mark.get_xdata(), BUDGETS)
+            np.testing.assert_allclose(mark.get_ydata(), np.interp(BUDGETS, all_steps, expected))
+            assert mark.get_linestyle() == "None"
+        for k, p in enumerate(points):
+            wind, targets = WINDS[k // len(TARGETS)], TARGETS[k % len(TARGETS)]
+            # At the budgets (set apart a little so that the series do not hide each other).
+            np.testing.assert_allclose(p.get_xdata(), BUDGETS, atol=0.05 * BUDGETS[-1])
+            assert p.get_linestyle() == "None"
+            expected = [np.mean([final_value(wind, targets, s, b) for s in range(STUDY_SEEDS)])
+                        for b in BUDGETS]
+            np.testing.assert_allclose(p.get_ydata(), expected)
+        labels = ax.get_legend_handles_labels()[1]
+        assert any("targets=fixed" in label for label in labels)
+        assert any("budgets" in label for label in labels)
+        assert [t.get_text() for t in ax.get_xticklabels()] == [f"{b:,}" for b in BUDGETS]
+        F.plt.close(fig)

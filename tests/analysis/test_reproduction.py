@@ -1,7 +1,8 @@
 """analysis/reproduction.py: docs/reproduction.md from a reproduction sweep. On a hand-made results
 file, each claim's change is the mean paired difference of the data, its verdict follows the paired
 95 % interval (reproduced, not reproduced, reversed), "holds" names the budget from which it holds,
-and the Fig. 17 shape verdicts follow the stored gains."""
+the Fig. 17 shape verdicts follow the stored gains, and the learning curve is one training chain
+with each budget's evaluations as points."""
 import os
 import subprocess
 import sys
@@ -33,6 +34,12 @@ seed = {seed}
 targets = "{targets}"
 """
 SEEDS = 4
+EVAL_INTERVAL = 100
+
+
+def chain_speed(seed, step):
+    """The periodic evaluation of a seed's training at a step."""
+    return 0.5 + 0.01 * seed + step / 10000
 
 
 def summary(speed, overshoot=0.1, nav=0.05, settle=8.0):
@@ -51,6 +58,11 @@ def write(path, runs_):
             g["config_toml"] = CONFIG.format(steps=steps, controller=controller, seed=seed,
                                              targets=targets).encode()
             g.create_group("evaluation/summary").attrs.update(s)
+            if controller in ("airpilot", "steady-state"):
+                # One training per seed: each budget's run holds its chain's evaluations up to it.
+                e = g.create_group("training/evaluations")
+                e["timestep"] = np.arange(EVAL_INTERVAL, steps + 1, EVAL_INTERVAL)
+                e["effective_speed_mps"] = [chain_speed(seed, t) for t in e["timestep"][()]]
             if gains is not None:
                 t = g.create_group("trajectories/leg_0")
                 pe = np.array([5.0, 2.0, 0.5, 0.1])
@@ -128,3 +140,42 @@ def test_the_document_has_every_section_and_the_gain_shape_follows_the_data(tmp_
     kd = [line for line in doc.splitlines() if line.startswith("| ours, calm, fixed targets | Kd")]
     assert kd and "rises near the target: reproduced (+1.40 ± 0.00)" in kd[0]
     assert not os.path.exists(tmp_path / "doc.md.tmp")
+
+
+def test_the_learning_curve_is_one_chain_per_condition_with_each_budgets_evaluations_as_points(
+        tmp_path):
+    import reproduction
+    path = tmp_path / "study.h5"
+    write(path, study())
+    rows = reproduction.load(str(path))
+    panels = reproduction.curve_panels(rows)
+    # Random targets are preferred: one condition, one panel.
+    assert [p[0] for p in panels] == ["ours, calm, random targets"]
+    name, steps, speeds, points, tuned = panels[0]
+    np.testing.assert_array_equal(steps, np.arange(100, 1001, 100))
+    np.testing.assert_allclose(speeds, [[chain_speed(s, t) for t in steps] for s in range(SEEDS)])
+    fig = reproduction.curves_figure(panels, [100, 1000])
+    ax = fig.axes[0]
+    chains = [a for a in ax.get_children() if a.get_gid() == "chain"]
+    assert len(chains) == 1
+    np.testing.assert_allclose(chains[0].get_ydata(), speeds.mean(axis=0))
+    marks = [a for a in ax.get_children() if a.get_gid() == "budgets"]
+    assert len(marks) == 1
+    np.testing.assert_array_equal(marks[0].get_xdata(), [100, 1000])
+    np.testing.assert_allclose(marks[0].get_ydata(), speeds.mean(axis=0)[[0, 9]])
+    drawn = [a for a in ax.get_children() if a.get_gid() == "points"]
+    assert len(drawn) == 2
+    for controller, line in zip(("airpilot", "steady-state"), drawn):
+        expected = [np.mean([r[4]["effective_speed_mps"] for r in study() if r[0] == controller
+                             and r[1] == b and r[2] == "random"]) for b in (100, 1000)]
+        np.testing.assert_allclose(line.get_ydata(), expected)
+        np.testing.assert_allclose(line.get_xdata(), [100, 1000], atol=20)
+    labels = ax.get_legend_handles_labels()[1]
+    assert set(labels) == {"AirPilot in training (4 seeds)", "budgets", "AirPilot at the budget",
+                           "steady-state PID at the budget", "tuned PID"}
+    build(tmp_path, "--out", str(tmp_path / "doc.md"))
+    doc = (tmp_path / "doc.md").read_text()
+    assert "![learning curves](reproduction_curves.png)" in doc
+    assert (tmp_path / "reproduction_curves.png").stat().st_size > 5000
+    top = [line for line in doc.splitlines() if line.startswith("| 1,000 |")][0]
+    assert top.count("±") == 3, top  # the training evaluation, AirPilot and its PID at 1,000
