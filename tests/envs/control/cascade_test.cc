@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
@@ -352,6 +353,36 @@ TEST(CascadeTest, UpdateTogetherComputesWhatEachUpdateWould) {
   // The flights went somewhere: the comparison above is not between three idle hovers.
   EXPECT_GT((sims[0].state.position - Eigen::Vector3d(0.0, 0.0, -2.0)).norm(), 0.5);
   EXPECT_GT(sims[2].state.velocity.norm(), 0.3);
+}
+
+// The allocator's saturation reaches the rate loop: on every rate-loop run, an axis the previous
+// allocation flagged (achieved below asked: positive) must not integrate further in that
+// direction (the rate loop's own test holds that the other direction stays free). A tumble to
+// stop and a half-turn of yaw saturate the motors for many runs.
+TEST(CascadeTest, SaturatedAxesDoNotWindTheRateIntegratorUp) {
+  QuadSim sim;
+  Cascade c = MakeCascade();
+  c.SetHoverThrust(sim.HoverCommand());
+  c.SetPositionSetpoint(sim.state.position, 3.0);
+  sim.state.body_rates = Eigen::Vector3d(6.0, -4.0, 0.0);
+  int flagged = 0;
+  for (int step = 0; step < 1000; ++step) {
+    const std::array<bool, 3> positive = c.control_allocation().saturation_positive();
+    const std::array<bool, 3> negative = c.control_allocation().saturation_negative();
+    const Eigen::Vector3d before = c.rate_control().integral();
+    const Eigen::Vector4d u = c.Update(sim.state);
+    ASSERT_TRUE(c.outputs().rate_loop_ran);
+    const Eigen::Vector3d after = c.rate_control().integral();
+    for (int j = 0; j < 3; ++j) {
+      if (positive[j]) EXPECT_LE(after(j), before(j)) << "step " << step << ", axis " << j;
+      if (negative[j]) EXPECT_GE(after(j), before(j)) << "step " << step << ", axis " << j;
+      if (positive[j] || negative[j]) ++flagged;
+    }
+    sim.Step(u, kDt);
+  }
+  EXPECT_GT(flagged, 50);
+  // The flight went on: the vehicle turned towards the heading asked.
+  EXPECT_GT(std::fabs(YawFromQuaternion(sim.state.attitude)), 1.0);
 }
 
 TEST(CascadeTest, UpdateDoesNotAllocate) {

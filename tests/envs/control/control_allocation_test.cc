@@ -198,5 +198,35 @@ TEST(ControlAllocationTest, AsymmetricGeometryStillRoundTrips) {
   EXPECT_NEAR(ca.scale()(kRoll), ca.scale()(kPitch), 1e-15);
 }
 
+// What the allocator reports is what the clipped motors deliver: the achieved control is
+// ControlFromMotors(motors()) and each torque axis is flagged by the sign of asked - achieved, so
+// that the rate loop's anti-windup sees every loss, the final clip's included. Computing either
+// from the command before the clip would hide the saturation from the rate loop.
+TEST(ControlAllocationTest, AchievedTorqueAndFlagsComeFromTheClippedMotors) {
+  ControlAllocation ca = MakeClover();
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> d(-3.0, 3.0);
+  int lost_to_clip = 0;
+  for (int k = 0; k < 2000; ++k) {
+    Eigen::Vector4d c;
+    c << d(rng), d(rng), d(rng), d(rng);
+    const Eigen::Vector4d u = ca.Allocate(c.head<3>(), c(kThrustZ));
+    const Eigen::Vector4d achieved = ca.ControlFromMotors(u);
+    // (Unsaturated, allocated() is the command itself: the mix's rounding apart.)
+    ASSERT_LT((ca.allocated() - achieved).norm(), 1e-9) << k;
+    const Eigen::Vector3d missing = c.head<3>() - achieved.head<3>();
+    const bool achieved_all = missing.squaredNorm() < 1e-6;
+    ASSERT_EQ(ca.torque_achieved(), achieved_all) << k;
+    for (int j = 0; j < 3; ++j) {
+      // Away from the flag's threshold, where rounding cannot decide it.
+      if (achieved_all || std::fabs(missing(j)) < 1e-6) continue;
+      ASSERT_EQ(ca.saturation_positive()[j], missing(j) > 0.0) << k << " axis " << j;
+      ASSERT_EQ(ca.saturation_negative()[j], missing(j) < 0.0) << k << " axis " << j;
+    }
+    if (!achieved_all) ++lost_to_clip;
+  }
+  EXPECT_GT(lost_to_clip, 1000);  // most of these commands saturate
+}
+
 }  // namespace
 }  // namespace airpilot::control
