@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 namespace airpilot::agents {
 namespace {
@@ -60,6 +61,65 @@ TEST(GaeTest, LambdaOneIsTheDiscountedReturn) {
   ComputeGae(last, 0.5f, 1.0f, b);
   EXPECT_NEAR(b.returns(0), 1 + 0.5 * 2 + 0.25 * 3 + 0.125 * 4 + 0.0625 * 5, 1e-5);
   EXPECT_NEAR(b.returns(3), 4 + 0.5 * 5, 1e-6);
+}
+
+// GAE written forwards, one env at a time, as the definition reads: A_t = sum over k of
+// (gamma lambda)^k delta_{t+k}, up to and including the first done step; V after the last step
+// is that env's own last value.
+std::vector<double> ReferenceGae(const std::vector<double>& rewards,
+                                 const std::vector<double>& values, const std::vector<bool>& dones,
+                                 double last_value, double gamma, double lambda) {
+  const int n = static_cast<int>(rewards.size());
+  std::vector<double> delta(n);
+  for (int t = 0; t < n; ++t) {
+    const double next = t + 1 < n ? values[t + 1] : last_value;
+    delta[t] = rewards[t] + (dones[t] ? 0.0 : gamma * next) - values[t];
+  }
+  std::vector<double> advantages(n, 0.0);
+  for (int t = 0; t < n; ++t) {
+    double weight = 1.0;
+    for (int k = t; k < n; ++k) {
+      advantages[t] += weight * delta[k];
+      if (dones[k]) break;
+      weight *= gamma * lambda;
+    }
+  }
+  return advantages;
+}
+
+// Several envs side by side (row t * n_envs + e): each env's advantages are its own column's
+// GAE, with its own last value, and never see a neighbour's values, dones, last value or trace.
+// Every env's last step is undone, so each last value counts, and dones fall mid-rollout.
+TEST(GaeTest, EachEnvOfManyIsItsOwnColumn) {
+  const int n_steps = 7, n_envs = 4;
+  const float gamma = 0.95f, lambda = 0.9f;
+  RolloutBuffer b = MakeRolloutBuffer(n_steps, n_envs, 1, 1);
+  std::vector<std::vector<double>> rewards(n_envs), values(n_envs);
+  std::vector<std::vector<bool>> dones(n_envs);
+  Eigen::VectorXf last_values(n_envs);
+  for (int e = 0; e < n_envs; ++e) {
+    last_values(e) = static_cast<float>(3.0 * e - 4.0);
+    for (int t = 0; t < n_steps; ++t) {
+      const int i = t * n_envs + e;
+      // Distinct per env and step, exactly representable as floats.
+      b.rewards(i) = static_cast<float>(0.25 * ((5 * t + 3 * e) % 11) - 1.0);
+      b.values(i) = static_cast<float>(0.5 * ((7 * t + 2 * e) % 9) - 1.5);
+      b.dones[i] = (t == 2 && e == 1) || (t == 4 && e != 1) || (t == 1 && e == 3);
+      rewards[e].push_back(b.rewards(i));
+      values[e].push_back(b.values(i));
+      dones[e].push_back(b.dones[i] != 0);
+    }
+  }
+  ComputeGae(last_values, gamma, lambda, b);
+  for (int e = 0; e < n_envs; ++e) {
+    const std::vector<double> expected =
+        ReferenceGae(rewards[e], values[e], dones[e], last_values(e), gamma, lambda);
+    for (int t = 0; t < n_steps; ++t) {
+      const int i = t * n_envs + e;
+      EXPECT_NEAR(b.advantages(i), expected[t], 1e-5) << "step " << t << ", env " << e;
+      EXPECT_NEAR(b.returns(i), expected[t] + values[e][t], 1e-5) << "step " << t << ", env " << e;
+    }
+  }
 }
 
 TEST(ExplainedVarianceTest, PerfectAndConstant) {
