@@ -7,6 +7,7 @@
 #include <sys/resource.h>
 
 #include <csignal>
+#include <cstdint>
 #include <filesystem>
 #include <stdexcept>
 
@@ -50,7 +51,11 @@ TEST(AtomicFileTest, WritesAndReplacesWholeFiles) {
   const std::string path = (dir.path() / "f.bin").string();
   WriteFileAtomically(path, "first");
   EXPECT_EQ(ReadFileBytes(path), "first");
-  const std::string big(3 << 20, 'x');  // more than one read-back buffer
+  // More than one read-back buffer (1 MiB), and no two buffers alike: a read-back that compared
+  // each buffer with the wrong offset of what was written would refuse it.
+  std::string big(3 << 20, '\0');
+  uint32_t state = 12345;
+  for (char& c : big) c = static_cast<char>((state = state * 1664525u + 1013904223u) >> 24);
   WriteFileAtomically(path, big);
   EXPECT_EQ(ReadFileBytes(path), big);
   EXPECT_EQ(Names(dir.path()), std::vector<std::string>{"f.bin"});

@@ -170,6 +170,9 @@ TEST_F(H5Test, NothingReachesTheDiskBeforeCommitAndACommitIsSealed) {
   }  // destroyed without Commit: discarded
   EXPECT_FALSE(fs::exists(Path("never.h5")));
   WriteBigFile(Path("big.h5"));
+  // Over the commit's 1 MiB read-back buffer, of data that does not repeat: a read-back that
+  // compared a buffer with the wrong offset of the bytes written would refuse the commit.
+  EXPECT_GT(fs::file_size(Path("big.h5")), uintmax_t{1} << 20);
   EXPECT_EQ(CheckSeal(Path("big.h5")), SealState::kMatches);
   for (const auto& entry : fs::directory_iterator(dir_)) {
     EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
