@@ -64,6 +64,10 @@ struct ParamError {
   std::vector<std::string> related = {};
 };
 
+// In `related`: the check compared its key with the physics rate, which is no key but the
+// model's timestep (the config loader names the model file and model.path for it).
+inline constexpr char kPhysicsRateRelated[] = "physics_rate_hz";
+
 // Every field of a ParamList against its own range (finite, lo <= v <= hi, for doubles, ints and
 // each vec3 component) and choice list: the one copy of the per-field checks that the config
 // loader and each struct's Validate() share.

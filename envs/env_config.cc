@@ -1,6 +1,7 @@
 #include "envs/env_config.h"
 
 #include <cmath>
+#include <sstream>
 
 namespace airpilot {
 
@@ -21,6 +22,25 @@ void VecEnvParams::Describe(ParamList& p) {
 }
 
 std::vector<ParamError> VecEnvParams::Validate() const { return {}; }
+
+std::vector<ParamError> ValidateTimestep(double timestep_s, double agent_rate_hz) {
+  std::ostringstream attribute;
+  attribute << "<option timestep=\"" << timestep_s << "\">";
+  if (!(std::isfinite(timestep_s) && timestep_s > 0.0)) {
+    return {{"timestep", attribute.str() + " must be finite and > 0"}};
+  }
+  const double steps = 1.0 / (timestep_s * agent_rate_hz);
+  if (!(steps <= kMaxPhysicsStepsPerAgentStep * (1.0 + 1e-9))) {
+    std::ostringstream s;
+    s << attribute.str() << " gives " << steps << " physics steps per agent step at "
+      << "task.agent_rate_hz = " << agent_rate_hz << " Hz, more than the "
+      << kMaxPhysicsStepsPerAgentStep
+      << " allowed (at this agent rate the timestep must be at least "
+      << 1.0 / (kMaxPhysicsStepsPerAgentStep * agent_rate_hz) << " s)";
+    return {{"timestep", s.str(), {"task.agent_rate_hz"}}};
+  }
+  return {};
+}
 
 std::vector<ParamError> ValidateTaskRates(const EnvConfig& config, double physics_rate_hz) {
   std::vector<ParamError> errors;
@@ -52,6 +72,8 @@ std::vector<ParamError> ValidateRates(const EnvConfig& config, double physics_ra
       errors.push_back({section + "." + e.key, e.message, e.related});
     }
   };
+  add("model", ValidateTimestep(1.0 / physics_rate_hz, config.task.agent_rate_hz));
+  if (!errors.empty()) return errors;
   add("cascade", config.cascade.Validate(physics_rate_hz));
   add("task", ValidateTaskRates(config, physics_rate_hz));
   add("disturbances", ValidateDisturbanceRates(config, physics_rate_hz));

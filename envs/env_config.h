@@ -50,12 +50,23 @@ struct EnvConfig {
   VecEnvParams vec_env;
 };
 
+// The most physics steps one agent step may take. The default model (timestep 0.002 s, 500 Hz)
+// takes 20 at the default agent rate (25 Hz) and 500 at the slowest (1 Hz); a timestep of 1e-5 s
+// would take 4000 (2.2 s of compute per episode) and one of 1e-12 s never ends a step.
+inline constexpr double kMaxPhysicsStepsPerAgentStep = 1000.0;
+
+// The model's timestep (s, <option timestep> of its MJCF) against the agent rate: an error with
+// key "timestep" when it is not finite and > 0, or when an agent step would take more than
+// kMaxPhysicsStepsPerAgentStep physics steps (related: task.agent_rate_hz); none when usable.
+std::vector<ParamError> ValidateTimestep(double timestep_s, double agent_rate_hz);
+
 // Checks that need the model's physics rate, one function per section so that each error names
 // its own key: loop rates dividing the physics rate, the agent rate dividing the position-loop
 // rate, latency in whole physics steps. Keys are relative to the section.
 std::vector<ParamError> ValidateTaskRates(const EnvConfig& config, double physics_rate_hz);
 std::vector<ParamError> ValidateDisturbanceRates(const EnvConfig& config, double physics_rate_hz);
-// All of them with section-prefixed keys ("cascade.rate_loop_hz").
+// All of them with section-prefixed keys ("cascade.rate_loop_hz"), after ValidateTimestep
+// ("model.timestep"; the others wait for a usable timestep).
 std::vector<ParamError> ValidateRates(const EnvConfig& config, double physics_rate_hz);
 
 }  // namespace airpilot

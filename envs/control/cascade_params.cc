@@ -136,10 +136,12 @@ std::vector<ParamError> CascadeParams::Validate(double physics_rate_hz) const {
   for (const auto& loop : loops) {
     if (!(loop.hz > 0.0)) continue;  // reported above
     if (loop.hz > physics_rate_hz * (1.0 + 1e-12)) {
-      fail(loop.key, "must be <= the physics rate " + std::to_string(physics_rate_hz) + " Hz");
+      fail(loop.key, "must be <= the physics rate " + std::to_string(physics_rate_hz) + " Hz",
+           {kPhysicsRateRelated});
     } else if (!DividesExactly(physics_rate_hz, loop.hz)) {
       fail(loop.key,
-           "must divide the physics rate " + std::to_string(physics_rate_hz) + " Hz exactly");
+           "must divide the physics rate " + std::to_string(physics_rate_hz) + " Hz exactly",
+           {kPhysicsRateRelated});
     }
   }
   if (attitude_loop_hz > rate_loop_hz) {

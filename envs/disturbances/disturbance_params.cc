@@ -77,7 +77,7 @@ std::vector<ParamError> DisturbanceParams::ValidateForStep(double physics_dt) co
     std::ostringstream s;
     s << "latency " << latency_s << " s is not a whole number of physics steps of " << physics_dt
       << " s";
-    errors.push_back({"latency_s", s.str()});
+    errors.push_back({"latency_s", s.str(), {kPhysicsRateRelated}});
   }
   return errors;
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <sstream>
 
 #include "experiments/config/config_loader.h"
 #include "experiments/config/run_checks.h"
@@ -43,31 +44,51 @@ std::shared_ptr<const CloverModel> ModelCache::Get(const std::string& path) {
 std::vector<config::Section> EnvSections(EnvConfig& c, std::shared_ptr<ModelCache> cache) {
   if (!cache) cache = std::make_shared<ModelCache>();
   // The rate checks need the physics rate, which lives in the model file the config names.
-  auto PhysicsRateOf = [cache](const EnvConfig& config) {
-    return cache->Get(ResolveModelPath(config.model.path))->physics_rate_hz();
+  auto ModelOf = [cache](const EnvConfig& config) {
+    return cache->Get(ResolveModelPath(config.model.path));
   };
   std::vector<config::Section> sections;
-  sections.push_back(
-      MakeSection("model", c.model, [&c, PhysicsRateOf]() -> std::vector<ParamError> {
-        try {
-          PhysicsRateOf(c);
-        } catch (const ModelError& e) {
-          return {{"path", e.what()}};
-        }
-        return c.model.Validate();
-      }));
-  // A model that fails to load is reported once, under model.path; rate checks then wait.
-  auto rate_checked = [&c, PhysicsRateOf](auto own, auto with_rate) {
-    return [&c, own, with_rate, PhysicsRateOf]() {
+  // The model's timestep is the model file's: its errors are on model.path and name the file.
+  sections.push_back(MakeSection("model", c.model, [&c, ModelOf]() -> std::vector<ParamError> {
+    std::shared_ptr<const CloverModel> model;
+    try {
+      model = ModelOf(c);
+    } catch (const ModelError& e) {
+      return {{"path", e.what()}};
+    }
+    std::vector<ParamError> errors = c.model.Validate();
+    for (ParamError& e : ValidateTimestep(model->model()->opt.timestep, c.task.agent_rate_hz)) {
+      errors.push_back(
+          {"path", model->path() + " (or a file it includes): " + e.message, e.related});
+    }
+    return errors;
+  }));
+  // A model that fails to load, or whose timestep is unusable, is reported once, under
+  // model.path; rate checks then wait. Their errors that compare a key with the physics rate name
+  // the model file too, and blame model.path as well as the key.
+  auto rate_checked = [&c, ModelOf](auto own, auto with_rate) {
+    return [&c, own, with_rate, ModelOf]() {
       std::vector<ParamError> errors = own();
       if (!errors.empty()) return errors;
-      double rate;
+      std::shared_ptr<const CloverModel> model;
       try {
-        rate = PhysicsRateOf(c);
+        model = ModelOf(c);
       } catch (const ModelError&) {
         return errors;
       }
-      return with_rate(rate);
+      const double timestep = model->model()->opt.timestep;
+      if (!ValidateTimestep(timestep, c.task.agent_rate_hz).empty()) return errors;
+      for (ParamError& e : with_rate(model->physics_rate_hz())) {
+        if (std::find(e.related.begin(), e.related.end(), kPhysicsRateRelated) != e.related.end()) {
+          std::ostringstream note;
+          note << " (the physics rate is 1 / <option timestep=\"" << timestep << "\"> of "
+               << model->path() << ", model.path)";
+          e.message += note.str();
+          e.related.push_back("model.path");
+        }
+        errors.push_back(std::move(e));
+      }
+      return errors;
     };
   };
   sections.push_back(

@@ -94,6 +94,24 @@ TEST_F(CloverEnvTest, RatesThatDoNotDivideAreRejectedWithTheirKey) {
   EXPECT_THROW(CloverEnv(SharedScene(), c, 0), std::invalid_argument);
 }
 
+// The physics steps per agent step are bounded (kMaxPhysicsStepsPerAgentStep): the default model
+// takes 20; a timestep that needs more, or is not positive, is refused before anything else.
+TEST_F(CloverEnvTest, APhysicsRateBeyondTheStepBoundIsRejected) {
+  const EnvConfig c = TestConfig();
+  EXPECT_EQ(c.task.agent_rate_hz * kMaxPhysicsStepsPerAgentStep, 25000.0);
+  EXPECT_TRUE(ValidateRates(c, 25000.0).empty());  // 1000 steps: the bound itself
+  for (const double rate :
+       {25000.0 * 1.01, 1e12, -500.0, std::numeric_limits<double>::infinity()}) {
+    const std::vector<ParamError> errors = ValidateRates(c, rate);
+    ASSERT_EQ(errors.size(), 1u) << rate;  // the loop-rate checks wait for a usable timestep
+    EXPECT_EQ(errors[0].key, "model.timestep") << rate;
+    EXPECT_NE(errors[0].message.find("<option timestep="), std::string::npos) << errors[0].message;
+  }
+  EXPECT_NE(ValidateRates(c, 1e12)[0].message.find("4e+10 physics steps per agent step"),
+            std::string::npos);
+  EXPECT_EQ(ValidateRates(c, 1e12)[0].related, std::vector<std::string>{"task.agent_rate_hz"});
+}
+
 // Save at step k, fly on, restore, fly the same actions again: bit for bit the same, with every
 // disturbance on so that RNG, wind, sensor and randomisation state are all part of the test.
 TEST_F(CloverEnvTest, SaveRestoreReplaysBitForBit) {

@@ -4,6 +4,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <string>
 
 #include "experiments/config/config_error.h"
 #include "experiments/config/config_loader.h"
@@ -75,6 +77,84 @@ TEST(EnvSetupTest, UnusableModelIsAnErrorOnModelPath) {
   const std::string e = ErrorOf("", {"model.path=/nonexistent.xml"});
   EXPECT_NE(e.find("model.path"), std::string::npos) << e;
   EXPECT_NE(e.find("/nonexistent.xml"), std::string::npos) << e;
+}
+
+// A copy of the Clover's MJCF (scene and drone) in a folder of its own, with <option timestep>
+// replaced; returns the scene's path.
+std::string ModelWithTimestep(const std::string& folder, const std::string& timestep) {
+  namespace fs = std::filesystem;
+  const fs::path dir = airpilot::testing::TestTempFolder() / folder;  // removed when the test ends
+  fs::create_directories(dir);
+  const fs::path source = fs::path(AIRPILOT_SOURCE_DIR) / "models/clover4";
+  fs::copy_file(source / "scene.xml", dir / "scene.xml", fs::copy_options::overwrite_existing);
+  std::ifstream in(source / "clover4.xml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string original = "timestep=\"0.002\"";
+  const size_t at = text.find(original);
+  EXPECT_NE(at, std::string::npos);
+  text.replace(at, original.size(), "timestep=\"" + timestep + "\"");
+  std::ofstream(dir / "clover4.xml") << text;
+  return (dir / "scene.xml").string();
+}
+
+// The model's timestep is bounded by the physics steps an agent step may take
+// (kMaxPhysicsStepsPerAgentStep): beyond it, or not positive, it is an error on model.path that
+// names the file and the timestep, blamed on the --set (or the file line) that chose the model.
+TEST(EnvSetupTest, ATimestepBeyondTheStepBoundIsAnErrorOnTheModelFile) {
+  const std::string tiny = ModelWithTimestep("tiny_timestep", "1e-12");
+  std::string e = ErrorOf("", {"model.path=" + tiny});
+  EXPECT_NE(e.find("--set model.path=" + tiny + ": model.path: " + tiny +
+                   " (or a file it includes): <option timestep=\"1e-12\">"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find("<option timestep=\"1e-12\">"), std::string::npos) << e;
+  EXPECT_NE(e.find("4e+10 physics steps per agent step"), std::string::npos) << e;
+  EXPECT_NE(e.find("more than the 1000 allowed"), std::string::npos) << e;
+  EXPECT_EQ(e.find("(default)"), std::string::npos) << e;
+  // Named in a config file: that file's line is blamed.
+  const std::string toml = WriteToml("tiny_model.toml", "[model]\npath = \"" + tiny + "\"\n");
+  e = ErrorOf(toml);
+  EXPECT_NE(e.find(toml + ":2"), std::string::npos) << e;
+  EXPECT_NE(e.find("<option timestep=\"1e-12\">"), std::string::npos) << e;
+  for (const char* zero : {"0", "-0.002"}) {
+    e = ErrorOf("", {"model.path=" + ModelWithTimestep("zero_timestep", zero)});
+    EXPECT_NE(e.find("must be finite and > 0"), std::string::npos) << e;
+    EXPECT_NE(e.find("--set model.path="), std::string::npos) << e;
+    EXPECT_EQ(e.find("physics_rate_hz"), std::string::npos) << e;  // no key of the config
+    EXPECT_EQ(e.find("(default)"), std::string::npos) << e;
+  }
+  // Just inside the bound: 1000 physics steps per agent step (25 kHz at 25 Hz) loads; a slower
+  // agent rate then takes it beyond, blamed on whichever input came last.
+  const std::string edge = ModelWithTimestep("edge_timestep", "4e-05");
+  const EnvConfig c = LoadEnvConfig("", {"model.path=" + edge});
+  EXPECT_EQ(c.model.path, edge);
+  e = ErrorOf("", {"model.path=" + edge, "task.agent_rate_hz=20", "cascade.position_loop_hz=100"});
+  EXPECT_NE(e.find("--set task.agent_rate_hz=20: model.path: " + edge), std::string::npos) << e;
+  EXPECT_NE(e.find("1250 physics steps per agent step"), std::string::npos) << e;
+}
+
+// A check that compares a key with the physics rate (the loop rates, the latency) names the model
+// file whose timestep gives that rate, and blames the --set that chose the model, not "(default)".
+TEST(EnvSetupTest, RateErrorsFromTheModelsTimestepNameTheModelFile) {
+  const std::string model = ModelWithTimestep("slow_timestep", "0.003");
+  std::string e = ErrorOf("", {"model.path=" + model});
+  EXPECT_NE(e.find("--set model.path=" + model +
+                   ": cascade.rate_loop_hz: must be <= the physics "
+                   "rate 333.333333 Hz (the physics rate is 1 / <option timestep=\"0.003\"> of " +
+                   model + ", model.path)"),
+            std::string::npos)
+      << e;
+  EXPECT_EQ(e.find("(default)"), std::string::npos) << e;
+  // The default model's rate with a latency that is no whole number of its steps: the latency's
+  // --set is the later input, and the model file is still named.
+  e = ErrorOf("", {"disturbances.latency_s=0.003"});
+  EXPECT_NE(e.find("--set disturbances.latency_s=0.003: disturbances.latency_s:"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find("models/clover4/scene.xml, model.path)"), std::string::npos) << e;
+  // A rate check that does not involve the physics rate names no model file.
+  e = ErrorOf("", {"task.agent_rate_hz=30"});
+  EXPECT_EQ(e.find("timestep"), std::string::npos) << e;
 }
 
 TEST(EnvSetupTest, ResolvedTomlLoadsBackToTheSameConfig) {
