@@ -208,3 +208,44 @@ def test_a_sweep_refuses_a_config_beside_its_file(airpilot, tmp_path):
         assert f"--config {config}: a sweep takes its config from FILE" in r.stderr, r.stderr
         assert r.stdout == ""
     assert sorted(os.listdir(tmp_path)) == ["c.toml"]
+
+
+def model_with_timestep(folder, timestep):
+    """A copy of the Clover's MJCF (scene and drone) in `folder` with <option timestep> replaced."""
+    source = os.path.join(ROOT, "models/clover4")
+    os.makedirs(folder, exist_ok=True)
+    with open(os.path.join(source, "scene.xml")) as f:
+        (folder / "scene.xml").write_text(f.read())
+    with open(os.path.join(source, "clover4.xml")) as f:
+        text = f.read()
+    assert text.count('timestep="0.002"') == 1
+    (folder / "clover4.xml").write_text(text.replace('timestep="0.002"', f'timestep="{timestep}"'))
+    return folder / "scene.xml"
+
+
+def test_a_model_timestep_beyond_the_step_bound_is_refused_naming_the_file(airpilot, tmp_path):
+    # 1e-12 s: 4e10 physics steps per agent step, an eval that would never end.
+    tiny = model_with_timestep(tmp_path / "tiny", "1e-12")
+    r = run(airpilot, "eval", "--controller", "px4-default", "--episodes", "1",
+            "--set", f"model.path={tiny}", timeout=120)
+    assert r.returncode == 2, r.stderr
+    assert (f"--set model.path={tiny}: model.path: {tiny} (or a file it includes): "
+            '<option timestep="1e-12"> gives 4e+10 physics steps per agent step') in r.stderr, r.stderr
+    assert "more than the 1000 allowed" in r.stderr and r.stdout == ""
+    # Just inside the bound (1000 steps at 25 Hz): it flies.
+    edge = model_with_timestep(tmp_path / "edge", "4e-05")
+    r = run(airpilot, "eval", "--controller", "px4-default", "--episodes", "1", "--json",
+            "--set", f"model.path={edge}", "--set", "task.episode_steps=100",
+            "--set", "task.settle_steps=10", timeout=300)
+    assert r.returncode == 0, r.stderr
+
+
+def test_a_rate_error_of_the_model_timestep_names_the_model_file(airpilot, tmp_path):
+    slow = model_with_timestep(tmp_path / "slow", "0.003")  # 333 Hz: the 500 Hz loops do not fit
+    r = run(airpilot, "eval", "--controller", "px4-default", "--episodes", "1",
+            "--set", f"model.path={slow}", timeout=120)
+    assert r.returncode == 2, r.stderr
+    assert (f"--set model.path={slow}: cascade.rate_loop_hz: must be <= the physics rate "
+            f'333.333333 Hz (the physics rate is 1 / <option timestep="0.003"> of {slow}, '
+            "model.path)") in r.stderr, r.stderr
+    assert "(default)" not in r.stderr and "physics_rate_hz" not in r.stderr
