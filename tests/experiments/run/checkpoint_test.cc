@@ -7,12 +7,17 @@
 
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 
 #include "agents/ppo/ppo_trainer.h"
 #include "common/atomic_file.h"
+#include "experiments/config/config_loader.h"
+#include "experiments/config/env_setup.h"
+#include "experiments/config/toml_writer.h"
+#include "experiments/run/training.h"
 #include "tests/support/temp_dir.h"
 
 namespace airpilot {
@@ -84,6 +89,71 @@ TEST(CheckpointTest, NonFiniteWeightsAreRefusedEvenWithAValidChecksum) {
   const std::string why = Refusal(path);
   EXPECT_NE(why.find("nan.ckpt"), std::string::npos) << why;
   EXPECT_NE(why.find("non-finite network parameters"), std::string::npos) << why;
+}
+
+// Flips one byte of `path` in place (through the atomic writer: the test's own edit is whole).
+void FlipByte(const std::string& path, size_t at) {
+  std::string bytes = ReadFileBytes(path);
+  bytes[at] = static_cast<char>(bytes[at] ^ 0x10);
+  WriteFileAtomically(path, bytes);
+}
+
+// What `read` refuses (std::invalid_argument's message), or "" when it accepts.
+std::string RefusalOf(const std::function<void()>& read) {
+  try {
+    read();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// Every way a checkpoint is read checks its CRC-32 before using any of it, the ones that read only
+// a part of it included: a byte flipped past the part they read (the env state and the curves
+// after the policy) is refused all the same. The paths: eval's and mission's LoadPolicy,
+// train --resume without --config (the stored config only), and RunTraining's resume (train
+// --resume, and a sweep run started from a training-store snapshot, which resumes the copied
+// snapshot). Python's SB3 runs read their .curves files through ReadCheckpointFile, whole.
+TEST(CheckpointTest, EveryReadPathRefusesAFlippedByte) {
+  const testing::TempDir dir("checkpoint_test");
+  const std::string out = (dir.path() / "train").string();
+  RunConfig config;
+  std::vector<config::Section> sections = RunSections(config);
+  config::LoadConfig("",
+                     {"train.env=pendulum", "train.timesteps=64", "train.checkpoint_interval=32",
+                      "train.eval_interval=0", "train.eval_episodes=1", "pendulum.num_envs=1",
+                      "ppo.n_steps=32", "ppo.batch_size=32", "ppo.n_epochs=1"},
+                     sections);
+  const std::string toml = config::ToToml(sections);
+  TrainOptions options;
+  options.out_dir = out;
+  RunTraining(config, toml, options);
+  const std::string checkpoint = out + "/checkpoint.ckpt";
+  const std::string final_path = out + "/final.ckpt";
+  const std::string good = ReadFileBytes(checkpoint);
+  ASSERT_NE(LoadPolicy(final_path).policy, nullptr);
+
+  // Near the end: in the training curves, after the policy and the env state.
+  const size_t late = good.size() - 12;
+  FlipByte(final_path, ReadFileBytes(final_path).size() - 12);
+  std::string why = RefusalOf([&] { LoadPolicy(final_path); });
+  EXPECT_NE(why.find("final.ckpt: corrupt: its CRC-32 does not match"), std::string::npos) << why;
+  FlipByte(checkpoint, late);
+  why = RefusalOf([&] {
+    ReadCheckpointFile(
+        checkpoint, [](std::istream&) {}, false);
+  });
+  EXPECT_NE(why.find("checkpoint.ckpt: corrupt: its CRC-32 does not match"), std::string::npos)
+      << why;
+  options.resume = true;
+  config.train.timesteps = 128;
+  why = RefusalOf([&] { RunTraining(config, toml, options); });
+  EXPECT_NE(why.find("checkpoint.ckpt: corrupt: its CRC-32 does not match"), std::string::npos)
+      << why;
+  EXPECT_EQ(ReadFileBytes(checkpoint).substr(0, late), good.substr(0, late));  // kept as it was
+  // Put back, the same checkpoint resumes.
+  WriteFileAtomically(checkpoint, good);
+  EXPECT_EQ(RunTraining(config, toml, options).timesteps, 128);
 }
 
 TEST(CheckpointTest, NonFinitePartNamesThePart) {
