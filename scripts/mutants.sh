@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Mutation check of the unit tests: realistic one-token bugs in the paper's equations, the
-# cascade, PPO, the planner, the leg metrics and the statistics, each applied alone to a copy of
-# the working tree; the unit tests that mirror the mutated file must fail on every one.
+# cascade, PPO, the planner, the leg metrics, the statistics and the files' integrity checks, each
+# applied alone to a copy of the working tree; the unit tests that mirror it must fail on every one.
 #
 #   bash scripts/mutants.sh              # every mutant; rewrites the block in docs/reliability.md
 #   bash scripts/mutants.sh --only a,b   # just these ids (docs/reliability.md left alone)
@@ -95,6 +95,30 @@ mutant rate-saturation envs/control/rate_control.cc control_test 'RateControlTes
   'if (saturation_positive_[i]) e = std::min(e, 0.0);' \
   'if (saturation_positive_[i]) e = std::max(e, 0.0);' \
   'rate loop: a positively saturated axis integrates further into the saturation'
+mutant rate-saturation-frozen envs/control/rate_control.cc control_test 'RateControlTest.*' \
+  'if (saturation_positive_[i]) e = std::min(e, 0.0);' \
+  'if (saturation_positive_[i]) e = 0.0;' \
+  'rate loop: a positively saturated axis frozen both ways, so it cannot unwind'
+mutant rate-saturation-neg-off envs/control/rate_control.cc control_test 'RateControlTest.*' \
+  'if (saturation_negative_[i]) e = std::max(e, 0.0);' '(void)saturation_negative_;' \
+  'rate loop: a negatively saturated axis integrates on into the saturation'
+mutant cascade-saturation-lost envs/control/cascade.cc control_test 'CascadeTest.*' \
+  'rate_.SetSaturation(allocation_.saturation_positive(), allocation_.saturation_negative());' \
+  '(void)0;' \
+  'cascade: the allocator'"'"'s saturation never reaches the rate loop (integrator never frozen)'
+mutant cascade-saturation-swap envs/control/cascade.cc control_test 'CascadeTest.*' \
+  'rate_.SetSaturation(allocation_.saturation_positive(), allocation_.saturation_negative());' \
+  'rate_.SetSaturation(allocation_.saturation_negative(), allocation_.saturation_positive());' \
+  'cascade: positive and negative saturation swapped on the way to the rate loop'
+mutant alloc-achieved-unclipped envs/control/control_allocation.cc control_test \
+  'ControlAllocationTest.*:CascadeTest.*' \
+  'allocated_ = ControlFromMotors(motors_);' 'allocated_ = ControlFromMotors(u);' \
+  'allocation: the achieved torque (and the saturation flags) from the command before the clip'
+mutant alloc-flags-unclipped envs/control/control_allocation.cc control_test \
+  'ControlAllocationTest.*:CascadeTest.*' \
+  'const Eigen::Vector3d unallocated = c.head<3>() - allocated_.head<3>();' \
+  'const Eigen::Vector3d unallocated = c.head<3>() - ControlFromMotors(u).head<3>();' \
+  'allocation: the saturation flags from the command before the clip'
 mutant att-yaw-weight envs/control/attitude_control.cc control_test 'AttitudeControlTest.*' \
   'gain_p_(2) /= yaw_weight_;' 'gain_p_(2) *= yaw_weight_;' \
   'attitude loop: the yaw gain scaled by the yaw weight instead of compensated'
@@ -133,6 +157,16 @@ mutant gae-done-cut agents/ppo/rollout_buffer.cc ppo_test "$ppo" \
   'buffer.rewards(i) + gamma * next_value * next_non_terminal - buffer.values(i)' \
   'buffer.rewards(i) + gamma * next_value - buffer.values(i)' \
   'GAE: a done step still bootstraps from the next episode'"'"'s value'
+mutant gae-last-value-env0 agents/ppo/rollout_buffer.cc ppo_test "$ppo" \
+  'last_values(e) : buffer.values(i + n_envs)' 'last_values(0) : buffer.values(i + n_envs)' \
+  'GAE: every env bootstraps its last step from env 0'"'"'s last value'
+mutant gae-next-value-neighbour agents/ppo/rollout_buffer.cc ppo_test "$ppo" \
+  'last_values(e) : buffer.values(i + n_envs)' 'last_values(e) : buffer.values(i + 1)' \
+  'GAE: the next value taken from the neighbouring env'"'"'s column'
+mutant gae-trace-across-envs agents/ppo/rollout_buffer.cc ppo_test "$ppo" \
+  $'  for (int e = 0; e < n_envs; ++e) {\n    float last_gae = 0.0f;' \
+  $'  float last_gae = 0.0f;\n  for (int e = 0; e < n_envs; ++e) {' \
+  'GAE: the advantage trace carried from one env'"'"'s column into the next'
 mutant bootstrap-gamma agents/ppo/rollout_buffer.h ppo_test "$ppo" \
   'reward + gamma * final_value : reward' 'reward + final_value : reward' \
   'truncation bootstrap without the discount'
@@ -142,6 +176,22 @@ mutant bootstrap-terminated agents/ppo/ppo_trainer.cc ppo_test "$ppo" \
 mutant bootstrap-unnormalised agents/ppo/ppo_trainer.cc ppo_test "$ppo" \
   'NormalizeObservations(state_.observation_rms, finals, finals);' '(void)finals;' \
   'truncation bootstrap on the unnormalised final observation (normalize_observations = true)'
+
+# Files: the read-back of every atomic write (the results commit's), the checkpoint's CRC-32 on
+# the reads of a part (eval's policy, train --resume's stored config) and of the whole (resume,
+# a training-store snapshot, Python's .curves).
+mutant commit-readback-offset common/atomic_file.cc hdf5_test 'H5Test.*' \
+  'std::memcmp(buffer.data(), bytes.data() + done, n)' 'std::memcmp(buffer.data(), bytes.data(), n)' \
+  'results commit: every 1 MiB read-back buffer compared with the first MiB written'
+mutant atomic-readback-offset common/atomic_file.cc common_test 'AtomicFileTest.*' \
+  'std::memcmp(buffer.data(), bytes.data() + done, n)' 'std::memcmp(buffer.data(), bytes.data(), n)' \
+  'atomic write: every 1 MiB read-back buffer compared with the first MiB written'
+mutant ckpt-crc-partial-reads experiments/run/checkpoint.cc run_test 'CheckpointTest.*' \
+  'if (stored != Crc32(' 'if (whole_file && stored != Crc32(' \
+  'checkpoint: no CRC-32 check where only a part is read (eval'"'"'s policy, --resume'"'"'s config)'
+mutant ckpt-crc-whole-reads experiments/run/checkpoint.cc run_test 'CheckpointTest.*' \
+  'if (stored != Crc32(' 'if (!whole_file && stored != Crc32(' \
+  'checkpoint: no CRC-32 check where the whole file is read (resume, snapshots, .curves)'
 
 # The planner.
 mutant margin-sqrt2 agents/planning/planner_params.cc planning_test 'PlannerParamsTest.*:PlannerTest.*' \
@@ -315,7 +365,7 @@ for r in "${results[@]}"; do
 done
 
 if [[ -z "$only" ]]; then
-  md() { sed 's/|/\\|/g' <<<"$1"; }  # a table cell
+  md() { sed 's/|/\\|/g' <<<"$1" | sed ':a;N;$!ba;s/\n/\\n/g'; }  # a table cell, on one line
   commit="$(git -C "$repo" rev-parse --short HEAD)"
   [[ -n "$(git -C "$repo" status --porcelain --untracked-files=no)" ]] && commit="$commit + uncommitted changes"
   block="$work/block.md"
