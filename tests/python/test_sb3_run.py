@@ -241,3 +241,22 @@ def test_a_diverging_sb3_run_reports_no_navigation_error_rather_than_a_number(tm
         summary = run["evaluation/summary"].attrs
         assert run.attrs["status"] == "complete"
         assert summary["diverged_rate"] == 1 and math.isnan(summary["nav_error_m"])
+
+
+def test_a_flipped_byte_in_the_curves_of_an_sb3_snapshot_is_refused(tmp_path):
+    # The SB3 run's own checkpoint file (.curves, beside SB3's .zip) is read through the
+    # checkpoint reader: its CRC-32 is checked, whatever byte is damaged.
+    from airpilot import _core
+    path = tmp_path / "sb3.toml"
+    path.write_text('[train]\nlearner = "sb3"\ntimesteps = 64\n')
+    session = _core.Sb3Run(str(path), str(tmp_path / "run.h5"), 1)
+    curves = tmp_path / "64.curves"
+    session.save_curves(str(curves))
+    session.load_curves(str(curves))  # whole, it loads
+    good = curves.read_bytes()
+    for at in (len(good) // 2, len(good) - 12):
+        damaged = bytearray(good)
+        damaged[at] ^= 0x10
+        curves.write_bytes(bytes(damaged))
+        with pytest.raises(ValueError, match="64.curves: corrupt: its CRC-32 does not match"):
+            session.load_curves(str(curves))
