@@ -88,6 +88,21 @@ mutant vel-antiwindup-sign envs/control/velocity_control.cc control_test 'Veloci
   '(thrust(2) >= -to_thrust.thrust_min() && vel_error(2) >= 0.0)' \
   '(thrust(2) >= -to_thrust.thrust_min() && vel_error(2) <= 0.0)' \
   'velocity loop: vertical anti-windup at minimum thrust freezes the wrong direction'
+mutant vel-z-antiwindup-off envs/control/velocity_control.cc control_test 'VelocityControlTest.*' \
+  'vel_error(2) = 0.0;' '(void)0;' \
+  'velocity loop: the vertical integrator runs on into a thrust limit'
+mutant vel-arw-sign envs/control/velocity_control.cc control_test 'VelocityControlTest.*' \
+  'vel_error.head<2>() -= arw_gain * (acc_sp_xy - acc_limited_xy);' \
+  'vel_error.head<2>() += arw_gain * (acc_sp_xy - acc_limited_xy);' \
+  'velocity loop: the horizontal tracking anti-windup feeds the unproduced part back with the wrong sign'
+mutant vel-arw-off envs/control/velocity_control.cc control_test 'VelocityControlTest.*' \
+  'acc_sp_xy.squaredNorm() > acc_produced_xy.squaredNorm() ? acc_produced_xy : acc_sp_xy;' \
+  'acc_sp_xy;' \
+  'velocity loop: saturation never seen by the horizontal anti-windup'
+mutant thrust-xy-margin envs/control/acceleration_to_thrust.cc control_test 'AccelerationToThrustTest.*' \
+  'const double xy_allocated = std::min(xy_norm, thr_xy_margin_);' \
+  'const double xy_allocated = 0.0;' \
+  'thrust saturation: vertical takes everything, no horizontal margin (MPC_THR_XY_MARG)'
 mutant pos-z-limits envs/control/position_control.cc control_test 'PositionControlTest.*' \
   '-vel_max_up_, vel_max_dn_)' '-vel_max_dn_, vel_max_up_)' \
   'position loop: up and down speed limits swapped (NED)'
