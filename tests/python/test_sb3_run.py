@@ -280,3 +280,22 @@ def test_a_snapshot_save_removes_what_a_killed_learner_left(tmp_path):
     assert (tmp_path / "2048.norm.pkl").read_bytes() == b"pkl"
     assert sorted(os.listdir(tmp_path)) == sorted(
         ["2048.zip", "2048.norm.pkl", "2048.curves"] + [os.path.basename(n) for n in live])
+
+
+def test_a_flipped_byte_in_the_curves_of_an_sb3_snapshot_is_refused(tmp_path):
+    # The SB3 run's own checkpoint file (.curves, beside SB3's .zip) is read through the
+    # checkpoint reader: its CRC-32 is checked, whatever byte is damaged.
+    from airpilot import _core
+    path = tmp_path / "sb3.toml"
+    path.write_text('[train]\nlearner = "sb3"\ntimesteps = 64\n')
+    session = _core.Sb3Run(str(path), str(tmp_path / "run.h5"), 1)
+    curves = tmp_path / "64.curves"
+    session.save_curves(str(curves))
+    session.load_curves(str(curves))  # whole, it loads
+    good = curves.read_bytes()
+    for at in (len(good) // 2, len(good) - 12):
+        damaged = bytearray(good)
+        damaged[at] ^= 0x10
+        curves.write_bytes(bytes(damaged))
+        with pytest.raises(ValueError, match="64.curves: corrupt: its CRC-32 does not match"):
+            session.load_curves(str(curves))
