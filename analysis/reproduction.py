@@ -2,8 +2,9 @@
 paper's number and ours per budget, learner, wind and target mode (mean change, 95 % CI, n seeds)
 with a verdict in words; the learning curves with seed bands beside the steady-state and tuned-PID
 levels; the gain schedule at the largest budget beside the paper's Fig. 17; the paper's other
-readings (Eq. 7 per axis, a failing first policy); the reward variants. Every number comes from
-the results files named on the command line; scripts/reproduce.sh produces them and runs this.
+readings (Eq. 7 per axis, a failing first policy); the reward variants, each against the paper's
+reward by the same paired intervals. Every number comes from the results files named on the
+command line; scripts/reproduce.sh produces them and runs this.
 
   /usr/bin/python3 analysis/reproduction.py out/reproduction/reproduction.h5 \\
       --rewards out/reproduction/rewards.h5 --wall out/reproduction --out docs/reproduction.md
@@ -101,6 +102,18 @@ def paired(a, b, metric):
     return np.asarray(d), np.asarray(base)
 
 
+def interval_side(mean, half):
+    """Where the 95 % interval mean ± half lies: +1 above 0, -1 below 0, 0 when it holds 0, None
+    without an interval (fewer than 2 seeds)."""
+    if not (np.isfinite(mean) and np.isfinite(half)):
+        return None
+    if mean - half > 0:
+        return 1
+    if mean + half < 0:
+        return -1
+    return 0
+
+
 def judge(diff, base, paper_sign):
     """(change %, CI half-width %, n, verdict) of the mean paired difference."""
     mean, half, n = mean_ci95(diff)
@@ -108,12 +121,13 @@ def judge(diff, base, paper_sign):
         return float("nan"), float("nan"), int(n), "n/a"
     ref = float(np.mean(base))
     scale = 100.0 / ref if ref != 0 else float("nan")
-    if not np.isfinite(half):
+    side = interval_side(mean, half)
+    if side is None:
         verdict = "n/a"
-    elif mean - half > 0 or mean + half < 0:
-        verdict = "reproduced" if np.sign(mean) == paper_sign else "reversed"
-    else:
+    elif side == 0:
         verdict = "not reproduced"
+    else:
+        verdict = "reproduced" if side == paper_sign else "reversed"
     return mean * scale, half * scale, int(n), verdict
 
 
@@ -479,44 +493,114 @@ def training_start(rows, variant):
             + "; ".join(cells) + f" m/s: {first} (the paper: after about 6,000).", ""]
 
 
+REWARDS = ("paper", "dense", "energy", "precision")
+# The rewards table's metrics: (key, column, digits, unit, noun, what a variant does where its
+# paired interval against the paper's reward lies above 0 and below 0, said of one variant and of
+# several).
+REWARD_METRICS = [
+    ("effective_speed_mps", "EffectiveSpeed m/s", 3, "m/s", "EffectiveSpeed",
+     ("is faster", "are each faster"), ("is slower", "are each slower")),
+    ("nav_error_m", "nav error m", 3, "m", "navigation error",
+     ("has a larger navigation error", "each have a larger navigation error"),
+     ("has a smaller navigation error", "each have a smaller navigation error")),
+    ("overshoot_m", "overshoot m", 3, "m", "overshoot",
+     ("overshoots more", "each overshoot more"), ("overshoots less", "each overshoot less")),
+    ("energy_j", "energy J", 0, "J", "energy",
+     ("uses more energy", "each use more energy"), ("uses less energy", "each use less energy")),
+    ("max_tilt_deg", "max tilt deg", 1, "deg", "max tilt",
+     ("tilts more", "each tilt more"), ("tilts less", "each tilt less")),
+]
+
+
+def words_list(names):
+    names = list(names)
+    return names[0] if len(names) == 1 else ", ".join(names[:-1]) + " and " + names[-1]
+
+
+def reward_differences(rows, budget):
+    """variant -> metric -> (mean, half-width, n) of the variant minus the paper's reward, per
+    seed over the seeds both have at the budget: the claims' paired interval."""
+    paper = by_seed(rows, reward="paper", timesteps=budget)
+    out = {}
+    for reward in REWARDS[1:]:
+        ours = by_seed(rows, reward=reward, timesteps=budget)
+        if not ours or not paper:
+            continue
+        out[reward] = {m: mean_ci95(paired(ours, paper, m)[0]) for m, *_ in REWARD_METRICS}
+    return out
+
+
+def reward_sentence(rows, budget):
+    """At a budget, in words: which variants differ from the paper's reward by the paired 95 %
+    interval over the same seeds, in which direction and by how much, metric by metric."""
+    diffs = reward_differences(rows, budget)
+    if not diffs:
+        return (f"- At {budget:,} steps: no variant and the paper's reward to compare on the same "
+                "seeds.")
+    ns = sorted({int(d[2]) for per in diffs.values() for d in per.values()})
+    pairs = f"{ns[0]}" if len(ns) == 1 else f"{ns[0]}-{ns[-1]}"
+    clauses, same, unjudged = [], [], set()
+    for m, _, digits, unit, noun, above, below in REWARD_METRICS:
+        sides = {}
+        for reward, per in diffs.items():
+            side = interval_side(per[m][0], per[m][1])
+            if side is None:
+                unjudged.add(reward)
+            else:
+                sides.setdefault(side, []).append(reward)
+        for side, (one, several) in ((1, above), (-1, below)):
+            names = sides.get(side, [])
+            if not names:
+                continue
+            said = []
+            for reward in names:
+                mean, half, _ = diffs[reward][m]
+                said.append((f"{reward} " if len(names) > 1 else "")
+                            + f"{mean:+.{digits}f} {unit} [{mean - half:+.{digits}f}, "
+                            f"{mean + half:+.{digits}f}]")
+            clauses.append(f"{words_list(f'`{r}`' for r in names)} "
+                           f"{one if len(names) == 1 else several} ({', '.join(said)})")
+        if sides.get(0) and not sides.get(1) and not sides.get(-1):
+            same.append(noun)
+    intro = (f"- At {budget:,} steps, each variant against the paper's reward on the same seeds "
+             f"({pairs} pairs; variant minus paper, mean [95 % CI]): ")
+    if not clauses:
+        text_ = ("none differs beyond the paired 95 % intervals in " + words_list(same)
+                 if same else "no paired interval")
+    else:
+        text_ = "; ".join(clauses)
+        if same:
+            text_ += "; none differs in " + words_list(same)
+    if unjudged:
+        text_ += (f" ({words_list(f'`{r}`' for r in sorted(unjudged))}: fewer than 2 paired "
+                  "seeds for some metric, not judged there)")
+    return intro + text_ + "."
+
+
 def rewards_section(path):
     rows = load(path)
     if not rows:
         return []
-    metrics = [("effective_speed_mps", "EffectiveSpeed m/s", 3), ("nav_error_m", "nav error m", 3),
-               ("overshoot_m", "overshoot m", 3), ("energy_j", "energy J", 0),
-               ("max_tilt_deg", "max tilt deg", 1)]
     lines = ["## Reward variants", "",
              f"`{os.path.basename(path)}`: AirPilot trained with each reward of docs/rewards.md, "
              "flown to random targets; mean ± 95 % CI over seeds.", "",
-             "| reward | steps | n | " + " | ".join(m[1] for m in metrics) + " |",
-             "|---|---|---|" + "---|" * len(metrics)]
-    groups = {}
-    for b in sorted({r["timesteps"] for r in rows}):
-        for reward in ("paper", "dense", "energy", "precision"):
+             "| reward | steps | n | " + " | ".join(m[1] for m in REWARD_METRICS) + " |",
+             "|---|---|---|" + "---|" * len(REWARD_METRICS)]
+    bs = sorted({r["timesteps"] for r in rows})
+    for b in bs:
+        for reward in REWARDS:
             group = [r["summary"] for r in rows if r["reward"] == reward and r["timesteps"] == b]
             if not group:
                 continue
-            groups[(b, reward)] = group
-            cells = [metric_cell([s[m] for s in group], d) for m, _, d in metrics]
+            cells = [metric_cell([s[m] for s in group], d) for m, _, d, *_ in REWARD_METRICS]
             lines.append(f"| {reward} | {b:,} | {len(group)} | " + " | ".join(cells) + " |")
-    lines.append("")
-    for b in sorted({r["timesteps"] for r in rows}):
-        said = []
-        for m, words, pick, unit in (("effective_speed_mps", "the fastest", max, ".3f} m/s"),
-                                     ("nav_error_m", "the most precise", min, ".3f} m"),
-                                     ("energy_j", "the least energy", min, ".0f} J")):
-            stats = {rw: mean_ci95([s[m] for s in g]) for (bb, rw), g in groups.items() if bb == b}
-            if not stats:
-                continue
-            winner = pick(stats, key=lambda rw: stats[rw][0])
-            mean, half, _ = stats[winner]
-            apart = all(abs(mean - o[0]) > half + o[1] for rw, o in stats.items() if rw != winner)
-            value = ("{:" + unit).format(mean)
-            said.append(f"{words} from `{winner}` ({value}; "
-                        + ("apart from every other reward beyond the 95 % intervals)" if apart else
-                           "within another reward's 95 % interval)"))
-        lines.append(f"- At {b:,} steps: " + ", ".join(said) + ".")
+    lines += ["", "Each variant is trained and flown with the paper's reward's seeds (the same "
+              "evaluation targets), so each seed gives a paired difference, variant minus paper "
+              "(docs/experiments.md); a variant differs from the paper's reward where "
+              "the Student-t 95 % interval of the mean difference (n - 1 degrees of freedom, the "
+              "claims' interval) excludes 0. The table's ± are each reward's own interval over "
+              "seeds, not the interval of a difference.", ""]
+    lines += [reward_sentence(rows, b) for b in bs]
     lines.append("")
     return lines
 

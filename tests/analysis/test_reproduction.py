@@ -18,7 +18,7 @@ import results as R  # noqa: E402
 CONFIG = """[task]
 velocity_norm = "vector"
 [reward]
-variant = "paper"
+variant = "{reward}"
 [disturbances]
 wind_mode = "off"
 wind_speed_max = 3.0
@@ -48,15 +48,17 @@ def summary(speed, overshoot=0.1, nav=0.05, settle=8.0):
 
 
 def write(path, runs_):
-    """runs_: list of (controller, steps, targets, seed, summary dict, gains or None)."""
+    """runs_: list of (controller, steps, targets, seed, summary dict, gains or None[, reward
+    variant, "paper" if absent])."""
     with h5py.File(path, "w") as f:
         g_runs = f.create_group("runs")
-        for index, (controller, steps, targets, seed, s, gains) in enumerate(runs_):
+        for index, (controller, steps, targets, seed, s, gains, *reward) in enumerate(runs_):
             g = g_runs.create_group(f"{index:016x}")
             g.attrs.update(status="complete", index=index, controller=controller, wall_s=1.0)
             g.create_group("axes").attrs.update({"run.seed": str(seed)})
             g["config_toml"] = CONFIG.format(steps=steps, controller=controller, seed=seed,
-                                             targets=targets).encode()
+                                             targets=targets,
+                                             reward=reward[0] if reward else "paper").encode()
             g.create_group("evaluation/summary").attrs.update(s)
             if controller in ("airpilot", "steady-state"):
                 # One training per seed: each budget's run holds its chain's evaluations up to it.
@@ -179,3 +181,84 @@ def test_the_learning_curve_is_one_chain_per_condition_with_each_budgets_evaluat
     assert (tmp_path / "reproduction_curves.png").stat().st_size > 5000
     top = [line for line in doc.splitlines() if line.startswith("| 1,000 |")][0]
     assert top.count("±") == 3, top  # the training evaluation, AirPilot and its PID at 1,000
+
+
+# The rewards study: per seed a shared level (seeds differ far more than the variants do), and
+# each variant's offset from the paper's reward at 20,480 steps.
+REWARD_SEEDS = 5
+LEVEL = [0.40, 0.58, 0.45, 0.62, 0.50]
+JITTER = [0.004, -0.003, 0.002, -0.004, 0.001]
+
+
+def rewards_study():
+    """(reward, steps, seed, summary): at 20,480 steps precision is faster than the paper's reward
+    (+0.10 m/s on every seed), energy slower and uses less energy, dense only tilts more; at
+    204,800 steps no variant differs. Unpaired, the speeds' intervals overlap."""
+    runs_ = []
+    offsets = {"paper": (0.0, 0.0, 0.0), "dense": (0.0, 0.0, 0.5),
+               "energy": (-0.08, -500.0, 0.0), "precision": (0.10, 0.0, 0.0)}
+    for steps in (20480, 204800):
+        for reward, (speed, energy, tilt) in offsets.items():
+            for seed in range(REWARD_SEEDS):
+                j = 0.0 if reward == "paper" else JITTER[(seed + len(reward)) % REWARD_SEEDS]
+                if steps == 204800:
+                    speed, energy, tilt = 0.0, 0.0, 0.0
+                s = summary(LEVEL[seed] + speed + j, overshoot=0.05, nav=0.04)
+                s.update(energy_j=6000.0 + 300 * seed + energy + 1000 * j,
+                         max_tilt_deg=7.5 + seed / 10 + tilt + 10 * j)
+                runs_.append((reward, steps, seed, s))
+    # A seed that only precision flew: no pair, so it is left out of the comparison.
+    runs_.append(("precision", 20480, REWARD_SEEDS, summary(5.0)))
+    return runs_
+
+
+def test_each_reward_is_compared_with_the_papers_by_paired_intervals_over_the_same_seeds(tmp_path):
+    import reproduction
+    path = tmp_path / "rewards.h5"
+    # Written in reverse so that pairing by the order of the runs would pair the wrong seeds.
+    write(path, [("airpilot", steps, "random", seed, s, None, reward)
+                 for reward, steps, seed, s in reversed(rewards_study())])
+    lines = reproduction.rewards_section(str(path))
+    at = {b: [line for line in lines if line.startswith(f"- At {b:,} steps")] for b in
+          (20480, 204800)}
+    assert len(at[20480]) == 1 and len(at[204800]) == 1, lines
+    line = at[20480][0]
+
+    def diff(reward, metric):
+        by = {(rw, seed): s[metric] for rw, steps, seed, s in rewards_study() if steps == 20480}
+        return R.mean_ci95([by[(reward, seed)] - by[("paper", seed)]
+                            for seed in range(REWARD_SEEDS)])
+
+    speeds = {rw: [s["effective_speed_mps"] for r2, steps, seed, s in rewards_study()
+                   if r2 == rw and steps == 20480 and seed < REWARD_SEEDS]
+              for rw in ("paper", "precision")}
+    (pm, ph, _), (qm, qh, _) = (R.mean_ci95(speeds[rw]) for rw in ("paper", "precision"))
+    assert pm + ph > qm - qh  # unpaired, the intervals overlap: only the pairing shows it
+    mean, half, n = diff("precision", "effective_speed_mps")
+    assert n == REWARD_SEEDS and mean - half > 0
+    prefix = ("- At 20,480 steps, each variant against the paper's reward on the same seeds "
+              f"({REWARD_SEEDS} pairs; variant minus paper, mean [95 % CI]): ")
+    assert line.startswith(prefix), line
+    clauses = line[len(prefix):].split("; ")
+    assert clauses[0] == f"`precision` is faster ({mean:+.3f} m/s [{mean - half:+.3f}, " \
+                         f"{mean + half:+.3f}])", line
+    mean, half, _ = diff("energy", "effective_speed_mps")
+    assert clauses[1] == f"`energy` is slower ({mean:+.3f} m/s [{mean - half:+.3f}, " \
+                         f"{mean + half:+.3f}])", line
+    mean, half, _ = diff("energy", "energy_j")
+    assert clauses[2] == f"`energy` uses less energy ({mean:+.0f} J [{mean - half:+.0f}, " \
+                         f"{mean + half:+.0f}])", line
+    mean, half, _ = diff("dense", "max_tilt_deg")
+    assert clauses[3] == f"`dense` tilts more ({mean:+.1f} deg [{mean - half:+.1f}, " \
+                         f"{mean + half:+.1f}])", line
+    assert clauses[4:] == ["none differs in navigation error and overshoot."], line
+    assert at[204800][0].endswith("none differs beyond the paired 95 % intervals in "
+                                  "EffectiveSpeed, navigation error, overshoot, energy and max "
+                                  "tilt."), at[204800][0]
+    # With dense's runs as the paper's (it tilts more than all), the others each tilt less: one
+    # clause names them all, each with its interval.
+    rows = [dict(r, reward={"paper": "dense", "dense": "paper"}.get(r["reward"], r["reward"]))
+            for r in reproduction.load(str(path))]
+    swapped = reproduction.reward_sentence(rows, 20480)
+    assert "; `dense`, `energy` and `precision` each tilt less (dense -0.5 deg [" in swapped, \
+        swapped
