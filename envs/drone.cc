@@ -304,6 +304,11 @@ void Drone::Restore(const DroneState& state, const std::vector<mjtNum>& mj) {
   // The episode's mass and inertia draw lives in the model copy: re-apply it.
   ApplyScalesToModel();
   mj_forward(m_, data_);
+  // mj_forward normalises the free joint's quaternion in qpos (a last-bit change the next
+  // mj_step1 makes again: normalising twice is not normalising once) and overwrites
+  // qacc_warmstart, where the next step's constraint solver starts: put the saved ones back, so
+  // that a restored drone steps on bit for bit as the saved one would.
+  LoadStepState(m_, mj.data(), data_);
 }
 
 }  // namespace airpilot

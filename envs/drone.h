@@ -82,7 +82,8 @@ class Drone {
   static constexpr int kMaxTogether = 8;
   static void StepTogether(Drone* const* drones, DroneStepResult* results, int n);
 
-  // Copies of mjData's changing part (time, qpos, qvel, act, qacc_warmstart, ctrl) and back.
+  // Copies of mjData's changing part (time, qpos, qvel, act, qacc_warmstart, ctrl) and back;
+  // after Restore, SaveData gives back exactly `mj` (the derived quantities recomputed).
   void SaveData(std::vector<mjtNum>& mj) const;
   void Restore(const DroneState& state, const std::vector<mjtNum>& mj);
 

@@ -118,6 +118,55 @@ TEST_F(DroneTest, SaveAndRestoreReplayBitForBit) {
   }
 }
 
+// Restore puts back exactly what SaveData took, whatever the moment (in flight, on the floor):
+// it once ran mj_forward last, which normalises the quaternion in qpos again (a last-bit change)
+// and recomputes qacc_warmstart, so that a drone restored from a checkpoint flew on 1e-16 away
+// from the one that was never saved (issue 29). Then both drones, the restored one a fresh drone
+// of another seed, fly on to the bit.
+TEST_F(DroneTest, RestoreThenStepEqualsStepWithoutTheSave) {
+  EnvConfig c = TestConfig();
+  c.disturbances.wind_mode = "random";
+  c.disturbances.gusts = "dryden";
+  c.disturbances.noise_level = "onboard";
+  c.disturbances.motor_noise_std = 0.02;
+  auto flown = MakeDrone(c);
+  flown->Seed(3);
+  flown->Reset(Vector3d(0, 0, 0.6), rng_);
+  Rng setpoints(9);
+  std::vector<std::unique_ptr<Drone>> restored;  // one per save, each flying on beside `flown`
+  bool touched = false;
+  for (int k = 0; k < 120; ++k) {
+    // Wander, then come down onto the floor and stay there: contacts in the last saves.
+    const Vector3d v = k < 80 ? Vector3d(setpoints.Uniform(-1, 1), setpoints.Uniform(-1, 1),
+                                         setpoints.Uniform(-0.5, 0.5))
+                              : Vector3d(0, 0, -2);
+    const double yaw = setpoints.Uniform(-1, 1);
+    std::vector<mjtNum> expected;
+    flown->SetVelocitySetpoint(v, yaw);
+    touched = flown->Step().contact_geom >= 0 || touched;
+    flown->SaveData(expected);
+    for (size_t r = 0; r < restored.size(); ++r) {
+      restored[r]->SetVelocitySetpoint(v, yaw);
+      restored[r]->Step();
+      std::vector<mjtNum> got;
+      restored[r]->SaveData(got);
+      ASSERT_EQ(got, expected) << "saved at step " << 10 * r << ", now step " << k;
+    }
+    if (k % 10 != 0) continue;
+    // Saved now, restored into a fresh drone of another seed and pose.
+    std::vector<mjtNum> mj, again;
+    flown->SaveData(mj);
+    restored.push_back(MakeDrone(c));
+    restored.back()->Seed(1000 + k);
+    Rng other(k);
+    restored.back()->Reset(Vector3d(1, 1, 1), other);
+    restored.back()->Restore(flown->state(), mj);
+    restored.back()->SaveData(again);
+    ASSERT_EQ(again, mj) << "step " << k;  // time, qpos, qvel, act, qacc_warmstart, ctrl
+  }
+  EXPECT_TRUE(touched);
+}
+
 TEST_F(DroneTest, StepTogetherComputesWhatEachStepWould) {
   // Four drones as different as a batch gets: wind, gusts and sensor noise in one, another agent
   // rate (10 physics steps, not 20) in another, and one that diverges half-way. Stepped together

@@ -63,6 +63,61 @@ TEST_F(EnvStateIoTest, ReadStateContinuesBitForBit) {
   EXPECT_EQ(Fly(a, actions, 100), Fly(b, actions_b, 100));
 }
 
+// What the next steps read and what they add up, as doubles: mjData's step state, the leg's sums
+// and the episode's (observations and rewards, floats, hid a last-bit difference in qpos that
+// the training legs then showed: issue 29).
+std::vector<double> DoublesOf(const CloverVecEnv& vec) {
+  std::vector<double> out;
+  for (int i = 0; i < vec.num_envs(); ++i) {
+    std::vector<mjtNum> mj;
+    vec.env(i).drone().SaveData(mj);
+    out.insert(out.end(), mj.begin(), mj.end());
+    const AirPilotTaskState& t = vec.env(i).task_state();
+    const LegMetrics leg = t.leg.Finish(false);
+    for (double v : {leg.energy_j, leg.nav_error_m, leg.final_error_m, leg.overshoot_m,
+                     leg.max_tilt_deg, t.total_energy_j, t.episode_return, t.pe_integral,
+                     t.error_integral.x(), t.error_integral.y(), t.error_integral.z()}) {
+      out.push_back(v);
+    }
+    const DroneState& d = vec.env(i).drone_state();
+    for (int k = 0; k < 3; ++k) out.push_back(d.measurement.position[k]);
+    for (int k = 0; k < 3; ++k) out.push_back(d.wind_velocity[k]);
+  }
+  return out;
+}
+
+// A VecEnv read back from a checkpoint, stepped, equals the VecEnv that was never saved, stepped:
+// saved at several moments of long episodes of 8 envs, as PPO saves between rollouts.
+TEST_F(EnvStateIoTest, ReadStateThenStepEqualsStepWithoutTheSave) {
+  EnvConfig c = Disturbed();
+  c.vec_env.num_envs = 8;
+  c.task.episode_steps = 90;
+  CloverVecEnv a(SharedScene(), c);
+  a.Reset();
+  Rng actions(4);
+  BatchMatrix act(a.num_envs(), a.action_size());
+  std::vector<std::unique_ptr<CloverVecEnv>> restored;  // one per save, stepping beside `a`
+  for (int k = 0; k < 240; ++k) {
+    if (k % 40 == 7) {
+      std::stringstream saved;
+      a.WriteState(saved);
+      c.vec_env.seed = 1000 + k;
+      restored.push_back(std::make_unique<CloverVecEnv>(SharedScene(), c));
+      restored.back()->ReadState(saved);  // into a fresh VecEnv, as a resumed training does
+      ASSERT_EQ(DoublesOf(*restored.back()), DoublesOf(a)) << "step " << k;
+    }
+    for (int i = 0; i < act.size(); ++i) act.data()[i] = static_cast<float>(actions.Uniform(-1, 1));
+    a.Step(act);
+    const std::vector<double> expected = DoublesOf(a);
+    for (size_t r = 0; r < restored.size(); ++r) {
+      restored[r]->Step(act);
+      ASSERT_EQ(DoublesOf(*restored[r]), expected)
+          << "saved at step " << 40 * r + 7 << ", now step " << k;
+      ASSERT_EQ(restored[r]->observations(), a.observations());
+    }
+  }
+}
+
 TEST_F(EnvStateIoTest, TruncatedOrForeignStateIsRefused) {
   EnvConfig c = Disturbed();
   CloverVecEnv a(SharedScene(), c);
