@@ -96,6 +96,9 @@ int RunOne(const RunCommandOptions& o) {
   options.threads = o.threads;
   options.videos_dir = o.videos_dir.empty() ? o.out + ".videos" : o.videos_dir;
   options.train_store = o.train_store;
+  options.on_warning = [](const std::string& message) {
+    fmt::print(stderr, "warning: {}\n", message);
+  };
   if (o.progress) {
     options.on_progress = [](const RunProgress& p) {
       fmt::print("progress {} {} {}\n", p.phase, p.done, p.total);

@@ -42,7 +42,7 @@ RunRecord ExecuteRun(RunConfig config, const std::string& config_toml, const Run
       // within this run's budget (its own checkpoints are snapshots too).
       store.emplace(options.train_store, config_toml);
       store->Lock();
-      const std::string best = store->BestSnapshot(config.train.timesteps);
+      const std::string best = store->BestSnapshot(config.train.timesteps, options.on_warning);
       if (!best.empty()) {
         std::filesystem::create_directories(options.work_dir);
         WriteFileAtomically(own.string(), ReadFileBytes(best));  // whole, or not at all

@@ -27,6 +27,8 @@ struct RunOptions {
   // A training store folder (training_store.h) shared with other runs: "" trains every run alone.
   std::string train_store;
   std::function<void(const RunProgress&)> on_progress;
+  // What the run repaired on its way (a damaged training-store snapshot set aside), for its log.
+  std::function<void(const std::string&)> on_warning;
 };
 
 // `config` must be what config_toml loads to (the id is the hash of config_toml); `models`

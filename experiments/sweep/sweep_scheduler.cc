@@ -15,10 +15,12 @@
 #include <fstream>
 #include <set>
 
+#include "experiments/config/controllers.h"
 #include "experiments/hdf5/h5.h"
 #include "experiments/results/results_file.h"
 #include "experiments/sweep/results_commit.h"
 #include "experiments/sweep/run_worker.h"
+#include "experiments/sweep/training_store.h"
 
 namespace airpilot {
 namespace {
@@ -124,6 +126,13 @@ class SweepExecution {
   SweepOutcome Finish();
 
  private:
+  // The training store's snapshots that the runs to do would resume from and that cannot be
+  // used (damaged, foreign): moved aside and named in the log before any run starts, so that
+  // their trainings are redone from the furthest good snapshot instead of failing every resume.
+  void SetAsideDamagedSnapshots();
+  // Before the parts folder goes: its set-aside snapshots move to <out>.damaged/<key>/.
+  void KeepDamagedSnapshots();
+  std::string StoreRoot() const { return (fs::path(parts_dir_) / "train").string(); }
   // Hands queued runs to a worker until it holds RunWorker::kDepth.
   void Feed(RunWorker& worker);
   void FinishRun(const PlannedRun& run, const RunFiles& files, const ProcessResult& result);
@@ -185,6 +194,7 @@ void SweepExecution::CheckOutput() {
 
 void SweepExecution::FindFinishedRuns() {
   fs::create_directories(parts_dir_);
+  SetAsideDamagedSnapshots();
   for (const PlannedRun* r : selected_) {
     if (complete_.count(r->id)) {
       ++outcome_.skipped;
@@ -201,6 +211,39 @@ void SweepExecution::FindFinishedRuns() {
   outcome_.complete = outcome_.skipped;
   if (outcome_.skipped) {
     log_.info("resuming: {} of {} runs already complete", outcome_.skipped, selected_.size());
+  }
+}
+
+void SweepExecution::SetAsideDamagedSnapshots() {
+  if (!fs::is_directory(StoreRoot())) return;  // nothing trained yet
+  std::set<std::string> keys;
+  for (const PlannedRun* r : selected_) {
+    if (complete_.count(r->id) || !FindController(r->controller).needs_policy) continue;
+    const TrainingStore store(StoreRoot(), r->config_toml);
+    if (!keys.insert(store.dir()).second) continue;
+    store.SetAsideDamaged([&](const std::string& message) { log_.warn("{}", message); });
+  }
+}
+
+void SweepExecution::KeepDamagedSnapshots() {
+  std::error_code ec;
+  for (const fs::directory_entry& key : fs::directory_iterator(StoreRoot(), ec)) {
+    const fs::path damaged = key.path() / TrainingStore::kDamagedFolder;
+    if (!fs::is_directory(damaged)) continue;
+    const fs::path keep = fs::path(o_.out + ".damaged");
+    fs::create_directories(keep, ec);
+    fs::path target = keep / key.path().filename();
+    for (int n = 1; fs::exists(target); ++n) {
+      target = keep / (key.path().filename().string() + "." + std::to_string(n));
+    }
+    fs::rename(damaged, target, ec);
+    if (ec) {
+      log_.error("cannot keep the set-aside snapshots of {} in {} ({}): they go with {}",
+                 damaged.string(), target.string(), ec.message(), parts_dir_);
+    } else {
+      log_.warn("the training store snapshots that could not be used are kept in {}",
+                target.string());
+    }
   }
 }
 
@@ -365,6 +408,7 @@ SweepOutcome SweepExecution::Finish() {
     return outcome_;  // the parts folder keeps what the results file could not take
   }
   if (!outcome_.interrupted && outcome_.failed == 0) {
+    KeepDamagedSnapshots();
     std::error_code ec;
     fs::remove_all(parts_dir_, ec);
   }

@@ -1,9 +1,11 @@
 #include "experiments/sweep/training_store.h"
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -11,6 +13,7 @@
 #include <stdexcept>
 
 #include "experiments/config/toml_writer.h"
+#include "experiments/run/checkpoint.h"
 #include "experiments/run/training.h"
 #include "experiments/sweep/sweep.h"
 
@@ -37,7 +40,8 @@ std::string TrainingKeyText(const std::string& config_toml) {
 }
 
 TrainingStore::TrainingStore(const std::string& root, const std::string& config_toml)
-    : dir_((fs::path(root) / StableId(TrainingKeyText(config_toml))).string()) {
+    : key_text_(TrainingKeyText(config_toml)),
+      dir_((fs::path(root) / StableId(key_text_)).string()) {
   std::error_code ec;
   fs::create_directories(dir_, ec);
   if (ec || !fs::is_directory(dir_)) {
@@ -50,18 +54,81 @@ TrainingStore::~TrainingStore() {
   if (lock_fd_ >= 0) close(lock_fd_);  // releases the flock
 }
 
-std::string TrainingStore::BestSnapshot(int64_t budget) const {
-  int64_t best = -1;
+std::vector<std::pair<int64_t, std::string>> TrainingStore::Snapshots() const {
+  std::vector<std::pair<int64_t, std::string>> found;
   std::error_code ec;
   for (const fs::directory_entry& e : fs::directory_iterator(dir_, ec)) {
     const fs::path p = e.path();
-    if (p.extension() != ".ckpt") continue;  // the lock, temporary files
+    if (p.extension() != ".ckpt") continue;  // the lock, temporary files, damaged/
     const std::string stem = p.stem().string();
-    if (stem.empty() || stem.find_first_not_of("0123456789") != std::string::npos) continue;
-    const int64_t steps = std::stoll(stem);
-    if (steps <= budget && steps > best) best = steps;
+    if (stem.empty() || stem.size() > 18 ||
+        stem.find_first_not_of("0123456789") != std::string::npos) {
+      continue;
+    }
+    found.emplace_back(std::stoll(stem), p.string());
   }
-  return best < 0 ? "" : SnapshotFile(dir_, best);
+  std::sort(found.begin(), found.end());
+  return found;
+}
+
+std::string TrainingStore::SnapshotProblem(const std::string& path) const {
+  try {
+    // The header and the CRC-32 of every byte; the body is the trainer's to read.
+    const std::string config = ReadCheckpointFile(
+        path, [](std::istream&) {}, /*whole_file=*/false);
+    if (TrainingKeyText(config) != key_text_) {
+      return "it was written by another training (its config differs from this key's)";
+    }
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    // ReadCheckpointFile names the file first: keep only why.
+    return what.rfind(path + ": ", 0) == 0 ? what.substr(path.size() + 2) : what;
+  }
+  return "";
+}
+
+std::string TrainingStore::SetAside(const std::string& path) const {
+  const fs::path folder = fs::path(dir_) / kDamagedFolder;
+  fs::create_directories(folder);
+  const std::string name = fs::path(path).filename().string();
+  fs::path target = folder / name;
+  for (int n = 1; fs::exists(target); ++n) target = folder / (name + "." + std::to_string(n));
+  fs::rename(path, target);
+  return target.string();
+}
+
+std::string TrainingStore::BestSnapshot(int64_t budget, const OnDamaged& on_damaged) const {
+  const auto snapshots = Snapshots();
+  for (auto it = snapshots.rbegin(); it != snapshots.rend(); ++it) {
+    if (it->first > budget) continue;
+    const std::string problem = SnapshotProblem(it->second);
+    if (problem.empty()) return it->second;
+    const std::string moved = SetAside(it->second);
+    if (on_damaged) {
+      on_damaged(
+          fmt::format("training store snapshot {} cannot be used ({}): moved to {}; the "
+                      "training goes on from the furthest good snapshot",
+                      it->second, problem, moved));
+    }
+  }
+  return "";
+}
+
+int TrainingStore::SetAsideDamaged(const OnDamaged& on_damaged) const {
+  int n = 0;
+  for (const auto& [steps, path] : Snapshots()) {
+    const std::string problem = SnapshotProblem(path);
+    if (problem.empty()) continue;
+    const std::string moved = SetAside(path);
+    ++n;
+    if (on_damaged) {
+      on_damaged(
+          fmt::format("training store snapshot {} cannot be used ({}): moved to {}; its "
+                      "training will be redone from the furthest good snapshot",
+                      path, problem, moved));
+    }
+  }
+  return n;
 }
 
 void TrainingStore::Lock() {

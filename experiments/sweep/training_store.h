@@ -5,9 +5,13 @@
 // <= T (none left to train when it is T), so the policy controllers of one seed, its target modes
 // and its budgets train once. PPO resumed from a checkpoint ends bitwise where the uninterrupted
 // run ends (tests/experiments/sweep/training_store_test.cc), so results do not depend on the store.
+// A snapshot that cannot be resumed from (damaged, cut short, empty, not a checkpoint, or another
+// key's) is never used: it is moved to <root>/<key id>/damaged/ and the training redone from the
+// furthest good one.
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -26,13 +30,30 @@ class TrainingStore {
   TrainingStore& operator=(const TrainingStore&) = delete;
 
   const std::string& dir() const { return dir_; }
-  // The snapshot with the most timesteps <= budget, or "" when there is none.
-  std::string BestSnapshot(int64_t budget) const;
+  // Told of each snapshot set aside: a message naming the store file, why, and where it went.
+  using OnDamaged = std::function<void(const std::string& message)>;
+  // The good snapshot with the most timesteps <= budget, or "" when there is none; those it
+  // meets on the way that cannot be used are set aside (SetAsideDamaged's way).
+  std::string BestSnapshot(int64_t budget, const OnDamaged& on_damaged = {}) const;
+  // Every snapshot of the key that cannot be used, set aside; returns how many.
+  int SetAsideDamaged(const OnDamaged& on_damaged = {}) const;
+  // Why the snapshot at `path` cannot be resumed from by a run of this key (its CRC-32 fails, it
+  // is cut short, empty or not a checkpoint, or it was written for another training key), or ""
+  // when it can.
+  std::string SnapshotProblem(const std::string& path) const;
+  // Where set-aside snapshots go: <dir>/damaged/, each under its name (numbered if taken).
+  static constexpr const char* kDamagedFolder = "damaged";
   // Blocks until no other process trains this key (flock on <dir>/lock), until destruction: two
   // workers given runs of one key train it once, the second resuming from the first's snapshot.
   void Lock();
 
  private:
+  // Moves `path` into the damaged folder; returns its new path.
+  std::string SetAside(const std::string& path) const;
+  // The snapshots of the key, by timesteps.
+  std::vector<std::pair<int64_t, std::string>> Snapshots() const;
+
+  std::string key_text_;
   std::string dir_;
   int lock_fd_ = -1;
 };

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 
+#include "common/atomic_file.h"
 #include "experiments/sweep/run_executor.h"
 #include "experiments/sweep/sweep.h"
 #include "tests/support/temp_dir.h"
@@ -100,6 +101,38 @@ TEST_F(TrainingStoreTest, ARunFromASnapshotEqualsTheRunTrainedAlone) {
             fresh.evaluation.summary.effective_speed_mps);
   EXPECT_EQ(resumed.evaluation.summary.mean_return, fresh.evaluation.summary.mean_return);
   EXPECT_EQ(fs::path(store.BestSnapshot(1 << 20)).filename(), "4096.ckpt");
+}
+
+// A snapshot that fails its checksum, or is another key's, is never resumed from: BestSnapshot
+// moves it to damaged/ (named in the message) and goes on to the furthest good one.
+TEST_F(TrainingStoreTest, ADamagedOrForeignSnapshotIsSetAsideForTheNextGoodOne) {
+  const Loaded first = Load({"train.timesteps=2048", "run.controller=airpilot"});
+  Run(first, "a", true);
+  const TrainingStore store((dir_ / "store").string(), first.toml);
+  const std::string s2048 = store.BestSnapshot(2048);
+  const std::string s1024 = store.BestSnapshot(1500);
+  std::string bytes = ReadFileBytes(s2048);
+  bytes[bytes.size() / 2] ^= 0x01;
+  WriteFileAtomically(s2048, bytes);
+  EXPECT_NE(store.SnapshotProblem(s2048).find("CRC-32"), std::string::npos);
+  std::vector<std::string> told;
+  const auto tell = [&](const std::string& m) { told.push_back(m); };
+  EXPECT_EQ(store.BestSnapshot(4096, tell), s1024);
+  ASSERT_EQ(told.size(), 1u);
+  EXPECT_NE(told[0].find(s2048), std::string::npos) << told[0];
+  EXPECT_FALSE(fs::exists(s2048));
+  EXPECT_EQ(ReadFileBytes((fs::path(store.dir()) / "damaged" / "2048.ckpt").string()), bytes);
+
+  // Another seed's snapshot under this key's name: foreign, though its checksum is good.
+  const Loaded other = Load({"train.timesteps=1024", "run.controller=airpilot", "run.seed=5"});
+  Run(other, "b", true);
+  const TrainingStore other_store((dir_ / "store").string(), other.toml);
+  WriteFileAtomically(s1024, ReadFileBytes(other_store.BestSnapshot(1024)));
+  EXPECT_NE(store.SnapshotProblem(s1024).find("another training"), std::string::npos);
+  EXPECT_EQ(store.SetAsideDamaged(tell), 1);
+  EXPECT_EQ(store.BestSnapshot(4096), "");
+  EXPECT_TRUE(fs::exists(fs::path(store.dir()) / "damaged" / "1024.ckpt"));
+  EXPECT_EQ(other_store.SnapshotProblem(other_store.BestSnapshot(1024)), "");
 }
 
 }  // namespace
