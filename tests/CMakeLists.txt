@@ -88,7 +88,8 @@ airpilot_tests(results_test DEPS airpilot_results
   SOURCES experiments/results/report_test.cc experiments/results/results_file_test.cc
       experiments/results/statistics_test.cc experiments/results/json_writer_test.cc)
 airpilot_tests(sweep_test DEPS airpilot_sweep
-  SOURCES experiments/sweep/sweep_test.cc experiments/sweep/training_store_test.cc)
+  SOURCES experiments/sweep/run_inputs_test.cc experiments/sweep/sweep_test.cc
+      experiments/sweep/training_store_test.cc)
 airpilot_tests(cli_test DEPS airpilot_cli
   SOURCES experiments/cli/cli_test.cc experiments/cli/flag_overrides_test.cc
       experiments/cli/plan_command_test.cc experiments/cli/train_cli_test.cc)

@@ -20,6 +20,7 @@
 #include "experiments/run/mission.h"
 #include "experiments/run/policy_baselines.h"
 #include "experiments/run/training.h"
+#include "experiments/sweep/run_inputs.h"
 #include "experiments/sweep/sweep.h"
 
 namespace airpilot {
@@ -42,7 +43,10 @@ void WriteMissionFile(const std::string& out, const std::string& config_toml,
                       const MissionOptions& o, const MissionConfig& config, const ScenePlan& plan,
                       const MissionResult& r, double wall_s) {
   RunRecord record;
-  record.id = StableId(config_toml);  // start, goal, seed and controller are in the config
+  // Start, goal, seed and controller are in the config; the scene's bytes in the inputs.
+  const RunInputs inputs = ReadRunInputs(config.run.env.model.path);
+  record.id = RunId(config_toml, inputs);
+  record.inputs = inputs.Text();
   record.status = "complete";
   record.controller = o.controller;
   record.seed = config.mission.seed;

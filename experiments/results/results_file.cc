@@ -322,6 +322,10 @@ void WriteRun(h5::Group& root, const RunRecord& r) {
   g.SetAttribute("seed", r.seed);
   g.SetAttribute("wall_s", r.wall_s);
   g.WriteString("config_toml", r.config_toml, "the run's fully resolved config (TOML)");
+  if (!r.inputs.empty()) {
+    g.WriteString("inputs", r.inputs,
+                  "the files the run read besides its config: one 'HASH NAME' line each");
+  }
   h5::Group axes = g.CreateGroup("axes");
   for (const auto& [key, value] : r.axes) axes.SetAttribute(key, value);
   if (r.status != "complete") return;
@@ -352,6 +356,7 @@ RunRecord ReadRun(const h5::Group& g, bool with_data) {
   r.seed = g.IntAttribute("seed");
   r.wall_s = g.DoubleAttribute("wall_s");
   r.config_toml = g.ReadString("config_toml");
+  if (g.Has("inputs")) r.inputs = g.ReadString("inputs");
   const h5::Group axes = g.OpenGroup("axes");
   for (const std::string& key : axes.AttributeNames()) r.axes[key] = axes.StringAttribute(key);
   if (r.status != "complete") return r;

@@ -38,7 +38,10 @@ struct RunRecord {
   int64_t seed = 0;
   std::map<std::string, std::string> axes;  // swept key -> its value (TOML text)
   std::string config_toml;                  // fully resolved: rerunnable with `airpilot run`
-  double wall_s = 0.0;                      // the one field that differs between identical runs
+  // The files the run read besides its config ("HASH NAME" lines: RunInputs::Text()), hashed
+  // into the id; "" in files written before they were.
+  std::string inputs;
+  double wall_s = 0.0;  // the one field that differs between identical runs
   EvaluationResult evaluation;
   std::optional<TrainingCurves> training;  // for controllers that train a policy
   std::vector<Trajectory> trajectories;    // stored evaluation flights, by leg (episode) number

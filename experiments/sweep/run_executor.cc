@@ -24,6 +24,8 @@ RunRecord ExecuteRun(const std::string& config_toml, const std::string& source,
 RunRecord ExecuteRun(RunConfig config, const std::string& config_toml, const RunOptions& options,
                      std::shared_ptr<ModelCache> models) {
   const auto start = std::chrono::steady_clock::now();
+  // Hashed before the model is loaded: what the id says the run read.
+  const RunInputs inputs = ReadRunInputs(config.env.model.path);
   if (!models) models = std::make_shared<ModelCache>();
   if (options.threads > 0) config.env.vec_env.threads = options.threads;
   const auto progress = [&](const char* phase, int64_t done, int64_t total) {
@@ -40,7 +42,7 @@ RunRecord ExecuteRun(RunConfig config, const std::string& config_toml, const Run
     if (!options.train_store.empty()) {
       // Another run of this key may be training it: wait, then start from the furthest snapshot
       // within this run's budget (its own checkpoints are snapshots too).
-      store.emplace(options.train_store, config_toml);
+      store.emplace(options.train_store, config_toml, inputs.Text());
       store->Lock();
       const std::string best = store->BestSnapshot(config.train.timesteps, options.on_warning);
       if (!best.empty()) {
@@ -62,20 +64,24 @@ RunRecord ExecuteRun(RunConfig config, const std::string& config_toml, const Run
     if (config.run.controller == "tuned-pid") progress("tune", 0, 1);
     factory = MakeBaseline(config.run.controller, model, config.env, config.baselines);
   }
-  RunRecord record =
-      EvaluateRun(config, config_toml, factory, std::move(training), options, std::move(model));
+  RunRecord record = EvaluateRun(config, config_toml, factory, std::move(training), options,
+                                 std::move(model), &inputs);
   record.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return record;
 }
 
 RunRecord EvaluateRun(const RunConfig& config, const std::string& config_toml,
                       const ControllerFactory& factory, std::optional<TrainingCurves> training,
-                      const RunOptions& options, std::shared_ptr<const CloverModel> model) {
+                      const RunOptions& options, std::shared_ptr<const CloverModel> model,
+                      const RunInputs* inputs) {
   const auto progress = [&](const char* phase, int64_t done, int64_t total) {
     if (options.on_progress) options.on_progress({phase, done, total});
   };
   RunRecord record;
-  record.id = StableId(config_toml);
+  const RunInputs read = inputs ? RunInputs{} : ReadRunInputs(config.env.model.path);
+  if (!inputs) inputs = &read;
+  record.id = RunId(config_toml, *inputs);
+  record.inputs = inputs->Text();
   record.status = "complete";
   record.controller = config.run.controller;
   record.seed = config.run.seed;

@@ -11,6 +11,7 @@
 #include "experiments/config/env_setup.h"
 #include "experiments/results/results_file.h"
 #include "experiments/run/baselines.h"
+#include "experiments/sweep/run_inputs.h"
 
 namespace airpilot {
 
@@ -31,7 +32,8 @@ struct RunOptions {
   std::function<void(const std::string&)> on_warning;
 };
 
-// `config` must be what config_toml loads to (the id is the hash of config_toml); `models`
+// `config` must be what config_toml loads to (the id hashes config_toml and the model files the
+// run reads, read before anything else: run_inputs.h); `models`
 // holds the model its validation loaded, so that a run loads it once. Throws what training and
 // evaluation throw.
 RunRecord ExecuteRun(RunConfig config, const std::string& config_toml, const RunOptions& options,
@@ -44,9 +46,12 @@ RunRecord ExecuteRun(const std::string& config_toml, const std::string& source,
 // The part of a run after its controller exists: the evaluation on the run's seeded targets, the
 // stored flights and videos, into a RunRecord that holds `training` (none for a fixed
 // controller). ExecuteRun ends with it, and so does an SB3 run (python/airpilot/sb3_run.py).
+// `inputs` are the run's model files as hashed when it started (nullptr: read now); the record's
+// id is RunId(config_toml, inputs).
 RunRecord EvaluateRun(const RunConfig& config, const std::string& config_toml,
                       const ControllerFactory& factory, std::optional<TrainingCurves> training,
-                      const RunOptions& options, std::shared_ptr<const CloverModel> model);
+                      const RunOptions& options, std::shared_ptr<const CloverModel> model,
+                      const RunInputs* inputs = nullptr);
 
 // A results file holding one run (as `airpilot run` writes it), written atomically to `out`.
 void WriteRunFile(const std::string& out, const std::string& config_toml, const RunRecord& record);

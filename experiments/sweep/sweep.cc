@@ -390,11 +390,12 @@ std::pair<int, int> ParseShard(const std::string& text) {
 namespace {
 
 // What the expansion carries from run to run: the next index, the ids so far (to refuse
-// duplicates) and the sweep id's hash.
+// duplicates), the sweep id's hash and the model files' hashes.
 struct Expansion {
   int next_index = 0;
   std::set<std::string> ids;
   StableHash sweep_id;
+  RunInputsCache inputs;  // the model files, read once per model path
 };
 
 // Hands the runs of one product of axes to on_run one by one (validating each), seeds innermost.
@@ -434,7 +435,8 @@ void ExpandProduct(const std::string& path, const std::vector<std::string>& sets
       run.seed = seed;
       run.controller = config.run.controller;
       run.config_toml = config::ToToml(sections);
-      run.id = StableId(run.config_toml);
+      run.inputs = e.inputs.Of(config.env.model.path);
+      run.id = RunId(run.config_toml, run.inputs);
       if (!e.ids.insert(run.id).second) {
         throw ConfigError(path,
                           fmt::format("sweep: run {} repeats an earlier run (the same resolved "

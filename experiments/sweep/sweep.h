@@ -1,7 +1,7 @@
 // Sweep: a TOML file (base config + overrides + [sweep] axes, groups and seeds) -> for each group
 // the cartesian product of the shared axes and the group's -> one resolved RunConfig per run,
-// each with a stable id (a hash of its resolved config) -> the plan the scheduler, the shards and
-// the Slurm script work from.
+// each with a stable id (a hash of its resolved config and of the model files it reads) -> the plan
+// the scheduler, the shards and the Slurm script work from.
 #pragma once
 
 #include <cstdint>
@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "experiments/config/env_setup.h"
+#include "experiments/sweep/run_inputs.h"
 
 namespace airpilot {
 
@@ -46,6 +47,7 @@ struct PlannedRun {
   std::string controller;
   std::map<std::string, std::string> axes;  // key -> value, "run.seed" included when swept
   std::string config_toml;                  // fully resolved
+  RunInputs inputs;                         // the model files it reads, hashed into the id
 };
 
 struct SweepPlan {

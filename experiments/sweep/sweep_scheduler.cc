@@ -13,6 +13,7 @@
 #include <deque>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 
 #include "experiments/config/controllers.h"
@@ -92,6 +93,7 @@ RunRecord FailedRecord(const PlannedRun& run, const std::string& error) {
   r.seed = run.seed;
   r.axes = run.axes;
   r.config_toml = run.config_toml;
+  r.inputs = run.inputs.Text();
   return r;
 }
 
@@ -113,7 +115,8 @@ class SweepExecution {
     outcome_.selected = static_cast<int>(selected_.size());
   }
 
-  // Refuses an output that exists without --resume, is unreadable, or holds another sweep;
+  // Refuses an output that exists without --resume, is unreadable, or holds another sweep, or
+  // whose runs (or finished parts) read a model file that has changed since (naming the file);
   // collects the runs that are complete in it.
   void CheckOutput();
   // --resume: what earlier calls finished (complete in the file, or as part files) is not run
@@ -133,6 +136,9 @@ class SweepExecution {
   // Before the parts folder goes: its set-aside snapshots move to <out>.damaged/<key>/.
   void KeepDamagedSnapshots();
   std::string StoreRoot() const { return (fs::path(parts_dir_) / "train").string(); }
+  // std::invalid_argument naming the file when a run in `root` read another version of a file
+  // the planned runs read (by name: RunInput::name).
+  void CheckInputsUnchanged(const h5::Group& root, const std::string& source);
   // Hands queued runs to a worker until it holds RunWorker::kDepth.
   void Feed(RunWorker& worker);
   void FinishRun(const PlannedRun& run, const RunFiles& files, const ProcessResult& result);
@@ -152,6 +158,7 @@ class SweepExecution {
   const std::string parts_dir_;
   std::vector<const PlannedRun*> selected_;
   std::set<std::string> complete_;
+  std::map<std::string, const RunInput*> current_inputs_;  // name -> the file as it is now
   std::deque<const PlannedRun*> queue_;
   std::vector<FinishedPart> to_commit_;
   std::vector<RunRecord> failed_to_commit_;
@@ -165,12 +172,42 @@ class SweepExecution {
   SweepOutcome outcome_;
 };
 
+void SweepExecution::CheckInputsUnchanged(const h5::Group& root, const std::string& source) {
+  if (current_inputs_.empty()) {
+    for (const PlannedRun& r : plan_.runs) {
+      for (const RunInput& input : r.inputs.files) current_inputs_.emplace(input.name, &input);
+    }
+  }
+  if (!root.Has("runs")) return;
+  const h5::Group runs = root.OpenGroup("runs");
+  for (const std::string& id : runs.Children()) {
+    const h5::Group g = runs.OpenGroup(id);
+    if (!g.Has("inputs")) continue;
+    for (const auto& [name, hash] : ParseInputsText(g.ReadString("inputs"))) {
+      const auto it = current_inputs_.find(name);
+      if (it == current_inputs_.end() || it->second->hash == hash) continue;
+      throw std::invalid_argument(fmt::format(
+          "{} changed since run {} in {} was flown with it (its hash was {}, now {}; {} as the "
+          "config names it): resuming would mix runs of two models; put the file back as it "
+          "was, or sweep into another --out",
+          it->second->path, id, source, hash, it->second->hash, name));
+    }
+  }
+}
+
 void SweepExecution::CheckOutput() {
   if ((fs::exists(o_.out) || fs::exists(parts_dir_)) && !o_.resume) {
     throw std::invalid_argument(fmt::format(
         "{} exists (or its {} folder): pass --resume to continue that sweep, or choose another "
         "--out (nothing was overwritten)",
         o_.out, fs::path(parts_dir_).filename().string()));
+  }
+  // Runs finished in the parts folder and not yet committed: flown with today's files?
+  std::error_code ec;
+  for (const fs::directory_entry& e : fs::directory_iterator(parts_dir_, ec)) {
+    if (e.path().extension() != ".h5" || !h5::IsReadableHdf5(e.path().string())) continue;
+    h5::File part = h5::File::OpenReadOnly(e.path().string());
+    CheckInputsUnchanged(part.root(), e.path().string());
   }
   if (!fs::exists(o_.out)) return;
   if (!h5::IsReadableHdf5(o_.out)) {
@@ -179,6 +216,8 @@ void SweepExecution::CheckOutput() {
   }
   h5::File f = h5::File::OpenReadOnly(o_.out);
   const h5::Group root = f.root();
+  // Before the sweep id, which then differs too: this names the file.
+  CheckInputsUnchanged(root, o_.out);
   const ResultsHeader existing = ReadHeader(root);
   if (existing.sweep_id != header_.sweep_id || existing.shard != header_.shard) {
     throw std::invalid_argument(fmt::format(
@@ -219,7 +258,7 @@ void SweepExecution::SetAsideDamagedSnapshots() {
   std::set<std::string> keys;
   for (const PlannedRun* r : selected_) {
     if (complete_.count(r->id) || !FindController(r->controller).needs_policy) continue;
-    const TrainingStore store(StoreRoot(), r->config_toml);
+    const TrainingStore store(StoreRoot(), r->config_toml, r->inputs.Text());
     if (!keys.insert(store.dir()).second) continue;
     store.SetAsideDamaged([&](const std::string& message) { log_.warn("{}", message); });
   }
@@ -269,7 +308,14 @@ void SweepExecution::FinishRun(const PlannedRun& run, const RunFiles& files,
   } else if (g_stop_signal) {
     log_.warn("run {} stopped by the interruption; it will run again with --resume", run.id);
   } else {
-    const std::string why = result.ok() ? "it wrote no complete results file" : ExitText(result);
+    const std::string written = result.ok() ? PartRunId(files.part) : "";
+    const std::string why = !result.ok() ? ExitText(result)
+                            : written.empty()
+                                ? "it wrote no complete results file"
+                                : fmt::format(
+                                      "a model file it reads changed while the sweep ran (it "
+                                      "flew as run {}, not as the planned {})",
+                                      written, run.id);
     const std::string tail = TailOf(files.log, 5);
     failed_to_commit_.push_back(FailedRecord(run, tail.empty() ? why : why + ": " + tail));
     ++outcome_.failed;

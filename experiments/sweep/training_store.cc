@@ -39,9 +39,17 @@ std::string TrainingKeyText(const std::string& config_toml) {
   return out;
 }
 
-TrainingStore::TrainingStore(const std::string& root, const std::string& config_toml)
+std::string TrainingKeyId(const std::string& config_toml, const std::string& inputs_text) {
+  StableHash h;
+  h.Add(TrainingKeyText(config_toml));
+  h.Add(inputs_text);
+  return h.Hex();
+}
+
+TrainingStore::TrainingStore(const std::string& root, const std::string& config_toml,
+                             const std::string& inputs_text)
     : key_text_(TrainingKeyText(config_toml)),
-      dir_((fs::path(root) / StableId(key_text_)).string()) {
+      dir_((fs::path(root) / TrainingKeyId(config_toml, inputs_text)).string()) {
   std::error_code ec;
   fs::create_directories(dir_, ec);
   if (ec || !fs::is_directory(dir_)) {

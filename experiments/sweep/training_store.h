@@ -1,6 +1,7 @@
 // TrainingStore: a folder of trained-policy snapshots that the runs of a sweep share. A run's
 // resolved config -> its training key (the config without what only uses the policy: [run],
-// [evaluation], [render], and without the budget) -> <root>/<key id>/<timesteps>.ckpt, one
+// [evaluation], [render], and without the budget; with the model files' hashes) ->
+// <root>/<key id>/<timesteps>.ckpt, one
 // checkpoint per checkpoint_interval. A run with budget T resumes from the key's largest snapshot
 // <= T (none left to train when it is T), so the policy controllers of one seed, its target modes
 // and its budgets train once. PPO resumed from a checkpoint ends bitwise where the uninterrupted
@@ -20,11 +21,16 @@ namespace airpilot {
 // What a policy's training depends on: the config without [run], [evaluation] and [render], and
 // without train.timesteps and train.checkpoint_interval.
 std::string TrainingKeyText(const std::string& config_toml);
+// The key's id: StableId of TrainingKeyText and the run's inputs (RunInputs::Text(), the model
+// files' hashes), so that a model edited between two runs of a key never continues the other's
+// training.
+std::string TrainingKeyId(const std::string& config_toml, const std::string& inputs_text);
 
 class TrainingStore {
  public:
   // Creates <root>/<key id>/ (std::runtime_error naming the folder when it cannot).
-  TrainingStore(const std::string& root, const std::string& config_toml);
+  TrainingStore(const std::string& root, const std::string& config_toml,
+                const std::string& inputs_text);
   ~TrainingStore();
   TrainingStore(const TrainingStore&) = delete;
   TrainingStore& operator=(const TrainingStore&) = delete;

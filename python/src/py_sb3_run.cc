@@ -22,7 +22,8 @@ namespace py = pybind11;
 
 Sb3Run::Sb3Run(const std::string& config_path, const std::string& out, int threads) : out_(out) {
   config_ = LoadRunConfig(config_path, {}, Models(), toml_);
-  id_ = StableId(toml_);
+  inputs_ = ReadRunInputs(config_.env.model.path);  // before the model is loaded
+  id_ = RunId(toml_, inputs_);
   if (config_.train.env != "clover") {
     throw std::invalid_argument(
         "train.learner = \"sb3\" runs train on the Clover (train.env = "
@@ -110,7 +111,7 @@ py::dict Sb3Run::Finish(py::object policy, const std::string& videos_dir, py::ob
   RunRecord record;
   {
     py::gil_scoped_release release;
-    record = EvaluateRun(config_, toml_, factory, curves_, options, model_);
+    record = EvaluateRun(config_, toml_, factory, curves_, options, model_, &inputs_);
     record.wall_s = train_wall_s +
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     WriteRunFile(out_, toml_, record);
@@ -123,7 +124,7 @@ py::dict Sb3Run::Finish(py::object policy, const std::string& videos_dir, py::ob
   return d;
 }
 
-std::string Sb3Run::training_key() const { return StableId(TrainingKeyText(toml_)); }
+std::string Sb3Run::training_key() const { return TrainingKeyId(toml_, inputs_.Text()); }
 
 void Sb3Run::SaveCurves(const std::string& path) const {
   WriteCheckpointFile(path, toml_, [&](std::ostream& out) {

@@ -11,6 +11,7 @@
 
 #include "experiments/config/env_setup.h"
 #include "experiments/run/curves_recorder.h"
+#include "experiments/sweep/run_inputs.h"
 #include "py_envs.h"
 
 namespace airpilot::python {
@@ -47,6 +48,7 @@ class Sb3Run {
  private:
   RunConfig config_;
   std::string toml_, id_, out_;
+  RunInputs inputs_;  // the model files, hashed into the id and the training key
   std::shared_ptr<const CloverModel> model_;
   std::shared_ptr<CloverVecEnv> vec_;
   std::shared_ptr<CloverVector> vec_env_;

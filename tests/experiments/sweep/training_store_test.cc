@@ -34,6 +34,8 @@ Loaded Load(std::vector<std::string> sets) {
   return l;
 }
 
+std::string InputsOf(const Loaded& l) { return ReadRunInputs(l.config.env.model.path).Text(); }
+
 class TrainingStoreTest : public ::testing::Test {
  protected:
   RunRecord Run(const Loaded& l, const std::string& work, bool store) {
@@ -66,7 +68,7 @@ TEST_F(TrainingStoreTest, KeyIgnoresWhatOnlyUsesThePolicyAndTheBudget) {
 TEST_F(TrainingStoreTest, ARunFromASnapshotEqualsTheRunTrainedAlone) {
   const Loaded first = Load({"train.timesteps=2048", "run.controller=airpilot"});
   const RunRecord a = Run(first, "a", true);
-  const TrainingStore store((dir_ / "store").string(), first.toml);
+  const TrainingStore store((dir_ / "store").string(), first.toml, InputsOf(first));
   EXPECT_TRUE(fs::exists(store.BestSnapshot(2048)));
   EXPECT_EQ(fs::path(store.BestSnapshot(2048)).filename(), "2048.ckpt");
   EXPECT_EQ(fs::path(store.BestSnapshot(1500)).filename(), "1024.ckpt");
@@ -108,7 +110,7 @@ TEST_F(TrainingStoreTest, ARunFromASnapshotEqualsTheRunTrainedAlone) {
 TEST_F(TrainingStoreTest, ADamagedOrForeignSnapshotIsSetAsideForTheNextGoodOne) {
   const Loaded first = Load({"train.timesteps=2048", "run.controller=airpilot"});
   Run(first, "a", true);
-  const TrainingStore store((dir_ / "store").string(), first.toml);
+  const TrainingStore store((dir_ / "store").string(), first.toml, InputsOf(first));
   const std::string s2048 = store.BestSnapshot(2048);
   const std::string s1024 = store.BestSnapshot(1500);
   std::string bytes = ReadFileBytes(s2048);
@@ -126,7 +128,7 @@ TEST_F(TrainingStoreTest, ADamagedOrForeignSnapshotIsSetAsideForTheNextGoodOne) 
   // Another seed's snapshot under this key's name: foreign, though its checksum is good.
   const Loaded other = Load({"train.timesteps=1024", "run.controller=airpilot", "run.seed=5"});
   Run(other, "b", true);
-  const TrainingStore other_store((dir_ / "store").string(), other.toml);
+  const TrainingStore other_store((dir_ / "store").string(), other.toml, InputsOf(other));
   WriteFileAtomically(s1024, ReadFileBytes(other_store.BestSnapshot(1024)));
   EXPECT_NE(store.SnapshotProblem(s1024).find("another training"), std::string::npos);
   EXPECT_EQ(store.SetAsideDamaged(tell), 1);
