@@ -205,7 +205,7 @@ void SweepExecution::CheckOutput() {
   // Runs finished in the parts folder and not yet committed: flown with today's files?
   std::error_code ec;
   for (const fs::directory_entry& e : fs::directory_iterator(parts_dir_, ec)) {
-    if (e.path().extension() != ".h5" || !h5::IsReadableHdf5(e.path().string())) continue;
+    if (e.path().extension() != ".h5" || PartRunId(e.path().string()).empty()) continue;
     h5::File part = h5::File::OpenReadOnly(e.path().string());
     CheckInputsUnchanged(part.root(), e.path().string());
   }

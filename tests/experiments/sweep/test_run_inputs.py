@@ -39,10 +39,19 @@ def test_an_edited_model_file_changes_the_ids_and_refuses_the_resume(airpilot, t
     assert r.returncode == 0, r.stderr
     before = ids(airpilot, scene)
     with h5py.File(out, "r") as f:
-        run = next(iter(f["runs"].values()))
+        run = next(g for g in f["runs"].values() if g.attrs["controller"] == "px4-default")
         lines = run["inputs"][()].decode().splitlines()
+        run_id, config = run.attrs["id"], run["config_toml"][()].decode()
     # The hash of each file read, under its name: the scene and the drone it includes.
     assert [line.split(" ", 1)[1] for line in lines] == [str(scene), str(drone)]
+    # Another sweep's run finished in its parts folder, not yet in its results file.
+    other = str(tmp_path / "other.h5")
+    os.makedirs(other + ".parts")
+    (tmp_path / "run.toml").write_text(config)
+    part = os.path.join(other + ".parts", run_id + ".h5")
+    r = subprocess.run([airpilot, "run", str(tmp_path / "run.toml"), "--out", part],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
 
     # The drone made heavier in the included file only: 1.5 kg -> 1.9 kg.
     text = drone.read_text()
@@ -57,6 +66,9 @@ def test_an_edited_model_file_changes_the_ids_and_refuses_the_resume(airpilot, t
     assert out in r.stderr
     with h5py.File(out, "r") as f:  # untouched
         assert sorted(f["runs"]) == sorted(before)
+    r = sweep(airpilot, scene, other, "--resume")
+    assert r.returncode == 2, r.stderr
+    assert f"{drone} changed since run {run_id} in {part}" in r.stderr
 
     # Put back as it was, the resume goes on (nothing left to do).
     drone.write_text(text)
