@@ -16,6 +16,7 @@
 #include "experiments/results/record_fields.h"
 #include "experiments/run/checkpoint.h"
 #include "experiments/run/training.h"
+#include "experiments/sweep/run_inputs.h"
 
 namespace airpilot {
 namespace {
@@ -64,6 +65,8 @@ int RunTrain(const TrainCommandOptions& o, const CLI::App& cmd) {
   } else {
     config::LoadConfig(o.common.config, o.common.sets, sections, {}, flags.list());
   }
+  CheckTrainingInputs(o.train.out_dir, o.train.resume,
+                      ReadRunInputs(config.env.model.path));  // before its first checkpoint
   const TrainResult r = RunTraining(config, config::ToToml(sections), o.train);
   const bool pendulum = config.train.env == "pendulum";
   if (o.common.json) {

@@ -38,6 +38,7 @@ RunRecord ExecuteRun(RunConfig config, const std::string& config_toml, const Run
     TrainOptions train;
     train.out_dir = options.work_dir;
     const std::filesystem::path own = std::filesystem::path(options.work_dir) / "checkpoint.ckpt";
+    CheckTrainingInputs(options.work_dir, std::filesystem::exists(own), inputs);
     std::optional<TrainingStore> store;
     if (!options.train_store.empty()) {
       // Another run of this key may be training it: wait, then start from the furthest snapshot

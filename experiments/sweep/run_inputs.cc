@@ -4,6 +4,7 @@
 #include <regex>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include "common/atomic_file.h"
 #include "experiments/config/config_error.h"
@@ -123,6 +124,34 @@ std::string RunId(const std::string& config_toml, const RunInputs& inputs) {
   h.Add(config_toml);
   h.Add(inputs.Text());
   return h.Hex();
+}
+
+std::string ChangedInput(const std::string& stored, const RunInputs& now, const std::string& what) {
+  for (const auto& [name, hash] : ParseInputsText(stored)) {
+    for (const RunInput& f : now.files) {
+      if (f.name != name || f.hash == hash) continue;
+      return f.path + " changed since " + what + " was made with it (its hash was " + hash +
+             ", now " + f.hash + "; " + name + " as the config names it)";
+    }
+  }
+  return "";
+}
+
+void CheckTrainingInputs(const std::string& dir, bool resume, const RunInputs& inputs) {
+  const fs::path record = fs::path(dir) / "inputs.txt";
+  const fs::path checkpoint = fs::path(dir) / "checkpoint.ckpt";
+  if (resume && fs::exists(record) && fs::exists(checkpoint)) {
+    const std::string changed =
+        ChangedInput(ReadFileBytes(record.string()), inputs, checkpoint.string());
+    if (!changed.empty()) {
+      throw std::invalid_argument(changed +
+                                  ": resuming would continue a training of another model; put "
+                                  "the file back as it was, or train into another folder");
+    }
+  }
+  if (!resume && fs::exists(checkpoint)) return;  // refused by the training: the record stays
+  fs::create_directories(dir);
+  WriteFileAtomically(record.string(), inputs.Text());
 }
 
 std::vector<std::pair<std::string, std::string>> ParseInputsText(const std::string& text) {

@@ -48,4 +48,16 @@ std::string RunId(const std::string& config_toml, const RunInputs& inputs);
 // A stored Text() back as (name, hash) pairs.
 std::vector<std::pair<std::string, std::string>> ParseInputsText(const std::string& text);
 
+// The first file of `stored` (a Text()) whose hash differs from the same name's in `now`, as
+// "PATH changed since WHAT was made with it (its hash was H1, now H2; NAME as the config names
+// it)", or "" when none did.
+std::string ChangedInput(const std::string& stored, const RunInputs& now, const std::string& what);
+
+// A training folder (`airpilot train --out`, `airpilot run --work-dir`) keeps the files its
+// training read in <dir>/inputs.txt: before training into it, std::invalid_argument naming the
+// file when its checkpoint is to be resumed and a file changed since; then the record is
+// (re)written. A folder without one (a checkpoint from before the record existed) is taken as
+// it is.
+void CheckTrainingInputs(const std::string& dir, bool resume, const RunInputs& inputs);
+
 }  // namespace airpilot

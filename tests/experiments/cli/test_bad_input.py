@@ -31,7 +31,8 @@ def test_a_diverging_training_stops_and_keeps_its_last_good_checkpoint(airpilot,
     assert r.returncode == 1, r.stderr
     assert "training diverged at 2048 timesteps" in r.stderr, r.stderr
     assert "no longer finite" in r.stderr and "checkpoint.ckpt at 1024 timesteps" in r.stderr
-    assert sorted(os.listdir(out)) == ["checkpoint.ckpt"]  # no final.ckpt, no temporary file
+    # No final.ckpt, no temporary file (inputs.txt: the model files the training read).
+    assert sorted(os.listdir(out)) == ["checkpoint.ckpt", "inputs.txt"]
     e = run(airpilot, "eval", "--controller", "airpilot", "--episodes", "1", "--checkpoint",
             out / "checkpoint.ckpt")
     assert e.returncode == 0, e.stderr  # the last good one: finite and loadable

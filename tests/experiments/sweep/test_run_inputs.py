@@ -75,3 +75,22 @@ def test_an_edited_model_file_changes_the_ids_and_refuses_the_resume(airpilot, t
     assert ids(airpilot, scene) == before
     r = sweep(airpilot, scene, out, "--resume")
     assert r.returncode == 0, r.stderr
+
+
+def test_a_training_resumed_after_its_model_file_changed_is_refused(airpilot, tmp_path):
+    folder = model_copy(tmp_path)
+    scene, drone = folder / "scene.xml", folder / "clover4.xml"
+    out = str(tmp_path / "train")
+    base = [airpilot, "train", "--set", f"model.path={scene}", "--set", "ppo.n_steps=128",
+            "--set", "ppo.batch_size=64", "--set", "ppo.n_epochs=1", "--set",
+            "train.eval_interval=0", "--set", "train.checkpoint_interval=128", "--out", out]
+    r = subprocess.run(base + ["--timesteps", "128"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    text = drone.read_text()
+    drone.write_text(text.replace('mass="1.5"', 'mass="1.9"'))
+    r = subprocess.run(base + ["--timesteps", "256", "--resume"], capture_output=True, text=True)
+    assert r.returncode == 2, r.stderr
+    assert f"{drone} changed since {out}/checkpoint.ckpt was made with it" in r.stderr
+    drone.write_text(text)
+    r = subprocess.run(base + ["--timesteps", "256", "--resume"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
