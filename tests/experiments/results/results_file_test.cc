@@ -25,6 +25,7 @@ RunRecord FullRecord() {
   r.seed = 2;
   r.axes = {{"reward.variant", "dense"}, {"run.seed", "2"}};
   r.config_toml = "[run]\ncontroller = \"airpilot\"\n";
+  r.inputs = "0123456789abcdef models/a.xml\nfedcba9876543210 models/b.xml\n";
   r.wall_s = 1.5;
   LegMetrics leg;
   leg.target = {5, 5, 1.5};
@@ -120,6 +121,7 @@ TEST_F(ResultsFileTest, EveryPartOfARunRoundTrips) {
   EXPECT_EQ(r.index, 3);
   EXPECT_EQ(r.axes, w.axes);
   EXPECT_EQ(r.config_toml, w.config_toml);
+  EXPECT_EQ(r.inputs, w.inputs);
   EXPECT_EQ(r.wall_s, 1.5);
   ASSERT_EQ(r.evaluation.legs.size(), 2u);
   EXPECT_EQ(r.evaluation.legs[0].target, w.evaluation.legs[0].target);
