@@ -255,12 +255,15 @@ void SweepExecution::FindFinishedRuns() {
 
 void SweepExecution::SetAsideDamagedSnapshots() {
   if (!fs::is_directory(StoreRoot())) return;  // nothing trained yet
-  std::set<std::string> keys;
+  // Each run to do checks the snapshot it would start from (and those it passes on the way down),
+  // as its child will: one read per key and budget, not one of every snapshot.
+  std::set<std::pair<std::string, int64_t>> checked;
   for (const PlannedRun* r : selected_) {
     if (complete_.count(r->id) || !FindController(r->controller).needs_policy) continue;
     const TrainingStore store(StoreRoot(), r->config_toml, r->inputs.Text());
-    if (!keys.insert(store.dir()).second) continue;
-    store.SetAsideDamaged([&](const std::string& message) { log_.warn("{}", message); });
+    const int64_t budget = TrainingBudget(r->config_toml);
+    if (!checked.insert({store.dir(), budget}).second) continue;
+    store.BestSnapshot(budget, [&](const std::string& message) { log_.warn("{}", message); });
   }
 }
 

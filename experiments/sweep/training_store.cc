@@ -39,6 +39,23 @@ std::string TrainingKeyText(const std::string& config_toml) {
   return out;
 }
 
+int64_t TrainingBudget(const std::string& config_toml) {
+  std::istringstream in(config_toml);
+  std::string line, table;
+  while (std::getline(in, line)) {
+    const std::string t = config::TableOfLine(line);
+    if (!t.empty()) table = t;
+    if (table == "train" && line.rfind("timesteps = ", 0) == 0) {
+      try {
+        return std::stoll(line.substr(12));
+      } catch (const std::exception&) {
+        return -1;
+      }
+    }
+  }
+  return -1;
+}
+
 std::string TrainingKeyId(const std::string& config_toml, const std::string& inputs_text) {
   StableHash h;
   h.Add(TrainingKeyText(config_toml));
@@ -120,23 +137,6 @@ std::string TrainingStore::BestSnapshot(int64_t budget, const OnDamaged& on_dama
     }
   }
   return "";
-}
-
-int TrainingStore::SetAsideDamaged(const OnDamaged& on_damaged) const {
-  int n = 0;
-  for (const auto& [steps, path] : Snapshots()) {
-    const std::string problem = SnapshotProblem(path);
-    if (problem.empty()) continue;
-    const std::string moved = SetAside(path);
-    ++n;
-    if (on_damaged) {
-      on_damaged(
-          fmt::format("training store snapshot {} cannot be used ({}): moved to {}; its "
-                      "training will be redone from the furthest good snapshot",
-                      path, problem, moved));
-    }
-  }
-  return n;
 }
 
 void TrainingStore::Lock() {

@@ -21,6 +21,8 @@ namespace airpilot {
 // What a policy's training depends on: the config without [run], [evaluation] and [render], and
 // without train.timesteps and train.checkpoint_interval.
 std::string TrainingKeyText(const std::string& config_toml);
+// train.timesteps of a resolved config (-1 if it holds none).
+int64_t TrainingBudget(const std::string& config_toml);
 // The key's id: StableId of TrainingKeyText and the run's inputs (RunInputs::Text(), the model
 // files' hashes), so that a model edited between two runs of a key never continues the other's
 // training.
@@ -39,10 +41,8 @@ class TrainingStore {
   // Told of each snapshot set aside: a message naming the store file, why, and where it went.
   using OnDamaged = std::function<void(const std::string& message)>;
   // The good snapshot with the most timesteps <= budget, or "" when there is none; those it
-  // meets on the way that cannot be used are set aside (SetAsideDamaged's way).
+  // meets on the way down that cannot be used are moved to the damaged folder, each told.
   std::string BestSnapshot(int64_t budget, const OnDamaged& on_damaged = {}) const;
-  // Every snapshot of the key that cannot be used, set aside; returns how many.
-  int SetAsideDamaged(const OnDamaged& on_damaged = {}) const;
   // Why the snapshot at `path` cannot be resumed from by a run of this key (its CRC-32 fails, it
   // is cut short, empty or not a checkpoint, or it was written for another training key), or ""
   // when it can.

@@ -61,6 +61,7 @@ TEST_F(TrainingStoreTest, KeyIgnoresWhatOnlyUsesThePolicyAndTheBudget) {
   EXPECT_NE(airpilot, TrainingKeyText(Load({"train.eval_interval=2048"}).toml));
   EXPECT_NE(airpilot, TrainingKeyText(Load({"run.controller=pure-drl"}).toml));  // velocity mode
   EXPECT_NE(airpilot, TrainingKeyText(Load({"reward.variant=dense"}).toml));
+  EXPECT_EQ(TrainingBudget(Load({"train.timesteps=4096"}).toml), 4096);
 }
 
 // steady-state after airpilot at one budget trains nothing; a larger budget resumes from the
@@ -131,8 +132,8 @@ TEST_F(TrainingStoreTest, ADamagedOrForeignSnapshotIsSetAsideForTheNextGoodOne) 
   const TrainingStore other_store((dir_ / "store").string(), other.toml, InputsOf(other));
   WriteFileAtomically(s1024, ReadFileBytes(other_store.BestSnapshot(1024)));
   EXPECT_NE(store.SnapshotProblem(s1024).find("another training"), std::string::npos);
-  EXPECT_EQ(store.SetAsideDamaged(tell), 1);
-  EXPECT_EQ(store.BestSnapshot(4096), "");
+  EXPECT_EQ(store.BestSnapshot(4096, tell), "");
+  EXPECT_EQ(told.size(), 2u);
   EXPECT_TRUE(fs::exists(fs::path(store.dir()) / "damaged" / "1024.ckpt"));
   EXPECT_EQ(other_store.SnapshotProblem(other_store.BestSnapshot(1024)), "");
 }
