@@ -83,7 +83,7 @@ int RunOne(const RunCommandOptions& o) {
   auto models = o.models ? o.models : std::make_shared<ModelCache>();
   std::string toml;
   RunConfig config = LoadRunConfig(file, o.common.sets, models, toml);
-  const std::string id = StableId(toml);
+  const std::string id = RunId(toml, ReadRunInputs(config.env.model.path));
   namespace fs = std::filesystem;
   OutputLock lock(o.out, "run");  // one writer per output: before the check that it is new
   CheckNewOutputFile(o.out);
@@ -96,6 +96,9 @@ int RunOne(const RunCommandOptions& o) {
   options.threads = o.threads;
   options.videos_dir = o.videos_dir.empty() ? o.out + ".videos" : o.videos_dir;
   options.train_store = o.train_store;
+  options.on_warning = [](const std::string& message) {
+    fmt::print(stderr, "warning: {}\n", message);
+  };
   if (o.progress) {
     options.on_progress = [](const RunProgress& p) {
       fmt::print("progress {} {} {}\n", p.phase, p.done, p.total);

@@ -381,7 +381,7 @@ std::pair<int, int> ParseShard(const std::string& text) {
 namespace {
 
 // What the expansion carries from run to run: the file and sets resolved once, the next index,
-// the ids so far (to refuse duplicates) and the sweep id's hash.
+// the ids so far (to refuse duplicates), the sweep id's hash and the model files' hashes.
 struct Expansion {
   // The file (its [sweep] table left out) with the sets applied, loaded once: each run starts
   // from a copy and loads its axes. Parsing the file per run made the expansion quadratic in an
@@ -391,6 +391,7 @@ struct Expansion {
   int next_index = 0;
   std::set<std::string> ids;
   StableHash sweep_id;
+  RunInputsCache inputs;  // the model files, read once per model path
 };
 
 // Hands the runs of one product of axes to on_run one by one (validating each), seeds innermost.
@@ -442,7 +443,8 @@ void ExpandProduct(const std::string& path, const std::vector<std::string>& sets
       run.seed = seed;
       run.controller = config.run.controller;
       run.config_toml = e.toml.Write(sections);
-      run.id = StableId(run.config_toml);
+      run.inputs = e.inputs.Of(config.env.model.path);
+      run.id = RunId(run.config_toml, run.inputs);
       if (!e.ids.insert(run.id).second) {
         throw ConfigError(path,
                           fmt::format("sweep: run {} repeats an earlier run (the same resolved "

@@ -13,12 +13,15 @@
 #include <deque>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 
+#include "experiments/config/controllers.h"
 #include "experiments/hdf5/h5.h"
 #include "experiments/results/results_file.h"
 #include "experiments/sweep/results_commit.h"
 #include "experiments/sweep/run_worker.h"
+#include "experiments/sweep/training_store.h"
 
 namespace airpilot {
 namespace {
@@ -90,6 +93,7 @@ RunRecord FailedRecord(const PlannedRun& run, const std::string& error) {
   r.seed = run.seed;
   r.axes = run.axes;
   r.config_toml = run.config_toml;
+  r.inputs = run.inputs.Text();
   return r;
 }
 
@@ -111,7 +115,8 @@ class SweepExecution {
     outcome_.selected = static_cast<int>(selected_.size());
   }
 
-  // Refuses an output that exists without --resume, is unreadable, or holds another sweep;
+  // Refuses an output that exists without --resume, is unreadable, or holds another sweep, or
+  // whose runs (or finished parts) read a model file that has changed since (naming the file);
   // collects the runs that are complete in it.
   void CheckOutput();
   // --resume: what earlier calls finished (complete in the file, or as part files) is not run
@@ -124,6 +129,16 @@ class SweepExecution {
   SweepOutcome Finish();
 
  private:
+  // The training store's snapshots that the runs to do would resume from and that cannot be
+  // used (damaged, foreign): moved aside and named in the log before any run starts, so that
+  // their trainings are redone from the furthest good snapshot instead of failing every resume.
+  void SetAsideDamagedSnapshots();
+  // Before the parts folder goes: its set-aside snapshots move to <out>.damaged/<key>/.
+  void KeepDamagedSnapshots();
+  std::string StoreRoot() const { return (fs::path(parts_dir_) / "train").string(); }
+  // std::invalid_argument naming the file when a run in `root` read another version of a file
+  // the planned runs read (by name: RunInput::name).
+  void CheckInputsUnchanged(const h5::Group& root, const std::string& source);
   // Hands queued runs to a worker until it holds RunWorker::kDepth.
   void Feed(RunWorker& worker);
   void FinishRun(const PlannedRun& run, const RunFiles& files, const ProcessResult& result);
@@ -143,6 +158,7 @@ class SweepExecution {
   const std::string parts_dir_;
   std::vector<const PlannedRun*> selected_;
   std::set<std::string> complete_;
+  std::map<std::string, const RunInput*> current_inputs_;  // name -> the file as it is now
   std::deque<const PlannedRun*> queue_;
   std::vector<FinishedPart> to_commit_;
   std::vector<RunRecord> failed_to_commit_;
@@ -156,12 +172,42 @@ class SweepExecution {
   SweepOutcome outcome_;
 };
 
+void SweepExecution::CheckInputsUnchanged(const h5::Group& root, const std::string& source) {
+  if (current_inputs_.empty()) {
+    for (const PlannedRun& r : plan_.runs) {
+      for (const RunInput& input : r.inputs.files) current_inputs_.emplace(input.name, &input);
+    }
+  }
+  if (!root.Has("runs")) return;
+  const h5::Group runs = root.OpenGroup("runs");
+  for (const std::string& id : runs.Children()) {
+    const h5::Group g = runs.OpenGroup(id);
+    if (!g.Has("inputs")) continue;
+    for (const auto& [name, hash] : ParseInputsText(g.ReadString("inputs"))) {
+      const auto it = current_inputs_.find(name);
+      if (it == current_inputs_.end() || it->second->hash == hash) continue;
+      throw std::invalid_argument(fmt::format(
+          "{} changed since run {} in {} was flown with it (its hash was {}, now {}; {} as the "
+          "config names it): resuming would mix runs of two models; put the file back as it "
+          "was, or sweep into another --out",
+          it->second->path, id, source, hash, it->second->hash, name));
+    }
+  }
+}
+
 void SweepExecution::CheckOutput() {
   if ((fs::exists(o_.out) || fs::exists(parts_dir_)) && !o_.resume) {
     throw std::invalid_argument(fmt::format(
         "{} exists (or its {} folder): pass --resume to continue that sweep, or choose another "
         "--out (nothing was overwritten)",
         o_.out, fs::path(parts_dir_).filename().string()));
+  }
+  // Runs finished in the parts folder and not yet committed: flown with today's files?
+  std::error_code ec;
+  for (const fs::directory_entry& e : fs::directory_iterator(parts_dir_, ec)) {
+    if (e.path().extension() != ".h5" || PartRunId(e.path().string()).empty()) continue;
+    h5::File part = h5::File::OpenReadOnly(e.path().string());
+    CheckInputsUnchanged(part.root(), e.path().string());
   }
   if (!fs::exists(o_.out)) return;
   if (!h5::IsReadableHdf5(o_.out)) {
@@ -170,6 +216,8 @@ void SweepExecution::CheckOutput() {
   }
   h5::File f = h5::File::OpenReadOnly(o_.out);
   const h5::Group root = f.root();
+  // Before the sweep id, which then differs too: this names the file.
+  CheckInputsUnchanged(root, o_.out);
   const ResultsHeader existing = ReadHeader(root);
   if (existing.sweep_id != header_.sweep_id || existing.shard != header_.shard) {
     throw std::invalid_argument(fmt::format(
@@ -185,6 +233,7 @@ void SweepExecution::CheckOutput() {
 
 void SweepExecution::FindFinishedRuns() {
   fs::create_directories(parts_dir_);
+  SetAsideDamagedSnapshots();
   for (const PlannedRun* r : selected_) {
     if (complete_.count(r->id)) {
       ++outcome_.skipped;
@@ -201,6 +250,42 @@ void SweepExecution::FindFinishedRuns() {
   outcome_.complete = outcome_.skipped;
   if (outcome_.skipped) {
     log_.info("resuming: {} of {} runs already complete", outcome_.skipped, selected_.size());
+  }
+}
+
+void SweepExecution::SetAsideDamagedSnapshots() {
+  if (!fs::is_directory(StoreRoot())) return;  // nothing trained yet
+  // Each run to do checks the snapshot it would start from (and those it passes on the way down),
+  // as its child will: one read per key and budget, not one of every snapshot.
+  std::set<std::pair<std::string, int64_t>> checked;
+  for (const PlannedRun* r : selected_) {
+    if (complete_.count(r->id) || !FindController(r->controller).needs_policy) continue;
+    const TrainingStore store(StoreRoot(), r->config_toml, r->inputs.Text());
+    const int64_t budget = TrainingBudget(r->config_toml);
+    if (!checked.insert({store.dir(), budget}).second) continue;
+    store.BestSnapshot(budget, [&](const std::string& message) { log_.warn("{}", message); });
+  }
+}
+
+void SweepExecution::KeepDamagedSnapshots() {
+  std::error_code ec;
+  for (const fs::directory_entry& key : fs::directory_iterator(StoreRoot(), ec)) {
+    const fs::path damaged = key.path() / TrainingStore::kDamagedFolder;
+    if (!fs::is_directory(damaged)) continue;
+    const fs::path keep = fs::path(o_.out + ".damaged");
+    fs::create_directories(keep, ec);
+    fs::path target = keep / key.path().filename();
+    for (int n = 1; fs::exists(target); ++n) {
+      target = keep / (key.path().filename().string() + "." + std::to_string(n));
+    }
+    fs::rename(damaged, target, ec);
+    if (ec) {
+      log_.error("cannot keep the set-aside snapshots of {} in {} ({}): they go with {}",
+                 damaged.string(), target.string(), ec.message(), parts_dir_);
+    } else {
+      log_.warn("the training store snapshots that could not be used are kept in {}",
+                target.string());
+    }
   }
 }
 
@@ -226,7 +311,14 @@ void SweepExecution::FinishRun(const PlannedRun& run, const RunFiles& files,
   } else if (g_stop_signal) {
     log_.warn("run {} stopped by the interruption; it will run again with --resume", run.id);
   } else {
-    const std::string why = result.ok() ? "it wrote no complete results file" : ExitText(result);
+    const std::string written = result.ok() ? PartRunId(files.part) : "";
+    const std::string why = !result.ok() ? ExitText(result)
+                            : written.empty()
+                                ? "it wrote no complete results file"
+                                : fmt::format(
+                                      "a model file it reads changed while the sweep ran (it "
+                                      "flew as run {}, not as the planned {})",
+                                      written, run.id);
     const std::string tail = TailOf(files.log, 5);
     failed_to_commit_.push_back(FailedRecord(run, tail.empty() ? why : why + ": " + tail));
     ++outcome_.failed;
@@ -365,6 +457,7 @@ SweepOutcome SweepExecution::Finish() {
     return outcome_;  // the parts folder keeps what the results file could not take
   }
   if (!outcome_.interrupted && outcome_.failed == 0) {
+    KeepDamagedSnapshots();
     std::error_code ec;
     fs::remove_all(parts_dir_, ec);
   }
