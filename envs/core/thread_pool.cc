@@ -1,5 +1,7 @@
 #include "envs/core/thread_pool.h"
 
+#include <unistd.h>
+
 namespace airpilot::core {
 namespace {
 
@@ -18,72 +20,108 @@ inline void CpuRelax() {
 constexpr int kSpinPolls = 1 << 14;
 }  // namespace
 
-ThreadPool::ThreadPool(int threads) {
-  for (int i = 1; i < threads; ++i) workers_.emplace_back([this] { WorkerLoop(); });
+ThreadPool::ThreadPool(int threads) : threads_(threads < 1 ? 1 : threads), pid_(getpid()) {
+  Start();
+}
+
+void ThreadPool::Start() {
+  workers_ = std::make_unique<Workers>();
+  Workers& w = *workers_;
+  for (int i = 1; i < threads_; ++i) w.threads.emplace_back([&w] { WorkerLoop(w); });
 }
 
 ThreadPool::~ThreadPool() {
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    stop_ = true;
-    generation_.fetch_add(1, std::memory_order_release);
+  // In a child after fork() the workers never ran here: nothing to stop or join.
+  if (threads_ == 1 || getpid() != pid_) {
+    if (threads_ > 1) (void)workers_.release();  // see ParallelFor
+    return;
   }
-  start_cv_.notify_all();
-  for (std::thread& t : workers_) t.join();
+  Workers& w = *workers_;
+  {
+    std::lock_guard<std::mutex> lock(w.mutex);
+    w.stop = true;
+    w.generation.fetch_add(1, std::memory_order_release);
+  }
+  w.start_cv.notify_all();
+  for (std::thread& t : w.threads) t.join();
 }
 
-void ThreadPool::RunItems() {
-  for (int i = next_.fetch_add(1, std::memory_order_relaxed); i < n_;
-       i = next_.fetch_add(1, std::memory_order_relaxed)) {
-    (*fn_)(i);
+void ThreadPool::RunItems(Workers& w) {
+  for (int i = w.next.fetch_add(1, std::memory_order_relaxed); i < w.n;
+       i = w.next.fetch_add(1, std::memory_order_relaxed)) {
+    try {
+      (*w.fn)(i);
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(w.mutex);
+      if (!w.error) w.error = std::current_exception();
+      w.next.store(w.n, std::memory_order_relaxed);  // start no more items
+    }
   }
 }
 
 void ThreadPool::ParallelFor(int n, const std::function<void(int)>& fn) {
-  if (workers_.empty() || n <= 1) {
+  if (threads_ == 1 || n <= 1) {
     for (int i = 0; i < n; ++i) fn(i);
     return;
   }
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    fn_ = &fn;
-    n_ = n;
-    next_.store(0, std::memory_order_relaxed);
-    busy_workers_.store(static_cast<int>(workers_.size()), std::memory_order_relaxed);
-    generation_.fetch_add(1, std::memory_order_release);
+  // fork() copies only the calling thread: the workers, and the state of the mutex and the
+  // condition variables they were waiting on, are the parent's. Their copies are left as they
+  // are (neither joined nor destroyed: a std::thread of no thread terminates the process when
+  // destroyed), a few hundred bytes, and the child gets workers of its own. One getpid() per
+  // call, a fraction of a microsecond against an agent step's tens.
+  if (const pid_t pid = getpid(); pid != pid_) {
+    (void)workers_.release();
+    pid_ = pid;
+    Start();
   }
-  start_cv_.notify_all();
-  RunItems();
-  for (int polls = 0; busy_workers_.load(std::memory_order_acquire) != 0; ++polls) {
+  Workers& w = *workers_;
+  {
+    std::lock_guard<std::mutex> lock(w.mutex);
+    w.fn = &fn;
+    w.n = n;
+    w.error = nullptr;
+    w.next.store(0, std::memory_order_relaxed);
+    w.busy.store(static_cast<int>(w.threads.size()), std::memory_order_relaxed);
+    w.generation.fetch_add(1, std::memory_order_release);
+  }
+  w.start_cv.notify_all();
+  RunItems(w);
+  for (int polls = 0; w.busy.load(std::memory_order_acquire) != 0; ++polls) {
     if (polls < kSpinPolls) {
       CpuRelax();
       continue;
     }
-    std::unique_lock<std::mutex> lock(mutex_);
-    done_cv_.wait(lock, [this] { return busy_workers_.load(std::memory_order_acquire) == 0; });
+    std::unique_lock<std::mutex> lock(w.mutex);
+    w.done_cv.wait(lock, [&w] { return w.busy.load(std::memory_order_acquire) == 0; });
   }
-  fn_ = nullptr;
+  w.fn = nullptr;
+  std::exception_ptr error;
+  {
+    std::lock_guard<std::mutex> lock(w.mutex);
+    std::swap(error, w.error);
+  }
+  if (error) std::rethrow_exception(error);
 }
 
-void ThreadPool::WorkerLoop() {
+void ThreadPool::WorkerLoop(Workers& w) {
   int seen = 0;
   for (;;) {
     int polls = 0;
-    while (generation_.load(std::memory_order_acquire) == seen && polls < kSpinPolls) {
+    while (w.generation.load(std::memory_order_acquire) == seen && polls < kSpinPolls) {
       CpuRelax();
       ++polls;
     }
     {
-      std::unique_lock<std::mutex> lock(mutex_);
-      start_cv_.wait(lock, [&] { return generation_.load(std::memory_order_acquire) != seen; });
-      seen = generation_.load(std::memory_order_acquire);
-      if (stop_) return;
+      std::unique_lock<std::mutex> lock(w.mutex);
+      w.start_cv.wait(lock, [&] { return w.generation.load(std::memory_order_acquire) != seen; });
+      seen = w.generation.load(std::memory_order_acquire);
+      if (w.stop) return;
     }
-    RunItems();
+    RunItems(w);
     // The last worker out wakes the caller if it went to sleep; the lock orders the decrement
     // before the caller's predicate check, so the wake-up cannot be lost.
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (busy_workers_.fetch_sub(1, std::memory_order_acq_rel) == 1) done_cv_.notify_one();
+    std::lock_guard<std::mutex> lock(w.mutex);
+    if (w.busy.fetch_sub(1, std::memory_order_acq_rel) == 1) w.done_cv.notify_one();
   }
 }
 

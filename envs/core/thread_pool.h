@@ -1,11 +1,18 @@
 // ThreadPool: ParallelFor(n, fn) -> fn(i) for every i in [0, n) on persistent workers plus the
 // calling thread. Which thread runs which i does not matter to callers whose fn(i) touches only
-// item i, so results do not depend on the thread count.
+// item i, so results do not depend on the thread count. An exception thrown by fn(i) (a MuJoCo
+// error, on any thread) stops the items not yet started and is rethrown on the calling thread.
+// A pool used in a child after fork() (whose workers did not survive the fork) starts new
+// workers there first, so the child steps on with the same numbers.
 #pragma once
+
+#include <sys/types.h>
 
 #include <atomic>
 #include <condition_variable>
+#include <exception>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -19,23 +26,32 @@ class ThreadPool {
   ThreadPool(const ThreadPool&) = delete;
   ThreadPool& operator=(const ThreadPool&) = delete;
 
-  int threads() const { return static_cast<int>(workers_.size()) + 1; }
-  // Blocks until fn(i) has returned for every i. fn must not throw.
+  int threads() const { return threads_; }
+  // Blocks until fn(i) has returned (or thrown) for every i started; rethrows the first
+  // exception thrown.
   void ParallelFor(int n, const std::function<void(int)>& fn);
 
  private:
-  void WorkerLoop();
-  void RunItems();
+  // The workers and what they share with the caller: one set per process that uses the pool.
+  struct Workers {
+    std::vector<std::thread> threads;
+    std::mutex mutex;
+    std::condition_variable start_cv, done_cv;
+    const std::function<void(int)>* fn = nullptr;
+    int n = 0;
+    std::atomic<int> next{0};
+    std::atomic<int> generation{0};
+    std::atomic<int> busy{0};
+    bool stop = false;
+    std::exception_ptr error;  // the first exception of this ParallelFor (under mutex)
+  };
+  void Start();
+  static void WorkerLoop(Workers& w);
+  static void RunItems(Workers& w);
 
-  std::vector<std::thread> workers_;
-  std::mutex mutex_;
-  std::condition_variable start_cv_, done_cv_;
-  const std::function<void(int)>* fn_ = nullptr;
-  int n_ = 0;
-  std::atomic<int> next_{0};
-  std::atomic<int> generation_{0};
-  std::atomic<int> busy_workers_{0};
-  bool stop_ = false;
+  int threads_;
+  pid_t pid_;  // of the process whose workers_ run
+  std::unique_ptr<Workers> workers_;
 };
 
 }  // namespace airpilot::core
