@@ -119,10 +119,4 @@ CloverModel::CloverModel(const std::string& path) : path_(path) {
   }
 }
 
-void RouteMuJoCoWarningsToStderr() {
-  mju_user_warning = [](const char* message) {
-    std::fprintf(stderr, "MuJoCo warning: %s\n", message);
-  };
-}
-
 }  // namespace airpilot

@@ -62,9 +62,4 @@ class CloverModel {
   Eigen::Vector3d body_drag_ = Eigen::Vector3d::Zero();
 };
 
-// MuJoCo's own warning handler prints to stdout (into a command's --json output) and appends
-// to MUJOCO_LOG.TXT in the working directory; this one writes each warning to stderr only.
-// Installed once per process by the command and the Python module.
-void RouteMuJoCoWarningsToStderr();
-
 }  // namespace airpilot

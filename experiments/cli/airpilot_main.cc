@@ -1,13 +1,18 @@
 // The airpilot command: parses the subcommand and its flags, runs it, returns its exit code.
+#include <mujoco/mujoco.h>
+
 #include <CLI/CLI.hpp>
 
-#include "envs/clover_model.h"
+#include "envs/mujoco_errors.h"
 #include "experiments/cli/cli_common.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"airpilot: a C++ gym for learned drone control (the AirPilot paper on MuJoCo)"};
   app.require_subcommand(1);
-  airpilot::RouteMuJoCoWarningsToStderr();
+  // MuJoCo's errors become exceptions (exit 1 with the message, via RunGuarded), never its
+  // "Press Enter to exit ..." on stdin; warnings go to stderr (envs/mujoco_errors.h).
+  mju_user_error = airpilot::ThrowMuJoCoError;
+  mju_user_warning = airpilot::PrintMuJoCoWarning;
   int exit_code = airpilot::kExitOk;
   airpilot::RegisterBenchCommand(app, &exit_code);
   airpilot::RegisterEvalCommand(app, &exit_code);

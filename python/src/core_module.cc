@@ -1,6 +1,7 @@
 // airpilot._core: the C++ gym for Python. Config text + overrides -> validated configs (errors as
 // ValueError with the command line's message) -> single envs, vectorised envs on the C++ thread
 // pool, the C++ evaluation of a Python policy, and the SB3 run that writes a results file.
+#include <mujoco/mujoco.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
@@ -8,6 +9,7 @@
 #include <string>
 
 #include "envs/clover_model.h"
+#include "envs/mujoco_errors.h"
 #include "experiments/config/config_error.h"
 #include "py_config.h"
 #include "py_envs.h"
@@ -20,7 +22,10 @@ namespace py = pybind11;
 PYBIND11_MODULE(_core, m) {
   using namespace airpilot;
   using namespace airpilot::python;
-  RouteMuJoCoWarningsToStderr();
+  // MuJoCo's errors as MuJoCoError (a std::runtime_error: RuntimeError), never its "Press Enter
+  // to exit ..." on stdin and exit; warnings on stderr (envs/mujoco_errors.h).
+  mju_user_error = ThrowMuJoCoError;
+  mju_user_warning = PrintMuJoCoWarning;
   m.doc() = "The AirPilot gym's C++ core (use the airpilot package's functions, not this module)";
   // The command line's messages (RunGuarded), as ValueError: every one is bad input.
   py::register_exception_translator([](std::exception_ptr p) {
