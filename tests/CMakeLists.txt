@@ -50,6 +50,7 @@ airpilot_tests(envs_test COUNT_ALLOCATIONS DEPS airpilot_envs
   SOURCES envs/airpilot_task_test.cc envs/cascade_flight_test.cc envs/clover_env_test.cc
       envs/clover_model_test.cc envs/clover_vec_env_test.cc envs/drone_test.cc
       envs/env_state_io_test.cc envs/frames_test.cc envs/gain_law_test.cc envs/leg_metrics_test.cc
+      envs/mujoco_errors_test.cc
       envs/reward_test.cc envs/step_state_test.cc)
 airpilot_tests(pendulum_test DEPS airpilot_pendulum
   SOURCES envs/pendulum/pendulum_env_test.cc)
@@ -80,6 +81,7 @@ airpilot_tests(hdf5_test DEPS airpilot_hdf5
   SOURCES experiments/hdf5/h5_test.cc)
 airpilot_tests(run_test DEPS airpilot_run
   SOURCES experiments/run/baselines_test.cc experiments/run/bench_test.cc
+      experiments/run/env_memory_test.cc
       experiments/run/checkpoint_test.cc
       experiments/run/evaluation_test.cc
       experiments/run/mission_test.cc

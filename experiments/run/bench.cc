@@ -8,6 +8,7 @@
 #include "envs/core/thread_pool.h"
 #include "envs/step_state.h"
 #include "experiments/config/env_setup.h"
+#include "experiments/run/env_memory.h"
 
 namespace airpilot {
 namespace {
@@ -125,6 +126,7 @@ void CopyReferenceState(const mjModel* m, const mjData* from, mjData* to) {
 
 std::vector<BenchResult> RunBench(const EnvConfig& config, const BenchOptions& options) {
   std::shared_ptr<const CloverModel> model = LoadModel(config);
+  CheckVecEnvMemory(*model, config, options.envs);
   const int per_agent_step =
       static_cast<int>(std::lround(model->physics_rate_hz() / config.task.agent_rate_hz));
   std::vector<BenchResult> results;

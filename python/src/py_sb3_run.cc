@@ -8,6 +8,7 @@
 #include "experiments/config/controllers.h"
 #include "experiments/results/results_file.h"
 #include "experiments/run/checkpoint.h"
+#include "experiments/run/env_memory.h"
 #include "experiments/run/policy_baselines.h"
 #include "experiments/run/training.h"
 #include "experiments/sweep/run_executor.h"
@@ -36,6 +37,7 @@ Sb3Run::Sb3Run(const std::string& config_path, const std::string& out, int threa
   CheckNewOutputFile(out_);
   if (threads > 0) config_.env.vec_env.threads = threads;
   model_ = LoadModel(config_.env, Models());
+  CheckVecEnvMemory(*model_, config_.env, config_.env.vec_env.num_envs);
   vec_ = std::make_shared<CloverVecEnv>(model_, config_.env);
   recorder_ = std::make_unique<CurvesRecorder>(*vec_, &curves_);
   vec_env_ = std::make_shared<CloverVector>(vec_);

@@ -1,0 +1,81 @@
+#include "experiments/run/env_memory.h"
+
+#include <gtest/gtest.h>
+#include <malloc.h>
+#include <sys/resource.h>
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "envs/clover_vec_env.h"
+#include "experiments/config/env_setup.h"
+
+namespace airpilot {
+namespace {
+
+size_t HeapInUse() {
+  const struct mallinfo2 m = mallinfo2();
+  return m.uordblks + m.hblkhd;  // in arena chunks + in mmapped chunks
+}
+
+// The estimate is what making a VecEnv really takes per env, not a guess: within -10 % / +25 %
+// of the heap that 64 envs take (so 500000 envs are refused for what they would cost).
+TEST(EnvMemoryTest, TheEstimatePerEnvIsWhatAVecEnvTakes) {
+  EnvConfig config;
+  const std::shared_ptr<const CloverModel> model = LoadModel(config);
+  const EnvMemoryEstimate e = EstimateEnvMemory(*model, config);
+  EXPECT_GT(e.mjdata_bytes, 10000u);  // the mjData dominates
+  EXPECT_GT(e.own_bytes, sizeof(CloverEnv));
+  config.vec_env.num_envs = 64;
+  const size_t before = HeapInUse();
+  auto vec = std::make_unique<CloverVecEnv>(model, config);
+  const double measured = static_cast<double>(HeapInUse() - before) / 64;
+  EXPECT_GT(static_cast<double>(e.per_env_bytes()), 0.9 * measured) << measured;
+  EXPECT_LT(static_cast<double>(e.per_env_bytes()), 1.25 * measured) << measured;
+}
+
+TEST(EnvMemoryTest, TooManyEnvsAreRefusedWithTheEstimateBeforeAnyIsMade) {
+  EnvConfig config;
+  const std::shared_ptr<const CloverModel> model = LoadModel(config);
+  const AvailableMemory gib{size_t{1} << 30, "a test's limit"};
+  CheckVecEnvMemory(*model, config, 8, gib);  // fits
+  try {
+    CheckVecEnvMemory(*model, config, 500000, gib);
+    FAIL() << "500000 envs fit in 1 GiB";
+  } catch (const std::invalid_argument& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("vec_env.num_envs = 500000"), std::string::npos) << m;
+    EXPECT_NE(m.find("KiB per env: MuJoCo's mjData "), std::string::npos) << m;
+    EXPECT_NE(m.find("GiB ("), std::string::npos) << m;
+    EXPECT_NE(m.find("more than the 1.0 GiB this process may still take (a test's limit)"),
+              std::string::npos)
+        << m;
+  }
+}
+
+// `ulimit -v` counts: the address-space limit less what the process maps already.
+TEST(EnvMemoryTest, TheAvailableMemoryHonoursTheAddressSpaceLimit) {
+  const AvailableMemory unlimited = AvailableMemoryNow();
+  ASSERT_GT(unlimited.bytes, 0u);
+  rlimit old{};
+  ASSERT_EQ(getrlimit(RLIMIT_AS, &old), 0);
+  if (old.rlim_cur != RLIM_INFINITY) GTEST_SKIP() << "an address-space limit is set already";
+  rlimit tight = old;
+  tight.rlim_cur = rlim_t{64} << 40;  // 64 TiB: more than in use, less than no limit
+  ASSERT_EQ(setrlimit(RLIMIT_AS, &tight), 0);
+  const AvailableMemory limited = AvailableMemoryNow();
+  ASSERT_EQ(setrlimit(RLIMIT_AS, &old), 0);
+  EXPECT_LE(limited.bytes, unlimited.bytes);
+  // 64 TiB is above MemAvailable here: the least limit still wins, and it names its source.
+  EXPECT_FALSE(limited.source.empty());
+  tight.rlim_cur = rlim_t{1} << 20;  // below what is mapped: nothing left
+  ASSERT_EQ(setrlimit(RLIMIT_AS, &tight), 0);
+  const AvailableMemory none = AvailableMemoryNow();
+  ASSERT_EQ(setrlimit(RLIMIT_AS, &old), 0);
+  EXPECT_EQ(none.bytes, 0u);
+  EXPECT_NE(none.source.find("ulimit -v"), std::string::npos) << none.source;
+}
+
+}  // namespace
+}  // namespace airpilot
