@@ -41,6 +41,25 @@ def tiny_shards(airpilot, tmp_path_factory):
     return paths, merged
 
 
+@pytest.fixture
+def small_stack_scene(tmp_path):
+    """The Clover scene with the Clover too heavy to lift off (15 times its mass) and a MuJoCo
+    stack that holds a flight but not a landing: its first contact with the floor overflows the
+    stack inside mj_step, a MuJoCo error ("Stack overflow"). In tmp_path/model/."""
+    folder = tmp_path / "model"
+    folder.mkdir()
+    models = os.path.join(ROOT, "models", "clover4")
+    with open(os.path.join(models, "scene.xml")) as f:
+        scene = f.read()
+    assert 'nstack="50000"' in scene
+    (folder / "scene.xml").write_text(scene.replace('nstack="50000"', 'nstack="150"'))
+    with open(os.path.join(models, "clover4.xml")) as f:
+        drone = f.read()
+    assert 'mass="1.5"' in drone
+    (folder / "clover4.xml").write_text(drone.replace('mass="1.5"', 'mass="22.5"', 1))
+    return str(folder / "scene.xml")
+
+
 @pytest.fixture(autouse=True)
 def _remove_tmp_path(request):
     """Each test's tmp_path goes when the test ends: pytest itself keeps the last three runs'

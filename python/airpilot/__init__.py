@@ -127,7 +127,8 @@ def evaluate(policy, config=None, overrides=None, controller="airpilot", episode
     the C++ evaluation of `airpilot eval`: the same targets (seeded by `seed`, or every episode to
     evaluation.target with targets="fixed") and metrics. Returns the dict of `airpilot eval
     --json`, the first leg's gain schedule included. `controller` is any of `airpilot eval`'s;
-    the fixed ones (px4-default, fixed-pid, tuned-pid) take policy=None.
+    the fixed ones (px4-default, fixed-pid, tuned-pid) take policy=None (a policy given to one
+    of them raises ValueError: it would not be flown).
     """
     if not isinstance(episodes, (int, np.integer)) or isinstance(episodes, bool) or episodes < 1:
         raise ValueError(f"episodes must be an integer >= 1, not {episodes!r}")

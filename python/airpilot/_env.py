@@ -21,6 +21,24 @@ def box(low, high):
     return spaces.Box(low=low, high=high, dtype=np.float32)
 
 
+_FLOAT32_MAX = float(np.finfo(np.float32).max)
+
+
+def as_float32(actions):
+    """Actions as float32, a finite value beyond float32's range clipped to its largest finite
+    value first (in the caller's precision), so that 1e300 reaches the env as any other
+    out-of-bounds value does (clipped to the bounds, info["action_clipped"]) instead of as inf
+    (info["action_invalid"]); NaN and inf stay what they are."""
+    a = np.asarray(actions)
+    if a.dtype.kind == "f" and a.dtype.itemsize > 4:
+        a = np.where(np.isfinite(a), np.clip(a, -_FLOAT32_MAX, _FLOAT32_MAX), a)
+    return np.asarray(a, dtype=np.float32)
+
+
+def closed_error(name):
+    return RuntimeError(f"this {name} was closed (close() was called): make a new one")
+
+
 def expand_info(info):
     """The C++ step info as a dict, the finished leg's metrics parsed under "leg"."""
     leg = info.pop("leg_json", None)
@@ -44,20 +62,27 @@ class AirPilotEnv(_Base):
         self._needs_reset = True
 
     def reset(self, *, seed=None, options=None):
+        core = self._live()
         if gymnasium is not None:
             super().reset(seed=seed)
         if seed is not None:
             if isinstance(seed, bool) or int(seed) < 0:
                 raise ValueError(f"seed must be an integer >= 0, not {seed!r}")
-            self._core.seed(int(seed))
+            core.seed(int(seed))
         self._needs_reset = False
-        return self._core.reset(), {}
+        return core.reset(), {}
+
+    def _live(self):
+        if self._core is None:
+            raise closed_error("env")
+        return self._core
 
     def step(self, action):
+        core = self._live()
         if self._needs_reset:
             raise RuntimeError("call reset() before step() (and after an episode ended)")
-        action = np.asarray(action, dtype=np.float32).reshape(-1)
-        obs, reward, terminated, truncated, info = self._core.step(action)
+        action = as_float32(action).reshape(-1)
+        obs, reward, terminated, truncated, info = core.step(action)
         if terminated or truncated:
             self._needs_reset = True
         return obs, float(reward), bool(terminated), bool(truncated), expand_info(info)
@@ -66,7 +91,7 @@ class AirPilotEnv(_Base):
         """The current frame, (height, width, 3) uint8, with render_mode="rgb_array"."""
         if self.render_mode is None:
             return None
-        return self._core.render()
+        return self._live().render()
 
     def close(self):
         self._core = None

@@ -10,7 +10,7 @@ the leg's metrics). Nothing is shared between calls, so the returned arrays may 
 
 import numpy as np
 
-from ._env import box, expand_info
+from ._env import as_float32, box, closed_error, expand_info
 
 try:
     from stable_baselines3.common.vec_env.base_vec_env import VecEnv as _Base
@@ -27,6 +27,7 @@ class AirPilotVecEnv(_Base):
         self.threads = core.threads
         self._actions = None
         self._attrs = {}  # before SB3's __init__, which reads render_mode through get_attr
+        self._seeds = [None] * core.num_envs  # SB3's own (seed() -> the next reset's seeds)
         spec = core.spec()
         observation_space = box(spec["observation_low"], spec["observation_high"])
         action_space = box(spec["action_low"], spec["action_high"])
@@ -37,16 +38,32 @@ class AirPilotVecEnv(_Base):
         else:
             super().__init__(core.num_envs, observation_space, action_space)
 
+    def _live(self):
+        if self._core is None:
+            raise closed_error("VecEnv")
+        return self._core
+
     def reset(self):
-        return self._core.reset()
+        core = self._live()
+        if any(s is not None for s in self._seeds):
+            core.seed(self._seeds)  # env i from the stream it would have been made with
+            self._seeds = [None] * self.num_envs
+        return core.reset()
 
     def step_async(self, actions):
-        self._actions = np.ascontiguousarray(actions, dtype=np.float32)
-        if self._actions.ndim == 1 and self.action_space.shape[0] == 1:
-            self._actions = self._actions.reshape(self.num_envs, 1)  # SB3 squeezes 1-D actions
+        self._live()
+        actions = np.ascontiguousarray(as_float32(actions))
+        if actions.ndim == 1 and self.action_space.shape[0] == 1:
+            actions = actions.reshape(self.num_envs, 1)  # SB3 squeezes 1-D actions
+        self._actions = actions
 
     def step_wait(self):
-        obs, rewards, terminated, truncated, final_obs, infos, legs = self._core.step(self._actions)
+        core = self._live()
+        if self._actions is None:
+            raise RuntimeError("step_wait() without step_async(actions): call step_async first "
+                               "(or step(actions), which does both)")
+        actions, self._actions = self._actions, None
+        obs, rewards, terminated, truncated, final_obs, infos, legs = core.step(actions)
         dones = terminated | truncated
         for i in np.flatnonzero(dones):
             infos[i]["terminal_observation"] = final_obs[i]
@@ -67,8 +84,13 @@ class AirPilotVecEnv(_Base):
     def _indices(self, indices):
         if indices is None:
             return range(self.num_envs)
-        if isinstance(indices, int):
-            return [indices]
+        if isinstance(indices, (int, np.integer)):
+            indices = [indices]
+        indices = list(indices)
+        for i in indices:
+            if not -self.num_envs <= i < self.num_envs:
+                raise IndexError(f"env index {i} is out of range: this VecEnv has {self.num_envs} "
+                                 f"envs (indices 0 to {self.num_envs - 1})")
         return indices
 
     def get_attr(self, attr_name, indices=None):
@@ -76,6 +98,7 @@ class AirPilotVecEnv(_Base):
         return [value for _ in self._indices(indices)]
 
     def set_attr(self, attr_name, value, indices=None):
+        self._indices(indices)
         self._attrs[attr_name] = value
 
     def env_method(self, method_name, *method_args, indices=None, **method_kwargs):
@@ -86,8 +109,14 @@ class AirPilotVecEnv(_Base):
         return [False for _ in self._indices(indices)]
 
     def seed(self, seed=None):
-        # Seeds are fixed at construction (env i: seed + i), as SB3's own VecEnvs take them then.
-        return [None for _ in range(self.num_envs)]
+        """As SB3's VecEnv.seed: env i gets seed + i at the next reset() (a random seed for None),
+        the stream env i of make_vec_env(seed=seed) starts with; returns the seeds."""
+        if seed is None:
+            seed = int(np.random.randint(0, np.iinfo(np.uint32).max, dtype=np.uint32))
+        if not isinstance(seed, (int, np.integer)) or isinstance(seed, bool) or seed < 0:
+            raise ValueError(f"seed must be an integer >= 0, not {seed!r}")
+        self._seeds = [int(seed) + i for i in range(self.num_envs)]
+        return list(self._seeds)
 
     def get_images(self):
         return [None for _ in range(self.num_envs)]

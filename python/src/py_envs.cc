@@ -3,6 +3,7 @@
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
+#include "experiments/run/env_memory.h"
 #include "py_config.h"
 
 namespace airpilot::python {
@@ -27,6 +28,7 @@ std::unique_ptr<PendulumSingle> MakePendulumEnv(const std::string& config,
 std::shared_ptr<CloverVector> MakeCloverVecEnv(const std::string& config,
                                                const std::vector<std::string>& sets) {
   LoadedRun run = Load(config, sets, /*needs_model=*/true);
+  CheckVecEnvMemory(*run.model, run.config.env, run.config.env.vec_env.num_envs);
   return std::make_shared<CloverVector>(std::make_shared<CloverVecEnv>(run.model, run.config.env));
 }
 
@@ -43,6 +45,7 @@ void BindVector(py::module_& m, const char* name) {
       .def_property_readonly("num_envs", &T::num_envs)
       .def_property_readonly("threads", &T::threads)
       .def("spec", &T::spec)
+      .def("seed", &T::Seed)
       .def("reset", &T::Reset)
       .def("step", &T::Step);
 }
@@ -58,8 +61,15 @@ void BindEnvs(py::module_& m) {
       .def("reset", &CloverSingle::Reset)
       .def("step", &CloverSingle::Step)
       .def("render", &CloverSingle::Render)
-      .def("position", [](CloverSingle& e) { return e.env().position(); })
-      .def("target", [](CloverSingle& e) { return e.env().target(); });
+      .def("position",
+           [](CloverSingle& e) {
+             EnvUse::Entry entry(e.use(), "position");
+             return e.env().position();
+           })
+      .def("target", [](CloverSingle& e) {
+        EnvUse::Entry entry(e.use(), "target");
+        return e.env().target();
+      });
   py::class_<PendulumSingle>(m, "PendulumEnv")
       .def(py::init(&MakePendulumEnv), py::arg("config"), py::arg("sets"), py::arg("seed"))
       .def("spec", &PendulumSingle::spec)

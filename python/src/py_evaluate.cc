@@ -43,6 +43,16 @@ std::string EvaluateJson(py::object policy, const std::string& config_path,
                                         TaskParams::kActionSize),
                            run.config, run.model);
   } else {
+    if (!policy.is_none()) {  // flown as if it were given, the result would look like its own
+      std::string takers;
+      for (const std::string& name : ControllerNames(/*with_policy=*/true)) {
+        takers += (takers.empty() ? "" : ", ") + name;
+      }
+      throw std::invalid_argument("controller '" + controller_name +
+                                  "' flies no policy: pass policy=None, or a controller that "
+                                  "takes one (" +
+                                  takers + ")");
+    }
     factory = MakeBaseline(controller_name, run.model, run.config.env, run.config.baselines);
   }
   EvaluationReport report;

@@ -279,3 +279,88 @@ def test_rgb_array_renders_the_offscreen_frame_and_follows_the_flight():
         airpilot.make_env(render_mode="human")
     with pytest.raises(ValueError, match="Clover"):
         airpilot.make_env(env="pendulum", render_mode="rgb_array")
+
+
+# Issue 29, point 16: the Python API's misuse raises, naming what was wrong.
+def test_a_closed_env_or_vec_env_says_it_was_closed():
+    env = airpilot.make_env()
+    env.reset(seed=0)
+    env.close()
+    for call in (lambda: env.step(np.zeros(3, np.float32)), lambda: env.reset(seed=0)):
+        with pytest.raises(RuntimeError, match=r"closed \(close\(\) was called\)"):
+            call()
+    vec = airpilot.make_vec_env(2)
+    vec.reset()
+    vec.close()
+    for call in (vec.reset, lambda: vec.step(np.zeros((2, 3), np.float32)), vec.step_wait):
+        with pytest.raises(RuntimeError, match=r"VecEnv was closed \(close\(\) was called\)"):
+            call()
+
+
+def test_step_wait_without_step_async_says_so():
+    vec = airpilot.make_vec_env(2)
+    vec.reset()
+    with pytest.raises(RuntimeError, match="step_wait\\(\\) without step_async"):
+        vec.step_wait()
+    vec.step_async(np.zeros((2, 3), np.float32))
+    vec.step_wait()
+    with pytest.raises(RuntimeError, match="without step_async"):  # one wait per async
+        vec.step_wait()
+
+
+def test_vec_env_seed_reseeds_env_i_with_seed_plus_i_at_the_next_reset():
+    """SB3's VecEnv.seed (what set_random_seed calls): env i gets seed + i at the next reset,
+    the stream env i of make_vec_env(seed=seed) has; the seeds are returned."""
+    noisy = {"disturbances.noise_level": "onboard"}
+
+    def flight(vec):
+        obs = [vec.reset()]
+        for _ in range(10):
+            obs.append(vec.step(np.zeros((2, 3), np.float32))[0])
+        return np.array(obs)
+
+    vec = airpilot.make_vec_env(2, seed=0, overrides=noisy)
+    unseeded = flight(vec)
+    assert vec.seed(7) == [7, 8]
+    seeded = flight(vec)
+    fresh = flight(airpilot.make_vec_env(2, seed=7, overrides=noisy))
+    assert np.array_equal(seeded, fresh) and not np.array_equal(seeded, unseeded)
+    again = flight(vec)  # the seeds are used once, as SB3's VecEnvs use them
+    assert not np.array_equal(again, seeded)
+    with pytest.raises(ValueError, match="seed"):
+        vec.seed(-1)
+
+
+def test_an_env_index_out_of_range_raises_index_error_naming_it():
+    vec = airpilot.make_vec_env(2)
+    assert vec.get_attr("render_mode", indices=[1]) == [None]
+    assert vec.get_attr("render_mode", indices=-1) == [None]
+    calls = [lambda: vec.get_attr("render_mode", indices=[5]),
+             lambda: vec.set_attr("render_mode", None, indices=5),
+             lambda: vec.env_method("get_images", indices=[0, 5]),
+             lambda: vec.env_is_wrapped(object, indices=[5])]
+    for call in calls:
+        with pytest.raises(IndexError, match="env index 5 is out of range: this VecEnv has 2 envs"):
+            call()
+
+
+def test_evaluate_refuses_a_policy_for_a_controller_that_flies_none():
+    mid = lambda obs: np.zeros((obs.shape[0], 3), np.float32)
+    for controller in ("px4-default", "fixed-pid"):
+        with pytest.raises(ValueError, match=f"controller '{controller}' flies no policy.*airpilot"):
+            airpilot.evaluate(mid, controller=controller, episodes=1)
+
+
+def test_a_huge_finite_float64_action_is_clipped_not_flagged_invalid():
+    env = airpilot.make_env()
+    env.reset(seed=0)
+    for value in (1e300, -1e300, 1e39):
+        _, _, _, _, info = env.step(np.array([value, 0, 0], np.float64))
+        assert info["action_clipped"] and not info["action_invalid"], value
+    for value in (np.inf, np.nan):  # not finite: still invalid
+        _, _, _, _, info = env.step(np.array([value, 0, 0], np.float64))
+        assert info["action_invalid"], value
+    vec = airpilot.make_vec_env(2)
+    vec.reset()
+    _, _, _, infos = vec.step(np.array([[1e300, 0, 0], [0, -1e300, 0]], np.float64))
+    assert all(i["action_clipped"] and not i["action_invalid"] for i in infos)
