@@ -208,3 +208,36 @@ def test_a_sweep_refuses_a_config_beside_its_file(airpilot, tmp_path):
         assert f"--config {config}: a sweep takes its config from FILE" in r.stderr, r.stderr
         assert r.stdout == ""
     assert sorted(os.listdir(tmp_path)) == ["c.toml"]
+
+
+def limit_address_space():
+    import resource
+    resource.setrlimit(resource.RLIMIT_AS, (4 << 30, resource.RLIM_INFINITY))
+
+
+def test_too_many_envs_are_refused_with_the_estimate_not_mujocos_prompt(airpilot, tmp_path):
+    """Under a 4 GiB address-space limit, 500000 envs were MuJoCo's "Could not allocate
+    memory", "Press Enter to exit ..." (a read of stdin), exit 1 and MUJOCO_LOG.TXT here."""
+    r = run(os.path.abspath(airpilot), "bench", "--envs", "500000", "--threads", "1",
+            "--seconds", "0.01", "--repeats", "1", cwd=tmp_path, stdin=subprocess.DEVNULL,
+            preexec_fn=limit_address_space, timeout=300)
+    assert r.returncode == 2, r.stderr
+    assert "vec_env.num_envs = 500000: 500000 envs need about" in r.stderr, r.stderr
+    assert "KiB per env: MuJoCo's mjData" in r.stderr and "(ulimit -v)" in r.stderr, r.stderr
+    assert "Press Enter" not in r.stdout + r.stderr
+    assert os.listdir(tmp_path) == []  # no MUJOCO_LOG.TXT
+
+
+def test_a_mujoco_error_in_a_command_exits_1_with_its_message(airpilot, small_stack_scene,
+                                                              tmp_path):
+    """A MuJoCo error inside mj_step (a stack overflow on landing) in `eval`: exit 1 with
+    MuJoCo's message, never its "Press Enter to exit ..." (a read of stdin) or MUJOCO_LOG.TXT."""
+    cwd = tmp_path / "cwd"
+    cwd.mkdir()
+    r = run(os.path.abspath(airpilot), "eval", "--controller", "px4-default", "--episodes", "1",
+            "--set", f"model.path={small_stack_scene}", cwd=cwd, stdin=subprocess.DEVNULL,
+            timeout=300)
+    assert r.returncode == 1, r.stderr
+    assert "airpilot eval: error: MuJoCo error: Stack overflow" in r.stderr, r.stderr
+    assert "Press Enter" not in r.stdout + r.stderr
+    assert os.listdir(cwd) == []
