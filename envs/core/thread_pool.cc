@@ -1,5 +1,6 @@
 #include "envs/core/thread_pool.h"
 
+#include <sys/mman.h>
 #include <unistd.h>
 
 namespace airpilot::core {
@@ -18,9 +19,24 @@ inline void CpuRelax() {
 // Spin this many polls before sleeping. An agent step of a few envs lasts tens of microseconds,
 // less than a futex sleep and wake-up on a loaded VM, so both sides poll first.
 constexpr int kSpinPolls = 1 << 14;
+
+// The fork check costs one load: a page that the kernel hands a child after fork() zeroed
+// (MADV_WIPEONFORK, Linux 4.14). Where the kernel refuses, null, and getpid() is compared instead
+// (a system call, half a microsecond on a VM).
+int* WipedOnForkPage() {
+#ifdef MADV_WIPEONFORK
+  const long size = sysconf(_SC_PAGESIZE);
+  void* page = mmap(nullptr, size, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  if (page == MAP_FAILED) return nullptr;
+  if (madvise(page, size, MADV_WIPEONFORK) == 0) return static_cast<int*>(page);
+  munmap(page, size);
+#endif
+  return nullptr;
+}
 }  // namespace
 
 ThreadPool::ThreadPool(int threads) : threads_(threads < 1 ? 1 : threads), pid_(getpid()) {
+  if (threads_ > 1) fork_mark_ = WipedOnForkPage();
   Start();
 }
 
@@ -28,12 +44,19 @@ void ThreadPool::Start() {
   workers_ = std::make_unique<Workers>();
   Workers& w = *workers_;
   for (int i = 1; i < threads_; ++i) w.threads.emplace_back([&w] { WorkerLoop(w); });
+  pid_ = getpid();
+  if (fork_mark_) *fork_mark_ = 1;
 }
 
+bool ThreadPool::Forked() const { return fork_mark_ ? *fork_mark_ != 1 : getpid() != pid_; }
+
 ThreadPool::~ThreadPool() {
+  if (threads_ == 1) return;
+  const bool forked = Forked();
+  if (fork_mark_) munmap(fork_mark_, sysconf(_SC_PAGESIZE));
   // In a child after fork() the workers never ran here: nothing to stop or join.
-  if (threads_ == 1 || getpid() != pid_) {
-    if (threads_ > 1) (void)workers_.release();  // see ParallelFor
+  if (forked) {
+    (void)workers_.release();  // see ParallelFor
     return;
   }
   Workers& w = *workers_;
@@ -67,11 +90,9 @@ void ThreadPool::ParallelFor(int n, const std::function<void(int)>& fn) {
   // fork() copies only the calling thread: the workers, and the state of the mutex and the
   // condition variables they were waiting on, are the parent's. Their copies are left as they
   // are (neither joined nor destroyed: a std::thread of no thread terminates the process when
-  // destroyed), a few hundred bytes, and the child gets workers of its own. One getpid() per
-  // call, a fraction of a microsecond against an agent step's tens.
-  if (const pid_t pid = getpid(); pid != pid_) {
+  // destroyed), a few hundred bytes, and the child gets workers of its own.
+  if (Forked()) {
     (void)workers_.release();
-    pid_ = pid;
     Start();
   }
   Workers& w = *workers_;

@@ -46,11 +46,13 @@ class ThreadPool {
     std::exception_ptr error;  // the first exception of this ParallelFor (under mutex)
   };
   void Start();
+  bool Forked() const;  // true in a child after fork(): workers_ are the parent's
   static void WorkerLoop(Workers& w);
   static void RunItems(Workers& w);
 
   int threads_;
-  pid_t pid_;  // of the process whose workers_ run
+  pid_t pid_;                 // of the process whose workers_ run
+  int* fork_mark_ = nullptr;  // 1, on a page the kernel zeroes in a child; null: use pid_
   std::unique_ptr<Workers> workers_;
 };
 
