@@ -10,6 +10,7 @@
 #include "experiments/config/toml_writer.h"
 #include "experiments/run/checkpoint.h"
 #include "experiments/run/curves_recorder.h"
+#include "experiments/run/env_memory.h"
 #include "experiments/run/policy_baselines.h"
 
 namespace airpilot {
@@ -110,6 +111,7 @@ TrainResult RunTraining(const RunConfig& config, const std::string& config_toml,
     pend = std::make_unique<pendulum::PendulumVecEnv>(config.pendulum);
     env = pend.get();
   } else {
+    CheckVecEnvMemory(*model, config.env, config.env.vec_env.num_envs);
     clover = std::make_unique<CloverVecEnv>(model, config.env);
     recorder = std::make_unique<CurvesRecorder>(*clover, &result.curves);
     env = clover.get();

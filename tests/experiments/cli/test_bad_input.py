@@ -218,14 +218,18 @@ def limit_address_space():
 def test_too_many_envs_are_refused_with_the_estimate_not_mujocos_prompt(airpilot, tmp_path):
     """Under a 4 GiB address-space limit, 500000 envs were MuJoCo's "Could not allocate
     memory", "Press Enter to exit ..." (a read of stdin), exit 1 and MUJOCO_LOG.TXT here."""
-    r = run(os.path.abspath(airpilot), "bench", "--envs", "500000", "--threads", "1",
-            "--seconds", "0.01", "--repeats", "1", cwd=tmp_path, stdin=subprocess.DEVNULL,
-            preexec_fn=limit_address_space, timeout=300)
-    assert r.returncode == 2, r.stderr
-    assert "vec_env.num_envs = 500000: 500000 envs need about" in r.stderr, r.stderr
-    assert "KiB per env: MuJoCo's mjData" in r.stderr and "(ulimit -v)" in r.stderr, r.stderr
-    assert "Press Enter" not in r.stdout + r.stderr
-    assert os.listdir(tmp_path) == []  # no MUJOCO_LOG.TXT
+    for args in (["bench", "--envs", "500000", "--threads", "1", "--seconds", "0.01"],
+                 ["train", "--timesteps", "1024", "--set", "vec_env.num_envs=500000", "--out",
+                  "t"]):
+        r = run(os.path.abspath(airpilot), *args, cwd=tmp_path, stdin=subprocess.DEVNULL,
+                preexec_fn=limit_address_space, timeout=300)
+        assert r.returncode == 2, r.stderr
+        assert "vec_env.num_envs = 500000: 500000 envs need about" in r.stderr, r.stderr
+        assert "KiB per env: MuJoCo's mjData" in r.stderr and "(ulimit -v)" in r.stderr, r.stderr
+        assert "Press Enter" not in r.stdout + r.stderr
+        # No MUJOCO_LOG.TXT; train's output folder, made before the envs, stays empty.
+        assert [f for f in os.listdir(tmp_path) if f != "t"] == []
+        assert not os.path.exists(tmp_path / "t") or os.listdir(tmp_path / "t") == []
 
 
 def test_a_mujoco_error_in_a_command_exits_1_with_its_message(airpilot, small_stack_scene,
