@@ -150,9 +150,6 @@ class VectorEnv {
     return Matrix(vec_->observations());
   }
 
-  // -> (observations, rewards, terminated, truncated, final_observations, infos, legs): infos[i]
-  // holds env i's step info and, when its episode ended, SB3's Monitor entry "episode" = {"r",
-  // "l", "t"}; legs lists the envs whose info has a finished leg's metrics.
   // Re-seeds env i with seeds[i] where given (SB3's VecEnv.seed: the next reset draws from it).
   void Seed(const std::vector<std::optional<uint64_t>>& seeds) {
     EnvUse::Entry entry(use_, "seed");
@@ -165,6 +162,9 @@ class VectorEnv {
     }
   }
 
+  // -> (observations, rewards, terminated, truncated, final_observations, infos, legs): infos[i]
+  // holds env i's step info and, when its episode ended, SB3's Monitor entry "episode" = {"r",
+  // "l", "t"}; legs lists the envs whose info has a finished leg's metrics.
   py::tuple Step(const FloatArray& actions) {
     EnvUse::Entry entry(use_, "step");
     const int n = vec_->num_envs(), a = vec_->spec().action_size;
