@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 #include <malloc.h>
 #include <sys/resource.h>
+#include <unistd.h>
 
+#include <fstream>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -31,6 +33,8 @@ TEST(EnvMemoryTest, TheEstimatePerEnvIsWhatAVecEnvTakes) {
   const size_t before = HeapInUse();
   auto vec = std::make_unique<CloverVecEnv>(model, config);
   const double measured = static_cast<double>(HeapInUse() - before) / 64;
+  // A sanitizer's allocator keeps no statistics in glibc's mallinfo2.
+  if (measured < 1000) GTEST_SKIP() << "no heap statistics from this allocator";
   EXPECT_GT(static_cast<double>(e.per_env_bytes()), 0.9 * measured) << measured;
   EXPECT_LT(static_cast<double>(e.per_env_bytes()), 1.25 * measured) << measured;
 }
@@ -54,27 +58,24 @@ TEST(EnvMemoryTest, TooManyEnvsAreRefusedWithTheEstimateBeforeAnyIsMade) {
   }
 }
 
-// `ulimit -v` counts: the address-space limit less what the process maps already.
+// `ulimit -v` counts: the address-space limit less what the process maps already (256 MiB
+// above what is mapped, so that the process itself can still allocate meanwhile).
 TEST(EnvMemoryTest, TheAvailableMemoryHonoursTheAddressSpaceLimit) {
-  const AvailableMemory unlimited = AvailableMemoryNow();
-  ASSERT_GT(unlimited.bytes, 0u);
   rlimit old{};
   ASSERT_EQ(getrlimit(RLIMIT_AS, &old), 0);
   if (old.rlim_cur != RLIM_INFINITY) GTEST_SKIP() << "an address-space limit is set already";
+  std::ifstream statm("/proc/self/statm");
+  size_t pages = 0;
+  ASSERT_TRUE(statm >> pages);
+  const size_t mapped = pages * static_cast<size_t>(sysconf(_SC_PAGESIZE));
   rlimit tight = old;
-  tight.rlim_cur = rlim_t{64} << 40;  // 64 TiB: more than in use, less than no limit
+  tight.rlim_cur = mapped + (size_t{256} << 20);
   ASSERT_EQ(setrlimit(RLIMIT_AS, &tight), 0);
   const AvailableMemory limited = AvailableMemoryNow();
   ASSERT_EQ(setrlimit(RLIMIT_AS, &old), 0);
-  EXPECT_LE(limited.bytes, unlimited.bytes);
-  // 64 TiB is above MemAvailable here: the least limit still wins, and it names its source.
-  EXPECT_FALSE(limited.source.empty());
-  tight.rlim_cur = rlim_t{1} << 20;  // below what is mapped: nothing left
-  ASSERT_EQ(setrlimit(RLIMIT_AS, &tight), 0);
-  const AvailableMemory none = AvailableMemoryNow();
-  ASSERT_EQ(setrlimit(RLIMIT_AS, &old), 0);
-  EXPECT_EQ(none.bytes, 0u);
-  EXPECT_NE(none.source.find("ulimit -v"), std::string::npos) << none.source;
+  EXPECT_LE(limited.bytes, size_t{256} << 20);
+  EXPECT_GT(limited.bytes, size_t{128} << 20);
+  EXPECT_NE(limited.source.find("ulimit -v"), std::string::npos) << limited.source;
 }
 
 }  // namespace
