@@ -54,8 +54,21 @@ TEST_F(MuJoCoErrorsTest, AnEngineErrorIsThrownThroughMjStepAndLogsNothing) {
 }
 
 TEST_F(MuJoCoErrorsTest, AllocationFailuresAndWarningsTakeTheHandlers) {
-  // MuJoCo's allocator meets a refusal (2^62 bytes) and calls mju_error.
-  EXPECT_THROW(mju_malloc(size_t{1} << 62), MuJoCoError);
+  // Out of memory: MuJoCo's allocator is refused (here by a hook that refuses everything) while
+  // making an mjData, and calls mju_error.
+  const std::string path = testing::WriteTemp("small_stack.xml", kSmallStack);
+  char error[1000] = "";
+  mjModel* m = mj_loadXML(path.c_str(), nullptr, error, sizeof(error));
+  ASSERT_NE(m, nullptr) << error;
+  mju_user_malloc = [](size_t) -> void* { return nullptr; };
+  try {
+    mj_makeData(m);
+    ADD_FAILURE() << "an mjData made without memory";
+  } catch (const MuJoCoError& e) {
+    EXPECT_NE(std::string(e.what()).find("allocate"), std::string::npos) << e.what();
+  }
+  mju_user_malloc = nullptr;
+  mj_deleteModel(m);
   ::testing::internal::CaptureStderr();
   ::testing::internal::CaptureStdout();
   mju_warning("a test warning");
