@@ -25,7 +25,9 @@ class MuJoCoError : public std::runtime_error {
 // throws MuJoCoError through MuJoCo's frames. That is safe with Debian's libmujoco.so: it is
 // built with unwind tables for every function (.eh_frame, GCC's default on x86-64 and arm64),
 // its C frames hold no cleanups to skip, and what they had allocated is leaked (an error ends
-// the env that raised it). tests/envs/mujoco_errors_test.cc throws through mj_step.
+// the env that raised it). MuJoCo's own model compiler does the same while it compiles (its
+// handler throws "engine error: ..." through the engine's C frames back into mj_loadXML).
+// tests/envs/mujoco_errors_test.cc throws through mj_step and mj_makeData.
 [[noreturn]] void ThrowMuJoCoError(const char* message);
 
 // For mju_user_warning: "MuJoCo warning: ..." on stderr, nothing in the working folder.
