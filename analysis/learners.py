@@ -1,7 +1,9 @@
 """docs/learners.md from data: SB3's PPO against ours on the paper's task (the learners sweep,
 experiments/configs/learners.toml) and SB3 on our pendulum against SB3 on Gymnasium's Pendulum-v1
-(scripts/pendulum_parity.py). Every number in the doc comes from the files named on the command
-line; scripts/learners_study.sh produces them and runs this.
+(scripts/pendulum_parity.py), our PPO and SB3's on our pendulum by one protocol (the same
+script). Every number in the doc comes from the files named on the command line;
+scripts/learners_study.sh produces them and runs this. Without the learners file, the Clover
+section of the existing --out is kept as it was generated (a rerun of the pendulum alone).
 
   /usr/bin/python3 analysis/learners.py out/learners/learners.h5 \
       --pendulum out/learners/pendulum_*.json --out docs/learners.md
@@ -118,67 +120,141 @@ def clover_section(path):
     return lines
 
 
-def pendulum_table(config, kinds):
-    titles = {"airpilot": "our pendulum (`make_vec_env(env=\"pendulum\")`)",
-              "gymnasium": "Gymnasium's Pendulum-v1",
-              "gymnasium_our_starts": "Gymnasium's Pendulum-v1 started from our reset stream"}
+TITLES = {"airpilot": "our pendulum (`make_vec_env(env=\"pendulum\")`)",
+          "gymnasium": "Gymnasium's Pendulum-v1",
+          "gymnasium_our_starts": "Gymnasium's Pendulum-v1 started from our reset stream"}
+LEARNERS = {"ours": "ours (C++)", "sb3": "SB3 2.2.1"}
+
+
+def returns_of(rows):
+    return [row["mean_return"] for row in rows]
+
+
+def overlap(a, b):
+    return not (a[1] < b[0] or b[1] < a[0])
+
+
+def learner_verdict(ours, sb3):
+    """Our PPO against SB3's on our pendulum: medians, intervals, and which way they lean."""
+    r_o, r_s = np.asarray(returns_of(ours)), np.asarray(returns_of(sb3))
+    a, b = interval(r_o), interval(r_s)
+    m_o, m_s = np.median(r_o), np.median(r_s)
+    median = (f"our median {m_o:.0f} is at least SB3's {m_s:.0f}" if m_o >= m_s else
+              f"our median {m_o:.0f} is below SB3's {m_s:.0f}")
+    if overlap(a, b):
+        head = ("On our pendulum, by one protocol, our PPO learns as SB3's does: the 95 % "
+                f"intervals of the mean return overlap ({a[2]:.0f} ours vs {b[2]:.0f} SB3), and ")
+    else:
+        way = "trails" if a[2] < b[2] else "leads"
+        head = (f"On our pendulum, by one protocol, our PPO {way} SB3's beyond the 95 % "
+                f"intervals ({a[2]:.0f} ours vs {b[2]:.0f} SB3); ")
+    w_o = np.median([row["train_wall_s"] for row in ours])
+    w_s = np.median([row["train_wall_s"] for row in sb3])
+    cpu = [row["train_cpu_s"] for row in ours if "train_cpu_s" in row]
+    cpu = f" ({np.median(cpu):.1f} s of CPU, its whole command)" if len(cpu) == len(ours) else ""
+    return (head + median + f". Ours trains in a median {w_o:.1f} s{cpu}, SB3 in {w_s:.0f} s "
+            f"({w_s / w_o:.0f} x the wall time).")
+
+
+def pendulum_table(config, groups):
+    """groups: (kind, learner) -> rows of one normalisation variant."""
     lines = [f"**Normalisation: {config['normalize']}** ("
              + ", ".join(f"{k} {v}" for k, v in config.items() if k != "normalize") + ")", "",
-             "| env | seeds | median return | range | mean ± 95 % CI | train wall s (median, range) |",
-             "|---|---|---|---|---|---|"]
-    for kind in ("airpilot", "gymnasium", "gymnasium_our_starts"):
-        rows = kinds.get(kind, [])
-        if not rows:
-            continue
-        r = np.array([row["mean_return"] for row in rows])
-        w = np.array([row["train_wall_s"] for row in rows])
-        mean, half, _ = mean_ci95(r)
-        lines.append(f"| {titles[kind]} | {len(rows)} | {np.median(r):.0f} | {r.min():.0f} to "
-                     f"{r.max():.0f} | {mean:.0f} ± {half:.0f} | {np.median(w):.0f} "
-                     f"({w.min():.0f}-{w.max():.0f}) |")
-    if "airpilot" in kinds and "gymnasium" in kinds:
-        a = interval([row["mean_return"] for row in kinds["airpilot"]])
-        g = interval([row["mean_return"] for row in kinds["gymnasium"]])
-        same = not (a[1] < g[0] or g[1] < a[0])
+             "| learner | env | seeds | median return | range | mean ± 95 % CI "
+             "| train wall s (median, range) |",
+             "|---|---|---|---|---|---|---|"]
+    for kind in TITLES:
+        for learner in LEARNERS:
+            rows = groups.get((kind, learner), [])
+            if not rows:
+                continue
+            r = np.array(returns_of(rows))
+            w = np.array([row["train_wall_s"] for row in rows])
+            mean, half, _ = mean_ci95(r)
+            digits = 1 if np.median(w) < 10 else 0
+            lines.append(f"| {LEARNERS[learner]} | {TITLES[kind]} | {len(rows)} | "
+                         f"{np.median(r):.0f} | {r.min():.0f} to {r.max():.0f} | {mean:.0f} ± "
+                         f"{half:.0f} | {np.median(w):.{digits}f} ({w.min():.{digits}f}-"
+                         f"{w.max():.{digits}f}) |")
+    ours, sb3 = groups.get(("airpilot", "ours")), groups.get(("airpilot", "sb3"))
+    if ours and sb3:
+        lines += ["", learner_verdict(ours, sb3)]
+    gym = groups.get(("gymnasium", "sb3"))
+    if sb3 and gym:
+        a, g = interval(returns_of(sb3)), interval(returns_of(gym))
         lines += ["", ("SB3 learns our pendulum as it learns Gymnasium's: the 95 % intervals of "
-                       "the mean return overlap." if same else
+                       "the mean return overlap." if overlap(a, g) else
                        f"SB3's return differs between the two pendulums beyond the 95 % "
                        f"intervals ({a[2]:.0f} on ours vs {g[2]:.0f} on Gymnasium's).")]
-    if "gymnasium_our_starts" in kinds and "airpilot" in kinds:
-        a = interval([row["mean_return"] for row in kinds["airpilot"]])
-        o = interval([row["mean_return"] for row in kinds["gymnasium_our_starts"]])
-        same = not (a[1] < o[0] or o[1] < a[0])
+    starts = groups.get(("gymnasium_our_starts", "sb3"))
+    if sb3 and starts:
+        a, o = interval(returns_of(sb3)), interval(returns_of(starts))
         lines += ["", (f"Gymnasium's own pendulum started from our reset stream scores "
                        f"{o[2]:.0f}, " + ("within the 95 % intervals of ours: the gap follows "
                                           "the start sequence (the seeds), not the dynamics."
-                                          if same else
+                                          if overlap(a, o) else
                                           f"apart from ours ({a[2]:.0f}) beyond the 95 % "
                                           "intervals."))]
     return lines
 
 
 def pendulum_section(paths):
-    variants = {}  # normalisation -> (config, kind -> rows)
+    variants = {}  # normalisation -> (config, (kind, learner) -> rows)
     for path in sorted(paths):
         with open(path) as f:
             data = json.load(f)
-        config, kinds = variants.setdefault(data["config"]["normalize"], (data["config"], {}))
+        config, groups = variants.setdefault(data["config"]["normalize"], (data["config"], {}))
+        learner = data.get("learner", "sb3")  # files from before our PPO's rows are SB3's
         for kind, rows in data["runs"].items():
-            kinds.setdefault(kind, []).extend(rows)
-    lines = ["## The pendulum: SB3 on our env and on Gymnasium's", "",
-             "SB3's PPO with RL-Zoo's Pendulum-v1 config without gSDE, scored by the mean raw "
-             "return of 10 deterministic episodes on a fresh env of its kind "
-             "(`scripts/pendulum_parity.py`). The reference on this machine (pydeps README, "
-             "Gymnasium's env, the config as it is): median -170, range -210 to -152, 47-75 s "
-             "per seed.", ""]
+            groups.setdefault((kind, learner), []).extend(rows)
+    lines = ["## The pendulum: our PPO and SB3's by one protocol, and SB3 on Gymnasium's", "",
+             "RL-Zoo's Pendulum-v1 config without gSDE (below) for both learners, and SB3's "
+             "defaults for the rest given to ours too (batch 64, vf_coef 0.5, max_grad_norm 0.5, "
+             "separate 64-64 tanh networks, log std 0, Adam eps 1e-5); seed s trains with the "
+             "policy and the envs seeded s. Every policy is scored by one protocol "
+             "(`scripts/pendulum_parity.py`), whichever learner trained it: the mean raw return "
+             "of 10 deterministic episodes (the Gaussian means, clipped to the bounds) on a "
+             "fresh env of the kind it trained on, episode k of seed s started by "
+             "`reset(seed=10000 + 10 s + k)`. Our PPO is `airpilot train --config "
+             "experiments/configs/pendulum.toml` with those values set, its wall time the "
+             "command's `wall_s`; SB3's wall time runs from the env's creation to the end of "
+             "`learn` (one torch thread). The reference on this machine (pydeps README, "
+             "Gymnasium's env, SB3, the config as it is): median -170, range -210 to -152, "
+             "47-75 s per seed.", ""]
     for name in sorted(variants, key=lambda n: n != "none"):
         lines += pendulum_table(*variants[name]) + [""]
     return lines
 
 
+CLOVER_HEADING = "## The paper's task: SB3's PPO and ours on the Clover"
+
+
+def kept_clover_section(path):
+    """The Clover section of an earlier doc, as it was generated from its sweep: for a rerun of
+    the pendulum alone (no learners file on the command line)."""
+    try:
+        with open(path) as f:
+            lines = f.read().split("\n")
+    except OSError as e:
+        raise ValueError(f"{path}: no learners file given and no earlier doc to keep its Clover "
+                         f"section from ({e.strerror})") from e
+    if CLOVER_HEADING not in lines:
+        raise ValueError(f"{path}: no learners file given and the doc has no section "
+                         f"\"{CLOVER_HEADING}\" to keep")
+    start = lines.index(CLOVER_HEADING)
+    end = next((i for i in range(start + 1, len(lines)) if lines[i].startswith("## ")),
+               len(lines))
+    section = lines[start:end]
+    while section and section[-1] == "":
+        section.pop()
+    return section
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("learners", help="the learners sweep's results file")
+    p.add_argument("learners", nargs="?",
+                   help="the learners sweep's results file; without it, the Clover section of "
+                        "the existing --out is kept as it is")
     p.add_argument("--pendulum", nargs="*", default=[], help="scripts/pendulum_parity.py output")
     p.add_argument("--out", required=True)
     args = p.parse_args()
@@ -188,7 +264,12 @@ def main():
              "trails its own steady-state gains and only at about 10 x the budget beats them; is "
              "that the paper, the task, or our learner? SB3 (the paper's learner) on the same "
              "env, config and seeds says.", ""]
-    lines += clover_section(args.learners) + [""]
+    try:
+        lines += (clover_section(args.learners) if args.learners
+                  else kept_clover_section(args.out)) + [""]
+    except ValueError as e:  # bad input: nothing to keep the Clover section from
+        print(f"learners.py: {e}", file=sys.stderr)
+        sys.exit(2)
     if args.pendulum:
         lines += pendulum_section(args.pendulum) + [""]
     with open(args.out + ".tmp", "w") as f:

@@ -1,17 +1,28 @@
 """SB3's PPO on our pendulum (airpilot.make_vec_env(env="pendulum")) against SB3's PPO on
-Gymnasium's own Pendulum-v1, with RL-Zoo's Pendulum-v1 config without gSDE (4 envs, no
-normalisation, n_steps 1024, gamma 0.9, gae_lambda 0.95, 10 epochs, lr 1e-3, clip 0.2, 100,000
-steps), SEEDS seeds each; each trained policy is scored by the mean raw return
-of 10 deterministic episodes on a fresh env of its kind (seeded 10,000 + seed). Writes one JSON
-object (per env kind: the seeds' returns and wall times) for analysis/learners.py.
+Gymnasium's own Pendulum-v1, and our PPO (`airpilot train`) on our pendulum, with RL-Zoo's
+Pendulum-v1 config without gSDE (4 envs, no normalisation, n_steps 1024, gamma 0.9, gae_lambda
+0.95, 10 epochs, lr 1e-3, clip 0.2, batch 64, 100,000 steps), SEEDS seeds each; each trained
+policy is scored by one protocol, whichever learner trained it: the mean raw return of 10
+deterministic episodes (the Gaussian means, clipped to the action bounds) on a fresh env of its
+kind, episode k of seed s started by reset(seed=10,000 + 10 s + k). Writes one JSON object (the
+learner; per env kind: the seeds' returns and training wall times) for analysis/learners.py.
 
   PYTHONPATH=build/python:../shared/pydeps /usr/bin/python3 scripts/pendulum_parity.py \
-      --seeds 5 --out out/learners/pendulum.json [--kind airpilot|gymnasium]
+      --seeds 5 --out out/learners/pendulum.json [--kind airpilot|gymnasium] [--learner ours]
+
+--learner ours trains with `AIRPILOT_BIN train --config experiments/configs/pendulum.toml` (the
+config's [ppo] overridden by the same values as SB3's, so both learners train by one config) and
+scores its final.ckpt (airpilot._core.PpoPolicy); its wall time is the command's own wall_s
+(training, its checkpoints and evaluations; not the process start), its CPU time the command's
+user + sys (the process start included).
 """
 
 import argparse
 import json
 import os
+import resource
+import subprocess
+import tempfile
 import time
 
 import numpy as np
@@ -28,6 +39,14 @@ ZOO = dict(n_steps=1024, gae_lambda=0.95, gamma=0.9, n_epochs=10, ent_coef=0.0,
 STEPS = 100_000
 N_ENVS = 4
 EPISODES = 10
+# SB3's PPO defaults that the Zoo's config leaves as they are, and its MlpPolicy (separate 64-64
+# tanh networks, log std 0, Adam eps 1e-5): given to our PPO as well, so that neither learner
+# trains on a default of its own.
+SB3_DEFAULTS = dict(batch_size=64, vf_coef=0.5, max_grad_norm=0.5, normalize_advantage="true",
+                    hidden_size=64, hidden_layers=2, shared_trunk="false", log_std_init=0.0,
+                    adam_eps=1e-5, normalize_observations="false")
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+OUR_CONFIG = os.path.join(ROOT, "experiments", "configs", "pendulum.toml")
 
 
 class OurStarts(gymnasium.Wrapper):
@@ -59,7 +78,9 @@ def train_env(kind, seed, normalize=False):
     return venv
 
 
-def score(kind, model, norm, seed):
+def score(kind, act, seed):
+    """The protocol of both learners: `act(obs)` (the deterministic action, clipped) on
+    EPISODES fresh episodes of the seed's own start states."""
     env = (airpilot.make_env(env="pendulum", seed=10_000 + seed) if kind == "airpilot"
            else gymnasium.make("Pendulum-v1"))  # scored on its own starts: the same for both
     returns = []
@@ -67,10 +88,7 @@ def score(kind, model, norm, seed):
         obs, _ = env.reset(seed=10_000 + seed * EPISODES + episode)
         total, done = 0.0, False
         while not done:
-            if isinstance(norm, VecNormalize):
-                obs = norm.normalize_obs(obs)
-            action, _ = model.predict(obs[None, :], deterministic=True)
-            obs, reward, terminated, truncated, _ = env.step(action[0])
+            obs, reward, terminated, truncated, _ = env.step(act(obs))
             total += float(reward)
             done = terminated or truncated
         returns.append(total)
@@ -86,7 +104,49 @@ def run(kind, seed, normalize):
     wall = time.monotonic() - start
     if isinstance(env, VecNormalize):
         env.training = False
-    return {"seed": seed, "mean_return": score(kind, model, env, seed), "train_wall_s": wall}
+
+    def act(obs):  # SB3's predict clips the action to the bounds
+        if isinstance(env, VecNormalize):
+            obs = env.normalize_obs(obs)
+        return model.predict(obs[None, :], deterministic=True)[0][0]
+
+    return {"seed": seed, "mean_return": score(kind, act, seed), "train_wall_s": wall}
+
+
+def our_overrides():
+    """`--set` arguments giving our PPO SB3's config: the Zoo's values, SB3's defaults, the
+    envs and the budget."""
+    sets = [f"ppo.{k}={v}" for k, v in {**ZOO, **SB3_DEFAULTS}.items()]
+    return sets + [f"pendulum.num_envs={N_ENVS}", f"train.timesteps={STEPS}"]
+
+
+def run_ours(seed, binary):
+    """Our PPO by `airpilot train` (policy and envs seeded `seed`, as SB3's), scored by SB3's
+    protocol from its final checkpoint."""
+    with tempfile.TemporaryDirectory(prefix="pendulum_parity_") as tmp:
+        out = os.path.join(tmp, "run")
+        cmd = [binary, "train", "--config", OUR_CONFIG, "--seed", str(seed), "--out", out,
+               "--json"]
+        for s in our_overrides():
+            cmd += ["--set", s]
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
+        r = subprocess.run(cmd, capture_output=True, text=True)
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        if r.returncode != 0:
+            raise SystemExit(f"{' '.join(cmd)} failed ({r.returncode}):\n{r.stderr}")
+        trained = json.loads(r.stdout)
+        policy = airpilot._core.PpoPolicy(trained["final_checkpoint"])
+        probe = airpilot.make_env(env="pendulum")
+        low, high = probe.action_space.low, probe.action_space.high
+
+        def act(obs):
+            return np.clip(policy.act(np.asarray(obs, np.float32)[None, :])[0], low, high)
+
+        return {"seed": seed, "mean_return": score("airpilot", act, seed),
+                "train_wall_s": trained["wall_s"], "timesteps": trained["timesteps"],
+                # the whole command's CPU (user + sys): its wall time on an idle core
+                "train_cpu_s": (after.ru_utime - before.ru_utime) + (after.ru_stime -
+                                                                     before.ru_stime)}
 
 
 def main():
@@ -94,21 +154,32 @@ def main():
     p.add_argument("--seeds", type=int, default=5)
     p.add_argument("--kind", choices=["airpilot", "gymnasium", "gymnasium_our_starts", "both"],
                    default="both", help="which pendulum (two processes, one each, use two cores)")
+    p.add_argument("--learner", choices=["sb3", "ours"], default="sb3",
+                   help="SB3's PPO, or ours by `airpilot train` (our pendulum only)")
+    p.add_argument("--airpilot", default=os.environ.get(
+        "AIRPILOT_BIN", os.path.join(ROOT, "build", "bin", "airpilot")),
+        help="the airpilot binary for --learner ours (default $AIRPILOT_BIN or build/bin)")
     p.add_argument("--normalize", action="store_true",
                    help="VecNormalize observations and rewards (gamma 0.9) around the train env")
     p.add_argument("--out", required=True)
     args = p.parse_args()
+    kinds = ("airpilot", "gymnasium") if args.kind == "both" else (args.kind,)
+    if args.learner == "ours" and (kinds != ("airpilot",) or args.normalize):
+        p.error("--learner ours trains on our pendulum only (--kind airpilot), without "
+                "--normalize")
     result = {"config": dict(ZOO, n_envs=N_ENVS, timesteps=STEPS,
                              normalize="obs+reward" if args.normalize else "none",
                              eval_episodes=EPISODES),
+              "learner": args.learner,
               "sb3_version": __import__("stable_baselines3").__version__,
               "gymnasium_version": gymnasium.__version__, "runs": {}}
-    for kind in ("airpilot", "gymnasium") if args.kind == "both" else (args.kind,):
+    for kind in kinds:
         result["runs"][kind] = []
         for seed in range(args.seeds):
-            r = run(kind, seed, args.normalize)
-            print(f"{kind} seed {seed}: mean return {r['mean_return']:.1f} "
-                  f"in {r['train_wall_s']:.0f} s", flush=True)
+            r = (run_ours(seed, args.airpilot) if args.learner == "ours"
+                 else run(kind, seed, args.normalize))
+            print(f"{args.learner} on {kind} seed {seed}: mean return {r['mean_return']:.1f} "
+                  f"in {r['train_wall_s']:.1f} s", flush=True)
             result["runs"][kind].append(r)
     with open(args.out + ".tmp", "w") as f:
         json.dump(result, f, indent=1)

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "agents/ppo/ppo_trainer.h"
+#include "experiments/run/training.h"
 #include "py_arrays.h"
 #include "py_config.h"
 
@@ -53,6 +54,21 @@ int ParameterCount(const std::vector<std::string>& sets, int observation_size, i
       .parameter_count;
 }
 
+// A policy of ours from a checkpoint (`airpilot train`'s final.ckpt): raw observations, one row
+// each -> actions, the Gaussian means when deterministic, unclipped (clip them to the env's bounds
+// as SB3's predict does). For scoring our PPO by the protocol SB3 is scored by
+// (scripts/pendulum_parity.py).
+py::array_t<float> PolicyAct(agents::PpoTrainer& policy, const FloatArray& observations,
+                             bool deterministic) {
+  const int obs = policy.layout().shape.observation_size;
+  if (observations.ndim() != 2 || observations.shape(1) != obs) {
+    throw std::invalid_argument("observations must have shape (n, " + std::to_string(obs) + ")");
+  }
+  const core::BatchMatrix input =
+      Eigen::Map<const core::BatchMatrix>(observations.data(), observations.shape(0), obs);
+  return Matrix(policy.Act(input, deterministic));
+}
+
 }  // namespace
 
 void BindPpoUpdate(py::module_& m) {
@@ -62,6 +78,11 @@ void BindPpoUpdate(py::module_& m) {
         py::arg("values"));
   m.def("ppo_parameter_count", &ParameterCount, py::arg("sets"), py::arg("observation_size"),
         py::arg("action_size"));
+  py::class_<agents::PpoTrainer, std::shared_ptr<agents::PpoTrainer>>(m, "PpoPolicy")
+      .def(py::init([](const std::string& path) { return LoadPolicy(path).policy; }),
+           py::arg("checkpoint"))
+      .def("act", &PolicyAct, py::arg("observations"), py::arg("deterministic") = true)
+      .def_property_readonly("timesteps", &agents::PpoTrainer::timesteps);
 }
 
 }  // namespace airpilot::python

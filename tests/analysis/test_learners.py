@@ -72,6 +72,61 @@ def test_agreement_at_every_budget_is_said_and_the_pendulum_verdicts_follow(tmp_
                 "gym": {"config": config, "runs": {"gymnasium": run([-500, -510, -520])}}}
     doc = build(tmp_path, {("ppo", 100): same, ("sb3", 100): same}, pendulum)
     assert "Our learner learns as SB3 does" in doc
-    assert "| our pendulum (`make_vec_env(env=\"pendulum\")`) | 3 | -160 | -170 to -150 |" in doc
+    assert ("| SB3 2.2.1 | our pendulum (`make_vec_env(env=\"pendulum\")`) | 3 | -160 "
+            "| -170 to -150 |") in doc
     assert "differs between the two pendulums beyond the 95 % intervals (-160 on ours vs -510" \
         in doc
+
+
+def pendulum_runs(returns, wall=40.0, **extra):
+    return [{"seed": k, "mean_return": r, "train_wall_s": wall, **extra}
+            for k, r in enumerate(returns)]
+
+
+def test_our_ppo_and_sb3_share_the_pendulum_table_and_the_verdict_follows_the_intervals(tmp_path):
+    config = {"n_steps": 1024, "normalize": "none"}
+    ours = [-150.0, -160.0, -170.0, -155.0]
+    sb3 = [-152.0, -175.0, -165.0, -158.0]
+    pendulum = {"ours": {"config": config, "learner": "ours",
+                         "runs": {"airpilot": pendulum_runs(ours, 2.0, train_cpu_s=1.5)}},
+                "sb3": {"config": config, "runs": {"airpilot": pendulum_runs(sb3)}}}
+    doc = build(tmp_path, {("ppo", 100): [0.5], ("sb3", 100): [0.5]}, pendulum)
+    mean, half, _ = R.mean_ci95(ours)
+    title = "our pendulum (`make_vec_env(env=\"pendulum\")`)"
+    assert (f"| ours (C++) | {title} | 4 | -158 | -170 to -150 | {mean:.0f} ± {half:.0f} "
+            "| 2.0 (2.0-2.0) |") in doc
+    # A file without a learner is SB3's (the files from before our PPO had rows).
+    assert f"| SB3 2.2.1 | {title} | 4 | -162 |" in doc
+    assert doc.index("| ours (C++) |") < doc.index("| SB3 2.2.1 | our pendulum")
+    assert ("our PPO learns as SB3's does: the 95 % intervals of the mean return overlap "
+            f"({np.mean(ours):.0f} ours vs {np.mean(sb3):.0f} SB3), and our median -158 is at "
+            "least SB3's -162. Ours trains in a median 2.0 s (1.5 s of CPU, its whole command), "
+            "SB3 in 40 s (20 x the wall time).") in doc
+
+    # Ours far below: the sentence says it trails, and that its median is below SB3's.
+    pendulum["ours"]["runs"]["airpilot"] = pendulum_runs([-400.0, -410.0, -420.0, -405.0], 2.0)
+    doc = build(tmp_path, {("ppo", 100): [0.5], ("sb3", 100): [0.5]}, pendulum)
+    assert ("our PPO trails SB3's beyond the 95 % intervals (-409 ours vs -162 SB3); our median "
+            "-408 is below SB3's -162. Ours trains in a median 2.0 s, SB3") in doc
+
+
+def test_without_a_learners_file_the_clover_section_of_the_doc_is_kept(tmp_path):
+    config = {"n_steps": 1024, "normalize": "none"}
+    first = build(tmp_path, {("ppo", 100): [0.50, 0.52], ("sb3", 100): [0.70, 0.72]},
+                  {"sb3": {"config": config, "runs": {"airpilot": pendulum_runs([-150, -160])}}})
+    clover = first[first.index("## The paper's task"):first.index("## The pendulum")]
+    runs = tmp_path / "ours_only.json"
+    runs.write_text(json.dumps({"config": config, "learner": "ours",
+                                "runs": {"airpilot": pendulum_runs([-140, -145], 2.0)}}))
+    out = tmp_path / "learners.md"
+    r = subprocess.run([sys.executable, SCRIPT, "--pendulum", str(runs), "--out", str(out)],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    doc = out.read_text()
+    assert doc[doc.index("## The paper's task"):doc.index("## The pendulum")] == clover
+    assert "| ours (C++) | our pendulum" in doc and "| SB3 2.2.1 | our pendulum" not in doc
+    # No doc to keep it from: refused, naming the file, and nothing written.
+    missing = tmp_path / "none.md"
+    r = subprocess.run([sys.executable, SCRIPT, "--pendulum", str(runs), "--out", str(missing)],
+                       capture_output=True, text=True)
+    assert r.returncode == 2 and str(missing) in r.stderr and not missing.exists()
