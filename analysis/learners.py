@@ -120,7 +120,7 @@ def clover_section(path):
     return lines
 
 
-TITLES = {"airpilot": "our pendulum (`make_vec_env(env=\"pendulum\")`)",
+TITLES = {"airpilot": "our pendulum",
           "gymnasium": "Gymnasium's Pendulum-v1",
           "gymnasium_our_starts": "Gymnasium's Pendulum-v1 started from our reset stream"}
 LEARNERS = {"ours": "ours (C++)", "sb3": "SB3 2.2.1"}
@@ -152,8 +152,8 @@ def learner_verdict(ours, sb3):
     w_s = np.median([row["train_wall_s"] for row in sb3])
     cpu = [row["train_cpu_s"] for row in ours if "train_cpu_s" in row]
     cpu = f" ({np.median(cpu):.1f} s of CPU, its whole command)" if len(cpu) == len(ours) else ""
-    return (head + median + f". Ours trains in a median {w_o:.1f} s{cpu}, SB3 in {w_s:.0f} s "
-            f"({w_s / w_o:.0f} x the wall time).")
+    return (head + median + f". Ours trains in a median {w_o:.1f} s{cpu}, SB3 in {w_s:.0f} s: "
+            f"{w_s / w_o:.0f} x ours.")
 
 
 def pendulum_table(config, groups):
@@ -215,10 +215,13 @@ def pendulum_section(paths):
              "(`scripts/pendulum_parity.py`), whichever learner trained it: the mean raw return "
              "of 10 deterministic episodes (the Gaussian means, clipped to the bounds) on a "
              "fresh env of the kind it trained on, episode k of seed s started by "
-             "`reset(seed=10000 + 10 s + k)`. Our PPO is `airpilot train --config "
-             "experiments/configs/pendulum.toml` with those values set, its wall time the "
-             "command's `wall_s`; SB3's wall time runs from the env's creation to the end of "
-             "`learn` (one torch thread). The reference on this machine (pydeps README, "
+             "`reset(seed=10000 + 10 s + k)`. SB3 trains on our pendulum through "
+             "`airpilot.make_vec_env(env=\"pendulum\")`; our PPO on the same C++ env by "
+             "`airpilot train --config experiments/configs/pendulum.toml` with those values "
+             "set, its wall time the command's `wall_s`, its CPU time the command's user + sys "
+             "(single-threaded: its wall time on an idle core); SB3's wall time runs from the "
+             "env's creation to the end of `learn` (one torch thread). Wall times are as "
+             "measured, other work sharing the machine's two cores. The reference on this machine (pydeps README, "
              "Gymnasium's env, SB3, the config as it is): median -170, range -210 to -152, "
              "47-75 s per seed.", ""]
     for name in sorted(variants, key=lambda n: n != "none"):

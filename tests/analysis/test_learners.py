@@ -72,8 +72,7 @@ def test_agreement_at_every_budget_is_said_and_the_pendulum_verdicts_follow(tmp_
                 "gym": {"config": config, "runs": {"gymnasium": run([-500, -510, -520])}}}
     doc = build(tmp_path, {("ppo", 100): same, ("sb3", 100): same}, pendulum)
     assert "Our learner learns as SB3 does" in doc
-    assert ("| SB3 2.2.1 | our pendulum (`make_vec_env(env=\"pendulum\")`) | 3 | -160 "
-            "| -170 to -150 |") in doc
+    assert "| SB3 2.2.1 | our pendulum | 3 | -160 | -170 to -150 |" in doc
     assert "differs between the two pendulums beyond the 95 % intervals (-160 on ours vs -510" \
         in doc
 
@@ -92,7 +91,7 @@ def test_our_ppo_and_sb3_share_the_pendulum_table_and_the_verdict_follows_the_in
                 "sb3": {"config": config, "runs": {"airpilot": pendulum_runs(sb3)}}}
     doc = build(tmp_path, {("ppo", 100): [0.5], ("sb3", 100): [0.5]}, pendulum)
     mean, half, _ = R.mean_ci95(ours)
-    title = "our pendulum (`make_vec_env(env=\"pendulum\")`)"
+    title = "our pendulum"
     assert (f"| ours (C++) | {title} | 4 | -158 | -170 to -150 | {mean:.0f} ± {half:.0f} "
             "| 2.0 (2.0-2.0) |") in doc
     # A file without a learner is SB3's (the files from before our PPO had rows).
@@ -101,7 +100,7 @@ def test_our_ppo_and_sb3_share_the_pendulum_table_and_the_verdict_follows_the_in
     assert ("our PPO learns as SB3's does: the 95 % intervals of the mean return overlap "
             f"({np.mean(ours):.0f} ours vs {np.mean(sb3):.0f} SB3), and our median -158 is at "
             "least SB3's -162. Ours trains in a median 2.0 s (1.5 s of CPU, its whole command), "
-            "SB3 in 40 s (20 x the wall time).") in doc
+            "SB3 in 40 s: 20 x ours.") in doc
 
     # Ours far below: the sentence says it trails, and that its median is below SB3's.
     pendulum["ours"]["runs"]["airpilot"] = pendulum_runs([-400.0, -410.0, -420.0, -405.0], 2.0)
