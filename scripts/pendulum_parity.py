@@ -167,6 +167,9 @@ def main():
     if args.learner == "ours" and (kinds != ("airpilot",) or args.normalize):
         p.error("--learner ours trains on our pendulum only (--kind airpilot), without "
                 "--normalize")
+    if args.learner == "ours" and not os.access(args.airpilot, os.X_OK):
+        p.error(f"--airpilot {args.airpilot}: no airpilot binary there (build it, or set "
+                "AIRPILOT_BIN)")
     result = {"config": dict(ZOO, n_envs=N_ENVS, timesteps=STEPS,
                              normalize="obs+reward" if args.normalize else "none",
                              eval_episodes=EPISODES),
