@@ -5,7 +5,8 @@
 # seeds; one process per env kind) and, with VecNormalize, on both (5 seeds each), then the doc
 # from the data.
 # SB3 and Gymnasium come from PYDEPS (default ../shared/pydeps). Resumes where it stopped; about
-# 35 minutes on two cores (the 5 more SB3 seeds on our pendulum: about 4 of them). Usage: scripts/learners_study.sh [OUT_DIR]
+# 35 minutes on two cores (the 5 more SB3 seeds on our pendulum: about 4 of them).
+# Usage: scripts/learners_study.sh [OUT_DIR]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-out/learners}
