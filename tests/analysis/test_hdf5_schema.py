@@ -15,7 +15,7 @@ def test_schema_is_self_describing(tiny_results):
         datasets = []
         f.visititems(lambda name, o: datasets.append((name, o)) if isinstance(o, h5py.Dataset) else None)
         for name, d in datasets:
-            if name.endswith("config_toml"):
+            if d.dtype.kind in "OSU":  # text: config_toml, inputs
                 continue
             assert "units" in d.attrs, name  # every numeric dataset carries its units
             assert d.chunks is not None and d.compression == "gzip", name
@@ -23,6 +23,9 @@ def test_schema_is_self_describing(tiny_results):
             assert g.attrs["status"] == "complete"
             assert g.attrs["id"] == run_id
             assert "[run]" in g["config_toml"][()].decode()
+            # The files the run read besides its config: "HASH NAME" lines, the MJCF first.
+            inputs = g["inputs"][()].decode().splitlines()
+            assert inputs and all(len(line.split(" ", 1)[0]) == 16 for line in inputs), inputs
             traj = g["trajectories/leg_0"]
             n = traj["time"].shape[0]
             assert traj["position"].shape == (n, 3) and traj["attitude"].shape == (n, 4)

@@ -392,9 +392,10 @@ def test_too_many_envs_are_refused_with_the_estimate_not_mujocos_prompt(airpilot
         assert "vec_env.num_envs = 500000: 500000 envs need about" in r.stderr, r.stderr
         assert "KiB per env: MuJoCo's mjData" in r.stderr and "(ulimit -v)" in r.stderr, r.stderr
         assert "Press Enter" not in r.stdout + r.stderr
-        # No MUJOCO_LOG.TXT; train's output folder, made before the envs, stays empty.
+        # No MUJOCO_LOG.TXT; train's output folder, made before the envs, holds at most the
+        # record of the model files the training reads: no checkpoint, no policy.
         assert [f for f in os.listdir(tmp_path) if f != "t"] == []
-        assert not os.path.exists(tmp_path / "t") or os.listdir(tmp_path / "t") == []
+        assert not os.path.exists(tmp_path / "t") or os.listdir(tmp_path / "t") in ([], ["inputs.txt"])
 
 
 def test_a_mujoco_error_in_a_command_exits_1_with_its_message(airpilot, small_stack_scene,
