@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstring>
 #include <istream>
+#include <new>
 #include <ostream>
 #include <stdexcept>
 #include <string>
@@ -53,7 +54,33 @@ class BinaryWriter {
   void Pod(const T& v) {
     static_assert(std::is_trivially_destructible_v<T> && !std::is_pointer_v<T>);
     Scalar<int64_t>(static_cast<int64_t>(sizeof(T)));
-    Bytes(&v, sizeof(T));
+    PlainBytes(v);
+  }
+  // A plain value's bytes with its padding zeroed: the padding between and after its members holds
+  // whatever the memory held before (or what a copy brought along), so writing it raw would make
+  // two equal values give different files. The members' bytes are written as they are, so the
+  // layout (and every file written before) is unchanged.
+  template <typename T>
+  void PlainBytes(const T& v) {
+    static_assert(std::is_trivially_destructible_v<T> && !std::is_pointer_v<T>);
+    alignas(T) unsigned char copy[sizeof(T)];
+    if constexpr (std::is_trivially_copyable_v<T>) {
+      std::memcpy(copy, static_cast<const void*>(&v), sizeof(T));
+      __builtin_clear_padding(reinterpret_cast<T*>(copy));
+    } else {
+      // The compiler knows no layout of a type with its own copy constructor (Eigen's fixed
+      // sizes): copy it member by member into memory of all zeros and of all ones; the bytes
+      // the copy did not write differ between the two and are padding.
+      alignas(T) unsigned char ones[sizeof(T)];
+      std::memset(copy, 0x00, sizeof(T));
+      std::memset(ones, 0xFF, sizeof(T));
+      new (copy) T(v);
+      new (ones) T(v);
+      for (size_t i = 0; i < sizeof(T); ++i) {
+        if (copy[i] != ones[i]) copy[i] = 0;
+      }
+    }
+    Bytes(copy, sizeof(T));
   }
 
  private:

@@ -31,7 +31,8 @@ function(airpilot_tests name)
 endfunction()
 
 airpilot_tests(common_test DEPS airpilot_common
-  SOURCES common/atomic_file_test.cc common/output_lock_test.cc common/params_test.cc
+  SOURCES common/atomic_file_test.cc common/binary_io_test.cc common/output_lock_test.cc
+      common/params_test.cc
       common/process_test.cc)
 airpilot_tests(control_test DEPS airpilot_control
   SOURCES envs/control/acceleration_to_thrust_test.cc envs/control/attitude_control_test.cc

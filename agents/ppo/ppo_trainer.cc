@@ -195,7 +195,7 @@ Header ReadHeader(BinaryReader& r) {
 
 void WriteRng(BinaryWriter& w, const Rng& rng) {
   w.Scalar<uint32_t>(sizeof(Rng));
-  w.Bytes(&rng, sizeof(Rng));
+  w.PlainBytes(rng);
 }
 
 void ReadRng(BinaryReader& r, Rng& rng) {

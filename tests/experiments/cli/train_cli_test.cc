@@ -192,3 +192,24 @@ TEST(TrainCliTest, SameSeedSamePolicy) {
 }
 
 }  // namespace
+
+namespace {
+
+// Two identical trainings write identical checkpoint files, byte for byte: no padding or other
+// leftover memory reaches them (a Clover checkpoint holds every env's cascade, disturbance and
+// task state as plain values).
+TEST(TrainCliTest, IdenticalTrainingsWriteIdenticalCheckpointBytes) {
+  for (const std::string env : {"clover", "pendulum"}) {
+    const std::string a = Fresh("bytes_a_" + env), b = Fresh("bytes_b_" + env);
+    const std::string args = " --env " + env + kSmall + " --set vec_env.num_envs=2 --threads 2";
+    ASSERT_EQ(Sh(Bin() + "train" + args + " --out " + a).exit_code, 0) << env;
+    ASSERT_EQ(Sh(Bin() + "train" + args + " --out " + b).exit_code, 0) << env;
+    for (const char* file : {"/final.ckpt", "/checkpoint.ckpt"}) {
+      const std::string bytes = Bytes(a + file);
+      ASSERT_FALSE(bytes.empty()) << env << file;
+      EXPECT_TRUE(bytes == Bytes(b + file)) << env << file << " differs between the two runs";
+    }
+  }
+}
+
+}  // namespace
