@@ -145,6 +145,39 @@ def test_env_i_is_seeded_seed_plus_i():
     assert np.array_equal(a[1], b[0]) and not np.array_equal(a[0], a[1])
 
 
+@pytest.mark.parametrize("env", ["clover", "pendulum"])
+def test_one_seed_is_one_stream(env):
+    """make_env(seed=s), make_env().reset(seed=s), make_env(seed=s).reset(seed=s) and env 0 of
+    make_vec_env(seed=s) fly the same numbers; env 2 of it is the env seeded s + 2 (docs/python.md)."""
+    # The Clover's seeded draws: sensor noise and a wind of random heading (its first target is
+    # fixed, so its first observation alone would not tell two seeds apart).
+    overrides = ({"disturbances.noise_level": "onboard", "disturbances.wind_speed_max": 3.0}
+                 if env == "clover" else None)
+    size = airpilot.make_env(env=env).action_space.shape[0]
+
+    def single(seed, made_with, reset_with):
+        e = airpilot.make_env(env=env, seed=made_with, overrides=overrides)
+        obs = [e.reset(seed=reset_with)[0]]
+        for _ in range(15):
+            obs.append(e.step(np.zeros(size, np.float32))[0])
+        return np.array(obs)
+
+    def vec_row(seed, i):
+        vec = airpilot.make_vec_env(3, seed=seed, env=env, overrides=overrides)
+        obs = [vec.reset()[i]]
+        for _ in range(15):
+            obs.append(vec.step(np.zeros((3, size), np.float32))[0][i])
+        return np.array(obs)
+
+    for s in (0, 5):
+        flight = single(s, s, s)
+        assert np.array_equal(flight, single(s, s, None))
+        assert np.array_equal(flight, single(s, None, s))
+        assert np.array_equal(flight, vec_row(s, 0))
+        assert np.array_equal(single(s + 2, s + 2, s + 2), vec_row(s, 2))
+        assert not np.array_equal(flight, single(s + 1, s + 1, s + 1))
+
+
 def test_auto_reset_keeps_the_final_observation_and_the_truncation_flag():
     vec = airpilot.make_vec_env(2, env="pendulum", overrides={"pendulum.max_episode_steps": 5})
     vec.reset()
