@@ -90,7 +90,8 @@ airpilot_tests(run_test DEPS airpilot_run
       experiments/run/scene_obstacles_test.cc)
 airpilot_tests(results_test DEPS airpilot_results
   SOURCES experiments/results/report_test.cc experiments/results/results_file_test.cc
-      experiments/results/statistics_test.cc experiments/results/json_writer_test.cc)
+      experiments/results/statistics_test.cc experiments/results/json_writer_test.cc
+      experiments/results/table_writer_test.cc)
 airpilot_tests(sweep_test COUNT_ALLOCATIONS DEPS airpilot_sweep
   SOURCES experiments/sweep/run_inputs_test.cc experiments/sweep/sweep_test.cc
       experiments/sweep/training_store_test.cc)

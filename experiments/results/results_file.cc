@@ -11,47 +11,12 @@
 
 #include "airpilot_git_commit.h"
 #include "experiments/results/record_fields.h"
+#include "experiments/results/table_writer.h"
 
 namespace airpilot {
 namespace {
 
 constexpr const char* kFormat = "airpilot-results";
-
-// A table: a group with one 1-D column per field, all of `rows` rows, in `columns` order.
-class TableWriter {
- public:
-  TableWriter(h5::Group& parent, const std::string& name, size_t rows, const std::string& doc)
-      : group_(parent.CreateGroup(name)), rows_(rows) {
-    group_.SetAttribute("kind", "table");
-    group_.SetAttribute("rows", static_cast<int64_t>(rows));
-    if (!doc.empty()) group_.SetAttribute("doc", doc);
-  }
-  ~TableWriter() { group_.SetAttribute("columns", columns_); }
-
-  void Column(const std::string& name, const std::vector<double>& values, const std::string& units,
-              const std::string& doc) {
-    if (values.size() != rows_)
-      throw std::logic_error("table column " + name + " has a wrong length");
-    group_.WriteDoubles(name, values, {rows_}, units, doc);
-    columns_ += (columns_.empty() ? "" : ",") + name;
-  }
-
-  template <class Record, class Row>
-  void Fields(const std::vector<Field<Record>>& fields, const std::vector<Row>& rows,
-              const Record& (*of)(const Row&), const std::string& prefix = "") {
-    for (const Field<Record>& f : fields) {
-      std::vector<double> column;
-      column.reserve(rows.size());
-      for (const Row& r : rows) column.push_back(f.get(of(r)));
-      Column(prefix + f.name, column, f.units, f.doc);
-    }
-  }
-
- private:
-  h5::Group group_;
-  size_t rows_;
-  std::string columns_;
-};
 
 template <class T>
 const T& Self(const T& r) {
@@ -114,6 +79,7 @@ void WriteTraining(h5::Group& run, const TrainingCurves& c) {
   {
     TableWriter t(g, "episodes", c.episodes.size(), "every training episode as it ended");
     t.Fields(EpisodeFields(), c.episodes, &Self<EpisodeRecord>);
+    t.Finish();
   }
   {
     TableWriter t(g, "legs", c.legs.size(), "every training leg as it ended, with its mean gains");
@@ -129,6 +95,7 @@ void WriteTraining(h5::Group& run, const TrainingCurves& c) {
              "1/s^2", "Ki flown, mean over the leg");
     t.Column("mean_kd", ColumnOf<LegRecord>(c.legs, [](const LegRecord& r) { return r.mean_kd; }),
              "", "Kd flown, mean over the leg");
+    t.Finish();
   }
   {
     TableWriter t(
@@ -139,10 +106,12 @@ void WriteTraining(h5::Group& run, const TrainingCurves& c) {
         ColumnOf<EvalRecord>(c.evaluations, [](const EvalRecord& r) { return double(r.timestep); }),
         "steps", "env steps of the run at the evaluation");
     t.Fields(SummaryFields(), c.evaluations, &SummaryOf);
+    t.Finish();
   }
   {
     TableWriter t(g, "updates", c.updates.size(), "PPO statistics after every rollout and update");
     t.Fields(UpdateFields(), c.updates, &Self<agents::PpoStats>);
+    t.Finish();
   }
 }
 
@@ -335,6 +304,7 @@ void WriteRun(h5::Group& root, const RunRecord& r) {
   {
     TableWriter t(eval, "legs", r.evaluation.legs.size(), "every evaluation leg (one per episode)");
     t.Fields(LegFields(), r.evaluation.legs, &Self<LegMetrics>);
+    t.Finish();
   }
   eval.WriteDoubles("returns", r.evaluation.returns, {r.evaluation.returns.size()}, "",
                     "return of each evaluation episode under the run's reward");
