@@ -3,7 +3,6 @@
 #include "experiments/results/table_writer.h"
 
 #include <gtest/gtest.h>
-#include <hdf5.h>
 
 #include <stdexcept>
 #include <vector>
@@ -37,8 +36,9 @@ TEST(TableWriterTest, AFailedFinishingWriteThrowsFromFinish) {
   h5::Group root = file.root();
   TableWriter t(root, "table", 1, "");
   t.Column("a", {1.0}, "", "");
-  // The table's group closed behind the writer's back: its last write fails.
-  ASSERT_GE(H5Idec_ref(t.group().id()), 0);
+  // The table's group closed behind the writer's back (a second owner of its id, dropped):
+  // its last write fails.
+  { h5::Handle second_owner(t.group().id()); }
   EXPECT_THROW(t.Finish(), std::runtime_error);
 }  // and its destruction afterwards releases quietly
 
