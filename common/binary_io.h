@@ -68,9 +68,13 @@ class BinaryWriter {
       std::memcpy(copy, static_cast<const void*>(&v), sizeof(T));
       __builtin_clear_padding(reinterpret_cast<T*>(copy));
     } else {
-      // The compiler knows no layout of a type with its own copy constructor (Eigen's fixed
-      // sizes): copy it member by member into memory of all zeros and of all ones; the bytes
-      // the copy did not write differ between the two and are padding.
+      // The compiler clears the padding of trivially copyable types only, and Eigen's fixed sizes
+      // have their own copy constructors: copy the value into memory of all zeros and of all
+      // ones; the bytes the copy did not write differ between the two and are padding. What the
+      // copy carries along is not cleared: padding between scalar members the compiler copies as
+      // one block, and inside trivially copyable members. Those bytes come from where the value
+      // was built, so equal runs of one build (the same allocations) still write equal bytes,
+      // but a value built in other memory may not; writing such types field by field would.
       alignas(T) unsigned char ones[sizeof(T)];
       std::memset(copy, 0x00, sizeof(T));
       std::memset(ones, 0xFF, sizeof(T));
