@@ -22,9 +22,8 @@ void AirPilotTask::Seed(uint64_t seed) { state_.rng.Seed(seed, 0); }
 void AirPilotTask::Reset(Drone& drone, float* observation) {
   drone.Reset(Eigen::Vector3d(task_.start.data()), state_.rng);
   state_.gains = {};
-  state_.episode_step = 0;
+  state_.episode = {};
   state_.leg_index = 0;
-  state_.episode_return = 0.0;
   state_.total_energy_j = 0.0;
   ++state_.episode_index;
   StartLeg(drone.position(), Eigen::Vector3d(task_.first_target.data()));
@@ -118,7 +117,6 @@ core::StepResult AirPilotTask::Evaluate(const Drone& drone, const DroneStepResul
   const double energy = physics.energy_j;
   const double max_tilt = physics.max_tilt_deg;
   const bool diverged = physics.diverged;
-  ++state_.episode_step;
   state_.total_energy_j += energy;
 
   core::StepResult result;
@@ -142,7 +140,8 @@ core::StepResult AirPilotTask::Evaluate(const Drone& drone, const DroneStepResul
   summary.dt = agent_dt_;
   summary.crashed = crashed;
   result.terminated = crashed || out;
-  result.truncated = !result.terminated && (diverged || state_.episode_step >= task_.episode_steps);
+  result.truncated =
+      !result.terminated && (diverged || state_.episode.length + 1 >= task_.episode_steps);
 
   bool new_leg = false;
   if (settled) {
@@ -165,9 +164,9 @@ core::StepResult AirPilotTask::Evaluate(const Drone& drone, const DroneStepResul
   if (diverged) info.flags |= kDiverged;
 
   result.reward = diverged ? 0.0 : ComputeReward(reward_, reward_variant_, summary);
-  state_.episode_return += result.reward;
-  info.episode_return = state_.episode_return;
-  info.episode_length = state_.episode_step;
+  state_.episode.Add(result.reward);
+  info.episode_return = state_.episode.episode_return;
+  info.episode_length = static_cast<int>(state_.episode.length);
   if (!new_leg && !diverged) UpdateErrorIntegral(drone.measurement().position);
   return result;
 }

@@ -8,6 +8,7 @@
 
 #include "common/rng.h"
 #include "envs/core/env.h"
+#include "envs/core/episode_tally.h"
 #include "envs/drone.h"
 #include "envs/gain_law.h"
 #include "envs/leg_metrics.h"
@@ -42,10 +43,9 @@ struct AirPilotTaskState {
   Eigen::Vector3d error_integral = Eigen::Vector3d::Zero();  // m s, ENU
   double pe_integral = 0.0;                                  // m s, of the scalar PE
   PidGains gains;                                            // the gains in use (gains mode)
-  int episode_step = 0;
+  core::EpisodeTally episode;                                // return and agent steps so far
   int leg_index = 0;
   int episode_index = 0;
-  double episode_return = 0.0;
   double total_energy_j = 0.0;
 };
 

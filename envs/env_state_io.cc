@@ -34,10 +34,10 @@ void CloverEnv::WriteState(std::ostream& stream) const {
   out.Pod(s.task.gains);
   out.Pod(s.drone.velocity_setpoint);
   out.Pod(s.drone.position_setpoint);
-  out.Scalar(s.task.episode_step);
+  out.Scalar(static_cast<int>(s.task.episode.length));
   out.Scalar(s.task.leg_index);
   out.Scalar(s.task.episode_index);
-  out.Scalar(s.task.episode_return);
+  out.Scalar(s.task.episode.episode_return);
   out.Scalar(s.task.total_energy_j);
   out.Scalar<uint8_t>(s.drone.diverged);
   out.DoubleVector(snapshot.mj);
@@ -68,10 +68,10 @@ void CloverEnv::ReadState(std::istream& stream) {
   in.Pod(s.task.gains, "env gains");
   in.Pod(s.drone.velocity_setpoint, "env velocity setpoint");
   in.Pod(s.drone.position_setpoint, "env position setpoint");
-  s.task.episode_step = in.Scalar<int>("env episode step");
+  s.task.episode.length = in.Scalar<int>("env episode step");
   s.task.leg_index = in.Scalar<int>("env leg index");
   s.task.episode_index = in.Scalar<int>("env episode index");
-  s.task.episode_return = in.Scalar<double>("env episode return");
+  s.task.episode.episode_return = in.Scalar<double>("env episode return");
   s.task.total_energy_j = in.Scalar<double>("env energy");
   s.drone.diverged = in.Scalar<uint8_t>("env diverged") != 0;
   const size_t mj_size = snapshot.mj.size();

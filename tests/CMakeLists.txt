@@ -42,7 +42,7 @@ airpilot_tests(control_test DEPS airpilot_control
       envs/control/position_control_test.cc envs/control/rate_control_test.cc
       envs/control/velocity_control_test.cc)
 airpilot_tests(envcore_test COUNT_ALLOCATIONS DEPS airpilot_envcore
-  SOURCES envs/core/thread_pool_test.cc envs/core/vec_env_test.cc)
+  SOURCES envs/core/episode_tally_test.cc envs/core/thread_pool_test.cc envs/core/vec_env_test.cc)
 airpilot_tests(disturbances_test COUNT_ALLOCATIONS DEPS airpilot_disturbances
   SOURCES envs/disturbances/disturbance_params_test.cc envs/disturbances/dryden_turbulence_test.cc
       envs/disturbances/motor_noise_test.cc envs/disturbances/no_allocation_test.cc

@@ -225,8 +225,15 @@ void WriteState(BinaryWriter& w, const PpoState& s) {
   w.Scalar<int64_t>(s.iterations);
   w.Scalar<int64_t>(s.episodes);
   w.Scalar<uint8_t>(s.env_started);
-  w.Vector(s.episode_returns);
-  w.Vector(s.episode_lengths);
+  const auto envs = static_cast<Eigen::Index>(s.running_episodes.size());
+  Eigen::VectorXd returns(envs);
+  Eigen::Matrix<int64_t, Eigen::Dynamic, 1> lengths(envs);
+  for (Eigen::Index i = 0; i < envs; ++i) {
+    returns(i) = s.running_episodes[i].episode_return;
+    lengths(i) = s.running_episodes[i].length;
+  }
+  w.Vector(returns);
+  w.Vector(lengths);
   w.Vector(s.recent_returns);
   w.Vector(s.recent_lengths);
   w.Scalar<int64_t>(s.recent_count);
@@ -237,7 +244,7 @@ void WriteState(BinaryWriter& w, const PpoState& s) {
 void ReadState(BinaryReader& r, PpoState& s) {
   const Eigen::Index p = s.parameters.size();
   const Eigen::Index obs = s.observation_rms.mean.size();
-  const Eigen::Index envs = s.episode_returns.size();
+  const auto envs = static_cast<Eigen::Index>(s.running_episodes.size());
   r.Tag("NETW");
   r.Vector(s.parameters, p, "network parameters");
   r.Tag("ADAM");
@@ -257,8 +264,11 @@ void ReadState(BinaryReader& r, PpoState& s) {
   s.iterations = r.Scalar<int64_t>("progress");
   s.episodes = r.Scalar<int64_t>("progress");
   s.env_started = r.Scalar<uint8_t>("progress") != 0;
-  r.Vector(s.episode_returns, envs, "episode returns");
-  r.Vector(s.episode_lengths, envs, "episode lengths");
+  Eigen::VectorXd returns;
+  Eigen::Matrix<int64_t, Eigen::Dynamic, 1> lengths;
+  r.Vector(returns, envs, "episode returns");
+  r.Vector(lengths, envs, "episode lengths");
+  for (Eigen::Index i = 0; i < envs; ++i) s.running_episodes[i] = {returns(i), lengths(i)};
   r.Vector(s.recent_returns, kEpisodeWindow, "recent episode returns");
   r.Vector(s.recent_lengths, kEpisodeWindow, "recent episode lengths");
   s.recent_count = r.Scalar<int64_t>("progress");
@@ -297,8 +307,7 @@ PpoTrainer::PpoTrainer(int observation_size, int action_size, int num_envs, cons
   state_.rollout_rng.Seed(seed, 1);
   state_.shuffle_rng.Seed(seed, 2);
   state_.act_rng.Seed(seed, 3);
-  state_.episode_returns = Eigen::VectorXd::Zero(num_envs);
-  state_.episode_lengths = Eigen::Matrix<int64_t, Eigen::Dynamic, 1>::Zero(num_envs);
+  state_.running_episodes.assign(num_envs, {});
   state_.recent_returns = Eigen::VectorXd::Zero(kEpisodeWindow);
   state_.recent_lengths = Eigen::VectorXd::Zero(kEpisodeWindow);
 
@@ -394,8 +403,7 @@ void PpoTrainer::StartEnv(VectorEnv& env) {
   if (params_.normalize_observations) {
     UpdateRunningMeanStd(env.observations(), state_.observation_rms);
   }
-  state_.episode_returns.setZero();
-  state_.episode_lengths.setZero();
+  std::fill(state_.running_episodes.begin(), state_.running_episodes.end(), core::EpisodeTally{});
   state_.env_started = true;
 }
 
@@ -459,15 +467,13 @@ void PpoTrainer::CollectRollout(VectorEnv& env) {
     const std::vector<uint8_t>& truncated = env.truncated();
     bootstrap_rows_.clear();
     for (int i = 0; i < n; ++i) {
-      state_.episode_returns(i) += rewards(i);
-      ++state_.episode_lengths(i);
+      state_.running_episodes[i].Add(rewards(i));
       const bool done = terminated[i] || truncated[i];
       rollout_.dones[row0 + i] = done;
       rollout_.rewards(row0 + i) = rewards(i);
       if (done) {
-        RecordEpisode(state_.episode_returns(i), state_.episode_lengths(i));
-        state_.episode_returns(i) = 0.0;
-        state_.episode_lengths(i) = 0;
+        const core::EpisodeTally episode = state_.running_episodes[i].TakeAndClear();
+        RecordEpisode(episode.episode_return, episode.length);
       }
       if (truncated[i] && !terminated[i]) bootstrap_rows_.push_back(i);
     }

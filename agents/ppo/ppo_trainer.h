@@ -18,6 +18,7 @@
 #include "agents/ppo/rollout_buffer.h"
 #include "agents/ppo/running_mean_std.h"
 #include "common/rng.h"
+#include "envs/core/episode_tally.h"
 #include "envs/core/vector_env.h"
 
 namespace airpilot::agents {
@@ -67,8 +68,7 @@ struct PpoState {
   // Rollout position: whether the env has been reset by this trainer, and each env's running
   // episode return and length (checkpoints are taken between updates, so the buffer is empty).
   bool env_started = false;
-  Eigen::VectorXd episode_returns;
-  Eigen::Matrix<int64_t, Eigen::Dynamic, 1> episode_lengths;
+  std::vector<core::EpisodeTally> running_episodes;  // one per env
   // Ring of the last kEpisodeWindow finished episodes.
   Eigen::VectorXd recent_returns;
   Eigen::VectorXd recent_lengths;

@@ -18,6 +18,7 @@
 
 #include "envs/clover_env.h"
 #include "envs/clover_vec_env.h"
+#include "envs/core/episode_tally.h"
 #include "envs/pendulum/pendulum_env.h"
 #include "py_arrays.h"
 #include "py_render.h"
@@ -129,8 +130,7 @@ class VectorEnv {
  public:
   explicit VectorEnv(std::shared_ptr<V> vec)
       : vec_(std::move(vec)),
-        episode_return_(vec_->num_envs(), 0.0),
-        episode_length_(vec_->num_envs(), 0),
+        episodes_(vec_->num_envs()),
         start_(std::chrono::steady_clock::now()) {
     actions_.setZero(vec_->num_envs(), vec_->spec().action_size);
   }
@@ -145,8 +145,7 @@ class VectorEnv {
       py::gil_scoped_release release;
       entry.Run([&] { vec_->Reset(); });
     }
-    std::fill(episode_return_.begin(), episode_return_.end(), 0.0);
-    std::fill(episode_length_.begin(), episode_length_.end(), 0);
+    std::fill(episodes_.begin(), episodes_.end(), core::EpisodeTally{});
     return Matrix(vec_->observations());
   }
 
@@ -189,16 +188,14 @@ class VectorEnv {
       truncated.mutable_at(i) = vec_->truncated()[i] != 0;
       py::dict info = InfoDict(vec_->infos()[i]);
       if (info.contains("leg_json")) legs.append(i);
-      episode_return_[i] += reward;
-      ++episode_length_[i];
+      episodes_[i].Add(reward);
       if (vec_->terminated()[i] || vec_->truncated()[i]) {
+        const core::EpisodeTally done = episodes_[i].TakeAndClear();
         py::dict episode;
-        episode["r"] = episode_return_[i];
-        episode["l"] = episode_length_[i];
+        episode["r"] = done.episode_return;
+        episode["l"] = done.length;
         episode["t"] = t;
         info["episode"] = episode;
-        episode_return_[i] = 0.0;
-        episode_length_[i] = 0;
       }
       infos.append(std::move(info));
     }
@@ -210,8 +207,7 @@ class VectorEnv {
   EnvUse use_;
   std::shared_ptr<V> vec_;
   core::BatchMatrix actions_;
-  std::vector<double> episode_return_;
-  std::vector<int> episode_length_;
+  std::vector<core::EpisodeTally> episodes_;
   std::chrono::steady_clock::time_point start_;
 };
 
