@@ -34,7 +34,7 @@ airpilot_tests(common_test DEPS airpilot_common
   SOURCES common/atomic_file_test.cc common/binary_io_test.cc common/output_lock_test.cc
       common/params_test.cc
       common/process_test.cc)
-airpilot_tests(control_test DEPS airpilot_control
+airpilot_tests(control_test COUNT_ALLOCATIONS DEPS airpilot_control
   SOURCES envs/control/acceleration_to_thrust_test.cc envs/control/attitude_control_test.cc
       envs/control/cascade_params_test.cc envs/control/cascade_test.cc
       envs/control/control_allocation_test.cc envs/control/fast_trig_test.cc

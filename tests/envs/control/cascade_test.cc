@@ -3,36 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <array>
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
 #include <cstring>
 #include <limits>
-#include <new>
 #include <vector>
 
 #include "envs/control/control_math.h"
 #include "envs/control/motor_model.h"
-
-// Heap-allocation counter for the "Update does not allocate" test. Replacing the global operator
-// new is the only way to observe allocations; it counts only while enabled and changes nothing
-// else for the rest of the test binary.
-namespace {
-std::atomic<bool> g_count_allocations{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  if (g_count_allocations.load(std::memory_order_relaxed)) ++g_allocations;
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-// GCC cannot tell that these pair with the malloc above.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
+#include "tests/support/allocation_counter.h"
 
 namespace airpilot::control {
 namespace {
@@ -391,25 +369,21 @@ TEST(CascadeTest, UpdateDoesNotAllocate) {
   c.SetHoverThrust(sim.HoverCommand());
   c.SetPositionSetpoint(Eigen::Vector3d(5.0, -3.0, -6.0), 1.0);
   // The counter works: a vector of 1000 doubles is on the heap.
-  g_allocations = 0;
-  g_count_allocations = true;
   {
+    testing::AllocationCounter probe_allocations;
     std::vector<double> probe(1000, 1.0);
     volatile double sink = probe[999];
     (void)sink;
+    ASSERT_GE(probe_allocations.count(), 1);
   }
-  g_count_allocations = false;
-  ASSERT_GE(g_allocations.load(), 1);
-  g_allocations = 0;
-  g_count_allocations = true;
+  testing::AllocationCounter allocations;
   for (int i = 0; i < 2000; ++i) sim.Step(c.Update(sim.state), kDt);
   c.Reset();
   c.SetVelocitySetpoint(Eigen::Vector3d(1, 0, 0), 0.0);
   for (int i = 0; i < 100; ++i) sim.Step(c.Update(sim.state), kDt);
   Cascade copy = c;
   copy.Update(sim.state);
-  g_count_allocations = false;
-  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_EQ(allocations.count(), 0);
 }
 
 }  // namespace
