@@ -49,7 +49,7 @@ int RunMerge(const MergeOptions& o) {
   for (size_t f = 0; f < files.size(); ++f) {
     const h5::Group runs = files[f].root().OpenGroup("runs");
     for (const std::string& id : runs.Children()) {
-      const bool complete = runs.OpenGroup(id).StringAttribute("status") == "complete";
+      const bool complete = ReadRunStatus(runs.OpenGroup(id)) == RunStatus::kComplete;
       auto it = source.find(id);
       if (it == source.end()) {
         source[id] = f;
@@ -89,7 +89,7 @@ int RunMerge(const MergeOptions& o) {
   size_t complete = 0;
   for (const auto& [id, f] : source) {
     complete +=
-        files[f].root().OpenGroup("runs").OpenGroup(id).StringAttribute("status") == "complete";
+        ReadRunStatus(files[f].root().OpenGroup("runs").OpenGroup(id)) == RunStatus::kComplete;
   }
   fmt::print("merged {} shard file(s) of sweep '{}' into {}: {} runs ({} complete) of {} planned\n",
              files.size(), header.sweep_name, o.out, source.size(), complete, header.runs_planned);

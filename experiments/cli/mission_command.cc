@@ -47,7 +47,7 @@ void WriteMissionFile(const std::string& out, const std::string& config_toml,
   const RunInputs inputs = ReadRunInputs(config.run.env.model.path);
   record.id = RunId(config_toml, inputs);
   record.inputs = inputs.Text();
-  record.status = "complete";
+  record.status = RunStatus::kComplete;
   record.controller = o.controller;
   record.seed = config.mission.seed;
   record.config_toml = config_toml;

@@ -105,7 +105,7 @@ LoadedFlight LoadFlight(const h5::Group& root, const std::string& selector, int 
   LoadedFlight f;
   f.id = FindRun(root, selector, file);
   const h5::Group run = root.OpenGroup("runs").OpenGroup(f.id);
-  if (run.StringAttribute("status") != "complete") {
+  if (ReadRunStatus(run) != RunStatus::kComplete) {
     throw std::invalid_argument(fmt::format("{}: run {} failed ({}); it has no flights", file, f.id,
                                             run.StringAttribute("error")));
   }

@@ -78,7 +78,7 @@ Report BuildReport(const std::string& path) {
   const h5::Group run_groups = root.OpenGroup("runs");
   for (const std::string& id : RunIds(root)) {
     RunRecord r = ReadRun(run_groups.OpenGroup(id), /*with_data=*/false);
-    if (r.status != "complete") {
+    if (r.status != RunStatus::kComplete) {
       ++report.runs_failed;
       continue;
     }

@@ -279,13 +279,23 @@ Trajectory ReadTrajectory(const h5::Group& g) {
   return t;
 }
 
+RunStatus ReadRunStatus(const h5::Group& run_group) {
+  return run_group.StringAttribute("status") == "complete" ? RunStatus::kComplete
+                                                           : RunStatus::kFailed;
+}
+
+void WriteRunStatus(h5::Group& run_group, RunStatus status) {
+  run_group.SetAttribute("status",
+                         std::string(status == RunStatus::kComplete ? "complete" : "failed"));
+}
+
 void WriteRun(h5::Group& root, const RunRecord& r) {
   h5::Group runs = root.Has("runs") ? root.OpenGroup("runs") : root.CreateGroup("runs");
   if (runs.Has(r.id)) runs.Remove(r.id);
   h5::Group g = runs.CreateGroup(r.id);
   g.SetAttribute("id", r.id);
   g.SetAttribute("index", r.index);
-  g.SetAttribute("status", r.status);
+  WriteRunStatus(g, r.status);
   g.SetAttribute("error", r.error);
   g.SetAttribute("controller", r.controller);
   g.SetAttribute("seed", r.seed);
@@ -297,7 +307,7 @@ void WriteRun(h5::Group& root, const RunRecord& r) {
   }
   h5::Group axes = g.CreateGroup("axes");
   for (const auto& [key, value] : r.axes) axes.SetAttribute(key, value);
-  if (r.status != "complete") return;
+  if (r.status != RunStatus::kComplete) return;
   h5::Group eval = g.CreateGroup("evaluation");
   h5::Group summary = eval.CreateGroup("summary");
   WriteSummaryAttributes(summary, r.evaluation.summary);
@@ -320,7 +330,7 @@ RunRecord ReadRun(const h5::Group& g, bool with_data) {
   RunRecord r;
   r.id = g.StringAttribute("id");
   r.index = g.IntAttribute("index");
-  r.status = g.StringAttribute("status");
+  r.status = ReadRunStatus(g);
   r.error = g.StringAttribute("error");
   r.controller = g.StringAttribute("controller");
   r.seed = g.IntAttribute("seed");
@@ -329,7 +339,7 @@ RunRecord ReadRun(const h5::Group& g, bool with_data) {
   if (g.Has("inputs")) r.inputs = g.ReadString("inputs");
   const h5::Group axes = g.OpenGroup("axes");
   for (const std::string& key : axes.AttributeNames()) r.axes[key] = axes.StringAttribute(key);
-  if (r.status != "complete") return r;
+  if (r.status != RunStatus::kComplete) return r;
   const h5::Group eval = g.OpenGroup("evaluation");
   r.evaluation.summary = ReadSummaryAttributes(eval.OpenGroup("summary"));
   if (!with_data) return r;

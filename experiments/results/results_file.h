@@ -29,11 +29,15 @@ struct ResultsHeader {
   int64_t runs_planned = 0;  // runs of the whole sweep
 };
 
+// Whether a run finished with its results. Stored as the "status" attribute of its run group
+// ("complete", "failed"), read and written only by ReadRunStatus and WriteRunStatus.
+enum class RunStatus { kComplete, kFailed };
+
 struct RunRecord {
-  std::string id;      // stable: a hash of config_toml
-  int64_t index = 0;   // position in the sweep's expansion
-  std::string status;  // "complete" or "failed"
-  std::string error;   // why it failed
+  std::string id;     // stable: a hash of config_toml
+  int64_t index = 0;  // position in the sweep's expansion
+  RunStatus status = RunStatus::kFailed;
+  std::string error;  // why it failed
   std::string controller;
   int64_t seed = 0;
   std::map<std::string, std::string> axes;  // swept key -> its value (TOML text)
@@ -47,6 +51,11 @@ struct RunRecord {
   std::vector<Trajectory> trajectories;    // stored evaluation flights, by leg (episode) number
   std::vector<int> trajectory_legs;        // the evaluation episode each trajectory flew
 };
+
+// The "status" attribute of a run group (/runs/<id>): "complete" for kComplete, "failed" for
+// kFailed; any stored value but "complete" reads as kFailed (a run without results).
+RunStatus ReadRunStatus(const h5::Group& run_group);
+void WriteRunStatus(h5::Group& run_group, RunStatus status);
 
 void WriteHeader(h5::Group& root, const ResultsHeader& header);
 ResultsHeader ReadHeader(const h5::Group& root);  // runtime_error if not a results file

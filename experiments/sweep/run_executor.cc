@@ -83,7 +83,7 @@ RunRecord EvaluateRun(const RunConfig& config, const std::string& config_toml,
   if (!inputs) inputs = &read;
   record.id = RunId(config_toml, *inputs);
   record.inputs = inputs->Text();
-  record.status = "complete";
+  record.status = RunStatus::kComplete;
   record.controller = config.run.controller;
   record.seed = config.run.seed;
   record.config_toml = config_toml;

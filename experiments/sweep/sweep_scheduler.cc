@@ -87,7 +87,7 @@ RunRecord FailedRecord(const PlannedRun& run, const std::string& error) {
   RunRecord r;
   r.id = run.id;
   r.index = run.index;
-  r.status = "failed";
+  r.status = RunStatus::kFailed;
   r.error = error;
   r.controller = run.controller;
   r.seed = run.seed;
@@ -227,7 +227,7 @@ void SweepExecution::CheckOutput() {
   }
   const h5::Group runs = root.OpenGroup("runs");
   for (const std::string& id : runs.Children()) {
-    if (runs.OpenGroup(id).StringAttribute("status") == "complete") complete_.insert(id);
+    if (ReadRunStatus(runs.OpenGroup(id)) == RunStatus::kComplete) complete_.insert(id);
   }
 }
 

@@ -16,7 +16,7 @@ RunRecord MakeRun(int index, const std::string& controller, int seed, double spe
   RunRecord r;
   r.id = "run" + std::to_string(index);
   r.index = index;
-  r.status = "complete";
+  r.status = RunStatus::kComplete;
   r.controller = controller;
   r.seed = seed;
   r.axes = {{"run.controller", controller}, {"run.seed", std::to_string(seed)}};
@@ -42,7 +42,7 @@ TEST(ReportTest, GroupsMeansIntervalsAndComparisons) {
       MakeRun(4, "steady-state", 0, 1.0, 0.3), MakeRun(5, "steady-state", 1, 1.0, 0.3),
   };
   RunRecord failed = MakeRun(6, "airpilot", 2, 0, 0);
-  failed.status = "failed";
+  failed.status = RunStatus::kFailed;
   runs.push_back(failed);
   WriteResultsFileAtomically(path, h, runs);
   const Report r = BuildReport(path);

@@ -20,7 +20,7 @@ RunRecord FullRecord() {
   RunRecord r;
   r.id = "00112233aabbccdd";
   r.index = 3;
-  r.status = "complete";
+  r.status = RunStatus::kComplete;
   r.controller = "airpilot";
   r.seed = 2;
   r.axes = {{"reward.variant", "dense"}, {"run.seed", "2"}};
@@ -99,7 +99,7 @@ TEST_F(ResultsFileTest, EveryPartOfARunRoundTrips) {
   RunRecord failed;
   failed.id = "ffffffffffffffff";
   failed.index = 1;
-  failed.status = "failed";
+  failed.status = RunStatus::kFailed;
   failed.error = "exit code 1: boom";
   failed.config_toml = "x";
   WriteResultsFileAtomically(path_, h, {FullRecord(), failed});
@@ -159,9 +159,29 @@ TEST_F(ResultsFileTest, EveryPartOfARunRoundTrips) {
   EXPECT_EQ(t.planned_path, w.trajectories[0].planned_path);
 
   const RunRecord fr = ReadRun(root.OpenGroup("runs").OpenGroup("ffffffffffffffff"));
-  EXPECT_EQ(fr.status, "failed");
+  EXPECT_EQ(fr.status, RunStatus::kFailed);
   EXPECT_EQ(fr.error, "exit code 1: boom");
   EXPECT_FALSE(root.OpenGroup("runs").OpenGroup("ffffffffffffffff").Has("evaluation"));
+}
+
+// The status attribute keeps the strings of docs/hdf5.md ("complete", "failed"), and anything
+// else stored there reads as a run without results.
+TEST_F(ResultsFileTest, RunStatusIsStoredAsItsNameAndReadBack) {
+  {
+    h5::File f = h5::File::Create(path_);
+    h5::Group done = f.root().CreateGroup("done");
+    WriteRunStatus(done, RunStatus::kComplete);
+    h5::Group failed = f.root().CreateGroup("failed");
+    WriteRunStatus(failed, RunStatus::kFailed);
+    f.root().CreateGroup("other").SetAttribute("status", "running");
+    f.Commit();
+  }
+  h5::File f = h5::File::OpenReadOnly(path_);
+  EXPECT_EQ(f.root().OpenGroup("done").StringAttribute("status"), "complete");
+  EXPECT_EQ(f.root().OpenGroup("failed").StringAttribute("status"), "failed");
+  EXPECT_EQ(ReadRunStatus(f.root().OpenGroup("done")), RunStatus::kComplete);
+  EXPECT_EQ(ReadRunStatus(f.root().OpenGroup("failed")), RunStatus::kFailed);
+  EXPECT_EQ(ReadRunStatus(f.root().OpenGroup("other")), RunStatus::kFailed);
 }
 
 // A file written before diverged_rate and invalid_action_rate existed still reads: the missing
