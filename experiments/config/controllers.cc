@@ -6,23 +6,33 @@ namespace airpilot {
 
 const std::vector<ControllerInfo>& Controllers() {
   static const std::vector<ControllerInfo> table = {
-      {"px4-default", false, "position", "the stock PX4 position controller, default MPC_ gains"},
-      {"fixed-pid", false, "gains",
+      {"px4-default", false, "position", ControllerBuild::kPx4Default,
+       "the stock PX4 position controller, default MPC_ gains"},
+      {"fixed-pid", false, "gains", ControllerBuild::kFixedPid,
        "the paper's PID velocity law with constant baselines.kp/ki/kd"},
-      {"tuned-pid", false, "gains", "fixed-pid with gains tuned first by a cross-entropy search"},
-      {"paper-pid", false, "velocity_mps",
+      {"tuned-pid", false, "gains", ControllerBuild::kTunedPid,
+       "fixed-pid with gains tuned first by a cross-entropy search"},
+      {"paper-pid", false, "velocity_mps", ControllerBuild::kPaperPid,
        "the paper's Eq. 5 PID at baselines.paper_pid gains: no Eq. 7, no anti-windup"},
-      {"airpilot", true, "gains", "the PPO policy choosing (Kp, Ki, Kd) each agent step"},
-      {"steady-state", true, "gains", "the gains the airpilot policy settles to, held constant"},
-      {"pure-drl", true, "velocity", "a PPO policy giving velocity setpoints directly"},
+      {"airpilot", true, "gains", ControllerBuild::kPolicy,
+       "the PPO policy choosing (Kp, Ki, Kd) each agent step"},
+      {"steady-state", true, "gains", ControllerBuild::kSteadyState,
+       "the gains the airpilot policy settles to, held constant"},
+      {"pure-drl", true, "velocity", ControllerBuild::kPolicy,
+       "a PPO policy giving velocity setpoints directly"},
   };
   return table;
 }
 
-const ControllerInfo& FindController(std::string_view name) {
+const ControllerInfo* LookupController(std::string_view name) {
   for (const ControllerInfo& c : Controllers()) {
-    if (c.name == name) return c;
+    if (c.name == name) return &c;
   }
+  return nullptr;
+}
+
+const ControllerInfo& FindController(std::string_view name) {
+  if (const ControllerInfo* c = LookupController(name)) return *c;
   std::string known;
   for (const ControllerInfo& c : Controllers()) known += (known.empty() ? "" : ", ") + c.name;
   throw std::invalid_argument("unknown controller '" + std::string(name) + "' (one of: " + known +

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "experiments/config/controllers.h"
 #include "experiments/config/param_format.h"
 
 namespace airpilot {
@@ -27,7 +28,8 @@ std::vector<ParamError> ValidateEvaluationTarget(const EvaluationParams& evaluat
 std::vector<ParamError> ValidateBaselineGains(const BaselineParams& baselines,
                                               const TaskParams& task,
                                               const std::string& controller) {
-  if (controller != "fixed-pid" && controller != "tuned-pid") return {};
+  const ControllerInfo* info = LookupController(controller);
+  if (!info || !info->flies_baseline_gains()) return {};
   struct Gain {
     const char* name;
     double value, lo, hi;

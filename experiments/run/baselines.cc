@@ -4,6 +4,7 @@
 
 #include "agents/baselines/fixed_controllers.h"
 #include "agents/baselines/paper_pid_controller.h"
+#include "experiments/config/controllers.h"
 #include "experiments/run/evaluation.h"
 
 namespace airpilot {
@@ -40,18 +41,25 @@ agents::GainTunerResult TunePidGains(std::shared_ptr<const CloverModel> model,
 
 ControllerFactory MakeBaseline(const std::string& name, std::shared_ptr<const CloverModel> model,
                                const EnvConfig& config, const BaselineParams& params) {
-  if (name == "px4-default") {
-    return [] { return std::make_unique<agents::Px4DefaultController>(); };
-  }
-  if (name == "fixed-pid") return FixedPid({params.kp, params.ki, params.kd}, config.task);
-  if (name == "tuned-pid") return FixedPid(TunePidGains(model, config, params).best, config.task);
-  if (name == "paper-pid") {
-    const PaperPidParams& p = params.paper_pid;
-    const PidGains gains{p.kp, p.ki, p.kd};
-    agents::PaperPidController check(gains, p.integral_limit);  // bad gains fail before flying
-    return [gains, limit = p.integral_limit] {
-      return std::make_unique<agents::PaperPidController>(gains, limit);
-    };
+  const ControllerInfo* info = LookupController(name);
+  switch (info ? info->build : ControllerBuild::kPolicy) {
+    case ControllerBuild::kPx4Default:
+      return [] { return std::make_unique<agents::Px4DefaultController>(); };
+    case ControllerBuild::kFixedPid:
+      return FixedPid({params.kp, params.ki, params.kd}, config.task);
+    case ControllerBuild::kTunedPid:
+      return FixedPid(TunePidGains(model, config, params).best, config.task);
+    case ControllerBuild::kPaperPid: {
+      const PaperPidParams& p = params.paper_pid;
+      const PidGains gains{p.kp, p.ki, p.kd};
+      agents::PaperPidController check(gains, p.integral_limit);  // bad gains fail before flying
+      return [gains, limit = p.integral_limit] {
+        return std::make_unique<agents::PaperPidController>(gains, limit);
+      };
+    }
+    case ControllerBuild::kPolicy:
+    case ControllerBuild::kSteadyState:
+      break;  // not a baseline: MakePolicyBaseline's, or no controller at all
   }
   throw std::invalid_argument("unknown controller '" + name + "'");
 }

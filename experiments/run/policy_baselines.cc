@@ -84,17 +84,18 @@ ControllerFactory MakePolicyBaseline(const std::string& name, PolicyFunction pol
                                      const RunConfig& config,
                                      std::shared_ptr<const CloverModel> model) {
   const std::string& mode = config.env.task.action_mode;
-  const std::string& needed = FindController(name).action_mode;
+  const ControllerInfo& info = FindController(name);
+  const std::string& needed = info.action_mode;
   if (mode != needed) {
     throw std::invalid_argument("controller '" + name +
                                 "' needs a policy trained with "
                                 "task.action_mode = " +
                                 needed + "; this one has " + mode);
   }
-  if (name == "airpilot" || name == "pure-drl") {
+  if (info.build == ControllerBuild::kPolicy) {
     return [policy, name, mode] { return std::make_unique<PolicyController>(policy, name, mode); };
   }
-  if (name == "steady-state") {
+  if (info.build == ControllerBuild::kSteadyState) {
     const agents::Gains g = SteadyStateGains(policy, config, model);
     const PidGains gains{g[0], g[1], g[2]};
     const PidGainBounds bounds = config.env.task.gain_bounds();

@@ -62,7 +62,9 @@ RunRecord ExecuteRun(RunConfig config, const std::string& config_toml, const Run
     training = std::move(trained.curves);
     factory = MakePolicyBaseline(config.run.controller, trained.policy, config, model);
   } else {
-    if (config.run.controller == "tuned-pid") progress("tune", 0, 1);
+    if (FindController(config.run.controller).build == ControllerBuild::kTunedPid) {
+      progress("tune", 0, 1);
+    }
     factory = MakeBaseline(config.run.controller, model, config.env, config.baselines);
   }
   RunRecord record = EvaluateRun(config, config_toml, factory, std::move(training), options,

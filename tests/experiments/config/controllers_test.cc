@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "experiments/config/config_error.h"
 #include "experiments/config/env_setup.h"
@@ -31,6 +33,27 @@ TEST(ControllersTest, UnknownNamesAreRefusedWithTheKnownOnes) {
   }
   EXPECT_EQ(JoinNames(ControllerNames(true)), "airpilot, steady-state and pure-drl");
   EXPECT_EQ(JoinNames({"a"}, " or "), "a");
+}
+
+// The traits the factories and checks dispatch on: a policy controller is built from the policy,
+// a fixed one is not, and only fixed-pid and tuned-pid fly baselines.kp/ki/kd.
+TEST(ControllersTest, TheTableSaysHowEachControllerIsBuilt) {
+  for (const ControllerInfo& c : Controllers()) {
+    const bool from_policy =
+        c.build == ControllerBuild::kPolicy || c.build == ControllerBuild::kSteadyState;
+    EXPECT_EQ(from_policy, c.needs_policy) << c.name;
+    EXPECT_EQ(LookupController(c.name), &c);
+  }
+  EXPECT_EQ(FindController("px4-default").build, ControllerBuild::kPx4Default);
+  EXPECT_EQ(FindController("tuned-pid").build, ControllerBuild::kTunedPid);
+  EXPECT_EQ(FindController("paper-pid").build, ControllerBuild::kPaperPid);
+  EXPECT_EQ(FindController("pure-drl").build, ControllerBuild::kPolicy);
+  std::vector<std::string> with_baseline_gains;
+  for (const ControllerInfo& c : Controllers()) {
+    if (c.flies_baseline_gains()) with_baseline_gains.push_back(c.name);
+  }
+  EXPECT_EQ(with_baseline_gains, (std::vector<std::string>{"fixed-pid", "tuned-pid"}));
+  EXPECT_EQ(LookupController("nobody"), nullptr);
 }
 
 }  // namespace
