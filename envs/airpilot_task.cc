@@ -146,7 +146,7 @@ core::StepResult AirPilotTask::Evaluate(const Drone& drone, const DroneStepResul
   bool new_leg = false;
   if (settled) {
     info.flags |= kSettled | kLegDone;
-    info.leg = state_.leg.Finish(false);
+    info.leg = state_.leg.MetricsSoFar(false);
     summary.effective_speed = info.leg.effective_speed_mps;
     if (task_.random_targets) {
       ++state_.leg_index;
@@ -155,9 +155,9 @@ core::StepResult AirPilotTask::Evaluate(const Drone& drone, const DroneStepResul
       new_leg = true;
     }
   } else if ((result.terminated || result.truncated) && state_.leg.steps() > 0 &&
-             !(state_.leg.Finish(false).settled)) {
+             !(state_.leg.MetricsSoFar(false).settled)) {
     info.flags |= kLegDone;
-    info.leg = state_.leg.Finish(crashed);
+    info.leg = state_.leg.MetricsSoFar(crashed);
   }
   if (crashed) info.flags |= kCrashed;
   if (out) info.flags |= kOutOfBounds;

@@ -95,7 +95,7 @@ void LegTracker::Read(BinaryReader& in) {
   }
 }
 
-LegMetrics LegTracker::Finish(bool crashed) const {
+LegMetrics LegTracker::MetricsSoFar(bool crashed) const {
   LegMetrics m = metrics_;
   m.crashed = crashed;
   m.duration_s = steps_ * dt_;

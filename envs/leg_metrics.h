@@ -45,7 +45,7 @@ class LegTracker {
   // The action of the current step had a non-finite component (it was replaced).
   void CountInvalidAction() { ++metrics_.invalid_actions; }
   // Metrics of the leg so far (settled or cut short by the episode's end).
-  LegMetrics Finish(bool crashed) const;
+  LegMetrics MetricsSoFar(bool crashed) const;
 
   // The whole state, for checkpoints (common/binary_io.h).
   void Write(BinaryWriter& out) const;

@@ -73,7 +73,7 @@ std::vector<double> DoublesOf(const CloverVecEnv& vec) {
     vec.env(i).drone().SaveData(mj);
     out.insert(out.end(), mj.begin(), mj.end());
     const AirPilotTaskState& t = vec.env(i).task_state();
-    const LegMetrics leg = t.leg.Finish(false);
+    const LegMetrics leg = t.leg.MetricsSoFar(false);
     for (double v : {leg.energy_j, leg.nav_error_m, leg.final_error_m, leg.overshoot_m,
                      leg.max_tilt_deg, t.total_energy_j, t.episode.episode_return, t.pe_integral,
                      t.error_integral.x(), t.error_integral.y(), t.error_integral.z()}) {

@@ -29,7 +29,7 @@ TEST_F(LegMetricsTest, StraightApproachSettlesWithEquationNineSpeed) {
   }
   // Inside tolerance from x >= 3.9, i.e. step 98; the 50th step inside is step 147.
   EXPECT_EQ(settled_at, 147);
-  const LegMetrics m = tracker_.Finish(false);
+  const LegMetrics m = tracker_.MetricsSoFar(false);
   EXPECT_TRUE(m.settled);
   EXPECT_NEAR(m.settling_time_s, (147 - 50) * 0.04, 1e-12);  // Eq. 9: 0.04 * (Timestep - 50)
   EXPECT_NEAR(m.effective_speed_mps, 4.0 / ((147 - 50) * 0.04), 1e-12);
@@ -47,7 +47,7 @@ TEST_F(LegMetricsTest, OvershootIsMeasuredAlongTheStartTargetLine) {
   tracker_.Update(Vector3d(2, 0, 0), 0, 0);
   tracker_.Update(Vector3d(4.3, 1.0, 0), 0, 0);
   tracker_.Update(Vector3d(4.1, 0, 0), 0, 0);
-  const LegMetrics m = tracker_.Finish(false);
+  const LegMetrics m = tracker_.MetricsSoFar(false);
   EXPECT_TRUE(m.passed_target);
   EXPECT_NEAR(m.overshoot_m, 0.3, 1e-12);
 }
@@ -58,13 +58,13 @@ TEST_F(LegMetricsTest, LeavingTheToleranceRestartsTheCount) {
   for (int k = 0; k < 49; ++k) EXPECT_FALSE(tracker_.Update(Vector3d(4, 0, 0), 0, 0));
   EXPECT_TRUE(tracker_.Update(Vector3d(4, 0, 0), 0, 0));
   // Final entry at step 51: settling time 50 steps of 0.04 s.
-  EXPECT_NEAR(tracker_.Finish(false).settling_time_s, 50 * 0.04, 1e-12);
+  EXPECT_NEAR(tracker_.MetricsSoFar(false).settling_time_s, 50 * 0.04, 1e-12);
 }
 
 TEST_F(LegMetricsTest, UnsettledLegHasInfiniteSettlingAndZeroSpeed) {
   // Oscillating 1.36 m from the target, as the paper's PID: never settles.
   for (int k = 0; k < 300; ++k) tracker_.Update(Vector3d(4 - 1.36, 0, 0), 0, 0);
-  const LegMetrics m = tracker_.Finish(true);
+  const LegMetrics m = tracker_.MetricsSoFar(true);
   EXPECT_FALSE(m.settled);
   EXPECT_TRUE(std::isinf(m.settling_time_s));
   EXPECT_DOUBLE_EQ(m.effective_speed_mps, 0.0);
@@ -78,7 +78,7 @@ TEST_F(LegMetricsTest, UnsettledLegHasInfiniteSettlingAndZeroSpeed) {
 TEST_F(LegMetricsTest, DivergedLegHasNaNErrorsNotZero) {
   tracker_.Update(Vector3d(1, 0, 0), 2.0, 0.5);
   tracker_.Diverge();
-  const LegMetrics m = tracker_.Finish(false);
+  const LegMetrics m = tracker_.MetricsSoFar(false);
   EXPECT_TRUE(m.diverged);
   EXPECT_FALSE(m.settled);
   EXPECT_TRUE(std::isnan(m.nav_error_m));
@@ -88,7 +88,7 @@ TEST_F(LegMetricsTest, DivergedLegHasNaNErrorsNotZero) {
   // Even on its very first step (the mass-1e-9 model diverges there).
   tracker_.Begin(1, Vector3d::Zero(), Vector3d(4, 0, 0));
   tracker_.Diverge();
-  EXPECT_TRUE(std::isnan(tracker_.Finish(false).nav_error_m));
+  EXPECT_TRUE(std::isnan(tracker_.MetricsSoFar(false).nav_error_m));
   EXPECT_EQ(tracker_.steps(), 1);
 }
 
@@ -97,12 +97,12 @@ TEST_F(LegMetricsTest, InvalidActionsAreCountedPerLegAndResetByTheNextLeg) {
   tracker_.Update(Vector3d(1, 0, 0), 0, 0);
   tracker_.CountInvalidAction();
   tracker_.Update(Vector3d(2, 0, 0), 0, 0);
-  const LegMetrics m = tracker_.Finish(false);
+  const LegMetrics m = tracker_.MetricsSoFar(false);
   EXPECT_EQ(m.invalid_actions, 2);
   EXPECT_FALSE(m.diverged);
   EXPECT_NEAR(m.final_error_m, 2.0, 1e-12);  // the flight went on: finite errors
   tracker_.Begin(1, Vector3d(2, 0, 0), Vector3d(4, 0, 0));
-  EXPECT_EQ(tracker_.Finish(false).invalid_actions, 0);
+  EXPECT_EQ(tracker_.MetricsSoFar(false).invalid_actions, 0);
 }
 
 }  // namespace
