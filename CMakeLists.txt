@@ -45,7 +45,7 @@ find_package(PNG REQUIRED)
 # The dependency rule is enforced by the include paths: a library's headers are staged (as
 # symlinks, under their repository paths) into a folder of its own, and a target sees only its
 # own folder and those of the libraries it links. An include of a library the target does not
-# link therefore fails to compile. tests/layering_test.py checks the rule's table as well.
+# link therefore fails to compile. tests/tree/test_layering.py checks the rule's table as well.
 set(AIRPILOT_STAGE ${PROJECT_BINARY_DIR}/include)
 file(REMOVE_RECURSE ${AIRPILOT_STAGE})  # a header removed from a list must not linger
 function(airpilot_library name)
