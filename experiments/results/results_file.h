@@ -77,7 +77,6 @@ void WriteResultsFileAtomically(const std::string& path, const ResultsHeader& he
                                 const std::vector<RunRecord>& runs,
                                 const std::function<void(h5::Group& root)>& extra = {});
 
-// The software version and commit this binary was built from.
 // The header of a file that holds one run (`airpilot run`, `airpilot mission`): `sweep_id` (the
 // hash of the run's id), `name`, the run's config, this build's version and commit.
 ResultsHeader SingleRunHeader(const std::string& sweep_id, const std::string& name,
@@ -87,6 +86,7 @@ ResultsHeader SingleRunHeader(const std::string& sweep_id, const std::string& na
 // overwritten) or its folder is missing or not writable.
 void CheckNewOutputFile(const std::string& path);
 
+// The software version and commit this binary was built from.
 std::string SoftwareVersion();
 std::string GitCommit();
 
