@@ -396,7 +396,7 @@ struct Expansion {
 
 // Hands the runs of one product of axes to on_run one by one (validating each), seeds innermost.
 void ExpandProduct(const std::string& path, const std::vector<std::string>& sets,
-                   const std::vector<SweepAxis>& axes, const std::shared_ptr<ModelCache>& rates,
+                   const std::vector<SweepAxis>& axes, const std::shared_ptr<ModelCache>& models,
                    const SweepPlan& plan, Expansion& e,
                    const std::function<void(PlannedRun&&)>& on_run) {
   std::vector<size_t> pick(axes.size(), 0);
@@ -416,7 +416,7 @@ void ExpandProduct(const std::string& path, const std::vector<std::string>& sets
       axis_sets.push_back(fmt::format("run.seed={}", seed));
       if (plan.seeds.size() > 1) run.axes["run.seed"] = std::to_string(seed);
       RunConfig config = e.base;
-      std::vector<config::Section> sections = RunSections(config, rates);
+      std::vector<config::Section> sections = RunSections(config, models);
       try {
         config::LoadConfigText("", path, axis_sets, sections);
       } catch (const ConfigError&) {
@@ -425,7 +425,7 @@ void ExpandProduct(const std::string& path, const std::vector<std::string>& sets
         std::vector<std::string> run_sets = sets;
         run_sets.insert(run_sets.end(), axis_sets.begin(), axis_sets.end());
         RunConfig again;
-        std::vector<config::Section> again_sections = RunSections(again, rates);
+        std::vector<config::Section> again_sections = RunSections(again, models);
         try {
           config::LoadConfig(path, run_sets, again_sections, {"sweep"});
         } catch (const ConfigError& error) {
@@ -502,10 +502,10 @@ std::string ExpandSweep(const SweepPlan& plan, const std::vector<std::string>& s
                         const std::function<void(PlannedRun&&)>& on_run) {
   // For each group, the cartesian product of the shared axes and the group's, the first axis
   // outermost, seeds innermost.
-  auto rates = std::make_shared<ModelCache>();  // one model load for all runs
+  auto models = std::make_shared<ModelCache>();  // one model load for all runs
   Expansion e;
   {
-    std::vector<config::Section> base_sections = RunSections(e.base, rates);
+    std::vector<config::Section> base_sections = RunSections(e.base, models);
     config::LoadConfig(plan.file, sets, base_sections, {"sweep"});
   }
   std::vector<SweepGroup> groups = plan.groups;
@@ -513,7 +513,7 @@ std::string ExpandSweep(const SweepPlan& plan, const std::vector<std::string>& s
   for (const SweepGroup& group : groups) {
     std::vector<SweepAxis> product = plan.axes;
     product.insert(product.end(), group.axes.begin(), group.axes.end());
-    ExpandProduct(plan.file, sets, product, rates, plan, e, on_run);
+    ExpandProduct(plan.file, sets, product, models, plan, e, on_run);
   }
   return e.sweep_id.Hex();
 }
