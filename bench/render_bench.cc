@@ -27,6 +27,7 @@
 #include <thread>
 #include <vector>
 
+#include "common/errors.h"
 #include "common/process.h"
 #include "envs/clover_model.h"
 #include "envs/render/frame_queue.h"
@@ -67,7 +68,7 @@ Options Parse(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
+      if (i + 1 >= argc) throw BadInputError(a + " needs a value");
       return argv[++i];
     };
     if (a == "--model")
@@ -91,10 +92,9 @@ Options Parse(int argc, char** argv) {
     else if (a == "--ablate")
       o.ablate = true;
     else
-      throw std::invalid_argument("unknown option " + a +
-                                  " (see the comment atop render_bench.cc)");
+      throw BadInputError("unknown option " + a + " (see the comment atop render_bench.cc)");
   }
-  if (o.frames < 2 || o.reps < 1 || o.presets.empty()) throw std::invalid_argument("bad counts");
+  if (o.frames < 2 || o.reps < 1 || o.presets.empty()) throw BadInputError("bad counts");
   return o;
 }
 

@@ -12,6 +12,8 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "common/errors.h"
+
 namespace airpilot {
 namespace {
 
@@ -125,7 +127,7 @@ std::string FollowSymlinks(const std::string& path) {
   for (int links = 0;; ++links) {
     std::error_code ec;
     if (!fs::is_symlink(fs::symlink_status(at, ec))) return at.string();
-    if (links == 40) throw std::invalid_argument(path + ": a loop of symbolic links");
+    if (links == 40) throw BadInputError(path + ": a loop of symbolic links");
     const fs::path target = fs::read_symlink(at, ec);
     if (ec) return at.string();  // unreadable: the name itself, as the open then fails
     at = target.is_absolute() ? target : at.parent_path() / target;
@@ -184,7 +186,7 @@ std::string ReadFileBytes(const std::string& path) {
   struct stat info {};
   if (::fstat(fd.get(), &info) != 0) Fail(path, "cannot stat", errno);
   if (!S_ISREG(info.st_mode)) {
-    throw std::invalid_argument(path + " is not a regular file (a folder or a device)");
+    throw BadInputError(path + " is not a regular file (a folder or a device)");
   }
   std::string bytes;
   bytes.reserve(static_cast<size_t>(info.st_size));

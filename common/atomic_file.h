@@ -9,6 +9,8 @@
 #include <string>
 #include <string_view>
 
+#include "common/errors.h"
+
 namespace airpilot {
 
 // Replaces `path` (the file a symlink there leads to) by `bytes`. Throws
@@ -17,12 +19,12 @@ namespace airpilot {
 void WriteFileAtomically(const std::string& path, std::string_view bytes);
 
 // The whole content of a regular file; throws std::runtime_error naming the path and the cause,
-// std::invalid_argument for a folder or a device.
+// BadInputError for a folder or a device.
 std::string ReadFileBytes(const std::string& path);
 
 // The file a write to `path` lands on: `path` itself unless it is a symbolic link, else where its
 // links lead (a relative target from the link's folder; a dangling link: the path it names).
-// Throws std::invalid_argument for a loop of links.
+// Throws BadInputError for a loop of links.
 std::string FollowSymlinks(const std::string& path);
 
 // "<path>.tmp.<host>.<pid>": the temporary name this process writes `path` under before renaming

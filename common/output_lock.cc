@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "common/atomic_file.h"
+#include "common/errors.h"
 
 namespace airpilot {
 namespace {
@@ -44,7 +45,7 @@ std::string LockPath(const std::string& output) {
 }  // namespace
 
 OutputLock::OutputLock(const std::string& output, const std::string& command) {
-  if (output.empty()) throw std::invalid_argument("the output path (--out) is empty");
+  if (output.empty()) throw BadInputError("the output path (--out) is empty");
   path_ = LockPath(output);
   // The holder removes the file when it ends: a lock taken on a file that was removed (or
   // replaced) meanwhile is not the lock; take it again on the file now under the name.
@@ -54,7 +55,7 @@ OutputLock::OutputLock(const std::string& output, const std::string& command) {
       const int error = errno;
       if (error == ENOENT || error == ENOTDIR) {  // where the output would go is no folder
         const std::string folder = std::filesystem::absolute(output).parent_path().string();
-        throw std::invalid_argument(output + ": no such folder " + folder);
+        throw BadInputError(output + ": no such folder " + folder);
       }
       throw std::runtime_error(path_ + ": cannot create the lock file: " + std::strerror(error));
     }
@@ -64,8 +65,8 @@ OutputLock::OutputLock(const std::string& output, const std::string& command) {
       ::close(fd_);
       fd_ = -1;
       if (error == EWOULDBLOCK) {
-        throw std::invalid_argument(output + " is being written by " + holder + " (its lock: " +
-                                    path_ + "); wait for it to end, or choose another output");
+        throw BadInputError(output + " is being written by " + holder + " (its lock: " + path_ +
+                            "); wait for it to end, or choose another output");
       }
       throw std::runtime_error(path_ + ": cannot lock: " + std::strerror(error));
     }

@@ -7,11 +7,13 @@
 
 #include <string>
 
+#include "common/errors.h"
+
 namespace airpilot {
 
 class OutputLock {
  public:
-  // Throws std::invalid_argument (bad input: exit 2) when another process holds the lock,
+  // Throws BadInputError (bad input: exit 2) when another process holds the lock,
   // naming it and its PID; std::runtime_error when the lock file cannot be made.
   OutputLock(const std::string& output, const std::string& command);
   ~OutputLock();

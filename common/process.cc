@@ -14,6 +14,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "common/errors.h"
+
 extern char** environ;
 
 namespace airpilot {
@@ -89,7 +91,7 @@ Subprocess::Subprocess(const std::vector<std::string>& argv, bool pipe_stdin, bo
 
 Subprocess::Subprocess(const std::vector<std::string>& argv, const ProcessOptions& options) {
   using Stream = ProcessOptions::Stream;
-  if (argv.empty() || argv[0].empty()) throw std::invalid_argument("no program to run");
+  if (argv.empty() || argv[0].empty()) throw BadInputError("no program to run");
   program_ = argv[0];
   std::vector<char*> args;
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
@@ -151,8 +153,8 @@ Subprocess::Subprocess(const std::vector<std::string>& argv, const ProcessOption
     CloseFd(err_fd_);
     CloseFd(out_fd_);
     if (rc == ENOENT || rc == EACCES || rc == ENOEXEC || rc == ENOTDIR) {
-      throw std::invalid_argument("cannot run '" + program_ + "': " + std::strerror(rc) +
-                                  " (give a path or a program on PATH)");
+      throw BadInputError("cannot run '" + program_ + "': " + std::strerror(rc) +
+                          " (give a path or a program on PATH)");
     }
     throw SystemError("posix_spawnp " + program_, rc);
   }

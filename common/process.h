@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "common/errors.h"
+
 namespace airpilot {
 
 // Where a child's standard streams go.
@@ -40,7 +42,7 @@ class Subprocess {
  public:
   // Starts argv[0] (a path, or a name looked up in PATH) with argv; stdin is a pipe when
   // `pipe_stdin` (else /dev/null), stdout is captured when `capture_stdout` (else /dev/null).
-  // Throws std::invalid_argument when the program cannot be found or executed (a bad path is
+  // Throws BadInputError when the program cannot be found or executed (a bad path is
   // bad input), std::runtime_error for other failures of the system calls.
   Subprocess(const std::vector<std::string>& argv, bool pipe_stdin, bool capture_stdout);
   // The same with every stream chosen (see ProcessOptions).

@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "common/errors.h"
+
 namespace airpilot {
 namespace {
 
@@ -9,7 +11,7 @@ namespace {
 const EnvConfig& Validated(const EnvConfig& config, const CloverModel& model) {
   const std::vector<ParamError> errors = ValidateRates(config, model.physics_rate_hz());
   if (!errors.empty()) {
-    throw std::invalid_argument(errors.front().key + ": " + errors.front().message);
+    throw BadInputError(errors.front().key + ": " + errors.front().message);
   }
   return config;
 }
@@ -52,7 +54,7 @@ StepResult CloverEnv::Step(const float* action, float* observation) {
 void CloverEnv::StepTogether(CloverEnv* const* envs, const float* const* actions,
                              float* const* observations, StepResult* results, int n) {
   if (n < 1 || n > kStepsTogether) {
-    throw std::invalid_argument("CloverEnv::StepTogether: 1 to kStepsTogether envs");
+    throw std::logic_error("CloverEnv::StepTogether: 1 to kStepsTogether envs");
   }
   // The stages of one agent step, as mj_step = mj_step1 + mj_step2: the task turns the action
   // into the drone's setpoint, the drone flies the physics steps, the task judges the result
@@ -87,7 +89,7 @@ void CloverEnv::Save(EnvSnapshot& snapshot) const {
 }
 
 void CloverEnv::Restore(const EnvSnapshot& snapshot) {
-  if (!snapshot.state) throw std::invalid_argument("CloverEnv::Restore: empty snapshot");
+  if (!snapshot.state) throw std::logic_error("CloverEnv::Restore: empty snapshot");
   task_.set_state(snapshot.state->task);
   drone_.Restore(snapshot.state->drone, snapshot.mj);
 }

@@ -11,6 +11,7 @@
 #include <optional>
 #include <vector>
 
+#include "common/errors.h"
 #include "envs/airpilot_task.h"
 #include "envs/clover_model.h"
 #include "envs/control/cascade.h"
@@ -40,7 +41,7 @@ struct EnvSnapshot {
 class CloverEnv {
  public:
   // `config` must have passed validation (the config layer and ValidateRates); the constructor
-  // still checks ValidateRates and throws std::invalid_argument naming the key.
+  // still checks ValidateRates and throws BadInputError naming the key.
   CloverEnv(std::shared_ptr<const CloverModel> model, const EnvConfig& config, uint64_t seed);
   CloverEnv(const CloverEnv&) = delete;
   CloverEnv& operator=(const CloverEnv&) = delete;

@@ -9,15 +9,16 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/errors.h"
 #include "envs/control/cascade.h"
 #include "envs/control/motor_model.h"
 
 namespace airpilot {
 
 // A model file that cannot be used: the message names the file and the missing element.
-class ModelError : public std::runtime_error {
+class ModelError : public BadInputError {
  public:
-  using std::runtime_error::runtime_error;
+  using BadInputError::BadInputError;
 };
 
 struct CloverIds {

@@ -217,7 +217,7 @@ DroneStepResult Drone::Step() {
 
 void Drone::StepTogether(Drone* const* drones, DroneStepResult* results, int n) {
   if (n < 1 || n > kMaxTogether) {
-    throw std::invalid_argument("Drone::StepTogether: 1 to kMaxTogether drones");
+    throw std::logic_error("Drone::StepTogether: 1 to kMaxTogether drones");
   }
   double min_cos_tilt[kMaxTogether];
   int steps = 0;

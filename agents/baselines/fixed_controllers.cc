@@ -3,14 +3,16 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/errors.h"
+
 namespace airpilot::agents {
 namespace {
 
 float ToAction(double value, double lo, double hi, const char* name) {
   if (value < lo || value > hi) {
-    throw std::invalid_argument(std::string(name) + " = " + std::to_string(value) +
-                                " is outside the env's range [" + std::to_string(lo) + ", " +
-                                std::to_string(hi) + "]");
+    throw BadInputError(std::string(name) + " = " + std::to_string(value) +
+                        " is outside the env's range [" + std::to_string(lo) + ", " +
+                        std::to_string(hi) + "]");
   }
   return hi > lo ? static_cast<float>(2.0 * (value - lo) / (hi - lo) - 1.0) : 0.0f;
 }

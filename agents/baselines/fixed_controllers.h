@@ -3,6 +3,7 @@
 #pragma once
 
 #include "agents/baselines/controller.h"
+#include "common/errors.h"
 #include "common/pid_gains.h"
 
 namespace airpilot::agents {
@@ -21,7 +22,7 @@ class Px4DefaultController : public Controller {
 class FixedPidController : public Controller {
  public:
   // `bounds` are the env's gains-mode box (TaskParams::gain_bounds): the gains are expressed as
-  // the action that maps to them; outside the box is std::invalid_argument.
+  // the action that maps to them; outside the box is BadInputError.
   FixedPidController(const PidGains& gains, const PidGainBounds& bounds);
   std::string name() const override { return "fixed-pid"; }
   std::string action_mode() const override { return "gains"; }

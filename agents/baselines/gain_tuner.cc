@@ -5,6 +5,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "common/errors.h"
 #include "common/rng.h"
 
 namespace airpilot::agents {
@@ -12,7 +13,7 @@ namespace airpilot::agents {
 GainTunerResult TuneGains(const std::function<double(const Gains&)>& score, const Gains& lo,
                           const Gains& hi, const Gains& start, const GainTunerParams& p) {
   if (p.population < 2 || p.elites < 1 || p.elites > p.population || p.budget < 1) {
-    throw std::invalid_argument(
+    throw BadInputError(
         "gain tuner: need population >= 2, 1 <= elites <= population, "
         "budget >= 1");
   }

@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/errors.h"
+
 namespace airpilot::agents {
 
 PaperPidController::PaperPidController(const PidGains& gains, double integral_limit)
@@ -12,8 +14,8 @@ PaperPidController::PaperPidController(const PidGains& gains, double integral_li
   const char* names[] = {"kp", "ki", "kd", "integral_limit"};
   for (int i = 0; i < 4; ++i) {
     if (!std::isfinite(values[i]) || values[i] < 0.0) {
-      throw std::invalid_argument(std::string("paper-pid ") + names[i] + " = " +
-                                  std::to_string(values[i]) + ": must be finite and >= 0");
+      throw BadInputError(std::string("paper-pid ") + names[i] + " = " + std::to_string(values[i]) +
+                          ": must be finite and >= 0");
     }
   }
 }

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 
 #include "agents/baselines/controller.h"
+#include "common/errors.h"
 #include "common/pid_gains.h"
 
 namespace airpilot::agents {
@@ -14,7 +15,7 @@ namespace airpilot::agents {
 class PaperPidController : public Controller {
  public:
   // integral_limit: magnitude limit of the error integral (m s); 0 = unlimited. Negative or
-  // non-finite gains or limit are std::invalid_argument.
+  // non-finite gains or limit are BadInputError.
   PaperPidController(const PidGains& gains, double integral_limit);
   std::string name() const override { return "paper-pid"; }
   std::string action_mode() const override { return "velocity_mps"; }

@@ -16,7 +16,7 @@ using ConstRowVectorMap = Eigen::Map<const Eigen::Matrix<T, 1, Eigen::Dynamic>>;
 MlpLayout MakeMlpLayout(int input_size, const std::vector<int>& hidden_sizes, int output_size,
                         int parameter_offset) {
   if (input_size < 1 || output_size < 1) {
-    throw std::invalid_argument("MakeMlpLayout: input and output sizes must be positive");
+    throw std::logic_error("MakeMlpLayout: input and output sizes must be positive");
   }
   MlpLayout layout;
   layout.input_size = input_size;
@@ -27,7 +27,7 @@ MlpLayout MakeMlpLayout(int input_size, const std::vector<int>& hidden_sizes, in
   for (size_t l = 0; l <= hidden_sizes.size(); ++l) {
     const bool hidden = l < hidden_sizes.size();
     const int outputs = hidden ? hidden_sizes[l] : output_size;
-    if (outputs < 1) throw std::invalid_argument("MakeMlpLayout: layer sizes must be positive");
+    if (outputs < 1) throw std::logic_error("MakeMlpLayout: layer sizes must be positive");
     DenseLayer layer;
     layer.inputs = inputs;
     layer.outputs = outputs;

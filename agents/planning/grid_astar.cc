@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/errors.h"
+
 namespace airpilot::planning {
 namespace {
 
@@ -41,7 +43,7 @@ uint64_t OctileHeuristic(const StepCosts& c, int dx, int dy, int dz) {
 GridAStar::GridAStar(const OccupancyGrid& grid)
     : grid_(grid), cells_(grid.padded_size()), head_(kBuckets, kNil), nonempty_(kBuckets / 64) {
   if (cells_ >= int64_t{kNil}) {
-    throw std::invalid_argument("planner: the grid has more cells than a 32-bit index holds");
+    throw BadInputError("planner: the grid has more cells than a 32-bit index holds");
   }
   // Uninitialised on purpose: pages are only touched (and made resident) where a search goes.
   nodes_ = PageBuffer<Node>(static_cast<size_t>(cells_));
@@ -121,8 +123,8 @@ SearchResult GridAStar::Search(const Eigen::Vector3i& start, const Eigen::Vector
                                const StepCosts& costs) {
   for (const Eigen::Vector3i* c : {&start, &goal}) {
     if (!grid_.Inside(*c) || grid_.Blocked(*c)) {
-      throw std::invalid_argument("planner: search endpoint " + CellText(*c) +
-                                  " is not a free cell of the grid");
+      throw BadInputError("planner: search endpoint " + CellText(*c) +
+                          " is not a free cell of the grid");
     }
   }
   // The octile formula is the free-space shortest path, hence consistent, exactly when moves
@@ -131,7 +133,7 @@ SearchResult GridAStar::Search(const Eigen::Vector3i& start, const Eigen::Vector
   const uint64_t c1 = costs.axis1, c2 = costs.axis2, c3 = costs.axis3;
   if (!(c1 > 0 && c1 <= c2 && c2 <= c3 && c2 <= 2 * c1 && c3 <= c1 + c2 && c1 + c3 <= 2 * c2 &&
         2 * c3 < kBuckets)) {
-    throw std::invalid_argument("planner: step costs do not make the octile heuristic consistent");
+    throw BadInputError("planner: step costs do not make the octile heuristic consistent");
   }
   std::copy(blocked_bits_.begin(), blocked_bits_.end(), done_.get());
   std::fill_n(open_.get(), blocked_bits_.size(), 0);

@@ -9,6 +9,7 @@
 
 #include "agents/planning/occupancy_grid.h"
 #include "agents/planning/page_buffer.h"
+#include "common/errors.h"
 
 namespace airpilot::planning {
 
@@ -45,12 +46,12 @@ class GridAStar {
   static constexpr uint32_t kBuckets = 1u << kBucketBits;
   static constexpr int64_t kFixedBytes = int64_t{kBuckets} * 4 + kBuckets / 8;
 
-  // Keeps a reference to `grid`, which must outlive this; throws std::invalid_argument if the
+  // Keeps a reference to `grid`, which must outlive this; throws BadInputError if the
   // padded grid has more cells than a 32-bit index holds.
   explicit GridAStar(const OccupancyGrid& grid);
 
   // Start and goal must be free cells of the grid, and the costs ordered so that the octile
-  // heuristic is consistent (std::invalid_argument otherwise). Of open cells with equal
+  // heuristic is consistent (BadInputError otherwise). Of open cells with equal
   // f = g + h the one queued last is expanded first (depth first along A*'s plateaus of equal
   // f, which keeps a 3D search from flooding them); cells are queued in a fixed order of
   // directions, so equal inputs give equal paths.

@@ -4,22 +4,23 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "common/errors.h"
+
 namespace airpilot::planning {
 
 GridDims DimsOf(const Room& room, double resolution) {
   if (!(resolution > 0.0) || !std::isfinite(resolution)) {
-    throw std::invalid_argument("planner: resolution must be positive and finite");
+    throw BadInputError("planner: resolution must be positive and finite");
   }
   if (!room.min.allFinite() || !room.max.allFinite() ||
       !(room.max.array() > room.min.array()).all()) {
-    throw std::invalid_argument(
-        "planner: the room's maximum must exceed its minimum on every axis");
+    throw BadInputError("planner: the room's maximum must exceed its minimum on every axis");
   }
   int n[3];
   for (int a = 0; a < 3; ++a) {
     // A hair below the exact quotient so that 10 m / 0.05 m is 200 cells, not 201.
     const double cells = std::ceil((room.max[a] - room.min[a]) / resolution - 1e-9);
-    if (cells > 1e9) throw std::invalid_argument("planner: too many cells along one axis");
+    if (cells > 1e9) throw BadInputError("planner: too many cells along one axis");
     n[a] = std::max(1, static_cast<int>(cells));
   }
   return {n[0], n[1], n[2]};
@@ -29,7 +30,7 @@ OccupancyGrid::OccupancyGrid(const Room& room, const std::vector<Shape>& shapes,
                              double inflation)
     : room_(room), dims_(DimsOf(room, resolution)), resolution_(resolution), inflation_(inflation) {
   if (!(inflation >= 0.0) || !std::isfinite(inflation)) {
-    throw std::invalid_argument("planner: inflation must be >= 0 and finite");
+    throw BadInputError("planner: inflation must be >= 0 and finite");
   }
   for (const Shape& s : shapes) CheckShape(s);
   stride_y_ = dims_.nx + 2;

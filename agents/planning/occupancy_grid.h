@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "agents/planning/shapes.h"
+#include "common/errors.h"
 
 namespace airpilot::planning {
 
@@ -26,7 +27,7 @@ struct GridDims {
   int64_t padded_cells() const { return int64_t{nx + 2} * (ny + 2) * (nz + 2); }
 };
 
-// Throws std::invalid_argument for a room with max <= min or a resolution that is not positive.
+// Throws BadInputError for a room with max <= min or a resolution that is not positive.
 GridDims DimsOf(const Room& room, double resolution);
 
 class OccupancyGrid {

@@ -5,6 +5,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "common/errors.h"
+
 namespace airpilot::planning {
 
 bool SegmentFree(const OccupancyGrid& grid, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
@@ -62,7 +64,7 @@ Polyline Shortcut(const OccupancyGrid& grid, const Polyline& path) {
 
 Polyline Waypoints(const Polyline& path, double spacing) {
   if (!(spacing > 0.0) || !std::isfinite(spacing)) {
-    throw std::invalid_argument("planner: waypoint spacing must be positive and finite");
+    throw BadInputError("planner: waypoint spacing must be positive and finite");
   }
   if (path.empty()) return {};
   Polyline out = {path.front()};
@@ -84,7 +86,7 @@ double PolylineLength(const Polyline& path) {
 }
 
 double DistanceToPolyline(const Polyline& path, const Eigen::Vector3d& p) {
-  if (path.empty()) throw std::invalid_argument("DistanceToPolyline: empty path");
+  if (path.empty()) throw std::logic_error("DistanceToPolyline: empty path");
   double best = (p - path.front()).norm();
   for (size_t i = 1; i < path.size(); ++i) {
     const Eigen::Vector3d ab = path[i] - path[i - 1];

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "common/errors.h"
+
 namespace airpilot::planning {
 namespace {
 
@@ -45,7 +47,7 @@ Planner::Planner(const Room& room, std::vector<Shape> shapes, const PlannerParam
   try {
     dims = DimsOf(room, params_.resolution);
     for (const Shape& s : shapes_) CheckShape(s);
-  } catch (const std::invalid_argument& e) {
+  } catch (const BadInputError& e) {
     throw PlanningError(e.what());
   }
   memory_bytes_ = PlanningMemoryBytes(room, params_.resolution);

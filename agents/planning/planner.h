@@ -15,13 +15,14 @@
 #include "agents/planning/path_tools.h"
 #include "agents/planning/planner_params.h"
 #include "agents/planning/shapes.h"
+#include "common/errors.h"
 
 namespace airpilot::planning {
 
-// Bad input to the planner (std::invalid_argument, so commands report it as bad input).
-class PlanningError : public std::invalid_argument {
+// Bad input to the planner (BadInputError, so commands report it as bad input).
+class PlanningError : public BadInputError {
  public:
-  using std::invalid_argument::invalid_argument;
+  using BadInputError::BadInputError;
 };
 
 struct PlanResult {

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "common/errors.h"
+
 namespace airpilot::planning {
 namespace {
 
@@ -81,14 +83,14 @@ void CheckShape(const Shape& s) {
   const int used = s.type == ShapeType::kBox ? 3 : s.type == ShapeType::kSphere ? 1 : 2;
   for (int i = 0; i < used; ++i) {
     if (!std::isfinite(s.size[i]) || s.size[i] <= 0.0) {
-      throw std::invalid_argument("obstacle '" + s.name + "' (" + ShapeTypeName(s.type) +
-                                  "): every size must be positive and finite");
+      throw BadInputError("obstacle '" + s.name + "' (" + ShapeTypeName(s.type) +
+                          "): every size must be positive and finite");
     }
   }
   if (!s.center.allFinite() || !s.rotation.allFinite() ||
       !(s.rotation.transpose() * s.rotation).isIdentity(1e-6) || s.rotation.determinant() < 0) {
-    throw std::invalid_argument("obstacle '" + s.name +
-                                "': centre must be finite and orientation a rotation");
+    throw BadInputError("obstacle '" + s.name +
+                        "': centre must be finite and orientation a rotation");
   }
 }
 

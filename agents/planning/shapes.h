@@ -6,6 +6,8 @@
 #include <Eigen/Geometry>
 #include <string>
 
+#include "common/errors.h"
+
 namespace airpilot::planning {
 
 enum class ShapeType { kBox, kCylinder, kSphere, kCapsule };
@@ -38,7 +40,7 @@ double SignedDistance(const Shape& shape, const Eigen::Vector3d& p);
 // The world axis-aligned box that holds the shape.
 Eigen::AlignedBox3d WorldBounds(const Shape& shape);
 
-// Throws std::invalid_argument naming the shape if a size is not positive and finite or the
+// Throws BadInputError naming the shape if a size is not positive and finite or the
 // rotation is not a rotation.
 void CheckShape(const Shape& shape);
 

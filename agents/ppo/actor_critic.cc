@@ -10,7 +10,7 @@ namespace airpilot::agents {
 ActorCriticLayout MakeActorCriticLayout(const ActorCriticShape& shape) {
   if (shape.observation_size < 1 || shape.action_size < 1 || shape.hidden_size < 1 ||
       shape.hidden_layers < 0) {
-    throw std::invalid_argument("MakeActorCriticLayout: sizes must be positive");
+    throw std::logic_error("MakeActorCriticLayout: sizes must be positive");
   }
   ActorCriticLayout layout;
   layout.shape = shape;

@@ -10,6 +10,7 @@
 
 #include "agents/nn/gradient_clipping.h"
 #include "common/binary_io.h"
+#include "common/errors.h"
 
 namespace airpilot::agents {
 namespace {
@@ -25,7 +26,7 @@ PpoParams CheckedParams(const PpoParams& params, int num_envs) {
   if (!errors.empty()) {
     std::string message = "invalid PPO parameters:";
     for (const ParamError& e : errors) message += " " + e.key + ": " + e.message + ";";
-    throw std::invalid_argument(message);
+    throw BadInputError(message);
   }
   return params;
 }
@@ -329,7 +330,7 @@ PpoTrainer PpoTrainer::FromCheckpoint(std::istream& in) {
   PpoTrainer trainer = [&] {
     try {
       return PpoTrainer(a.observation_size, a.action_size, a.num_envs, params);
-    } catch (const std::invalid_argument& e) {
+    } catch (const BadInputError& e) {
       throw std::runtime_error(std::string("checkpoint holds unusable parameters: ") + e.what());
     }
   }();
@@ -385,7 +386,7 @@ void PpoTrainer::CheckEnv(const VectorEnv& env) const {
     s << "PpoTrainer: env has " << env.num_envs() << " envs, obs " << env.observation_size()
       << ", act " << env.action_size() << "; the trainer was built for " << num_envs_
       << " envs, obs " << layout_.shape.observation_size << ", act " << layout_.shape.action_size;
-    throw std::invalid_argument(s.str());
+    throw std::logic_error(s.str());
   }
 }
 
@@ -497,9 +498,8 @@ void PpoTrainer::CollectRollout(VectorEnv& env) {
 
 void PpoTrainer::SetParameters(const Eigen::VectorXf& parameters) {
   if (parameters.size() != layout_.parameter_count) {
-    throw std::invalid_argument("PpoTrainer::SetParameters: " + std::to_string(parameters.size()) +
-                                " parameters for a layout of " +
-                                std::to_string(layout_.parameter_count));
+    throw BadInputError("PpoTrainer::SetParameters: " + std::to_string(parameters.size()) +
+                        " parameters for a layout of " + std::to_string(layout_.parameter_count));
   }
   state_.parameters = parameters;
   state_.adam = nn::MakeAdamState(layout_.parameter_count);
@@ -595,7 +595,7 @@ void PpoTrainer::Act(const BatchMatrix& observations, bool deterministic, BatchM
   const int n = static_cast<int>(observations.rows());
   const int a = layout_.shape.action_size;
   if (observations.cols() != layout_.shape.observation_size) {
-    throw std::invalid_argument("PpoTrainer::Act: observations must have observation_size columns");
+    throw std::logic_error("PpoTrainer::Act: observations must have observation_size columns");
   }
   EnsureActCapacity(n);
   auto input = act_input_.topRows(n);
@@ -621,7 +621,7 @@ BatchMatrix PpoTrainer::Act(const BatchMatrix& observations, bool deterministic)
 Eigen::VectorXf PpoTrainer::PredictValues(const BatchMatrix& observations) {
   const int n = static_cast<int>(observations.rows());
   if (observations.cols() != layout_.shape.observation_size) {
-    throw std::invalid_argument(
+    throw std::logic_error(
         "PpoTrainer::PredictValues: observations must have observation_size columns");
   }
   EnsureActCapacity(n);

@@ -17,6 +17,7 @@
 #include "agents/ppo/ppo_params.h"
 #include "agents/ppo/rollout_buffer.h"
 #include "agents/ppo/running_mean_std.h"
+#include "common/errors.h"
 #include "common/rng.h"
 #include "envs/core/vector_env.h"
 
@@ -82,7 +83,7 @@ std::string NonFinitePart(const PpoState& s);
 
 class PpoTrainer {
  public:
-  // Throws std::invalid_argument listing every PpoParams::Validate(num_envs) error.
+  // Throws BadInputError listing every PpoParams::Validate(num_envs) error.
   PpoTrainer(int observation_size, int action_size, int num_envs, const PpoParams& params);
 
   // A trainer with the architecture and hyperparameters stored in the checkpoint, and its state.
@@ -95,7 +96,7 @@ class PpoTrainer {
   // call resets the env; later calls, and calls on a loaded trainer whose run had started,
   // continue the env from where it stands: the caller hands in the same env, or one restored to
   // the state it had when the checkpoint was saved (VecEnv::WriteState/ReadState).
-  // Throws std::invalid_argument if the env's sizes do not match the trainer's.
+  // Throws BadInputError if the env's sizes do not match the trainer's.
   void Learn(VectorEnv& env, int64_t total_timesteps, const PpoCallback& callback = {});
 
   // The two halves of one Learn iteration, for benchmarks and tests: n_steps steps of every env

@@ -44,7 +44,7 @@ class VecEnv : public VectorEnv {
   template <typename... Args>
   explicit VecEnv(const VecEnvOptions& options, const Args&... args) : pool_(options.threads) {
     const int n = options.num_envs;
-    if (n < 1) throw std::invalid_argument("VecEnv: num_envs must be at least 1");
+    if (n < 1) throw std::logic_error("VecEnv: num_envs must be at least 1");
     envs_.reserve(n);
     for (int i = 0; i < n; ++i) {
       envs_.push_back(std::make_unique<E>(args..., options.seed + static_cast<uint64_t>(i)));
@@ -105,7 +105,7 @@ class VecEnv : public VectorEnv {
 
   void Step(const BatchMatrix& actions) override {
     if (actions.rows() != num_envs() || actions.cols() != spec_.action_size) {
-      throw std::invalid_argument("VecEnv::Step: actions must be num_envs x action_size");
+      throw std::logic_error("VecEnv::Step: actions must be num_envs x action_size");
     }
     actions_ = &actions;
     pool_.ParallelFor((num_envs() + group_ - 1) / group_, step_group_);

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "common/binary_io.h"
+#include "common/errors.h"
 
 namespace airpilot::pendulum {
 void PendulumParams::Describe(ParamList& p) {
@@ -64,7 +65,7 @@ PendulumParams CheckedParams(const PendulumParams& params) {
   if (!errors.empty()) {
     std::string message = "invalid pendulum parameters:";
     for (const ParamError& e : errors) message += " " + e.key + ": " + e.message + ";";
-    throw std::invalid_argument(message);
+    throw BadInputError(message);
   }
   return params;
 }

@@ -9,6 +9,7 @@
 #include <iosfwd>
 #include <vector>
 
+#include "common/errors.h"
 #include "common/params.h"
 #include "common/rng.h"
 #include "envs/core/env.h"
@@ -95,7 +96,7 @@ class PendulumEnv {
 // pendulum's parameters and a few accessors for tests and replays.
 class PendulumVecEnv : public core::VecEnv<PendulumEnv> {
  public:
-  // Throws std::invalid_argument listing the PendulumParams::Validate errors.
+  // Throws BadInputError listing the PendulumParams::Validate errors.
   explicit PendulumVecEnv(const PendulumParams& params);
   PendulumVecEnv(int num_envs, int seed);
 

@@ -8,7 +8,7 @@ namespace airpilot::render {
 
 FrameQueue::FrameQueue(size_t frame_bytes, int depth, std::vector<std::unique_ptr<FrameSink>> sinks)
     : sinks_(std::move(sinks)) {
-  if (depth < 1) throw std::invalid_argument("FrameQueue needs at least one buffer");
+  if (depth < 1) throw std::logic_error("FrameQueue needs at least one buffer");
   for (int i = 0; i < depth; ++i) {
     buffers_.emplace_back(frame_bytes);
     free_.push_back(i);

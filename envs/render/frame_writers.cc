@@ -15,6 +15,7 @@
 #include <string_view>
 
 #include "common/atomic_file.h"
+#include "common/errors.h"
 
 namespace airpilot::render {
 namespace fs = std::filesystem;
@@ -89,16 +90,15 @@ void PrepareOutputDirectory(const std::string& dir, const std::string& what) {
   if (!fs::exists(p, ec)) {
     fs::create_directories(p, ec);
     if (ec) {
-      throw std::invalid_argument(what + ": cannot create directory '" + p.string() +
-                                  "': " + ec.message());
+      throw BadInputError(what + ": cannot create directory '" + p.string() + "': " + ec.message());
     }
   }
   if (!fs::is_directory(p, ec)) {
-    throw std::invalid_argument(what + ": '" + p.string() + "' is not a directory");
+    throw BadInputError(what + ": '" + p.string() + "' is not a directory");
   }
   if (access(p.c_str(), W_OK | X_OK) != 0) {
-    throw std::invalid_argument(what + ": cannot write to directory '" + p.string() +
-                                "': " + std::strerror(errno));
+    throw BadInputError(what + ": cannot write to directory '" + p.string() +
+                        "': " + std::strerror(errno));
   }
 }
 
@@ -177,20 +177,20 @@ std::vector<std::string> FfmpegArguments(const Mp4Settings& s, const std::string
 Mp4Writer::Mp4Writer(const std::string& path, const Mp4Settings& settings)
     : path_(path), width_(settings.width), height_(settings.height), rows_(settings.height) {
   if (settings.width % 2 != 0 || settings.height % 2 != 0) {
-    throw std::invalid_argument(
+    throw BadInputError(
         "render.width and render.height must be even for MP4 (yuv420p), "
         "got " +
         std::to_string(settings.width) + "x" + std::to_string(settings.height));
   }
   if (fs::path(path).filename().empty()) {
-    throw std::invalid_argument("MP4 output '" + path + "' names no file");
+    throw BadInputError("MP4 output '" + path + "' names no file");
   }
   // Through a symlink, its file is replaced and the link stays.
   const fs::path out(FollowSymlinks(path));
   target_ = out.string();
   std::error_code ec;
   if (fs::is_directory(out, ec)) {
-    throw std::invalid_argument("MP4 output '" + path + "' is a directory");
+    throw BadInputError("MP4 output '" + path + "' is a directory");
   }
   const fs::path dir = out.has_parent_path() ? out.parent_path() : fs::path(".");
   PrepareOutputDirectory(dir.string(), "MP4 output");
@@ -202,16 +202,16 @@ Mp4Writer::Mp4Writer(const std::string& path, const Mp4Settings& settings)
   temp_ = TempName(hidden);
   const int fd = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) {
-    throw std::invalid_argument("MP4 output: cannot create a file in '" + dir.string() +
-                                "': " + std::strerror(errno));
+    throw BadInputError("MP4 output: cannot create a file in '" + dir.string() +
+                        "': " + std::strerror(errno));
   }
   close(fd);
   try {
     ffmpeg_ = std::make_unique<Subprocess>(FfmpegArguments(settings, temp_), /*pipe_stdin=*/true,
                                            /*capture_stdout=*/false);
-  } catch (const std::invalid_argument& e) {
+  } catch (const BadInputError& e) {
     fs::remove(temp_, ec);
-    throw std::invalid_argument("render.ffmpeg: " + std::string(e.what()));
+    throw BadInputError("render.ffmpeg: " + std::string(e.what()));
   } catch (...) {
     fs::remove(temp_, ec);
     throw;

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "common/errors.h"
 #include "common/process.h"
 
 namespace airpilot::render {
@@ -33,7 +34,7 @@ class FrameSink {
 void WritePng(const std::string& path, const uint8_t* rgb, int width, int height,
               bool bottom_up = false);
 
-// The directory `dir`, created when missing; throws std::invalid_argument when it cannot be
+// The directory `dir`, created when missing; throws BadInputError when it cannot be
 // created or written.
 void PrepareOutputDirectory(const std::string& dir, const std::string& what);
 
@@ -70,7 +71,7 @@ std::vector<std::string> FfmpegArguments(const Mp4Settings& settings, const std:
 // Writes frames to an ffmpeg child encoding to a temporary file beside `path` (".NAME.tmp.<host>.
 // <pid>", one a kill left removed first); Finish() waits for ffmpeg, checks its exit status and
 // renames the file to `path` (through a symlink: to its file, the link kept). Throws
-// std::invalid_argument for odd sizes, an output directory that cannot be written or an ffmpeg that
+// BadInputError for odd sizes, an output directory that cannot be written or an ffmpeg that
 // cannot be run, std::runtime_error when ffmpeg fails (with its stderr).
 class Mp4Writer : public FrameSink {
  public:

@@ -3,6 +3,8 @@
 #include <GL/osmesa.h>
 #include <dlfcn.h>
 
+#include "common/errors.h"
+
 #define EGL_EGL_PROTOTYPES 0  // libEGL is opened with dlopen: no link-time dependency on it
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
@@ -275,7 +277,7 @@ std::string GlContext::ProcessBackend() { return BackendClaim::Claimed(); }
 
 std::unique_ptr<GlContext> GlContext::Create(const std::string& backend) {
   if (backend != "osmesa" && backend != "egl") {
-    throw std::invalid_argument("unknown render backend '" + backend + "'; one of: osmesa, egl");
+    throw BadInputError("unknown render backend '" + backend + "'; one of: osmesa, egl");
   }
   BackendClaim::Claim(backend);
   if (backend == "egl") return std::make_unique<EglContext>();

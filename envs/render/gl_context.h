@@ -6,6 +6,8 @@
 #include <memory>
 #include <string>
 
+#include "common/errors.h"
+
 namespace airpilot::render {
 
 struct GlLimits {
@@ -19,7 +21,7 @@ struct GlLimits {
 class GlContext {
  public:
   // Makes a context of `backend` and makes it current on this thread. Throws
-  // std::invalid_argument for an unknown backend and std::runtime_error naming the backend when
+  // BadInputError for an unknown backend and std::runtime_error naming the backend when
   // it cannot make a context (no libEGL, no device, ...). MuJoCo 2.2 loads OpenGL's functions
   // once per process from the first context it sees, so a process renders with one backend;
   // asking for the other one afterwards is a std::runtime_error too.

@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "common/errors.h"
+
 namespace airpilot::render {
 
 void RenderParams::Describe(ParamList& p) {
@@ -62,7 +64,7 @@ void CheckRenderParams(const RenderParams& params) {
   for (const ParamError& e : errors) {
     message += (message.empty() ? "" : "; ") + ("render." + e.key + ": " + e.message);
   }
-  throw std::invalid_argument(message);
+  throw BadInputError(message);
 }
 
 }  // namespace airpilot::render

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "common/errors.h"
 #include "common/params.h"
 
 namespace airpilot::render {
@@ -39,7 +40,7 @@ struct RenderParams {
   bool paper() const { return quality == "paper"; }
 };
 
-// Throws std::invalid_argument naming every bad field ("render.width: ...") of `params`.
+// Throws BadInputError naming every bad field ("render.width: ...") of `params`.
 void CheckRenderParams(const RenderParams& params);
 
 }  // namespace airpilot::render

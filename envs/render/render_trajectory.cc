@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "common/errors.h"
 #include "envs/render/frame_queue.h"
 #include "envs/render/frame_writers.h"
 
@@ -27,8 +28,8 @@ FramePlan PlanFrames(std::span<const TrajectoryReplay> runs, const RenderParams&
   plan.first_time_s = std::max(first, params.start_time);
   const double end = params.end_time < 0 ? last : std::min(last, params.end_time);
   if (plan.first_time_s > end) {
-    throw std::invalid_argument("render.start_time " + std::to_string(params.start_time) +
-                                " s: no frame before the end at " + std::to_string(end) + " s");
+    throw BadInputError("render.start_time " + std::to_string(params.start_time) +
+                        " s: no frame before the end at " + std::to_string(end) + " s");
   }
   // The epsilon keeps a frame that lands on the end up to rounding (0.96 s * 25 = 23.999...).
   plan.count = static_cast<int>(std::floor((end - plan.first_time_s) * plan.fps + 1e-6)) + 1;
@@ -51,11 +52,11 @@ TrajectoryRenderer::TrajectoryRenderer(const mjModel& model, std::vector<const T
     : params_(params), runs_(std::move(runs)) {
   CheckRenderParams(params_);
   if (runs_.empty() || runs_.size() > 2) {
-    throw std::invalid_argument("render one trajectory, or two side by side");
+    throw BadInputError("render one trajectory, or two side by side");
   }
   std::vector<double> azimuth;
   for (size_t i = 0; i < runs_.size(); ++i) {
-    if (runs_[i] == nullptr) throw std::invalid_argument("null trajectory");
+    if (runs_[i] == nullptr) throw std::logic_error("null trajectory");
     CheckTrajectory(*runs_[i], runs_.size() == 1 ? "trajectory"
                                : i == 0          ? "left trajectory"
                                                  : "right trajectory");
@@ -90,7 +91,7 @@ RenderReport RenderRuns(const mjModel& model, std::span<const Trajectory* const>
                         const RenderParams& params, const RenderOutputs& outputs) {
   const auto start = std::chrono::steady_clock::now();
   if (outputs.mp4_path.empty() && outputs.png_dir.empty()) {
-    throw std::invalid_argument("render: no output (give an MP4 path, a PNG directory or both)");
+    throw BadInputError("render: no output (give an MP4 path, a PNG directory or both)");
   }
   // Bad input that needs no GL is caught before the context is made or ffmpeg is started.
   TrajectoryRenderer renderer(model, {runs.begin(), runs.end()}, params);

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "common/errors.h"
 #include "envs/clover_model.h"
 #include "envs/render/frame_writers.h"
 #include "envs/render/render_params.h"
@@ -42,7 +43,7 @@ struct FramePlan {
   int count = 0;
   double time(int k) const { return first_time_s + k / fps; }
 };
-// Throws std::invalid_argument when the window holds no frame.
+// Throws BadInputError when the window holds no frame.
 FramePlan PlanFrames(std::span<const TrajectoryReplay> runs, const RenderParams& params);
 
 // The encoder settings of params (size, rate, crf, preset, program).
@@ -52,7 +53,7 @@ Mp4Settings Mp4SettingsOf(const RenderParams& params);
 // context: create, render and destroy it on one thread.
 class TrajectoryRenderer {
  public:
-  // Checks params, runs and camera; throws std::invalid_argument for bad input (naming it) and
+  // Checks params, runs and camera; throws BadInputError for bad input (naming it) and
   // std::runtime_error when no GL context can be made. `model` and `runs` must outlive this.
   TrajectoryRenderer(const mjModel& model, std::vector<const Trajectory*> runs,
                      const RenderParams& params);
@@ -77,7 +78,7 @@ class TrajectoryRenderer {
 };
 
 // Renders every frame of `runs` (1 or 2) to `outputs`, streaming: a few frame buffers in flight,
-// memory flat in the length of the video. Bad input throws std::invalid_argument (the camera, a
+// memory flat in the length of the video. Bad input throws BadInputError (the camera, a
 // frame beyond the GL limit, an output directory that cannot be written, an ffmpeg that cannot be
 // run, an empty or broken trajectory, no output at all); failures of the environment throw
 // std::runtime_error (no GL context, ffmpeg failing). Whatever fails, nothing is left under

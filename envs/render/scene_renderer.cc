@@ -4,6 +4,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "common/errors.h"
+
 namespace airpilot::render {
 namespace {
 
@@ -28,27 +30,27 @@ int FontScale(int height) {
 SceneRenderer::SceneRenderer(const mjModel& model, const RenderParams& params, int views,
                              std::span<const double> chase_azimuth)
     : width_(params.width), height_(params.height), views_(views) {
-  if (views < 1 || views > 2) throw std::invalid_argument("a frame holds 1 or 2 views");
+  if (views < 1 || views > 2) throw std::logic_error("a frame holds 1 or 2 views");
   if (static_cast<int>(chase_azimuth.size()) != views) {
-    throw std::invalid_argument("one chase azimuth per view");
+    throw std::logic_error("one chase azimuth per view");
   }
   const int joint = mj_name2id(&model, mjOBJ_JOINT, "root");
   if (joint < 0 || model.jnt_type[joint] != mjJNT_FREE) {
-    throw std::invalid_argument("the model has no free joint 'root' (the drone's) to replay");
+    throw BadInputError("the model has no free joint 'root' (the drone's) to replay");
   }
   const std::string& cam = params.camera;
   const int fixed_camera = mj_name2id(&model, mjOBJ_CAMERA, cam.c_str());
   if (cam != "chase" && cam != "free" && fixed_camera < 0) {
-    throw std::invalid_argument("render.camera: unknown camera '" + cam +
-                                "'; one of: " + CameraNames(model));
+    throw BadInputError("render.camera: unknown camera '" + cam +
+                        "'; one of: " + CameraNames(model));
   }
 
   gl_ = GlContext::Create(params.backend);
   const int limit = gl_->limits().max_size();
   if (width_ > limit || height_ > limit) {
-    throw std::invalid_argument("render.width x height " + std::to_string(width_) + "x" +
-                                std::to_string(height_) + " exceeds the OpenGL limit " +
-                                std::to_string(limit) + " px of backend " + params.backend);
+    throw BadInputError("render.width x height " + std::to_string(width_) + "x" +
+                        std::to_string(height_) + " exceeds the OpenGL limit " +
+                        std::to_string(limit) + " px of backend " + params.backend);
   }
 
   model_ = mj_copyModel(nullptr, &model);

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "common/errors.h"
 #include "envs/render/gl_context.h"
 #include "envs/render/render_params.h"
 
@@ -41,7 +42,7 @@ class SceneRenderer {
  public:
   // `views` viewports side by side (1 or 2), each `params.width / views` wide. `chase_azimuth`
   // (deg, one per view) is the direction the chase camera looks along. Throws
-  // std::invalid_argument for a model without a free joint 'root', an unknown camera or a frame
+  // BadInputError for a model without a free joint 'root', an unknown camera or a frame
   // beyond the GL limit, std::runtime_error when no GL context can be made.
   SceneRenderer(const mjModel& model, const RenderParams& params, int views,
                 std::span<const double> chase_azimuth);

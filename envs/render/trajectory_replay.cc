@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "common/errors.h"
+
 namespace airpilot::render {
 namespace {
 
@@ -71,26 +73,25 @@ std::vector<int> SimplifyPath(const std::vector<TrajectorySample>& samples, doub
 
 void CheckTrajectory(const Trajectory& run, const std::string& label) {
   const std::string who = label + " (controller '" + run.controller + "')";
-  if (run.samples.empty()) throw std::invalid_argument(who + ": the trajectory has no samples");
+  if (run.samples.empty()) throw BadInputError(who + ": the trajectory has no samples");
   for (size_t i = 0; i < run.samples.size(); ++i) {
     const TrajectorySample& s = run.samples[i];
     const std::string at = who + ": sample " + std::to_string(i) + " ";
-    if (!std::isfinite(s.time_s)) throw std::invalid_argument(at + "has a non-finite time");
+    if (!std::isfinite(s.time_s)) throw BadInputError(at + "has a non-finite time");
     if (i > 0 && s.time_s < run.samples[i - 1].time_s) {
-      throw std::invalid_argument(at + "goes back in time");
+      throw BadInputError(at + "goes back in time");
     }
-    if (!Finite(s.position)) throw std::invalid_argument(at + "has a non-finite position");
+    if (!Finite(s.position)) throw BadInputError(at + "has a non-finite position");
     if (!s.attitude.coeffs().allFinite() || s.attitude.norm() < 1e-9) {
-      throw std::invalid_argument(at + "has no valid attitude quaternion");
+      throw BadInputError(at + "has no valid attitude quaternion");
     }
     if (!Finite(s.velocity) || !Finite(s.target) || !Finite(s.gains)) {
-      throw std::invalid_argument(at + "has a non-finite velocity, target or gain");
+      throw BadInputError(at + "has a non-finite velocity, target or gain");
     }
   }
   for (size_t i = 0; i < run.planned_path.size(); ++i) {
     if (!Finite(run.planned_path[i])) {
-      throw std::invalid_argument(who + ": planned path point " + std::to_string(i) +
-                                  " is not finite");
+      throw BadInputError(who + ": planned path point " + std::to_string(i) + " is not finite");
     }
   }
 }

@@ -9,11 +9,12 @@
 #include <string>
 #include <vector>
 
+#include "common/errors.h"
 #include "envs/trajectory.h"
 
 namespace airpilot::render {
 
-// Throws std::invalid_argument naming `label` and the first bad sample: no samples, a non-finite
+// Throws BadInputError naming `label` and the first bad sample: no samples, a non-finite
 // or zero attitude, a non-finite position, velocity, target or gain, or times that go backwards.
 void CheckTrajectory(const Trajectory& run, const std::string& label);
 

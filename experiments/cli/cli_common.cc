@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "common/errors.h"
 #include "envs/clover_model.h"
 #include "experiments/config/config_error.h"
 #include "experiments/config/controllers.h"
@@ -71,9 +72,14 @@ int RunBody(const std::string& command, const std::function<int()>& body, bool* 
   } catch (const ModelError& e) {
     fmt::print(stderr, "airpilot {}: invalid model: {}\n", command, e.what());
     return kExitBadInput;
-  } catch (const std::invalid_argument& e) {
+  } catch (const BadInputError& e) {
     fmt::print(stderr, "airpilot {}: invalid argument: {}\n", command, e.what());
     return kExitBadInput;
+  } catch (const std::logic_error& e) {
+    // A broken contract inside the program (std::invalid_argument from a library included), not
+    // the user's input: a bug to report.
+    fmt::print(stderr, "airpilot {}: internal error: {}\n", command, e.what());
+    return kExitFailure;
   } catch (const std::exception& e) {
     fmt::print(stderr, "airpilot {}: error: {}\n", command, e.what());
     return kExitFailure;

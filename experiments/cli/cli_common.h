@@ -21,8 +21,9 @@ struct CommonOptions {
 
 void AddCommonOptions(CLI::App* command, CommonOptions& options);
 
-// Runs body; bad input (config, model, argument errors) -> message + kExitBadInput, any other
-// exception -> message + kExitFailure. Then flushes stdout: output that could not be written
+// Runs body; bad input (BadInputError: config, model, file and flag errors) -> message +
+// kExitBadInput; a broken contract (std::logic_error) -> "internal error: ..." + kExitFailure; any
+// other exception -> message + kExitFailure. Then flushes stdout: output that could not be written
 // (a full disk, a closed pipe) is a failure too, kExitFailure with a message naming stdout.
 int RunGuarded(const std::string& command, const std::function<int()>& body);
 

@@ -6,6 +6,7 @@
 #include <memory>
 #include <optional>
 
+#include "common/errors.h"
 #include "experiments/cli/cli_common.h"
 #include "experiments/cli/flag_overrides.h"
 #include "experiments/config/config_loader.h"
@@ -40,7 +41,7 @@ int RunEval(const EvalOptions& o, const CLI::App& cmd) {
   const ControllerInfo& controller = FindController(o.controller);
   if (controller.needs_policy) {
     if (o.checkpoint.empty()) {
-      throw std::invalid_argument("--controller " + o.controller + " needs --checkpoint FILE");
+      throw BadInputError("--controller " + o.controller + " needs --checkpoint FILE");
     }
     loaded = LoadPolicy(o.checkpoint);
   } else {

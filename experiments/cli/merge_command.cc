@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <map>
 
+#include "common/errors.h"
 #include "common/output_lock.h"
 #include "experiments/cli/cli_common.h"
 #include "experiments/hdf5/h5.h"
@@ -23,19 +24,15 @@ struct MergeOptions {
 
 int RunMerge(const MergeOptions& o) {
   const OutputLock lock(o.out, "merge");
-  if (fs::exists(o.out)) throw std::invalid_argument(o.out + " exists (nothing was overwritten)");
+  if (fs::exists(o.out)) throw BadInputError(o.out + " exists (nothing was overwritten)");
   std::vector<h5::File> files;
   std::vector<ResultsHeader> headers;
   for (const std::string& path : o.inputs) {
-    if (!fs::exists(path)) throw std::invalid_argument(path + ": no such file");
+    if (!fs::exists(path)) throw BadInputError(path + ": no such file");
     files.push_back(h5::File::OpenReadOnly(path));  // a damaged shard is refused here (exit 2)
-    try {
-      headers.push_back(ReadHeader(files.back().root()));
-    } catch (const std::runtime_error& e) {
-      throw std::invalid_argument(e.what());
-    }
+    headers.push_back(ReadHeader(files.back().root()));
     if (headers.back().sweep_id != headers.front().sweep_id) {
-      throw std::invalid_argument(fmt::format(
+      throw BadInputError(fmt::format(
           "{} is a shard of another sweep ({} '{}') than {} ({} '{}'); nothing was merged", path,
           headers.back().sweep_id, headers.back().sweep_name, o.inputs.front(),
           headers.front().sweep_id, headers.front().sweep_name));
@@ -62,7 +59,7 @@ int RunMerge(const MergeOptions& o) {
         const std::string difference = h5::FirstDifference(
             files[first].root().OpenGroup("runs").OpenGroup(id), runs.OpenGroup(id), {"wall_s"});
         if (!difference.empty()) {
-          throw std::invalid_argument(fmt::format(
+          throw BadInputError(fmt::format(
               "run {} is in {} and in {} with different data (first at {}): one run, two "
               "results; leave one of the files out, or rerun the run; nothing was merged",
               id, o.inputs[first], o.inputs[f], difference));

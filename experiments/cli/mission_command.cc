@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 
+#include "common/errors.h"
 #include "common/output_lock.h"
 #include "experiments/cli/cli_common.h"
 #include "experiments/cli/flag_overrides.h"
@@ -89,7 +90,7 @@ int RunMission(const MissionOptions& o, const CLI::App& cmd) {
   LoadedPolicy loaded;
   if (info.needs_policy) {
     if (o.checkpoint.empty()) {
-      throw std::invalid_argument("--controller " + o.controller + " needs --checkpoint FILE");
+      throw BadInputError("--controller " + o.controller + " needs --checkpoint FILE");
     }
     loaded = LoadPolicy(o.checkpoint);
   } else {

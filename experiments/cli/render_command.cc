@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "common/errors.h"
 #include "envs/render/render_trajectory.h"
 #include "experiments/cli/cli_common.h"
 #include "experiments/config/config_loader.h"
@@ -61,7 +62,7 @@ std::string FindRun(const h5::Group& root, const std::string& selector, const st
     for (std::string part; std::getline(parts, part, ',');) {
       const size_t eq = part.find('=');
       if (eq == std::string::npos)
-        throw std::invalid_argument("--run '" + selector + "': expected key=value[,key=value]");
+        throw BadInputError("--run '" + selector + "': expected key=value[,key=value]");
       std::string value = part.substr(eq + 1);
       want.emplace_back(part.substr(0, eq), value);
     }
@@ -89,9 +90,9 @@ std::string FindRun(const h5::Group& root, const std::string& selector, const st
     listing += fmt::format("\n  {}{}", shown[i], axes);
   }
   if (shown.size() > 12) listing += fmt::format("\n  ... ({} runs)", shown.size());
-  throw std::invalid_argument(
-      fmt::format("{}: --run '{}' matches {} runs; it must match one. {}:{}", file, selector,
-                  hits.size(), hits.empty() ? "Runs" : "Matches", listing));
+  throw BadInputError(fmt::format("{}: --run '{}' matches {} runs; it must match one. {}:{}", file,
+                                  selector, hits.size(), hits.empty() ? "Runs" : "Matches",
+                                  listing));
 }
 
 struct LoadedFlight {
@@ -106,8 +107,8 @@ LoadedFlight LoadFlight(const h5::Group& root, const std::string& selector, int 
   f.id = FindRun(root, selector, file);
   const h5::Group run = root.OpenGroup("runs").OpenGroup(f.id);
   if (run.StringAttribute("status") != "complete") {
-    throw std::invalid_argument(fmt::format("{}: run {} failed ({}); it has no flights", file, f.id,
-                                            run.StringAttribute("error")));
+    throw BadInputError(fmt::format("{}: run {} failed ({}); it has no flights", file, f.id,
+                                    run.StringAttribute("error")));
   }
   const std::string name = fmt::format("leg_{}", leg);
   if (!run.Has("trajectories") || !run.OpenGroup("trajectories").Has(name)) {
@@ -116,17 +117,13 @@ LoadedFlight LoadFlight(const h5::Group& root, const std::string& selector, int 
       for (const std::string& n : run.OpenGroup("trajectories").Children())
         stored += " " + n.substr(4);
     }
-    throw std::invalid_argument(
+    throw BadInputError(
         fmt::format("{}: run {} has no stored flight of leg {} (stored legs:{}); "
                     "evaluation.trajectories sets how many are kept",
                     file, f.id, leg, stored.empty() ? " none" : stored));
   }
   f.config_toml = run.ReadString("config_toml");
-  try {
-    f.trajectory = ReadTrajectory(run.OpenGroup("trajectories").OpenGroup(name));
-  } catch (const std::runtime_error& e) {
-    throw std::invalid_argument(e.what());  // a trajectory without the datasets needed
-  }
+  f.trajectory = ReadTrajectory(run.OpenGroup("trajectories").OpenGroup(name));
   return f;
 }
 
@@ -139,23 +136,19 @@ void CheckVideoOutput(const std::string& out) {
   std::ifstream in(out, std::ios::binary);
   in.read(head, sizeof(head));
   if (!fs::is_regular_file(out, ec) || std::string(head + 4, 4) != "ftyp") {
-    throw std::invalid_argument("--out " + out +
-                                " exists and is not an MP4 video (nothing was overwritten)");
+    throw BadInputError("--out " + out +
+                        " exists and is not an MP4 video (nothing was overwritten)");
   }
 }
 
 int RunRender(const RenderCommandOptions& o) {
   if (o.out.empty() && o.frames.empty())
-    throw std::invalid_argument("give --out FILE.mp4, --frames DIR, or both");
+    throw BadInputError("give --out FILE.mp4, --frames DIR, or both");
   CheckVideoOutput(o.out);
-  if (!fs::exists(o.file)) throw std::invalid_argument(o.file + ": no such file");
+  if (!fs::exists(o.file)) throw BadInputError(o.file + ": no such file");
   h5::File file = h5::File::OpenReadOnly(o.file);
   const h5::Group root = file.root();
-  try {
-    ReadHeader(root);
-  } catch (const std::runtime_error& e) {
-    throw std::invalid_argument(e.what());
-  }
+  ReadHeader(root);
   const LoadedFlight main = LoadFlight(root, o.run, o.leg, o.file);
   std::optional<LoadedFlight> other;
   if (!o.versus.empty())

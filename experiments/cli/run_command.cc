@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "common/errors.h"
 #include "common/output_lock.h"
 #include "experiments/config/config_loader.h"
 #include "experiments/config/controllers.h"
@@ -32,7 +33,7 @@ int HandToSb3(const RunCommandOptions& o, const std::string& toml) {
   namespace fs = std::filesystem;
   const std::string package = AIRPILOT_PYTHON_DIR;
   if (!fs::exists(fs::path(package) / "airpilot" / "sb3_run.py")) {
-    throw std::invalid_argument(
+    throw BadInputError(
         "train.learner = \"sb3\" needs the airpilot Python package, "
         "which this build lacks (" +
         package + "/airpilot; build with -DAIRPILOT_BUILD_PYTHON=ON)");
@@ -76,8 +77,8 @@ int RunOne(const RunCommandOptions& o) {
   }
   // The run's config is FILE or --config (as for eval and train), never silently neither.
   if (!o.common.config.empty() && !o.file.empty()) {
-    throw std::invalid_argument("run: the config given twice (FILE " + o.file + " and --config " +
-                                o.common.config + "); give it once");
+    throw BadInputError("run: the config given twice (FILE " + o.file + " and --config " +
+                        o.common.config + "); give it once");
   }
   const std::string& file = o.file.empty() ? o.common.config : o.file;
   auto models = o.models ? o.models : std::make_shared<ModelCache>();

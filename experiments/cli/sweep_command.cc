@@ -14,6 +14,7 @@
 #include <optional>
 
 #include "common/atomic_file.h"
+#include "common/errors.h"
 #include "common/output_lock.h"
 #include "experiments/cli/cli_common.h"
 #include "experiments/results/json_writer.h"
@@ -50,28 +51,27 @@ std::string ShellQuote(const std::string& s) {
 // start a shell line of its own, so any control character is refused, naming where it came from.
 void RefuseControlCharacters(const std::string& what, const std::string& value) {
   if (HasControlCharacter(value)) {
-    throw std::invalid_argument(what + " " + ShellQuote(value) +
-                                ": holds a newline or other control character, which cannot go "
-                                "into a line of the Slurm script (nothing was written)");
+    throw BadInputError(what + " " + ShellQuote(value) +
+                        ": holds a newline or other control character, which cannot go "
+                        "into a line of the Slurm script (nothing was written)");
   }
 }
 
 // The script file, checked before anything is written: a non-empty path, not there yet, in a
 // folder that exists and is writable.
 void CheckScriptPath(const std::string& path) {
-  if (path.empty())
-    throw std::invalid_argument("--emit-slurm: an empty path; give the script's file name");
+  if (path.empty()) throw BadInputError("--emit-slurm: an empty path; give the script's file name");
   std::error_code ec;
   if (fs::symlink_status(path, ec).type() != fs::file_type::not_found) {
-    throw std::invalid_argument("--emit-slurm " + path +
-                                ": exists (nothing was overwritten); choose another name");
+    throw BadInputError("--emit-slurm " + path +
+                        ": exists (nothing was overwritten); choose another name");
   }
   const fs::path folder = fs::absolute(path).parent_path();
   if (!fs::is_directory(folder))
-    throw std::invalid_argument("--emit-slurm " + path + ": no such folder " + folder.string());
+    throw BadInputError("--emit-slurm " + path + ": no such folder " + folder.string());
   if (access(folder.c_str(), W_OK) != 0) {
-    throw std::invalid_argument("--emit-slurm " + path + ": folder " + folder.string() +
-                                " is not writable");
+    throw BadInputError("--emit-slurm " + path + ": folder " + folder.string() +
+                        " is not writable");
   }
 }
 
@@ -96,8 +96,8 @@ void WriteNewScript(const std::string& path, const std::string& script) {
   }
   ::unlink(tmp.c_str());
   if (error == EEXIST) {
-    throw std::invalid_argument("--emit-slurm " + path +
-                                ": exists (nothing was overwritten); choose another name");
+    throw BadInputError("--emit-slurm " + path +
+                        ": exists (nothing was overwritten); choose another name");
   }
   throw std::runtime_error("--emit-slurm " + path + ": cannot create it: " + std::strerror(error));
 }
@@ -212,9 +212,9 @@ int RunSweepCommand(const SweepCommandOptions& o, const CLI::App& cmd) {
   // A sweep's config is its file (with `base = ...` for a shared one): a --config beside it
   // would be silently ignored.
   if (!o.common.config.empty()) {
-    throw std::invalid_argument("--config " + o.common.config +
-                                ": a sweep takes its config from FILE (put shared tables in a "
-                                "base: base = \"other.toml\"); --set still applies to every run");
+    throw BadInputError("--config " + o.common.config +
+                        ": a sweep takes its config from FILE (put shared tables in a "
+                        "base: base = \"other.toml\"); --set still applies to every run");
   }
   if (o.list) return ListSweep(o);
   // The flags first (given, even empty, they count): an empty --emit-slurm or --shard ran the
@@ -225,7 +225,7 @@ int RunSweepCommand(const SweepCommandOptions& o, const CLI::App& cmd) {
   if (cmd.count("--shard")) shard = ParseShard(o.shard);
   const SweepPlan plan = PlanSweep(o.file, o.common.sets);
   if (o.out.empty())
-    throw std::invalid_argument(
+    throw BadInputError(
         "--out FILE is required (the results file, or the shards' name with --emit-slurm)");
   if (emit) {
     const std::string path = EmitSlurm(plan, o, cmd);
@@ -236,10 +236,9 @@ int RunSweepCommand(const SweepCommandOptions& o, const CLI::App& cmd) {
   // is one whichever name a resume gives it (and the link stays a link).
   const std::string out = FollowSymlinks(o.out);
   const fs::path parent = fs::absolute(out).parent_path();
-  if (!fs::is_directory(parent))
-    throw std::invalid_argument(o.out + ": no such folder " + parent.string());
+  if (!fs::is_directory(parent)) throw BadInputError(o.out + ": no such folder " + parent.string());
   if (access(parent.c_str(), W_OK) != 0)
-    throw std::invalid_argument(o.out + ": folder " + parent.string() + " is not writable");
+    throw BadInputError(o.out + ": folder " + parent.string() + " is not writable");
   SweepOptions options;
   options.out = out;
   options.jobs = o.jobs;
@@ -251,9 +250,9 @@ int RunSweepCommand(const SweepCommandOptions& o, const CLI::App& cmd) {
   const OutputLock lock(o.out, "sweep");
   // The output check comes first, so that a refused sweep leaves no log file behind either.
   if (!o.resume && (fs::exists(out) || fs::exists(PartsFolder(out)))) {
-    throw std::invalid_argument(o.out +
-                                " exists (or its .parts folder): pass --resume to continue "
-                                "that sweep, or choose another --out (nothing was overwritten)");
+    throw BadInputError(o.out +
+                        " exists (or its .parts folder): pass --resume to continue "
+                        "that sweep, or choose another --out (nothing was overwritten)");
   }
   auto log = MakeLogger(out, o.log_level);
   int selected = 0;

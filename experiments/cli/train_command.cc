@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <memory>
 
+#include "common/errors.h"
 #include "common/output_lock.h"
 #include "experiments/cli/cli_common.h"
 #include "experiments/cli/flag_overrides.h"
@@ -51,8 +52,7 @@ int RunTrain(const TrainCommandOptions& o, const CLI::App& cmd) {
   const std::string final_path = o.train.out_dir + "/final.ckpt";
   const bool resumable = std::filesystem::exists(o.train.out_dir + "/checkpoint.ckpt");
   if (!o.train.resume && !resumable && std::filesystem::exists(final_path)) {
-    throw std::invalid_argument(final_path +
-                                " exists: choose another --out (nothing was overwritten)");
+    throw BadInputError(final_path + " exists: choose another --out (nothing was overwritten)");
   }
   RunConfig config;
   std::vector<config::Section> sections = RunSections(config);

@@ -17,7 +17,7 @@ std::string JoinIssues(const std::vector<ConfigIssue>& issues) {
 }  // namespace
 
 ConfigError::ConfigError(std::vector<ConfigIssue> issues)
-    : std::runtime_error(JoinIssues(issues)), issues_(std::move(issues)) {}
+    : BadInputError(JoinIssues(issues)), issues_(std::move(issues)) {}
 
 ConfigError::ConfigError(std::string where, std::string message)
     : ConfigError(std::vector<ConfigIssue>{{std::move(where), std::move(message)}}) {}

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "common/errors.h"
+
 namespace airpilot::config {
 
 // One problem in the config: where it is ("file.toml:12:5", "--set cascade.MPC_XY_P=abc",
@@ -17,7 +19,7 @@ struct ConfigIssue {
 
 // Thrown for every bad config input. It carries all problems found, so that a user can fix a
 // file in one pass; what() is one line per issue, "where: message".
-class ConfigError : public std::runtime_error {
+class ConfigError : public BadInputError {
  public:
   explicit ConfigError(std::vector<ConfigIssue> issues);
   ConfigError(std::string where, std::string message);

@@ -12,6 +12,7 @@
 #include <tuple>
 
 #include "common/atomic_file.h"
+#include "common/errors.h"
 #include "experiments/config/edit_distance.h"
 #include "experiments/config/param_reader.h"
 #include "experiments/config/param_snapshot.h"
@@ -41,7 +42,7 @@ std::string Suggest(const std::string& name, const std::vector<std::string>& val
 }
 
 // The text of a config file, through the one checked open (a folder, a device or a FIFO is
-// refused without reading it): std::invalid_argument for that or a huge file, std::runtime_error
+// refused without reading it): BadInputError for that or a huge file, std::runtime_error
 // for one that cannot be read; each message names the path.
 std::string ReadConfigBytes(const std::string& path) {
   // A config is a few kB; a huge file is a mistake, not to be read whole into memory.
@@ -49,7 +50,7 @@ std::string ReadConfigBytes(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_regular_file(path, ec) &&
       std::filesystem::file_size(path, ec) > kMaxConfigBytes) {
-    throw std::invalid_argument(path + " is larger than 16 MB, not a config");
+    throw BadInputError(path + " is larger than 16 MB, not a config");
   }
   return ReadFileBytes(path);
 }
@@ -70,13 +71,12 @@ class Loader {
       : sections_(sections), source_name_(std::move(source_name)) {
     for (Section& s : sections_) {
       if (!by_name_.emplace(s.name, &s).second) {
-        throw std::invalid_argument("config: two sections named '" + s.name + "'");
+        throw std::logic_error("config: two sections named '" + s.name + "'");
       }
       std::set<std::string> keys;
       for (const Param& p : s.params.params()) {
         if (!keys.insert(p.name).second) {
-          throw std::invalid_argument("config: two keys named '" + p.name + "' in [" + s.name +
-                                      "]");
+          throw std::logic_error("config: two keys named '" + p.name + "' in [" + s.name + "]");
         }
       }
     }

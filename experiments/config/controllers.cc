@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "common/errors.h"
+
 namespace airpilot {
 
 const std::vector<ControllerInfo>& Controllers() {
@@ -25,8 +27,7 @@ const ControllerInfo& FindController(std::string_view name) {
   }
   std::string known;
   for (const ControllerInfo& c : Controllers()) known += (known.empty() ? "" : ", ") + c.name;
-  throw std::invalid_argument("unknown controller '" + std::string(name) + "' (one of: " + known +
-                              ")");
+  throw BadInputError("unknown controller '" + std::string(name) + "' (one of: " + known + ")");
 }
 
 std::vector<std::string> ControllerNames() {

@@ -8,6 +8,8 @@
 #include <string_view>
 #include <vector>
 
+#include "common/errors.h"
+
 namespace airpilot {
 
 struct ControllerInfo {
@@ -20,7 +22,7 @@ struct ControllerInfo {
 // In the order of docs/baselines.md: the fixed controllers, then the policy ones.
 const std::vector<ControllerInfo>& Controllers();
 
-// The entry named `name`; throws std::invalid_argument naming the known ones otherwise.
+// The entry named `name`; throws BadInputError naming the known ones otherwise.
 const ControllerInfo& FindController(std::string_view name);
 
 std::vector<std::string> ControllerNames();

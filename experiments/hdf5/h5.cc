@@ -18,6 +18,7 @@
 #include <string_view>
 
 #include "common/atomic_file.h"
+#include "common/errors.h"
 
 namespace airpilot::h5 {
 namespace {
@@ -279,7 +280,7 @@ void WriteNumeric(hid_t group, const std::string& name, hid_t type, const void* 
                   const std::string& where) {
   Silence();
   if (shape.empty() || Product(shape) != count) {
-    throw std::invalid_argument("dataset " + where + ": shape does not match the values");
+    throw std::logic_error("dataset " + where + ": shape does not match the values");
   }
   std::vector<hsize_t> max_shape(shape);
   max_shape[0] = H5S_UNLIMITED;
@@ -570,14 +571,14 @@ Handle OpenImage(const std::string& path, unsigned flags) {
   // What cannot be an HDF5 file at all is bad input (exit 2), named for what it is.
   std::error_code ec;
   const std::filesystem::file_status status = std::filesystem::status(path, ec);
-  if (!std::filesystem::exists(status)) throw std::invalid_argument(path + ": no such file");
+  if (!std::filesystem::exists(status)) throw BadInputError(path + ": no such file");
   if (!std::filesystem::is_regular_file(status)) {
-    throw std::invalid_argument(path +
-                                " is not a regular file (a folder or a device), not an "
-                                "HDF5 file");
+    throw BadInputError(path +
+                        " is not a regular file (a folder or a device), not an "
+                        "HDF5 file");
   }
   std::string bytes = ReadFileBytes(path);
-  if (bytes.empty()) throw std::invalid_argument(path + " is empty (0 bytes), not an HDF5 file");
+  if (bytes.empty()) throw BadInputError(path + " is empty (0 bytes), not an HDF5 file");
   if (SealOf(bytes) == SealState::kBroken) {
     throw CorruptFileError(path +
                            " is corrupt: its bytes do not match the checksum airpilot sealed it "

@@ -17,6 +17,8 @@
 #include <utility>
 #include <vector>
 
+#include "common/errors.h"
+
 namespace airpilot::h5 {
 
 // Owns one HDF5 id and releases it with the matching close call.
@@ -46,9 +48,9 @@ class Handle {
 };
 
 // A file whose bytes fail their checksum or cannot be decoded: bad input (the CLI's exit 2).
-class CorruptFileError : public std::invalid_argument {
+class CorruptFileError : public BadInputError {
  public:
-  using std::invalid_argument::invalid_argument;
+  using BadInputError::BadInputError;
 };
 
 // A dataset read back: its shape and its values in row-major order.

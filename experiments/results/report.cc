@@ -8,6 +8,7 @@
 #include <set>
 #include <string_view>
 
+#include "common/errors.h"
 #include "experiments/hdf5/h5.h"
 #include "experiments/results/json_writer.h"
 #include "experiments/results/record_fields.h"
@@ -58,17 +59,12 @@ const stats::MeanCi* GroupStats::Find(const std::string& metric) const {
 }
 
 Report BuildReport(const std::string& path) {
-  if (!std::filesystem::exists(path)) throw std::invalid_argument(path + ": no such file");
+  if (!std::filesystem::exists(path)) throw BadInputError(path + ": no such file");
   h5::File f = h5::File::OpenReadOnly(path);
   const h5::Group root = f.root();
   Report report;
   report.file = path;
-  ResultsHeader header;
-  try {
-    header = ReadHeader(root);
-  } catch (const std::runtime_error& e) {
-    throw std::invalid_argument(e.what());
-  }
+  const ResultsHeader header = ReadHeader(root);
   report.sweep_name = header.sweep_name;
   report.sweep_id = header.sweep_id;
   report.runs_planned = header.runs_planned;

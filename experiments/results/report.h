@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "common/errors.h"
 #include "experiments/results/statistics.h"
 
 namespace airpilot {
@@ -41,7 +42,7 @@ struct Report {
 // comma, a quote, CR or LF.
 std::string CsvField(std::string_view text);
 
-// Throws std::invalid_argument for a missing file or one that is not a results file.
+// Throws BadInputError for a missing file or one that is not a results file.
 Report BuildReport(const std::string& path);
 
 std::string ReportMarkdown(const Report& report);

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "airpilot_git_commit.h"
+#include "common/errors.h"
 #include "experiments/results/record_fields.h"
 #include "experiments/results/table_writer.h"
 
@@ -155,12 +156,31 @@ std::vector<double> Rows(const std::vector<TrajectorySample>& samples, int k, Ge
   return out;
 }
 
+// The leg number in a stored flight's name ("leg_3" -> 3); a damaged name is bad input naming the
+// file and the group (std::stoi alone would throw std::invalid_argument: an internal error).
+int LegOfFlight(const h5::Group& flights, const std::string& name) {
+  const size_t underscore = name.find('_');
+  const std::string digits = underscore == std::string::npos ? "" : name.substr(underscore + 1);
+  size_t used = 0;
+  int leg = -1;
+  try {
+    leg = std::stoi(digits, &used);
+  } catch (const std::logic_error&) {  // std::invalid_argument, std::out_of_range
+    used = 0;
+  }
+  if (digits.empty() || used != digits.size() || leg < 0) {
+    throw BadInputError(fmt::format("{}:{}/{}: a stored flight's name is not leg_<number>",
+                                    flights.file(), flights.path(), name));
+  }
+  return leg;
+}
+
 std::vector<double> CheckedRows(const h5::Group& g, const std::string& name, size_t n, size_t k) {
   h5::Array<double> a = g.ReadDoubles(name);
   const bool ok = (k == 1 && a.shape.size() == 1 && a.shape[0] == n) ||
                   (a.shape.size() == 2 && a.shape[0] == n && a.shape[1] == k);
   if (!ok) {
-    throw std::runtime_error(
+    throw BadInputError(
         fmt::format("{}:{}/{}: expected {} x {} values", g.file(), g.path(), name, n, k));
   }
   return std::move(a.values);
@@ -188,14 +208,13 @@ void WriteHeader(h5::Group& root, const ResultsHeader& h) {
 
 ResultsHeader ReadHeader(const h5::Group& root) {
   if (!root.HasAttribute("format") || root.StringAttribute("format") != kFormat) {
-    throw std::runtime_error(root.file() +
-                             " is not an airpilot results file (no format attribute '" +
-                             std::string(kFormat) + "')");
+    throw BadInputError(root.file() + " is not an airpilot results file (no format attribute '" +
+                        std::string(kFormat) + "')");
   }
   const int64_t version = root.IntAttribute("format_version");
   if (version != kResultsFormatVersion) {
-    throw std::runtime_error(fmt::format("{}: results format version {}, this build reads {}",
-                                         root.file(), version, kResultsFormatVersion));
+    throw BadInputError(fmt::format("{}: results format version {}, this build reads {}",
+                                    root.file(), version, kResultsFormatVersion));
   }
   ResultsHeader h;
   h.sweep_id = root.StringAttribute("sweep_id");
@@ -247,8 +266,8 @@ Trajectory ReadTrajectory(const h5::Group& g) {
   for (const char* name :
        {"time", "position", "velocity", "attitude", "target", "gains", "motors", "wind"}) {
     if (!g.Has(name)) {
-      throw std::runtime_error(g.file() + ":" + g.path() + ": the trajectory has no '" + name +
-                               "' dataset");
+      throw BadInputError(g.file() + ":" + g.path() + ": the trajectory has no '" + name +
+                          "' dataset");
     }
   }
   t.controller = g.HasAttribute("controller") ? g.StringAttribute("controller") : "";
@@ -339,7 +358,7 @@ RunRecord ReadRun(const h5::Group& g, bool with_data) {
   const h5::Group flights = g.OpenGroup("trajectories");
   for (const std::string& name : flights.Children()) {
     r.trajectories.push_back(ReadTrajectory(flights.OpenGroup(name)));
-    r.trajectory_legs.push_back(std::stoi(name.substr(name.find('_') + 1)));
+    r.trajectory_legs.push_back(LegOfFlight(flights, name));
   }
   return r;
 }
@@ -384,12 +403,11 @@ ResultsHeader SingleRunHeader(const std::string& sweep_id, const std::string& na
 void CheckNewOutputFile(const std::string& path) {
   namespace fs = std::filesystem;
   if (fs::exists(path))
-    throw std::invalid_argument(path + " exists (nothing was overwritten); choose another name");
+    throw BadInputError(path + " exists (nothing was overwritten); choose another name");
   const fs::path folder = fs::absolute(path).parent_path();
-  if (!fs::is_directory(folder))
-    throw std::invalid_argument(path + ": no such folder " + folder.string());
+  if (!fs::is_directory(folder)) throw BadInputError(path + ": no such folder " + folder.string());
   if (access(folder.c_str(), W_OK) != 0)
-    throw std::invalid_argument(path + ": folder " + folder.string() + " is not writable");
+    throw BadInputError(path + ": folder " + folder.string() + " is not writable");
 }
 
 }  // namespace airpilot

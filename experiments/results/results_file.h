@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "common/errors.h"
 #include "envs/trajectory.h"
 #include "experiments/hdf5/h5.h"
 #include "experiments/run/evaluation.h"
@@ -74,7 +75,7 @@ void WriteResultsFileAtomically(const std::string& path, const ResultsHeader& he
 ResultsHeader SingleRunHeader(const std::string& sweep_id, const std::string& name,
                               const std::string& config_toml);
 
-// A file a command is about to create: std::invalid_argument if it exists (nothing is ever
+// A file a command is about to create: BadInputError if it exists (nothing is ever
 // overwritten) or its folder is missing or not writable.
 void CheckNewOutputFile(const std::string& path);
 

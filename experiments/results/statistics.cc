@@ -56,7 +56,7 @@ double IncompleteBeta(double a, double b, double x) {
 
 double StudentTQuantile(double p, double df) {
   if (!(p > 0.0 && p < 1.0) || !(df >= 1.0)) {
-    throw std::invalid_argument("StudentTQuantile: p must be in (0, 1) and df >= 1");
+    throw std::logic_error("StudentTQuantile: p must be in (0, 1) and df >= 1");
   }
   // The CDF is monotone: bisect on a bracket wide enough for df = 1 at p = 1e-12.
   double lo = -1e7, hi = 1e7;

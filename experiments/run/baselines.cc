@@ -4,6 +4,7 @@
 
 #include "agents/baselines/fixed_controllers.h"
 #include "agents/baselines/paper_pid_controller.h"
+#include "common/errors.h"
 #include "experiments/run/evaluation.h"
 
 namespace airpilot {
@@ -53,7 +54,7 @@ ControllerFactory MakeBaseline(const std::string& name, std::shared_ptr<const Cl
       return std::make_unique<agents::PaperPidController>(gains, limit);
     };
   }
-  throw std::invalid_argument("unknown controller '" + name + "'");
+  throw BadInputError("unknown controller '" + name + "'");
 }
 
 }  // namespace airpilot

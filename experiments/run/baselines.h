@@ -9,6 +9,7 @@
 
 #include "agents/baselines/controller.h"
 #include "agents/baselines/gain_tuner.h"
+#include "common/errors.h"
 #include "envs/clover_model.h"
 #include "envs/env_config.h"
 #include "experiments/config/baseline_params.h"
@@ -22,7 +23,7 @@ using ControllerFactory = std::function<std::unique_ptr<agents::Controller>()>;
 agents::GainTunerResult TunePidGains(std::shared_ptr<const CloverModel> model,
                                      const EnvConfig& config, const BaselineParams& params);
 
-// For px4-default, fixed-pid and tuned-pid (which tunes here). Throws std::invalid_argument for
+// For px4-default, fixed-pid and tuned-pid (which tunes here). Throws BadInputError for
 // another name.
 ControllerFactory MakeBaseline(const std::string& name, std::shared_ptr<const CloverModel> model,
                                const EnvConfig& config, const BaselineParams& params);

@@ -8,6 +8,7 @@
 
 #include "common/atomic_file.h"
 #include "common/binary_io.h"
+#include "common/errors.h"
 
 namespace airpilot {
 namespace {
@@ -43,8 +44,9 @@ std::string ReadCheckpointFile(const std::string& path,
   try {
     bytes = ReadFileBytes(path);
   } catch (const std::runtime_error& e) {
-    throw std::invalid_argument("cannot read the checkpoint: " + std::string(e.what()));
+    throw BadInputError("cannot read the checkpoint: " + std::string(e.what()));
   }
+  if (bytes.empty()) throw BadInputError(path + " is empty (0 bytes), not an airpilot checkpoint");
   try {
     std::istringstream in(bytes, std::ios::binary);
     BinaryReader r(in);
@@ -83,7 +85,7 @@ std::string ReadCheckpointFile(const std::string& path,
     return config;
   } catch (const std::runtime_error& e) {
     // A checkpoint that cannot be used is bad input to the command (exit code 2).
-    throw std::invalid_argument(path + ": " + e.what());
+    throw BadInputError(path + ": " + e.what());
   }
 }
 

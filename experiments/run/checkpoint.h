@@ -9,6 +9,8 @@
 #include <ostream>
 #include <string>
 
+#include "common/errors.h"
+
 namespace airpilot {
 
 inline constexpr char kCheckpointMagic[] = "AIRPILOT-CHECKPOINT";
@@ -21,9 +23,9 @@ void WriteCheckpointFile(const std::string& path, const std::string& config_toml
                          const std::function<void(std::ostream&)>& body);
 
 // Opens `path`, checks the header and returns the config; `body(stream)` then reads the rest
-// (or, with whole_file false, as much of it as it needs). Throws std::invalid_argument naming the
+// (or, with whole_file false, as much of it as it needs). Throws BadInputError naming the
 // file for a missing, foreign, truncated or corrupt file, one whose CRC-32 fails, and (through
-// body) one whose weights are not finite (std::invalid_argument: bad input).
+// body) one whose weights are not finite (BadInputError: bad input).
 std::string ReadCheckpointFile(const std::string& path,
                                const std::function<void(std::istream&)>& body,
                                bool whole_file = true);

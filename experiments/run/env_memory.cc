@@ -9,6 +9,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "common/errors.h"
 #include "envs/clover_env.h"
 
 namespace airpilot {
@@ -91,7 +92,7 @@ void CheckVecEnvMemory(const CloverModel& model, const EnvConfig& config, int nu
   const EnvMemoryEstimate e = EstimateEnvMemory(model, config);
   const double total = static_cast<double>(e.per_env_bytes()) * num_envs;
   if (total <= static_cast<double>(available.bytes)) return;
-  throw std::invalid_argument(fmt::format(
+  throw BadInputError(fmt::format(
       "vec_env.num_envs = {}: {} envs need about {} ({} per env: MuJoCo's mjData {} + the env's "
       "own {}), more than the {} this process may still take ({})",
       num_envs, num_envs, Bytes(total), Bytes(static_cast<double>(e.per_env_bytes())),

@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <string>
 
+#include "common/errors.h"
 #include "envs/clover_model.h"
 #include "envs/env_config.h"
 
@@ -30,7 +31,7 @@ struct AvailableMemory {
 // The least of the limits above that could be read.
 AvailableMemory AvailableMemoryNow();
 
-// Throws std::invalid_argument naming vec_env.num_envs, the estimate per env and in all, and the
+// Throws BadInputError naming vec_env.num_envs, the estimate per env and in all, and the
 // limit, where num_envs envs of `model` and `config` would not fit in `available`
 // (AvailableMemoryNow() by default).
 void CheckVecEnvMemory(const CloverModel& model, const EnvConfig& config, int num_envs,

@@ -3,6 +3,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/errors.h"
+
 namespace airpilot {
 
 StepResult StepWithController(CloverEnv& env, agents::Controller& controller,
@@ -21,9 +23,9 @@ StepResult StepWithController(CloverEnv& env, agents::Controller& controller,
 FlightResult FlyEpisode(CloverEnv& env, agents::Controller& controller, bool stop_at_first_leg,
                         const StepObserver& on_step) {
   if (controller.action_mode() != env.config().task.action_mode) {
-    throw std::invalid_argument("controller '" + controller.name() +
-                                "' needs task.action_mode = " + controller.action_mode() +
-                                ", the env has " + env.config().task.action_mode);
+    throw BadInputError("controller '" + controller.name() +
+                        "' needs task.action_mode = " + controller.action_mode() +
+                        ", the env has " + env.config().task.action_mode);
   }
   std::vector<float> obs(env.observation_size());
   float action[CloverEnv::action_size()];

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "common/errors.h"
 #include "envs/clover_env.h"
 #include "experiments/run/flight.h"
 
@@ -59,11 +60,10 @@ std::string ResolveScenePath(const std::string& scene) {
   const std::string from_root = ResolveModelPath(scene);
   if (std::filesystem::is_regular_file(from_root, ec)) return from_root;
   if (std::filesystem::exists(scene, ec)) {
-    throw std::invalid_argument("--scene " + scene +
-                                " is not a regular file (a folder or a device)");
+    throw BadInputError("--scene " + scene + " is not a regular file (a folder or a device)");
   }
-  throw std::invalid_argument("--scene " + scene + ": no such file (relative paths are tried " +
-                              "from the working directory, then from the project root)");
+  throw BadInputError("--scene " + scene + ": no such file (relative paths are tried " +
+                      "from the working directory, then from the project root)");
 }
 
 ScenePlan PlanInScene(const mjModel* model, const std::string& source,
@@ -87,10 +87,10 @@ MissionResult FlyMission(std::shared_ptr<const CloverModel> model, EnvConfig con
                          const planning::PlanResult& plan, agents::Controller& controller,
                          uint64_t seed) {
   const std::vector<Eigen::Vector3d>& waypoints = plan.waypoints;
-  if (waypoints.size() < 2) throw std::invalid_argument("mission: the plan has no waypoints");
+  if (waypoints.size() < 2) throw BadInputError("mission: the plan has no waypoints");
   if (controller.action_mode() != config.task.action_mode) {
-    throw std::invalid_argument("controller '" + controller.name() +
-                                "' needs task.action_mode = " + controller.action_mode());
+    throw BadInputError("controller '" + controller.name() +
+                        "' needs task.action_mode = " + controller.action_mode());
   }
   TaskParams& task = config.task;
   CopyTo(waypoints.front(), task.start);

@@ -12,6 +12,7 @@
 
 #include "agents/baselines/controller.h"
 #include "agents/planning/planner.h"
+#include "common/errors.h"
 #include "common/params.h"
 #include "envs/clover_model.h"
 #include "envs/env_config.h"
@@ -49,7 +50,7 @@ std::vector<config::Section> MissionSections(MissionConfig& config,
                                              std::shared_ptr<ModelCache> cache = nullptr);
 
 // --scene: as given when it exists from the working directory, else from the project root (as
-// model.path); std::invalid_argument naming it when neither exists.
+// model.path); BadInputError naming it when neither exists.
 std::string ResolveScenePath(const std::string& scene);
 
 struct ScenePlan {

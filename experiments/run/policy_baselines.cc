@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "agents/baselines/fixed_controllers.h"
+#include "common/errors.h"
 #include "experiments/config/controllers.h"
 #include "experiments/run/evaluation.h"
 #include "experiments/run/policy_controller.h"
@@ -68,14 +69,14 @@ ControllerFactory MakePolicyBaseline(const std::string& name,
   const agents::ActorCriticShape& shape = policy->layout().shape;
   if (shape.observation_size != config.env.task.ObservationSize() ||
       shape.action_size != TaskParams::kActionSize) {
-    throw std::invalid_argument("the policy takes " + std::to_string(shape.observation_size) +
-                                " observations and gives " + std::to_string(shape.action_size) +
-                                " actions; the config's task takes " +
-                                std::to_string(config.env.task.ObservationSize()) +
-                                " observations (task.observation = " + config.env.task.observation +
-                                ") and " + std::to_string(TaskParams::kActionSize) +
-                                " actions (the gains): a policy of another env or task; evaluate "
-                                "with the config it was trained with");
+    throw BadInputError("the policy takes " + std::to_string(shape.observation_size) +
+                        " observations and gives " + std::to_string(shape.action_size) +
+                        " actions; the config's task takes " +
+                        std::to_string(config.env.task.ObservationSize()) +
+                        " observations (task.observation = " + config.env.task.observation +
+                        ") and " + std::to_string(TaskParams::kActionSize) +
+                        " actions (the gains): a policy of another env or task; evaluate "
+                        "with the config it was trained with");
   }
   return MakePolicyBaseline(name, PolicyOf(std::move(policy)), config, std::move(model));
 }
@@ -86,10 +87,10 @@ ControllerFactory MakePolicyBaseline(const std::string& name, PolicyFunction pol
   const std::string& mode = config.env.task.action_mode;
   const std::string& needed = FindController(name).action_mode;
   if (mode != needed) {
-    throw std::invalid_argument("controller '" + name +
-                                "' needs a policy trained with "
-                                "task.action_mode = " +
-                                needed + "; this one has " + mode);
+    throw BadInputError("controller '" + name +
+                        "' needs a policy trained with "
+                        "task.action_mode = " +
+                        needed + "; this one has " + mode);
   }
   if (name == "airpilot" || name == "pure-drl") {
     return [policy, name, mode] { return std::make_unique<PolicyController>(policy, name, mode); };
@@ -100,7 +101,7 @@ ControllerFactory MakePolicyBaseline(const std::string& name, PolicyFunction pol
     const PidGainBounds bounds = config.env.task.gain_bounds();
     return [gains, bounds] { return std::make_unique<agents::FixedPidController>(gains, bounds); };
   }
-  throw std::invalid_argument("unknown policy controller '" + name + "'");
+  throw BadInputError("unknown policy controller '" + name + "'");
 }
 
 }  // namespace airpilot

@@ -10,6 +10,7 @@
 
 #include "agents/baselines/gain_tuner.h"
 #include "agents/ppo/ppo_trainer.h"
+#include "common/errors.h"
 #include "envs/clover_env.h"
 #include "experiments/config/env_setup.h"
 #include "experiments/run/baselines.h"
@@ -37,7 +38,7 @@ std::function<void(int, const CloverEnv&)> RecordGainSchedule(const EnvConfig& c
 
 // "airpilot", "pure-drl" or "steady-state" flying `policy`; the config's task.action_mode must
 // be the one the policy was trained for. The first form checks the PPO policy's sizes against
-// the config's task (std::invalid_argument naming both).
+// the config's task (BadInputError naming both).
 ControllerFactory MakePolicyBaseline(const std::string& name,
                                      std::shared_ptr<agents::PpoTrainer> policy,
                                      const RunConfig& config,

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/errors.h"
 #include "experiments/config/toml_writer.h"
 #include "experiments/run/checkpoint.h"
 #include "experiments/run/curves_recorder.h"
@@ -78,25 +79,25 @@ TrainResult RunTraining(const RunConfig& config, const std::string& config_toml,
                         const TrainOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   if (config.train.learner != "ppo") {
-    throw std::invalid_argument("train.learner = \"" + config.train.learner +
-                                "\" trains in Python: `airpilot run` hands such a run to "
-                                "python3 -m airpilot.sb3_run; this trains our PPO only");
+    throw BadInputError("train.learner = \"" + config.train.learner +
+                        "\" trains in Python: `airpilot run` hands such a run to "
+                        "python3 -m airpilot.sb3_run; this trains our PPO only");
   }
   std::error_code ec;
   fs::create_directories(options.out_dir, ec);
   if (ec || !fs::is_directory(options.out_dir)) {
-    throw std::invalid_argument(options.out_dir + ": cannot create the output folder (" +
-                                (ec ? ec.message() : "a file of that name exists") + ")");
+    throw BadInputError(options.out_dir + ": cannot create the output folder (" +
+                        (ec ? ec.message() : "a file of that name exists") + ")");
   }
   const std::string checkpoint = (fs::path(options.out_dir) / "checkpoint.ckpt").string();
   const std::string final_path = (fs::path(options.out_dir) / "final.ckpt").string();
   if (!options.resume && fs::exists(checkpoint)) {
-    throw std::invalid_argument(checkpoint +
-                                " exists: pass --resume to continue that run, or "
-                                "choose another --out (nothing was overwritten)");
+    throw BadInputError(checkpoint +
+                        " exists: pass --resume to continue that run, or "
+                        "choose another --out (nothing was overwritten)");
   }
   if (options.resume && !fs::exists(checkpoint)) {
-    throw std::invalid_argument(checkpoint + ": no checkpoint to resume from");
+    throw BadInputError(checkpoint + ": no checkpoint to resume from");
   }
 
   TrainResult result;
@@ -139,9 +140,9 @@ TrainResult RunTraining(const RunConfig& config, const std::string& config_toml,
       result.curves.Read(reader);
     });
     if (TrainedPart(stored) != TrainedPart(config_toml)) {
-      throw std::invalid_argument(checkpoint +
-                                  " was written with another configuration (outside "
-                                  "[train]); resume with the run's own config");
+      throw BadInputError(checkpoint +
+                          " was written with another configuration (outside "
+                          "[train]); resume with the run's own config");
     }
   } else {
     trainer = std::make_shared<agents::PpoTrainer>(env->observation_size(), env->action_size(),

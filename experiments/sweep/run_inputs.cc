@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "common/atomic_file.h"
+#include "common/errors.h"
 #include "experiments/config/config_error.h"
 #include "experiments/config/env_setup.h"
 #include "experiments/sweep/sweep.h"
@@ -144,9 +145,9 @@ void CheckTrainingInputs(const std::string& dir, bool resume, const RunInputs& i
     const std::string changed =
         ChangedInput(ReadFileBytes(record.string()), inputs, checkpoint.string());
     if (!changed.empty()) {
-      throw std::invalid_argument(changed +
-                                  ": resuming would continue a training of another model; put "
-                                  "the file back as it was, or train into another folder");
+      throw BadInputError(changed +
+                          ": resuming would continue a training of another model; put "
+                          "the file back as it was, or train into another folder");
     }
   }
   if (!resume && fs::exists(checkpoint)) return;  // refused by the training: the record stays

@@ -10,6 +10,8 @@
 #include <utility>
 #include <vector>
 
+#include "common/errors.h"
+
 namespace airpilot {
 
 struct RunInput {
@@ -54,7 +56,7 @@ std::vector<std::pair<std::string, std::string>> ParseInputsText(const std::stri
 std::string ChangedInput(const std::string& stored, const RunInputs& now, const std::string& what);
 
 // A training folder (`airpilot train --out`, `airpilot run --work-dir`) keeps the files its
-// training read in <dir>/inputs.txt: before training into it, std::invalid_argument naming the
+// training read in <dir>/inputs.txt: before training into it, BadInputError naming the
 // file when its checkpoint is to be resumed and a file changed since; then the record is
 // (re)written. A folder without one (a checkpoint from before the record existed) is taken as
 // it is.

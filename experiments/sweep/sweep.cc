@@ -10,6 +10,7 @@
 #include <sstream>
 #include <string_view>
 
+#include "common/errors.h"
 #include "experiments/config/config_loader.h"
 #include "experiments/config/controllers.h"
 #include "experiments/config/toml_parse.h"
@@ -354,8 +355,8 @@ std::pair<int, int> ParseShard(const std::string& text) {
   // Digits only, read whole into 64 bits (from_chars reports what does not fit), then range
   // checked: sscanf's %d wrapped 4294967298 to 2.
   const auto bad = [&text](const std::string& why) {
-    return std::invalid_argument("--shard '" + text + "': " + why +
-                                 "; expected i/N with 0 <= i < N <= 2147483647, e.g. 0/4");
+    return BadInputError("--shard '" + text + "': " + why +
+                         "; expected i/N with 0 <= i < N <= 2147483647, e.g. 0/4");
   };
   const size_t slash = text.find('/');
   if (slash == std::string::npos) throw bad("no '/'");

@@ -11,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include "common/errors.h"
 #include "experiments/config/env_setup.h"
 #include "experiments/sweep/run_inputs.h"
 
@@ -117,7 +118,7 @@ class StableHash {
 // into a line of a script or a name).
 bool HasControlCharacter(std::string_view text);
 
-// "i/N" -> (i, N); std::invalid_argument naming --shard and the text unless both are plain
+// "i/N" -> (i, N); BadInputError naming --shard and the text unless both are plain
 // decimal integers with 0 <= i < N <= 2147483647 (nothing wraps: 1/4294967298 is refused).
 std::pair<int, int> ParseShard(const std::string& text);
 

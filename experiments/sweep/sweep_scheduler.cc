@@ -16,6 +16,7 @@
 #include <map>
 #include <set>
 
+#include "common/errors.h"
 #include "experiments/config/controllers.h"
 #include "experiments/hdf5/h5.h"
 #include "experiments/results/results_file.h"
@@ -136,7 +137,7 @@ class SweepExecution {
   // Before the parts folder goes: its set-aside snapshots move to <out>.damaged/<key>/.
   void KeepDamagedSnapshots();
   std::string StoreRoot() const { return (fs::path(parts_dir_) / "train").string(); }
-  // std::invalid_argument naming the file when a run in `root` read another version of a file
+  // BadInputError naming the file when a run in `root` read another version of a file
   // the planned runs read (by name: RunInput::name).
   void CheckInputsUnchanged(const h5::Group& root, const std::string& source);
   // Hands queued runs to a worker until it holds RunWorker::kDepth.
@@ -186,7 +187,7 @@ void SweepExecution::CheckInputsUnchanged(const h5::Group& root, const std::stri
     for (const auto& [name, hash] : ParseInputsText(g.ReadString("inputs"))) {
       const auto it = current_inputs_.find(name);
       if (it == current_inputs_.end() || it->second->hash == hash) continue;
-      throw std::invalid_argument(fmt::format(
+      throw BadInputError(fmt::format(
           "{} changed since run {} in {} was flown with it (its hash was {}, now {}; {} as the "
           "config names it): resuming would mix runs of two models; put the file back as it "
           "was, or sweep into another --out",
@@ -197,7 +198,7 @@ void SweepExecution::CheckInputsUnchanged(const h5::Group& root, const std::stri
 
 void SweepExecution::CheckOutput() {
   if ((fs::exists(o_.out) || fs::exists(parts_dir_)) && !o_.resume) {
-    throw std::invalid_argument(fmt::format(
+    throw BadInputError(fmt::format(
         "{} exists (or its {} folder): pass --resume to continue that sweep, or choose another "
         "--out (nothing was overwritten)",
         o_.out, fs::path(parts_dir_).filename().string()));
@@ -210,17 +211,15 @@ void SweepExecution::CheckOutput() {
     CheckInputsUnchanged(part.root(), e.path().string());
   }
   if (!fs::exists(o_.out)) return;
-  if (!h5::IsReadableHdf5(o_.out)) {
-    throw std::invalid_argument(o_.out +
-                                " is not a readable HDF5 file; move it away to start over");
-  }
+  // A file that is no results file of ours (foreign, damaged, empty, a folder) is refused here
+  // with the words every command uses for it (BadInputError: exit 2).
   h5::File f = h5::File::OpenReadOnly(o_.out);
   const h5::Group root = f.root();
+  const ResultsHeader existing = ReadHeader(root);
   // Before the sweep id, which then differs too: this names the file.
   CheckInputsUnchanged(root, o_.out);
-  const ResultsHeader existing = ReadHeader(root);
   if (existing.sweep_id != header_.sweep_id || existing.shard != header_.shard) {
-    throw std::invalid_argument(fmt::format(
+    throw BadInputError(fmt::format(
         "{} holds another sweep (id {}, shard '{}'; this one is {}, shard '{}'): its runs or "
         "config differ; choose another --out",
         o_.out, existing.sweep_id, existing.shard, header_.sweep_id, header_.shard));

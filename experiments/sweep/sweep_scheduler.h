@@ -11,6 +11,7 @@
 #include <string>
 #include <utility>
 
+#include "common/errors.h"
 #include "experiments/sweep/progress.h"
 #include "experiments/sweep/sweep.h"
 
@@ -43,7 +44,7 @@ struct SweepOutcome {
 // The folder beside the output where runs are prepared: <out>.parts
 std::string PartsFolder(const std::string& out);
 
-// Throws std::invalid_argument when the output exists without --resume, or holds another sweep.
+// Throws BadInputError when the output exists without --resume, or holds another sweep.
 SweepOutcome RunSweep(const SweepPlan& plan, const SweepOptions& options, SweepProgress& progress,
                       spdlog::logger& log);
 

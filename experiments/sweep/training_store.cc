@@ -12,6 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/errors.h"
 #include "experiments/config/toml_writer.h"
 #include "experiments/run/checkpoint.h"
 #include "experiments/run/training.h"
@@ -104,7 +105,7 @@ std::string TrainingStore::SnapshotProblem(const std::string& path) const {
     if (TrainingKeyText(config) != key_text_) {
       return "it was written by another training (its config differs from this key's)";
     }
-  } catch (const std::invalid_argument& e) {
+  } catch (const BadInputError& e) {
     const std::string what = e.what();
     // ReadCheckpointFile names the file first: keep only why.
     return what.rfind(path + ": ", 0) == 0 ? what.substr(path.size() + 2) : what;

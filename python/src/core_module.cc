@@ -9,6 +9,7 @@
 #include <string>
 
 #include "common/atomic_file.h"
+#include "common/errors.h"
 #include "envs/clover_model.h"
 #include "envs/mujoco_errors.h"
 #include "experiments/config/config_error.h"
@@ -28,7 +29,8 @@ PYBIND11_MODULE(_core, m) {
   mju_user_error = ThrowMuJoCoError;
   mju_user_warning = PrintMuJoCoWarning;
   m.doc() = "The AirPilot gym's C++ core (use the airpilot package's functions, not this module)";
-  // The command line's messages (RunGuarded), as ValueError: every one is bad input.
+  // The command line's messages (RunGuarded): bad input (BadInputError, ConfigError and ModelError
+  // among them) as ValueError; the rest, broken contracts included, as RuntimeError.
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
@@ -37,8 +39,11 @@ PYBIND11_MODULE(_core, m) {
                       (std::string("invalid configuration:\n") + e.what()).c_str());
     } catch (const ModelError& e) {
       PyErr_SetString(PyExc_ValueError, (std::string("invalid model: ") + e.what()).c_str());
-    } catch (const std::invalid_argument& e) {
+    } catch (const BadInputError& e) {
       PyErr_SetString(PyExc_ValueError, (std::string("invalid argument: ") + e.what()).c_str());
+    } catch (const std::invalid_argument& e) {
+      // A broken contract (a bug), not bad input: pybind11 alone would make it a ValueError.
+      PyErr_SetString(PyExc_RuntimeError, (std::string("internal error: ") + e.what()).c_str());
     }
   });
   m.def("resolve_config", &ResolveConfig, py::arg("config"), py::arg("sets"));

@@ -3,6 +3,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "common/errors.h"
 #include "experiments/config/controllers.h"
 #include "experiments/results/evaluation_json.h"
 #include "experiments/run/evaluation_report.h"
@@ -30,12 +31,12 @@ std::string EvaluateJson(py::object policy, const std::string& config_path,
     const Vec3Param& t = run.config.evaluation.target;
     target = Eigen::Vector3d(t[0], t[1], t[2]);
   } else if (targets != "random") {
-    throw std::invalid_argument("targets must be \"random\" or \"fixed\", not \"" + targets + "\"");
+    throw BadInputError("targets must be \"random\" or \"fixed\", not \"" + targets + "\"");
   }
   ControllerFactory factory;
   if (controller.needs_policy) {
     if (policy.is_none()) {
-      throw std::invalid_argument("controller '" + controller_name + "' needs a policy");
+      throw BadInputError("controller '" + controller_name + "' needs a policy");
     }
     factory =
         MakePolicyBaseline(controller_name,
@@ -48,10 +49,10 @@ std::string EvaluateJson(py::object policy, const std::string& config_path,
       for (const std::string& name : ControllerNames(/*with_policy=*/true)) {
         takers += (takers.empty() ? "" : ", ") + name;
       }
-      throw std::invalid_argument("controller '" + controller_name +
-                                  "' flies no policy: pass policy=None, or a controller that "
-                                  "takes one (" +
-                                  takers + ")");
+      throw BadInputError("controller '" + controller_name +
+                          "' flies no policy: pass policy=None, or a controller that "
+                          "takes one (" +
+                          takers + ")");
     }
     factory = MakeBaseline(controller_name, run.model, run.config.env, run.config.baselines);
   }

@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/errors.h"
+
 namespace airpilot::python {
 
 namespace py = pybind11;
@@ -27,9 +29,8 @@ PolicyFunction PythonPolicy(py::object policy, int obs_size, int act_size) {
     auto out =
         py::cast<py::array_t<float, py::array::c_style | py::array::forcecast>>((*held)(obs));
     if (out.size() != act_size) {
-      throw std::invalid_argument("the policy returned " + std::to_string(out.size()) +
-                                  " values for one observation; expected " +
-                                  std::to_string(act_size));
+      throw BadInputError("the policy returned " + std::to_string(out.size()) +
+                          " values for one observation; expected " + std::to_string(act_size));
     }
     std::memcpy(action, out.data(), sizeof(float) * act_size);
   };

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "agents/ppo/ppo_trainer.h"
+#include "common/errors.h"
 #include "experiments/run/training.h"
 #include "py_arrays.h"
 #include "py_config.h"
@@ -31,8 +32,8 @@ py::dict PpoUpdate(const std::vector<std::string>& sets, int observation_size, i
   const int rows = b.size();
   if (observations.rows() != rows || actions.rows() != rows || log_probs.size() != rows ||
       advantages.size() != rows || returns.size() != rows || values.size() != rows) {
-    throw std::invalid_argument(
-        "ppo_update: every array needs n_steps * n_envs = " + std::to_string(rows) + " rows");
+    throw BadInputError("ppo_update: every array needs n_steps * n_envs = " + std::to_string(rows) +
+                        " rows");
   }
   b.observations = observations;
   b.actions = actions;
@@ -62,7 +63,7 @@ py::array_t<float> PolicyAct(agents::PpoTrainer& policy, const FloatArray& obser
                              bool deterministic) {
   const int obs = policy.layout().shape.observation_size;
   if (observations.ndim() != 2 || observations.shape(1) != obs) {
-    throw std::invalid_argument("observations must have shape (n, " + std::to_string(obs) + ")");
+    throw BadInputError("observations must have shape (n, " + std::to_string(obs) + ")");
   }
   const core::BatchMatrix input =
       Eigen::Map<const core::BatchMatrix>(observations.data(), observations.shape(0), obs);

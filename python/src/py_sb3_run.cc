@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "common/binary_io.h"
+#include "common/errors.h"
 #include "experiments/config/controllers.h"
 #include "experiments/results/results_file.h"
 #include "experiments/run/checkpoint.h"
@@ -26,14 +27,14 @@ Sb3Run::Sb3Run(const std::string& config_path, const std::string& out, int threa
   inputs_ = ReadRunInputs(config_.env.model.path);  // before the model is loaded
   id_ = RunId(toml_, inputs_);
   if (config_.train.env != "clover") {
-    throw std::invalid_argument(
+    throw BadInputError(
         "train.learner = \"sb3\" runs train on the Clover (train.env = "
         "\"clover\"); this config has train.env = \"" +
         config_.train.env + "\"");
   }
   if (!FindController(config_.run.controller).needs_policy) {
-    throw std::invalid_argument("controller '" + config_.run.controller +
-                                "' trains nothing: it needs no learner");
+    throw BadInputError("controller '" + config_.run.controller +
+                        "' trains nothing: it needs no learner");
   }
   CheckNewOutputFile(out_);
   if (threads > 0) config_.env.vec_env.threads = threads;
@@ -142,7 +143,7 @@ void Sb3Run::LoadCurves(const std::string& path) {
     curves.Read(reader);
   });
   if (TrainingKeyText(stored) != TrainingKeyText(toml_)) {
-    throw std::invalid_argument(path + ": curves of another training");
+    throw BadInputError(path + ": curves of another training");
   }
   curves_ = std::move(curves);
 }

@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "common/errors.h"
 #include "tests/support/temp_dir.h"
 
 namespace airpilot {
@@ -117,7 +118,7 @@ TEST(AtomicFileTest, AWriteThroughASymlinkReplacesItsFileAndKeepsTheLink) {
 
   fs::create_symlink("loop_b", dir / "loop_a");
   fs::create_symlink("loop_a", dir / "loop_b");
-  EXPECT_THROW(WriteFileAtomically((dir / "loop_a").string(), "x"), std::invalid_argument);
+  EXPECT_THROW(WriteFileAtomically((dir / "loop_a").string(), "x"), airpilot::BadInputError);
 }
 
 // The PID of a process that has ended: one started here and reaped.

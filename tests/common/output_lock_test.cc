@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "common/errors.h"
 #include "tests/support/temp_dir.h"
 
 namespace airpilot {
@@ -25,7 +26,7 @@ TEST(OutputLockTest, ASecondWriterIsRefusedNamingTheHolder) {
     try {
       const OutputLock second(out, "merge");  // flock: another open file description conflicts
       FAIL() << "two writers held " << out;
-    } catch (const std::invalid_argument& e) {
+    } catch (const airpilot::BadInputError& e) {
       const std::string what = e.what();
       EXPECT_NE(what.find("airpilot sweep (PID " + std::to_string(::getpid()) + ")"),
                 std::string::npos)
@@ -52,11 +53,11 @@ TEST(OutputLockTest, AMissingFolderOrAnEmptyPathIsBadInput) {
   try {
     const OutputLock lock(output, "run");
     FAIL();
-  } catch (const std::invalid_argument& e) {
+  } catch (const airpilot::BadInputError& e) {
     EXPECT_EQ(std::string(e.what()),
               output + ": no such folder " + (dir.path() / "missing").string());
   }
-  EXPECT_THROW(OutputLock("", "run"), std::invalid_argument);
+  EXPECT_THROW(OutputLock("", "run"), airpilot::BadInputError);
 }
 
 // The lock is the file's, not the name's: a symlink to the output (existing or not yet), or a
@@ -74,7 +75,7 @@ TEST(OutputLockTest, ALinkToTheOutputMeetsItsLock) {
     const OutputLock held(first, "sweep");
     EXPECT_EQ(held.path(), std::filesystem::canonical(dir / "real").string() + "/r.h5.lock");
     for (const std::string& second : names) {
-      EXPECT_THROW(OutputLock(second, "sweep"), std::invalid_argument) << first << " " << second;
+      EXPECT_THROW(OutputLock(second, "sweep"), airpilot::BadInputError) << first << " " << second;
     }
   }
   EXPECT_TRUE(std::filesystem::is_symlink(dir / "link.h5"));

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "common/errors.h"
 #include "tests/support/temp_dir.h"
 
 namespace airpilot {
@@ -30,7 +31,7 @@ TEST(SubprocessTest, RunsWithoutAShellAndReportsStatusAndOutput) {
   r = RunProgram({"ls", "/no/such/dir"});
   EXPECT_FALSE(r.ok());
   EXPECT_NE(r.err.find("/no/such/dir"), std::string::npos);
-  EXPECT_THROW(RunProgram({"/no/such/program"}), std::invalid_argument);
+  EXPECT_THROW(RunProgram({"/no/such/program"}), airpilot::BadInputError);
 }
 
 TEST(SubprocessTest, WriteVectorSendsEveryBufferInOrder) {

@@ -6,6 +6,7 @@
 #include <limits>
 #include <set>
 
+#include "common/errors.h"
 #include "tests/envs/mujoco_test_support.h"
 
 namespace airpilot {
@@ -86,12 +87,12 @@ TEST_F(CloverEnvTest, RatesThatDoNotDivideAreRejectedWithTheirKey) {
   try {
     CloverEnv env(SharedScene(), c, 0);
     FAIL();
-  } catch (const std::invalid_argument& e) {
+  } catch (const airpilot::BadInputError& e) {
     EXPECT_NE(std::string(e.what()).find("task.agent_rate_hz"), std::string::npos) << e.what();
   }
   c = TestConfig();
   c.cascade.position_loop_hz = 300.0;  // does not divide 500 Hz
-  EXPECT_THROW(CloverEnv(SharedScene(), c, 0), std::invalid_argument);
+  EXPECT_THROW(CloverEnv(SharedScene(), c, 0), airpilot::BadInputError);
 }
 
 // The physics steps per agent step are bounded (kMaxPhysicsStepsPerAgentStep): the default model

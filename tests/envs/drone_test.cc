@@ -219,11 +219,10 @@ TEST_F(DroneTest, StepTogetherComputesWhatEachStepWould) {
   EXPECT_NEAR(together[2]->time(), 0.5 * together[0]->time(), 1e-9);
   EXPECT_GT((together[0]->position() - Vector3d(0, 0, 1)).norm(), 0.2);  // it flew
 
-  EXPECT_THROW(Drone::StepTogether(group, nullptr, 0), std::invalid_argument);
+  EXPECT_THROW(Drone::StepTogether(group, nullptr, 0), std::logic_error);
   Drone* too_many[Drone::kMaxTogether + 1] = {};
   DroneStepResult results[Drone::kMaxTogether + 1];
-  EXPECT_THROW(Drone::StepTogether(too_many, results, Drone::kMaxTogether + 1),
-               std::invalid_argument);
+  EXPECT_THROW(Drone::StepTogether(too_many, results, Drone::kMaxTogether + 1), std::logic_error);
 }
 
 }  // namespace

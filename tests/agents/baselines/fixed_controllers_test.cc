@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "common/errors.h"
+
 namespace airpilot::agents {
 namespace {
 
@@ -18,8 +20,8 @@ TEST(FixedControllersTest, FixedPidMapsItsGainsOntoTheActionRange) {
 }
 
 TEST(FixedControllersTest, GainsOutsideTheEnvRangeAreRejected) {
-  EXPECT_THROW(FixedPidController({2.5, 0.0, 1.0}, kBounds), std::invalid_argument);
-  EXPECT_THROW(FixedPidController({1.0, -0.1, 1.0}, kBounds), std::invalid_argument);
+  EXPECT_THROW(FixedPidController({2.5, 0.0, 1.0}, kBounds), airpilot::BadInputError);
+  EXPECT_THROW(FixedPidController({1.0, -0.1, 1.0}, kBounds), airpilot::BadInputError);
 }
 
 TEST(FixedControllersTest, Px4DefaultIsGivenTheTarget) {

@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "common/errors.h"
+
 namespace airpilot::agents {
 namespace {
 
@@ -58,7 +60,7 @@ TEST(GainTunerTest, SameSeedSameAnswer) {
 TEST(GainTunerTest, RejectsBadSettings) {
   GainTunerParams p;
   p.elites = 20;
-  EXPECT_THROW(TuneGains(Bowl, kLo, kHi, {1, 0, 0}, p), std::invalid_argument);
+  EXPECT_THROW(TuneGains(Bowl, kLo, kHi, {1, 0, 0}, p), airpilot::BadInputError);
 }
 
 }  // namespace

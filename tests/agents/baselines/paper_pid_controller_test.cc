@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "common/errors.h"
+
 namespace airpilot::agents {
 namespace {
 
@@ -46,9 +48,9 @@ TEST(PaperPidControllerTest, IntegralWindsUpUnlessLimitedAndRestartsOnANewTarget
 }
 
 TEST(PaperPidControllerTest, NegativeOrNonFiniteSettingsAreRejected) {
-  EXPECT_THROW(PaperPidController({-1.0, 0.0, 0.0}, 0.0), std::invalid_argument);
-  EXPECT_THROW(PaperPidController({1.0, NAN, 0.0}, 0.0), std::invalid_argument);
-  EXPECT_THROW(PaperPidController({1.0, 0.0, 0.0}, -1.0), std::invalid_argument);
+  EXPECT_THROW(PaperPidController({-1.0, 0.0, 0.0}, 0.0), airpilot::BadInputError);
+  EXPECT_THROW(PaperPidController({1.0, NAN, 0.0}, 0.0), airpilot::BadInputError);
+  EXPECT_THROW(PaperPidController({1.0, 0.0, 0.0}, -1.0), airpilot::BadInputError);
 }
 
 }  // namespace

@@ -48,9 +48,9 @@ TEST(MlpLayoutTest, CountsAndOffsetsFollowTorchLinear) {
 }
 
 TEST(MlpLayoutTest, RejectsEmptyLayers) {
-  EXPECT_THROW(MakeMlpLayout(0, {4}, 1), std::invalid_argument);
-  EXPECT_THROW(MakeMlpLayout(2, {0}, 1), std::invalid_argument);
-  EXPECT_THROW(MakeMlpLayout(2, {4}, 0), std::invalid_argument);
+  EXPECT_THROW(MakeMlpLayout(0, {4}, 1), std::logic_error);
+  EXPECT_THROW(MakeMlpLayout(2, {0}, 1), std::logic_error);
+  EXPECT_THROW(MakeMlpLayout(2, {4}, 0), std::logic_error);
 }
 
 TEST(MlpTest, ForwardMatchesAHandComputedNet) {

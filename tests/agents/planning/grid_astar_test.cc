@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "common/errors.h"
 #include "tests/agents/planning/planning_test_support.h"
 
 namespace airpilot::planning {
@@ -130,11 +131,11 @@ TEST(GridAStarTest, WalledOffGoalIsNotFound) {
 TEST(GridAStarTest, RejectsBlockedEndpointsAndInconsistentCosts) {
   const OccupancyGrid grid(kSmallRoom, {MakeBox("b", {3.5, 3.5, 3.5}, {0.4, 0.4, 0.4})}, 1.0, 0.0);
   GridAStar astar(grid);
-  EXPECT_THROW(astar.Search({3, 3, 3}, {0, 0, 0}, StepCosts::True()), std::invalid_argument);
-  EXPECT_THROW(astar.Search({0, 0, 0}, {12, 0, 0}, StepCosts::True()), std::invalid_argument);
+  EXPECT_THROW(astar.Search({3, 3, 3}, {0, 0, 0}, StepCosts::True()), airpilot::BadInputError);
+  EXPECT_THROW(astar.Search({0, 0, 0}, {12, 0, 0}, StepCosts::True()), airpilot::BadInputError);
   // Diagonals cheaper than straight moves would make the octile bound overestimate.
   EXPECT_THROW(astar.Search({0, 0, 0}, {5, 5, 5}, StepCosts{kCostUnit, kCostUnit / 2, kCostUnit}),
-               std::invalid_argument);
+               airpilot::BadInputError);
 }
 
 }  // namespace

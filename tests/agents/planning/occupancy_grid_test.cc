@@ -7,6 +7,8 @@
 #include <cmath>
 #include <random>
 
+#include "common/errors.h"
+
 namespace airpilot::planning {
 namespace {
 
@@ -58,12 +60,12 @@ TEST(ShapesTest, BadShapesAreRejectedByName) {
   try {
     CheckShape(MakeCylinder("obstacle_bad", {0, 0, 0}, -0.1, 1.0));
     FAIL();
-  } catch (const std::invalid_argument& e) {
+  } catch (const airpilot::BadInputError& e) {
     EXPECT_NE(std::string(e.what()).find("obstacle_bad"), std::string::npos);
   }
   Eigen::Matrix3d mirror = Eigen::Matrix3d::Identity();
   mirror(0, 0) = -1;
-  EXPECT_THROW(CheckShape(MakeBox("m", {0, 0, 0}, {1, 1, 1}, mirror)), std::invalid_argument);
+  EXPECT_THROW(CheckShape(MakeBox("m", {0, 0, 0}, {1, 1, 1}, mirror)), airpilot::BadInputError);
 }
 
 TEST(OccupancyGridTest, DimsOfTheTargetRoom) {
@@ -71,8 +73,8 @@ TEST(OccupancyGridTest, DimsOfTheTargetRoom) {
   EXPECT_EQ(d.nx, 200);
   EXPECT_EQ(d.ny, 200);
   EXPECT_EQ(d.nz, 60);
-  EXPECT_THROW(DimsOf({{0, 0, 0}, {0, 10, 3}}, 0.05), std::invalid_argument);
-  EXPECT_THROW(DimsOf({{0, 0, 0}, {1, 1, 1}}, 0.0), std::invalid_argument);
+  EXPECT_THROW(DimsOf({{0, 0, 0}, {0, 10, 3}}, 0.05), airpilot::BadInputError);
+  EXPECT_THROW(DimsOf({{0, 0, 0}, {1, 1, 1}}, 0.0), airpilot::BadInputError);
 }
 
 TEST(OccupancyGridTest, InflationKeepsTheDroneRadiusFromEveryObstacleAndFace) {

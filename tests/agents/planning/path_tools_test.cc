@@ -6,6 +6,7 @@
 #include <random>
 
 #include "agents/planning/grid_astar.h"
+#include "common/errors.h"
 #include "tests/agents/planning/planning_test_support.h"
 
 namespace airpilot::planning {
@@ -59,7 +60,7 @@ TEST(PathToolsTest, WaypointsKeepVerticesAndSplitSegments) {
   EXPECT_EQ(w[1], path[1]);
   EXPECT_NEAR((w[2] - w[1]).norm(), 2.5 / 3, 1e-12);
   EXPECT_EQ(w.back(), path.back());
-  EXPECT_THROW(Waypoints(path, 0.0), std::invalid_argument);
+  EXPECT_THROW(Waypoints(path, 0.0), airpilot::BadInputError);
 }
 
 TEST(PathToolsTest, DistanceToPolyline) {

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <string>
 
+#include "common/errors.h"
 #include "envs/pendulum/pendulum_env.h"
 #include "tests/support/allocation_counter.h"
 
@@ -44,16 +45,16 @@ PpoTrainer FromBytes(const std::string& bytes) {
 TEST(PpoTrainerTest, InvalidParamsThrowInvalidArgument) {
   PpoParams p;
   p.learning_rate = -1.0;
-  EXPECT_THROW(PpoTrainer(3, 1, 1, p), std::invalid_argument);
+  EXPECT_THROW(PpoTrainer(3, 1, 1, p), airpilot::BadInputError);
   p = PpoParams();
   p.n_steps = 8;
-  EXPECT_THROW(PpoTrainer(3, 1, 4, p), std::invalid_argument);  // batch 64 > 32
+  EXPECT_THROW(PpoTrainer(3, 1, 4, p), airpilot::BadInputError);  // batch 64 > 32
 }
 
 TEST(PpoTrainerTest, EnvOfAnotherShapeIsRejected) {
   PpoTrainer trainer(3, 1, 2, SmallParams());
   PendulumVecEnv env(3, 0);
-  EXPECT_THROW(trainer.Learn(env, 1000), std::invalid_argument);
+  EXPECT_THROW(trainer.Learn(env, 1000), std::logic_error);
 }
 
 TEST(PpoTrainerTest, LearnCountsStepsAndReportsStats) {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "common/binary_io.h"
+#include "common/errors.h"
 #include "common/rng.h"
 #include "tests/support/allocation_counter.h"
 
@@ -248,8 +249,22 @@ TEST(VecEnvTest, ReadStateRefusesAnotherShapeOrATruncatedStream) {
 TEST(VecEnvTest, RejectsBadActionShapes) {
   WalkVec vec(VecEnvOptions{2, 1, 0}, 10);
   vec.Reset();
-  EXPECT_THROW(vec.Step(BatchMatrix::Zero(3, 1)), std::invalid_argument);
-  EXPECT_THROW(vec.Step(BatchMatrix::Zero(2, 2)), std::invalid_argument);
+  EXPECT_THROW(vec.Step(BatchMatrix::Zero(3, 1)), std::logic_error);
+  EXPECT_THROW(vec.Step(BatchMatrix::Zero(2, 2)), std::logic_error);
+}
+
+// A VecEnv of no envs is the caller's bug (the config refuses vec_env.num_envs = 0 as bad input
+// before one is built): std::logic_error, the command's "internal error" (exit 1), never the
+// BadInputError that means "fix your input" (exit 2).
+TEST(VecEnvTest, NoEnvsIsABrokenContractNotBadInput) {
+  try {
+    WalkVec vec(VecEnvOptions{0, 1, 0}, 10);
+    FAIL() << "built a VecEnv of 0 envs";
+  } catch (const BadInputError& e) {
+    FAIL() << "bad input: " << e.what();
+  } catch (const std::logic_error& e) {
+    EXPECT_STREQ(e.what(), "VecEnv: num_envs must be at least 1");
+  }
 }
 
 class CountingObserver : public VecEnvObserver {

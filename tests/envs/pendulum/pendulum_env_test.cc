@@ -6,6 +6,8 @@
 #include <numbers>
 #include <sstream>
 
+#include "common/errors.h"
+
 namespace airpilot::pendulum {
 namespace {
 
@@ -197,11 +199,11 @@ TEST(PendulumVecEnvTest, LoadRejectsTruncatedAndForeignStates) {
 
 TEST(PendulumVecEnvTest, RejectsBadActionShapesAndParams) {
   PendulumVecEnv env(2, 0);
-  EXPECT_THROW(env.Step(BatchMatrix::Zero(3, 1)), std::invalid_argument);
-  EXPECT_THROW(env.Step(BatchMatrix::Zero(2, 2)), std::invalid_argument);
+  EXPECT_THROW(env.Step(BatchMatrix::Zero(3, 1)), std::logic_error);
+  EXPECT_THROW(env.Step(BatchMatrix::Zero(2, 2)), std::logic_error);
   PendulumParams p;
   p.num_envs = 0;
-  EXPECT_THROW(PendulumVecEnv{p}, std::invalid_argument);
+  EXPECT_THROW(PendulumVecEnv{p}, airpilot::BadInputError);
   p = PendulumParams();
   p.max_episode_steps = 0;
   p.g = -1.0;

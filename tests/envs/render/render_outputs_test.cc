@@ -6,6 +6,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "common/errors.h"
 #include "common/process.h"
 #include "envs/render/frame_writers.h"
 #include "envs/render/render_trajectory.h"
@@ -135,7 +136,7 @@ TEST_F(RenderOutputsTest, PngFramesAreTheRenderedFrames) {
 
 TEST_F(RenderOutputsTest, AnUnknownCameraIsNamedWithTheChoices) {
   params_.camera = "nowhere";
-  const std::string e = ErrorOf<std::invalid_argument>({(dir_ / "x.mp4").string(), ""});
+  const std::string e = ErrorOf<airpilot::BadInputError>({(dir_ / "x.mp4").string(), ""});
   EXPECT_NE(e.find("unknown camera 'nowhere'; one of: chase, free, front"), std::string::npos) << e;
   EXPECT_TRUE(Listing(dir_).empty());
 }
@@ -143,7 +144,7 @@ TEST_F(RenderOutputsTest, AnUnknownCameraIsNamedWithTheChoices) {
 TEST_F(RenderOutputsTest, AFrameBeyondTheGlLimitIsRefusedBeforeMuJoCoSeesIt) {
   params_.width = 30000;
   params_.height = 16;
-  const std::string e = ErrorOf<std::invalid_argument>({"", (dir_ / "frames").string()});
+  const std::string e = ErrorOf<airpilot::BadInputError>({"", (dir_ / "frames").string()});
   EXPECT_NE(e.find("exceeds the OpenGL limit"), std::string::npos) << e;
   EXPECT_NE(e.find("osmesa"), std::string::npos) << e;
 }
@@ -151,21 +152,21 @@ TEST_F(RenderOutputsTest, AFrameBeyondTheGlLimitIsRefusedBeforeMuJoCoSeesIt) {
 TEST_F(RenderOutputsTest, AnOutputDirectoryThatCannotBeWrittenIsNamed) {
   const fs::path blocker = dir_ / "a-file";
   std::ofstream(blocker) << "not a directory";
-  std::string e = ErrorOf<std::invalid_argument>({(blocker / "out.mp4").string(), ""});
+  std::string e = ErrorOf<airpilot::BadInputError>({(blocker / "out.mp4").string(), ""});
   EXPECT_NE(e.find("MP4 output: '" + blocker.string() + "' is not a directory"), std::string::npos)
       << e;
-  e = ErrorOf<std::invalid_argument>({(blocker / "sub" / "out.mp4").string(), ""});
+  e = ErrorOf<airpilot::BadInputError>({(blocker / "sub" / "out.mp4").string(), ""});
   EXPECT_NE(e.find("MP4 output: cannot create directory"), std::string::npos) << e;
-  e = ErrorOf<std::invalid_argument>({"", (blocker / "frames").string()});
+  e = ErrorOf<airpilot::BadInputError>({"", (blocker / "frames").string()});
   EXPECT_NE(e.find("PNG frames"), std::string::npos) << e;
-  e = ErrorOf<std::invalid_argument>({dir_.string(), ""});
+  e = ErrorOf<airpilot::BadInputError>({dir_.string(), ""});
   EXPECT_NE(e.find("is a directory"), std::string::npos) << e;
   EXPECT_EQ(Listing(dir_), std::vector<std::string>{"a-file"});
 }
 
 TEST_F(RenderOutputsTest, AMissingFfmpegIsBadInputAndLeavesNoFile) {
   params_.ffmpeg = (dir_ / "no-such-ffmpeg").string();
-  const std::string e = ErrorOf<std::invalid_argument>({(dir_ / "x.mp4").string(), ""});
+  const std::string e = ErrorOf<airpilot::BadInputError>({(dir_ / "x.mp4").string(), ""});
   EXPECT_NE(e.find("render.ffmpeg: cannot run '" + params_.ffmpeg + "'"), std::string::npos) << e;
   EXPECT_TRUE(Listing(dir_).empty());
 }
@@ -208,20 +209,20 @@ TEST_F(RenderOutputsTest, FfmpegsOwnErrorIsReported) {
 TEST_F(RenderOutputsTest, EmptyOrBrokenTrajectoriesAreNamed) {
   Trajectory empty;
   empty.controller = "airpilot";
-  std::string e = ErrorOf<std::invalid_argument>({(dir_ / "x.mp4").string(), ""}, {&empty});
+  std::string e = ErrorOf<airpilot::BadInputError>({(dir_ / "x.mp4").string(), ""}, {&empty});
   EXPECT_NE(e.find("controller 'airpilot'): the trajectory has no samples"), std::string::npos)
       << e;
-  e = ErrorOf<std::invalid_argument>({(dir_ / "x.mp4").string(), ""}, {&run_, &empty});
+  e = ErrorOf<airpilot::BadInputError>({(dir_ / "x.mp4").string(), ""}, {&run_, &empty});
   EXPECT_NE(e.find("right trajectory"), std::string::npos) << e;
   EXPECT_TRUE(Listing(dir_).empty());
 }
 
 TEST_F(RenderOutputsTest, OddSizesForMp4NoOutputAndAModelWithoutTheDroneJointAreRefused) {
   params_.width = 65;
-  std::string e = ErrorOf<std::invalid_argument>({(dir_ / "x.mp4").string(), ""});
+  std::string e = ErrorOf<airpilot::BadInputError>({(dir_ / "x.mp4").string(), ""});
   EXPECT_NE(e.find("must be even"), std::string::npos) << e;
   params_.width = 64;
-  e = ErrorOf<std::invalid_argument>({"", ""});
+  e = ErrorOf<airpilot::BadInputError>({"", ""});
   EXPECT_NE(e.find("no output"), std::string::npos) << e;
   char error[1000] = "";
   testing::TestModel bare(
@@ -234,7 +235,7 @@ TEST_F(RenderOutputsTest, OddSizesForMp4NoOutputAndAModelWithoutTheDroneJointAre
   try {
     RenderRuns(*bare, std::vector<const Trajectory*>{&run_}, params_, {"", dir_.string()});
     ADD_FAILURE() << "no exception";
-  } catch (const std::invalid_argument& ex) {
+  } catch (const airpilot::BadInputError& ex) {
     EXPECT_NE(std::string(ex.what()).find("free joint 'root'"), std::string::npos) << ex.what();
   }
   EXPECT_TRUE(Listing(dir_).empty());

@@ -6,6 +6,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "common/errors.h"
 #include "envs/render/render_params.h"
 #include "envs/render/render_trajectory.h"
 #include "tests/envs/render/render_test_support.h"
@@ -51,7 +52,7 @@ TEST(CheckTrajectoryTest, NamesWhatIsMissingOrBroken) {
   auto message = [](const Trajectory& t) {
     try {
       CheckTrajectory(t, "left trajectory");
-    } catch (const std::invalid_argument& e) {
+    } catch (const airpilot::BadInputError& e) {
       return std::string(e.what());
     }
     return std::string("no error");
@@ -167,7 +168,7 @@ TEST(PlanFramesTest, OneFramePerSampleAtTheAgentRateAndTheWindowCutsIt) {
   EXPECT_EQ(plan.count, 8);  // 0.50, 0.54, ..., 0.78
   p.start_time = 2.0;
   p.end_time = -1;
-  EXPECT_THROW(PlanFrames(replays, p), std::invalid_argument);
+  EXPECT_THROW(PlanFrames(replays, p), airpilot::BadInputError);
 }
 
 TEST(PlanFramesTest, SideBySideCoversTheLongerRun) {
@@ -197,13 +198,13 @@ TEST(RenderParamsTest, DescribesEveryKeyWithItsRangeAndChecksCrossFieldRules) {
   try {
     CheckRenderParams(p);
     ADD_FAILURE() << "no error";
-  } catch (const std::invalid_argument& e) {
+  } catch (const airpilot::BadInputError& e) {
     EXPECT_NE(std::string(e.what()).find("render.end_time"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("render.quality"), std::string::npos) << e.what();
   }
   p = RenderParams();
   p.fps = 0;
-  EXPECT_THROW(CheckRenderParams(p), std::invalid_argument);
+  EXPECT_THROW(CheckRenderParams(p), airpilot::BadInputError);
 }
 
 }  // namespace

@@ -410,7 +410,7 @@ TEST(ConfigLoaderTest, DuplicateNamesAreProgrammingErrors) {
   sections[0].name = "s";
   sections[0].params.Add("x", a, "", 0, 1, "");
   sections[0].params.Add("x", b, "", 0, 1, "");
-  EXPECT_THROW(LoadConfigText("", "d.toml", {}, sections), std::invalid_argument);
+  EXPECT_THROW(LoadConfigText("", "d.toml", {}, sections), std::logic_error);
 }
 
 // toml++ recursed once per part of a 40,000-part dotted key (a segfault): the depth is bounded

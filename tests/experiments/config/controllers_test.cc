@@ -6,6 +6,7 @@
 
 #include <stdexcept>
 
+#include "common/errors.h"
 #include "experiments/config/config_error.h"
 #include "experiments/config/env_setup.h"
 
@@ -26,7 +27,7 @@ TEST(ControllersTest, UnknownNamesAreRefusedWithTheKnownOnes) {
   try {
     FindController("nobody");
     ADD_FAILURE() << "no exception";
-  } catch (const std::invalid_argument& e) {
+  } catch (const airpilot::BadInputError& e) {
     EXPECT_NE(std::string(e.what()).find("px4-default"), std::string::npos);
   }
   EXPECT_EQ(JoinNames(ControllerNames(true)), "airpilot, steady-state and pure-drl");

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <limits>
 
+#include "common/errors.h"
 #include "tests/support/temp_dir.h"
 
 namespace airpilot::h5 {
@@ -85,7 +86,7 @@ TEST_F(H5Test, FailuresNameTheFileAndObject) {
   try {
     File::OpenReadOnly(Path("missing.h5"));
     FAIL();
-  } catch (const std::invalid_argument& e) {  // bad input: exit 2
+  } catch (const airpilot::BadInputError& e) {  // bad input: exit 2
     EXPECT_NE(std::string(e.what()).find("missing.h5"), std::string::npos);
   }
   std::ofstream(Path("junk.h5")) << "not an HDF5 file";
@@ -102,7 +103,7 @@ TEST_F(H5Test, FailuresNameTheFileAndObject) {
   }
   EXPECT_THROW(root.IntAttribute("name"), std::runtime_error);  // a string, not an integer
   EXPECT_THROW(root.OpenGroup("none"), std::runtime_error);
-  EXPECT_THROW(root.WriteDoubles("bad", {1, 2, 3}, {2}), std::invalid_argument);
+  EXPECT_THROW(root.WriteDoubles("bad", {1, 2, 3}, {2}), std::logic_error);
   EXPECT_THROW(root.CreateGroup("name/with/missing/parents"), std::runtime_error);
 }
 
@@ -119,12 +120,12 @@ TEST_F(H5Test, AFileCutShortIsNotReadable) {
 }
 
 // What cannot be an HDF5 file at all (nothing there, a folder, a device, an empty or a text file)
-// is bad input, std::invalid_argument (exit 2), named for what it is.
+// is bad input, airpilot::BadInputError (exit 2), named for what it is.
 TEST_F(H5Test, WhatIsNoHdf5FileAtAllIsRefusedNamingWhatItIs) {
   const auto message = [](const std::string& path) {
     try {
       File::OpenReadOnly(path);
-    } catch (const std::invalid_argument& e) {
+    } catch (const airpilot::BadInputError& e) {
       return std::string(e.what());
     }
     return std::string("opened or failed otherwise");
@@ -140,7 +141,7 @@ TEST_F(H5Test, WhatIsNoHdf5FileAtAllIsRefusedNamingWhatItIs) {
   EXPECT_NE(message(Path("text.h5")).find(Path("text.h5") + " is not an HDF5 file"),
             std::string::npos)
       << message(Path("text.h5"));
-  EXPECT_THROW(File::OpenForUpdate(Path("empty.h5")), std::invalid_argument);
+  EXPECT_THROW(File::OpenForUpdate(Path("empty.h5")), airpilot::BadInputError);
 }
 
 // A file of one large dataset, committed; returns the offset of a byte inside its data.

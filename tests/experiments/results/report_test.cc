@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "common/errors.h"
 #include "experiments/results/results_file.h"
 
 namespace airpilot {
@@ -89,7 +90,7 @@ TEST(ReportTest, GroupsMeansIntervalsAndComparisons) {
 }
 
 TEST(ReportTest, BadInput) {
-  EXPECT_THROW(BuildReport("/nonexistent/results.h5"), std::invalid_argument);
+  EXPECT_THROW(BuildReport("/nonexistent/results.h5"), airpilot::BadInputError);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <limits>
 
+#include "common/errors.h"
 #include "experiments/results/record_fields.h"
 
 namespace airpilot {
@@ -211,7 +212,7 @@ TEST_F(ResultsFileTest, AFileOfAnotherKindIsRefused) {
     f.Commit();
   }
   h5::File f = h5::File::OpenReadOnly(path_);
-  EXPECT_THROW(ReadHeader(f.root()), std::runtime_error);
+  EXPECT_THROW(ReadHeader(f.root()), BadInputError);
 }
 
 TEST_F(ResultsFileTest, ATrajectoryWithoutItsDatasetsIsRefused) {

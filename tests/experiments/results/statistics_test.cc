@@ -16,8 +16,8 @@ TEST(StatisticsTest, StudentTQuantilesMatchTables) {
   EXPECT_NEAR(StudentTQuantile(0.975, 1000), 1.9623, 1e-3);
   EXPECT_NEAR(StudentTQuantile(0.5, 5), 0.0, 1e-6);
   EXPECT_NEAR(StudentTQuantile(0.025, 9), -2.2622, 1e-3);
-  EXPECT_THROW(StudentTQuantile(1.0, 3), std::invalid_argument);
-  EXPECT_THROW(StudentTQuantile(0.5, 0.5), std::invalid_argument);
+  EXPECT_THROW(StudentTQuantile(1.0, 3), std::logic_error);
+  EXPECT_THROW(StudentTQuantile(0.5, 0.5), std::logic_error);
 }
 
 TEST(StatisticsTest, IncompleteBetaKnownValues) {

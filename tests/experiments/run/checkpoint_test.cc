@@ -1,5 +1,5 @@
 // Checkpoint files: what is written reads back; any damaged byte, and any non-finite weight, is
-// refused whole (std::invalid_argument, the CLI's exit 2) naming the file.
+// refused whole (airpilot::BadInputError, the CLI's exit 2) naming the file.
 #include "experiments/run/checkpoint.h"
 
 #include <gtest/gtest.h>
@@ -14,6 +14,7 @@
 
 #include "agents/ppo/ppo_trainer.h"
 #include "common/atomic_file.h"
+#include "common/errors.h"
 #include "experiments/config/config_loader.h"
 #include "experiments/config/env_setup.h"
 #include "experiments/config/toml_writer.h"
@@ -42,7 +43,7 @@ std::string ReadTrainer(const std::string& path) {
 std::string Refusal(const std::string& path) {
   try {
     ReadTrainer(path);
-  } catch (const std::invalid_argument& e) {
+  } catch (const airpilot::BadInputError& e) {
     return e.what();
   }
   return "";
@@ -98,11 +99,11 @@ void FlipByte(const std::string& path, size_t at) {
   WriteFileAtomically(path, bytes);
 }
 
-// What `read` refuses (std::invalid_argument's message), or "" when it accepts.
+// What `read` refuses (airpilot::BadInputError's message), or "" when it accepts.
 std::string RefusalOf(const std::function<void()>& read) {
   try {
     read();
-  } catch (const std::invalid_argument& e) {
+  } catch (const airpilot::BadInputError& e) {
     return e.what();
   }
   return "";

@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/errors.h"
 #include "envs/clover_vec_env.h"
 #include "experiments/config/env_setup.h"
 
@@ -47,7 +48,7 @@ TEST(EnvMemoryTest, TooManyEnvsAreRefusedWithTheEstimateBeforeAnyIsMade) {
   try {
     CheckVecEnvMemory(*model, config, 500000, gib);
     FAIL() << "500000 envs fit in 1 GiB";
-  } catch (const std::invalid_argument& e) {
+  } catch (const airpilot::BadInputError& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find("vec_env.num_envs = 500000"), std::string::npos) << m;
     EXPECT_NE(m.find("KiB per env: MuJoCo's mjData "), std::string::npos) << m;

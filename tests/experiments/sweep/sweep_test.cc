@@ -9,6 +9,7 @@
 #include <fstream>
 #include <map>
 
+#include "common/errors.h"
 #include "experiments/config/config_error.h"
 #include "experiments/config/controllers.h"
 #include "experiments/config/param_format.h"
@@ -502,17 +503,17 @@ TEST_F(SweepTest, SlurmTextsWithControlCharactersAreRefused) {
 TEST_F(SweepTest, ShardArguments) {
   EXPECT_EQ(ParseShard("0/4"), std::make_pair(0, 4));
   EXPECT_EQ(ParseShard("3/4"), std::make_pair(3, 4));
-  EXPECT_THROW(ParseShard("4/4"), std::invalid_argument);
-  EXPECT_THROW(ParseShard("-1/4"), std::invalid_argument);
-  EXPECT_THROW(ParseShard("1/0"), std::invalid_argument);
-  EXPECT_THROW(ParseShard("1/4x"), std::invalid_argument);
-  EXPECT_THROW(ParseShard("1"), std::invalid_argument);
-  EXPECT_THROW(ParseShard(""), std::invalid_argument);
-  EXPECT_THROW(ParseShard("/4"), std::invalid_argument);
-  EXPECT_THROW(ParseShard("1/"), std::invalid_argument);
-  EXPECT_THROW(ParseShard(" 1/4"), std::invalid_argument);
-  EXPECT_THROW(ParseShard("+1/4"), std::invalid_argument);
-  EXPECT_THROW(ParseShard("1/2/3"), std::invalid_argument);
+  EXPECT_THROW(ParseShard("4/4"), airpilot::BadInputError);
+  EXPECT_THROW(ParseShard("-1/4"), airpilot::BadInputError);
+  EXPECT_THROW(ParseShard("1/0"), airpilot::BadInputError);
+  EXPECT_THROW(ParseShard("1/4x"), airpilot::BadInputError);
+  EXPECT_THROW(ParseShard("1"), airpilot::BadInputError);
+  EXPECT_THROW(ParseShard(""), airpilot::BadInputError);
+  EXPECT_THROW(ParseShard("/4"), airpilot::BadInputError);
+  EXPECT_THROW(ParseShard("1/"), airpilot::BadInputError);
+  EXPECT_THROW(ParseShard(" 1/4"), airpilot::BadInputError);
+  EXPECT_THROW(ParseShard("+1/4"), airpilot::BadInputError);
+  EXPECT_THROW(ParseShard("1/2/3"), airpilot::BadInputError);
   // The full range of N, and nothing past it wraps around into it.
   EXPECT_EQ(ParseShard("2147483646/2147483647"), std::make_pair(2147483646, 2147483647));
   EXPECT_EQ(ParseShard("0/1"), std::make_pair(0, 1));
@@ -521,7 +522,7 @@ TEST_F(SweepTest, ShardArguments) {
     try {
       ParseShard(wraps);
       ADD_FAILURE() << wraps << " was accepted";
-    } catch (const std::invalid_argument& e) {
+    } catch (const airpilot::BadInputError& e) {
       const std::string what = e.what();
       EXPECT_NE(what.find(std::string("--shard '") + wraps + "'"), std::string::npos) << what;
       EXPECT_NE(what.find("2147483647"), std::string::npos) << what;
