@@ -50,11 +50,13 @@ struct RunRecord {
 };
 
 void WriteHeader(h5::Group& root, const ResultsHeader& header);
-ResultsHeader ReadHeader(const h5::Group& root);  // runtime_error if not a results file
+// BadInputError naming the file if it is not a results file (or one of another format version).
+ResultsHeader ReadHeader(const h5::Group& root);
 
 // /runs/<id>: replaces a previous group of the same id.
 void WriteRun(h5::Group& root, const RunRecord& run);
-// Reads what a run group holds; with_data false reads only its attributes and config.
+// Reads what a run group holds; with_data false reads only its attributes and config. A stored
+// flight (or its name) that is damaged is a BadInputError naming the file and group.
 RunRecord ReadRun(const h5::Group& run_group, bool with_data = true);
 std::vector<std::string> RunIds(const h5::Group& root);  // sorted by index
 

@@ -232,5 +232,31 @@ TEST_F(ResultsFileTest, ATrajectoryWithoutItsDatasetsIsRefused) {
   }
 }
 
+// A stored flight's name is read back as its leg number: a damaged name ("leg_x", as another
+// program could write) is bad input naming the file and the group, not std::stoi's bare
+// std::invalid_argument (which the command would report as an internal error).
+TEST_F(ResultsFileTest, AFlightWithADamagedNameIsBadInputNamingIt) {
+  for (const std::string name : {"leg_x", "leg_", "leg_3x", "leg_99999999999"}) {
+    fs::remove(path_);
+    {
+      h5::File f = h5::File::Create(path_);
+      h5::Group root = f.root();
+      WriteRun(root, FullRecord());
+      h5::Group flights =
+          root.OpenGroup("runs").OpenGroup("00112233aabbccdd").OpenGroup("trajectories");
+      WriteTrajectory(flights, name, FullRecord().trajectories[0]);
+      f.Commit();
+    }
+    h5::File f = h5::File::OpenReadOnly(path_);
+    try {
+      ReadRun(f.root().OpenGroup("runs").OpenGroup("00112233aabbccdd"));
+      FAIL() << name;
+    } catch (const BadInputError& e) {
+      EXPECT_EQ(std::string(e.what()), path_ + ":/runs/00112233aabbccdd/trajectories/" + name +
+                                           ": a stored flight's name is not leg_<number>");
+    }
+  }
+}
+
 }  // namespace
 }  // namespace airpilot
