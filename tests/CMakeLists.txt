@@ -96,7 +96,8 @@ airpilot_tests(sweep_test COUNT_ALLOCATIONS DEPS airpilot_sweep
   SOURCES experiments/sweep/run_inputs_test.cc experiments/sweep/sweep_test.cc
       experiments/sweep/training_store_test.cc)
 airpilot_tests(cli_test DEPS airpilot_cli
-  SOURCES experiments/cli/cli_test.cc experiments/cli/flag_overrides_test.cc
+  SOURCES experiments/cli/cli_common_test.cc experiments/cli/cli_test.cc
+      experiments/cli/flag_overrides_test.cc
       experiments/cli/plan_command_test.cc experiments/cli/train_cli_test.cc)
 
 # The Python side (Debian's python3, not a virtualenv's): the analysis scripts, the HDF5 schema
