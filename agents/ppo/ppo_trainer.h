@@ -96,7 +96,7 @@ class PpoTrainer {
   // call resets the env; later calls, and calls on a loaded trainer whose run had started,
   // continue the env from where it stands: the caller hands in the same env, or one restored to
   // the state it had when the checkpoint was saved (VecEnv::WriteState/ReadState).
-  // Throws BadInputError if the env's sizes do not match the trainer's.
+  // Throws std::logic_error (the caller's bug) if the env's sizes do not match the trainer's.
   void Learn(VectorEnv& env, int64_t total_timesteps, const PpoCallback& callback = {});
 
   // The two halves of one Learn iteration, for benchmarks and tests: n_steps steps of every env

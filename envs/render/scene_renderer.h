@@ -43,7 +43,8 @@ class SceneRenderer {
   // `views` viewports side by side (1 or 2), each `params.width / views` wide. `chase_azimuth`
   // (deg, one per view) is the direction the chase camera looks along. Throws
   // BadInputError for a model without a free joint 'root', an unknown camera or a frame
-  // beyond the GL limit, std::runtime_error when no GL context can be made.
+  // beyond the GL limit (std::logic_error for a views count or azimuth list that break the
+  // contract above), std::runtime_error when no GL context can be made.
   SceneRenderer(const mjModel& model, const RenderParams& params, int views,
                 std::span<const double> chase_azimuth);
   ~SceneRenderer();

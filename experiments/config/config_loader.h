@@ -29,7 +29,7 @@ constexpr int kMaxBaseFiles = 16;
 
 // Reads the TOML file at path (an empty path means defaults only), then applies sets in order.
 // On ConfigError every field is restored to the value it had before the call. Throws
-// BadInputError for programming errors (two sections or keys with the same name).
+// std::logic_error for programming errors (two sections or keys with the same name).
 // A file may start from another: a top-level `base = "other.toml"` (relative to the file) is
 // loaded first, then the file's own values override it; bases may have bases (a cycle, a chain
 // of more than kMaxBaseFiles files, or a base that is no regular file is a ConfigError naming
