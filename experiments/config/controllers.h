@@ -8,6 +8,8 @@
 #include <string_view>
 #include <vector>
 
+#include "common/errors.h"
+
 namespace airpilot {
 
 // How a controller is built: MakeBaseline (experiments/run/baselines.h) builds the first four,
@@ -37,7 +39,7 @@ struct ControllerInfo {
 // In the order of docs/baselines.md: the fixed controllers, then the policy ones.
 const std::vector<ControllerInfo>& Controllers();
 
-// The entry named `name`; throws std::invalid_argument naming the known ones otherwise.
+// The entry named `name`; throws BadInputError naming the known ones otherwise.
 const ControllerInfo& FindController(std::string_view name);
 // The entry named `name`, or nullptr.
 const ControllerInfo* LookupController(std::string_view name);

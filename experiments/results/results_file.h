@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "common/errors.h"
 #include "envs/trajectory.h"
 #include "experiments/hdf5/h5.h"
 #include "experiments/run/evaluation.h"
@@ -58,11 +59,13 @@ RunStatus ReadRunStatus(const h5::Group& run_group);
 void WriteRunStatus(h5::Group& run_group, RunStatus status);
 
 void WriteHeader(h5::Group& root, const ResultsHeader& header);
-ResultsHeader ReadHeader(const h5::Group& root);  // runtime_error if not a results file
+// BadInputError naming the file if it is not a results file (or one of another format version).
+ResultsHeader ReadHeader(const h5::Group& root);
 
 // /runs/<id>: replaces a previous group of the same id.
 void WriteRun(h5::Group& root, const RunRecord& run);
-// Reads what a run group holds; with_data false reads only its attributes and config.
+// Reads what a run group holds; with_data false reads only its attributes and config. A stored
+// flight (or its name) that is damaged is a BadInputError naming the file and group.
 RunRecord ReadRun(const h5::Group& run_group, bool with_data = true);
 std::vector<std::string> RunIds(const h5::Group& root);  // sorted by index
 
@@ -82,7 +85,7 @@ void WriteResultsFileAtomically(const std::string& path, const ResultsHeader& he
 ResultsHeader SingleRunHeader(const std::string& sweep_id, const std::string& name,
                               const std::string& config_toml);
 
-// A file a command is about to create: std::invalid_argument if it exists (nothing is ever
+// A file a command is about to create: BadInputError if it exists (nothing is ever
 // overwritten) or its folder is missing or not writable.
 void CheckNewOutputFile(const std::string& path);
 

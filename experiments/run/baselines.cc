@@ -4,6 +4,7 @@
 
 #include "agents/baselines/fixed_controllers.h"
 #include "agents/baselines/paper_pid_controller.h"
+#include "common/errors.h"
 #include "experiments/config/controllers.h"
 #include "experiments/run/evaluation.h"
 
@@ -61,7 +62,7 @@ ControllerFactory MakeBaseline(const std::string& name, std::shared_ptr<const Cl
     case ControllerBuild::kSteadyState:
       break;  // not a baseline: MakePolicyBaseline's, or no controller at all
   }
-  throw std::invalid_argument("unknown controller '" + name + "'");
+  throw BadInputError("unknown controller '" + name + "'");
 }
 
 }  // namespace airpilot

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <limits>
 
+#include "common/errors.h"
 #include "experiments/results/record_fields.h"
 
 namespace airpilot {
@@ -231,7 +232,7 @@ TEST_F(ResultsFileTest, AFileOfAnotherKindIsRefused) {
     f.Commit();
   }
   h5::File f = h5::File::OpenReadOnly(path_);
-  EXPECT_THROW(ReadHeader(f.root()), std::runtime_error);
+  EXPECT_THROW(ReadHeader(f.root()), BadInputError);
 }
 
 TEST_F(ResultsFileTest, ATrajectoryWithoutItsDatasetsIsRefused) {
@@ -248,6 +249,32 @@ TEST_F(ResultsFileTest, ATrajectoryWithoutItsDatasetsIsRefused) {
     FAIL();
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("no 'position' dataset"), std::string::npos) << e.what();
+  }
+}
+
+// A stored flight's name is read back as its leg number: a damaged name ("leg_x", as another
+// program could write) is bad input naming the file and the group, not std::stoi's bare
+// std::invalid_argument (which the command would report as an internal error).
+TEST_F(ResultsFileTest, AFlightWithADamagedNameIsBadInputNamingIt) {
+  for (const std::string name : {"leg_x", "leg_", "leg_3x", "leg_99999999999"}) {
+    fs::remove(path_);
+    {
+      h5::File f = h5::File::Create(path_);
+      h5::Group root = f.root();
+      WriteRun(root, FullRecord());
+      h5::Group flights =
+          root.OpenGroup("runs").OpenGroup("00112233aabbccdd").OpenGroup("trajectories");
+      WriteTrajectory(flights, name, FullRecord().trajectories[0]);
+      f.Commit();
+    }
+    h5::File f = h5::File::OpenReadOnly(path_);
+    try {
+      ReadRun(f.root().OpenGroup("runs").OpenGroup("00112233aabbccdd"));
+      FAIL() << name;
+    } catch (const BadInputError& e) {
+      EXPECT_EQ(std::string(e.what()), path_ + ":/runs/00112233aabbccdd/trajectories/" + name +
+                                           ": a stored flight's name is not leg_<number>");
+    }
   }
 }
 
