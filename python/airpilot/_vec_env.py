@@ -51,19 +51,31 @@ class AirPilotVecEnv(_Base):
         return core.reset()
 
     def step_async(self, actions):
+        self._actions = self._batch(actions)
+
+    def step_wait(self):
+        if self._actions is None:
+            self._live()
+            raise RuntimeError("step_wait() without step_async(actions): call step_async first "
+                               "(or step(actions), which does both)")
+        actions, self._actions = self._actions, None
+        return self._step(actions)
+
+    def step(self, actions):
+        # Not step_async + step_wait: those pass the actions through self._actions, which a
+        # second thread entering this env would overwrite, and then the C++ side could not name
+        # the real fault ("in use by another thread").
+        return self._step(self._batch(actions))
+
+    def _batch(self, actions):
         self._live()
         actions = np.ascontiguousarray(as_float32(actions))
         if actions.ndim == 1 and self.action_space.shape[0] == 1:
             actions = actions.reshape(self.num_envs, 1)  # SB3 squeezes 1-D actions
-        self._actions = actions
+        return actions
 
-    def step_wait(self):
-        core = self._live()
-        if self._actions is None:
-            raise RuntimeError("step_wait() without step_async(actions): call step_async first "
-                               "(or step(actions), which does both)")
-        actions, self._actions = self._actions, None
-        obs, rewards, terminated, truncated, final_obs, infos, legs = core.step(actions)
+    def _step(self, actions):
+        obs, rewards, terminated, truncated, final_obs, infos, legs = self._live().step(actions)
         dones = terminated | truncated
         for i in np.flatnonzero(dones):
             infos[i]["terminal_observation"] = final_obs[i]
@@ -71,10 +83,6 @@ class AirPilotVecEnv(_Base):
         for i in legs:
             expand_info(infos[i])
         return obs, rewards, dones, infos
-
-    def step(self, actions):
-        self.step_async(actions)
-        return self.step_wait()
 
     def close(self):
         self._core = None
