@@ -29,7 +29,7 @@
 
 #include "common/errors.h"
 #include "common/process.h"
-#include "envs/clover_model.h"
+#include "envs/quadrotor_model.h"
 #include "envs/render/frame_queue.h"
 #include "envs/render/frame_writers.h"
 #include "envs/render/gl_context.h"
@@ -227,7 +227,7 @@ double Median(std::vector<double> v) {
 
 int Main(int argc, char** argv) {
   const Options o = Parse(argc, argv);
-  const CloverModel clover(o.model);
+  const QuadrotorModel clover(o.model);
   const mjModel& model = *clover.model();
   const Trajectory flight = Flight(o.frames);
   const fs::path dir =

@@ -2,7 +2,8 @@
 
 namespace airpilot {
 
-AeroOutput ComputeAero(const AeroInput& in, const CloverModel& model, const ModelParams& params) {
+AeroOutput ComputeAero(const AeroInput& in, const QuadrotorModel& model,
+                       const ModelParams& params) {
   AeroOutput out;
   const Eigen::Vector3d v_body = in.rotation.transpose() * in.air_velocity;
   Eigen::Vector3d force_body = Eigen::Vector3d::Zero();

@@ -4,8 +4,8 @@
 
 #include <Eigen/Core>
 
-#include "envs/clover_model.h"
 #include "envs/env_config.h"
+#include "envs/quadrotor_model.h"
 
 namespace airpilot {
 
@@ -23,6 +23,6 @@ struct AeroOutput {
   Eigen::Vector4d axial_speed = Eigen::Vector4d::Zero();  // m/s along each rotor axis
 };
 
-AeroOutput ComputeAero(const AeroInput& in, const CloverModel& model, const ModelParams& params);
+AeroOutput ComputeAero(const AeroInput& in, const QuadrotorModel& model, const ModelParams& params);
 
 }  // namespace airpilot

@@ -18,7 +18,7 @@ constexpr double kMaxFiniteVelocity = 1e3;
 
 }  // namespace
 
-Drone::Drone(std::shared_ptr<const CloverModel> model, const ModelParams& model_params,
+Drone::Drone(std::shared_ptr<const QuadrotorModel> model, const ModelParams& model_params,
              const control::CascadeParams& cascade, const disturbances::DisturbanceParams& dist,
              double step_rate_hz)
     : model_(std::move(model)),
@@ -74,7 +74,7 @@ void Drone::ApplyScalesToModel() {
 }
 
 void Drone::Reset(const Eigen::Vector3d& position, Rng& randomisation_rng) {
-  const CloverIds& ids = model_->ids();
+  const QuadrotorIds& ids = model_->ids();
   mj_resetDataKeyframe(m_, data_, ids.hover_key);
   for (int i = 0; i < 3; ++i) data_->qpos[ids.qpos_adr + i] = position[i];
   for (int i = 0; i < 6; ++i) data_->qvel[ids.qvel_adr + i] = 0.0;
@@ -131,7 +131,7 @@ void Drone::SetPositionSetpoint(const Eigen::Vector3d& position, double yaw) {
 }
 
 disturbances::Measurement Drone::ReadTruth() const {
-  const CloverIds& ids = model_->ids();
+  const QuadrotorIds& ids = model_->ids();
   const mjtNum* s = data_->sensordata;
   disturbances::Measurement m;
   m.position = Eigen::Vector3d(s + ids.sensor_position);
@@ -143,7 +143,7 @@ disturbances::Measurement Drone::ReadTruth() const {
 }
 
 bool Drone::StateIsFinite() const {
-  const CloverIds& ids = model_->ids();
+  const QuadrotorIds& ids = model_->ids();
   for (int i = 0; i < 7; ++i) {
     if (!std::isfinite(data_->qpos[ids.qpos_adr + i])) return false;
   }
@@ -170,7 +170,7 @@ void Drone::SensePhysicsStep() {
 void Drone::SpinRotors() { state_.motors.Update(state_.cascade.outputs().motors, physics_dt_); }
 
 void Drone::ApplyRotorForces(double& energy_j, double& min_cos_tilt) {
-  const CloverIds& ids = model_->ids();
+  const QuadrotorIds& ids = model_->ids();
 
   // mj_step1 has the body's rotation matrix already (row-major, body FLU -> world ENU).
   const RotationMap rotation(data_->xmat + 9 * ids.body);

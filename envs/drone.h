@@ -12,7 +12,6 @@
 #include <vector>
 
 #include "common/rng.h"
-#include "envs/clover_model.h"
 #include "envs/control/cascade.h"
 #include "envs/control/cascade_params.h"
 #include "envs/control/motor_model.h"
@@ -22,6 +21,7 @@
 #include "envs/disturbances/sensor_model.h"
 #include "envs/disturbances/wind_model.h"
 #include "envs/env_config.h"
+#include "envs/quadrotor_model.h"
 
 namespace airpilot {
 
@@ -58,7 +58,7 @@ class Drone {
  public:
   // Reads the model, cascade and disturbance sections; `step_rate_hz` is the rate of Step (the
   // agent's), a whole divisor of the physics rate (ValidateRates checks it).
-  Drone(std::shared_ptr<const CloverModel> model, const ModelParams& model_params,
+  Drone(std::shared_ptr<const QuadrotorModel> model, const ModelParams& model_params,
         const control::CascadeParams& cascade, const disturbances::DisturbanceParams& dist,
         double step_rate_hz);
   ~Drone();
@@ -97,7 +97,7 @@ class Drone {
   const disturbances::Measurement& measurement() const { return state_.measurement; }
 
   const DroneState& state() const { return state_; }
-  const CloverModel& clover_model() const { return *model_; }
+  const QuadrotorModel& quadrotor_model() const { return *model_; }
   const mjModel* mj_model() const { return m_; }
   const mjData* data() const { return data_; }
   mjData* mutable_data() { return data_; }  // for tests that inject faults
@@ -116,7 +116,7 @@ class Drone {
   bool StateIsFinite() const;
   int TouchedWorldGeom() const;  // -1 if none
 
-  std::shared_ptr<const CloverModel> model_;
+  std::shared_ptr<const QuadrotorModel> model_;
   ModelParams model_params_;
   control::CascadeParams cascade_params_;
   disturbances::DisturbanceParams dist_;

@@ -1,4 +1,4 @@
-// EnvConfig: one params struct per component of a CloverEnv / VecEnv (model, cascade, task,
+// EnvConfig: one params struct per component of a DroneEnv / VecEnv (model, cascade, task,
 // reward, disturbances, vec env), each described into the config schema under its own table.
 #pragma once
 

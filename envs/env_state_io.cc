@@ -1,4 +1,4 @@
-// CloverEnv state <-> a binary stream: what a checkpoint needs to continue a training
+// DroneEnv state <-> a binary stream: what a checkpoint needs to continue a training
 // run exactly where it stopped. The mjData part is the snapshot's; everything else is written
 // field by field, plain values as bytes with their size (so another build's layout is refused).
 #include <istream>
@@ -6,14 +6,14 @@
 #include <stdexcept>
 
 #include "common/binary_io.h"
-#include "envs/clover_env.h"
+#include "envs/drone_env.h"
 
 namespace airpilot {
 
-void CloverEnv::WriteState(std::ostream& stream) const {
+void DroneEnv::WriteState(std::ostream& stream) const {
   EnvSnapshot snapshot;
   Save(snapshot);
-  const CloverEnvState& s = *snapshot.state;
+  const DroneEnvState& s = *snapshot.state;
   BinaryWriter out(stream);
   out.Tag("CENV");
   out.Pod(s.drone.cascade);
@@ -44,10 +44,10 @@ void CloverEnv::WriteState(std::ostream& stream) const {
   out.Pod(info_);
 }
 
-void CloverEnv::ReadState(std::istream& stream) {
+void DroneEnv::ReadState(std::istream& stream) {
   EnvSnapshot snapshot;
   Save(snapshot);  // sized buffers and a state to overwrite
-  CloverEnvState& s = *snapshot.state;
+  DroneEnvState& s = *snapshot.state;
   BinaryReader in(stream);
   in.Tag("CENV");
   in.Pod(s.drone.cascade, "env cascade");

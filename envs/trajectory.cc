@@ -1,10 +1,10 @@
 #include "envs/trajectory.h"
 
-#include "envs/clover_env.h"
+#include "envs/drone_env.h"
 
 namespace airpilot {
 
-TrajectorySample SampleOf(const CloverEnv& env) {
+TrajectorySample SampleOf(const DroneEnv& env) {
   TrajectorySample s;
   s.time_s = env.time();
   s.position = env.position();

@@ -1,4 +1,4 @@
-// Trajectory: a CloverEnv after each agent step -> one sample of time, pose, velocity, target,
+// Trajectory: a DroneEnv after each agent step -> one sample of time, pose, velocity, target,
 // gains, motor commands and wind (ENU / FLU, SI). What evaluation rollouts and missions record,
 // what the HDF5 writer stores and what the renderer replays (qpos = position + attitude).
 #pragma once
@@ -10,7 +10,7 @@
 
 namespace airpilot {
 
-class CloverEnv;
+class DroneEnv;
 
 struct TrajectorySample {
   double time_s = 0.0;
@@ -32,6 +32,6 @@ struct Trajectory {
 };
 
 // The env's true state now, as a sample.
-TrajectorySample SampleOf(const CloverEnv& env);
+TrajectorySample SampleOf(const DroneEnv& env);
 
 }  // namespace airpilot

@@ -48,8 +48,8 @@ airpilot_tests(disturbances_test COUNT_ALLOCATIONS DEPS airpilot_disturbances
       envs/disturbances/motor_noise_test.cc envs/disturbances/no_allocation_test.cc
       envs/disturbances/sensor_model_test.cc envs/disturbances/wind_model_test.cc)
 airpilot_tests(envs_test COUNT_ALLOCATIONS DEPS airpilot_envs
-  SOURCES envs/airpilot_task_test.cc envs/cascade_flight_test.cc envs/clover_env_test.cc
-      envs/clover_model_test.cc envs/clover_vec_env_test.cc envs/drone_test.cc
+  SOURCES envs/airpilot_task_test.cc envs/cascade_flight_test.cc envs/drone_env_test.cc
+      envs/quadrotor_model_test.cc envs/drone_vec_env_test.cc envs/drone_test.cc
       envs/env_state_io_test.cc envs/frames_test.cc envs/gain_law_test.cc envs/leg_metrics_test.cc
       envs/mujoco_errors_test.cc
       envs/reward_test.cc envs/step_state_test.cc)

@@ -122,13 +122,13 @@ RenderReport RenderRuns(const mjModel& model, std::span<const Trajectory* const>
   return report;
 }
 
-RenderReport RenderTrajectory(const CloverModel& model, const Trajectory& run,
+RenderReport RenderTrajectory(const QuadrotorModel& model, const Trajectory& run,
                               const RenderParams& params, const RenderOutputs& outputs) {
   const Trajectory* runs[] = {&run};
   return RenderRuns(*model.model(), runs, params, outputs);
 }
 
-RenderReport RenderSideBySide(const CloverModel& model, const Trajectory& left,
+RenderReport RenderSideBySide(const QuadrotorModel& model, const Trajectory& left,
                               const Trajectory& right, const RenderParams& params,
                               const RenderOutputs& outputs) {
   const Trajectory* runs[] = {&left, &right};

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "common/errors.h"
-#include "envs/clover_model.h"
+#include "envs/quadrotor_model.h"
 #include "envs/render/frame_writers.h"
 #include "envs/render/render_params.h"
 #include "envs/render/scene_renderer.h"
@@ -85,10 +85,10 @@ class TrajectoryRenderer {
 // outputs.mp4_path, and no frame under outputs.png_dir that this call wrote.
 RenderReport RenderRuns(const mjModel& model, std::span<const Trajectory* const> runs,
                         const RenderParams& params, const RenderOutputs& outputs);
-RenderReport RenderTrajectory(const CloverModel& model, const Trajectory& run,
+RenderReport RenderTrajectory(const QuadrotorModel& model, const Trajectory& run,
                               const RenderParams& params, const RenderOutputs& outputs);
 // Two runs in one video: the frame split in two viewports, each with its drone, trail and overlay.
-RenderReport RenderSideBySide(const CloverModel& model, const Trajectory& left,
+RenderReport RenderSideBySide(const QuadrotorModel& model, const Trajectory& left,
                               const Trajectory& right, const RenderParams& params,
                               const RenderOutputs& outputs);
 

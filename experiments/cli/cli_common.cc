@@ -12,7 +12,7 @@
 #include <system_error>
 
 #include "common/errors.h"
-#include "envs/clover_model.h"
+#include "envs/quadrotor_model.h"
 #include "experiments/config/config_error.h"
 #include "experiments/config/controllers.h"
 

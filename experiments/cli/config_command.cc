@@ -38,7 +38,7 @@ void RegisterConfigCommand(CLI::App& app, int* exit_code) {
         return kExitOk;
       }
       // A run's config: [planner] and [mission] belong to plan and mission, which add them.
-      RunConfig config = LoadRunConfig(options->common.config, options->common.sets);
+      RunConfig config = ReadRunConfig(options->common.config, options->common.sets);
       std::vector<config::Section> sections = RunSections(config);
       fmt::print("{}", config::ToToml(sections));
       return kExitOk;

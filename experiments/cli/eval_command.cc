@@ -61,7 +61,7 @@ int RunEval(const EvalOptions& o, const CLI::App& cmd) {
   } else {
     config::LoadConfig(o.common.config, o.common.sets, sections, {}, flags.list());
   }
-  std::shared_ptr<const CloverModel> model = LoadModel(config.env);
+  std::shared_ptr<const QuadrotorModel> model = LoadModel(config.env);
   const EvaluationParams& e = config.evaluation;
   std::optional<Eigen::Vector3d> target;
   if (e.targets == "fixed") target = Eigen::Vector3d(e.target[0], e.target[1], e.target[2]);

@@ -109,7 +109,7 @@ int RunMission(const MissionOptions& o, const CLI::App& cmd) {
   } else {
     config::LoadConfig(o.common.config, o.common.sets, sections, {}, flags.list());
   }
-  const std::shared_ptr<const CloverModel> model = LoadModel(config.run.env, cache);
+  const std::shared_ptr<const QuadrotorModel> model = LoadModel(config.run.env, cache);
   const Eigen::Vector3d start(config.mission.start.data()), goal(config.mission.goal.data());
   // Planned before any controller is built or tuned: bad input stops here, nothing flown.
   const ScenePlan plan = PlanInScene(model->model(), path, config.planner, start, goal);

@@ -160,7 +160,7 @@ int RunRender(const RenderCommandOptions& o) {
   config::LoadConfigText(main.config_toml, o.file + ":/runs/" + main.id + "/config_toml", {},
                          sections, {"planner", "mission"});
   config::LoadConfig(o.common.config, o.common.sets, sections);
-  std::shared_ptr<const CloverModel> model = LoadModel(config.env);
+  std::shared_ptr<const QuadrotorModel> model = LoadModel(config.env);
   render::RenderOutputs outputs{o.out, o.frames};
   const render::RenderReport r =
       other ? render::RenderSideBySide(*model, main.trajectory, other->trajectory,

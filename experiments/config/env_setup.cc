@@ -28,11 +28,11 @@ std::string ResolveModelPath(const std::string& path) {
   return (std::filesystem::path(AIRPILOT_SOURCE_DIR) / p).string();
 }
 
-std::shared_ptr<const CloverModel> ModelCache::Get(const std::string& path) {
-  std::shared_ptr<const CloverModel>& model = models_[path];
+std::shared_ptr<const QuadrotorModel> ModelCache::Get(const std::string& path) {
+  std::shared_ptr<const QuadrotorModel>& model = models_[path];
   if (!model) {
     try {
-      model = std::make_shared<const CloverModel>(path);
+      model = std::make_shared<const QuadrotorModel>(path);
     } catch (...) {
       models_.erase(path);
       throw;
@@ -50,7 +50,7 @@ std::vector<config::Section> EnvSections(EnvConfig& c, std::shared_ptr<ModelCach
   std::vector<config::Section> sections;
   // The model's timestep is the model file's: its errors are on model.path and name the file.
   sections.push_back(MakeSection("model", c.model, [&c, ModelOf]() -> std::vector<ParamError> {
-    std::shared_ptr<const CloverModel> model;
+    std::shared_ptr<const QuadrotorModel> model;
     try {
       model = ModelOf(c);
     } catch (const ModelError& e) {
@@ -70,7 +70,7 @@ std::vector<config::Section> EnvSections(EnvConfig& c, std::shared_ptr<ModelCach
     return [&c, own, with_rate, ModelOf]() {
       std::vector<ParamError> errors = own();
       if (!errors.empty()) return errors;
-      std::shared_ptr<const CloverModel> model;
+      std::shared_ptr<const QuadrotorModel> model;
       try {
         model = ModelOf(c);
       } catch (const ModelError&) {
@@ -135,20 +135,20 @@ std::vector<config::Section> RunSections(RunConfig& c, std::shared_ptr<ModelCach
 }
 
 EnvConfig LoadEnvConfig(const std::string& config_path, const std::vector<std::string>& sets) {
-  return LoadRunConfig(config_path, sets).env;
+  return ReadRunConfig(config_path, sets).env;
 }
 
-RunConfig LoadRunConfig(const std::string& config_path, const std::vector<std::string>& sets) {
+RunConfig ReadRunConfig(const std::string& config_path, const std::vector<std::string>& sets) {
   RunConfig config;
   std::vector<config::Section> sections = RunSections(config);
   config::LoadConfig(config_path, sets, sections);
   return config;
 }
 
-std::shared_ptr<const CloverModel> LoadModel(const EnvConfig& config,
-                                             const std::shared_ptr<ModelCache>& cache) {
+std::shared_ptr<const QuadrotorModel> LoadModel(const EnvConfig& config,
+                                                const std::shared_ptr<ModelCache>& cache) {
   if (cache) return cache->Get(ResolveModelPath(config.model.path));
-  return std::make_shared<const CloverModel>(ResolveModelPath(config.model.path));
+  return std::make_shared<const QuadrotorModel>(ResolveModelPath(config.model.path));
 }
 
 }  // namespace airpilot

@@ -1,5 +1,5 @@
 // Env setup: --config FILE + --set overrides -> checked EnvConfig (every section of the schema)
-// -> the loaded CloverModel it names. The one path every command takes to an environment.
+// -> the loaded QuadrotorModel it names. The one path every command takes to an environment.
 #pragma once
 
 #include <map>
@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "agents/ppo/ppo_params.h"
-#include "envs/clover_model.h"
 #include "envs/env_config.h"
 #include "envs/pendulum/pendulum_env.h"
+#include "envs/quadrotor_model.h"
 #include "experiments/config/baseline_params.h"
 #include "experiments/config/run_params.h"
 #include "experiments/config/run_render_params.h"
@@ -24,10 +24,10 @@ namespace airpilot {
 // validation, one run or a sweep's many plans share one load.
 class ModelCache {
  public:
-  std::shared_ptr<const CloverModel> Get(const std::string& resolved_path);  // throws ModelError
+  std::shared_ptr<const QuadrotorModel> Get(const std::string& resolved_path);  // throws ModelError
 
  private:
-  std::map<std::string, std::shared_ptr<const CloverModel>> models_;
+  std::map<std::string, std::shared_ptr<const QuadrotorModel>> models_;
 };
 
 // Sections of the schema bound to the fields of `config`; `config` must outlive them. Rate checks
@@ -59,8 +59,10 @@ std::vector<config::Section> RunSections(RunConfig& config,
 
 // Throws config::ConfigError (bad input, names file:line or --set) or ModelError.
 EnvConfig LoadEnvConfig(const std::string& config_path, const std::vector<std::string>& sets);
-RunConfig LoadRunConfig(const std::string& config_path, const std::vector<std::string>& sets);
-std::shared_ptr<const CloverModel> LoadModel(const EnvConfig& config,
-                                             const std::shared_ptr<ModelCache>& cache = nullptr);
+// The file and the sets as written: nothing derived from [run] (sweep.h's LoadRunConfig is what
+// a run flies: seeds spread and the controller's action mode applied).
+RunConfig ReadRunConfig(const std::string& config_path, const std::vector<std::string>& sets);
+std::shared_ptr<const QuadrotorModel> LoadModel(const EnvConfig& config,
+                                                const std::shared_ptr<ModelCache>& cache = nullptr);
 
 }  // namespace airpilot

@@ -21,7 +21,7 @@ ControllerFactory FixedPid(const agents::Gains& g, const TaskParams& task) {
 
 }  // namespace
 
-agents::GainTunerResult TunePidGains(std::shared_ptr<const CloverModel> model,
+agents::GainTunerResult TunePidGains(std::shared_ptr<const QuadrotorModel> model,
                                      const EnvConfig& config, const BaselineParams& p) {
   EnvConfig c = config;
   c.task.action_mode = "gains";
@@ -40,7 +40,7 @@ agents::GainTunerResult TunePidGains(std::shared_ptr<const CloverModel> model,
                            {p.kp, p.ki, p.kd}, tp);
 }
 
-ControllerFactory MakeBaseline(const std::string& name, std::shared_ptr<const CloverModel> model,
+ControllerFactory MakeBaseline(const std::string& name, std::shared_ptr<const QuadrotorModel> model,
                                const EnvConfig& config, const BaselineParams& params) {
   const ControllerInfo* info = LookupController(name);
   switch (info ? info->build : ControllerBuild::kPolicy) {

@@ -10,8 +10,8 @@
 #include "agents/baselines/controller.h"
 #include "agents/baselines/gain_tuner.h"
 #include "common/errors.h"
-#include "envs/clover_model.h"
 #include "envs/env_config.h"
+#include "envs/quadrotor_model.h"
 #include "experiments/config/baseline_params.h"
 
 namespace airpilot {
@@ -20,12 +20,12 @@ using ControllerFactory = std::function<std::unique_ptr<agents::Controller>()>;
 
 // tuned-pid's search: the mean effective speed (0 for unsettled legs) over tune_targets training
 // targets, less 0.1 x the mean navigation error as a tie-break, maximised by the CEM.
-agents::GainTunerResult TunePidGains(std::shared_ptr<const CloverModel> model,
+agents::GainTunerResult TunePidGains(std::shared_ptr<const QuadrotorModel> model,
                                      const EnvConfig& config, const BaselineParams& params);
 
 // For px4-default, fixed-pid and tuned-pid (which tunes here). Throws BadInputError for
 // another name.
-ControllerFactory MakeBaseline(const std::string& name, std::shared_ptr<const CloverModel> model,
+ControllerFactory MakeBaseline(const std::string& name, std::shared_ptr<const QuadrotorModel> model,
                                const EnvConfig& config, const BaselineParams& params);
 
 }  // namespace airpilot

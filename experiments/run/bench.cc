@@ -4,8 +4,8 @@
 #include <chrono>
 #include <functional>
 
-#include "envs/clover_vec_env.h"
 #include "envs/core/thread_pool.h"
+#include "envs/drone_vec_env.h"
 #include "envs/step_state.h"
 #include "experiments/config/env_setup.h"
 #include "experiments/run/env_memory.h"
@@ -31,7 +31,8 @@ double Seconds(Clock::time_point since) {
 // of it) or from the hover keyframe turned to a flying attitude (kHover).
 class RawStepper {
  public:
-  RawStepper(const CloverModel& model, int threads, std::vector<const mjData*> flight, int segment)
+  RawStepper(const QuadrotorModel& model, int threads, std::vector<const mjData*> flight,
+             int segment)
       : model_(model), pool_(threads), flight_(std::move(flight)), segment_(std::max(1, segment)) {
     for (int t = 0; t < threads; ++t) {
       data_.push_back(mj_makeData(model.model()));
@@ -69,7 +70,7 @@ class RawStepper {
     qpos[0] = q.w(), qpos[1] = q.x(), qpos[2] = q.y(), qpos[3] = q.z();
   }
   static constexpr int kSliceSteps = 4000;
-  const CloverModel& model_;
+  const QuadrotorModel& model_;
   core::ThreadPool pool_;
   std::vector<mjData*> data_;
   const std::vector<const mjData*> flight_;  // the env's drones (kFlight), or none
@@ -81,7 +82,7 @@ class RawStepper {
 // included, as in training.
 class EnvStepper {
  public:
-  EnvStepper(std::shared_ptr<const CloverModel> model, EnvConfig config, int threads, int envs)
+  EnvStepper(std::shared_ptr<const QuadrotorModel> model, EnvConfig config, int threads, int envs)
       : vec_(model, [&] {
           config.vec_env.num_envs = envs;
           config.vec_env.threads = threads;
@@ -110,7 +111,7 @@ class EnvStepper {
   }
 
  private:
-  CloverVecEnv vec_;
+  DroneVecEnv vec_;
   BatchMatrix actions_;
   int steps_per_slice_ = 1;
 };
@@ -125,7 +126,7 @@ void CopyReferenceState(const mjModel* m, const mjData* from, mjData* to) {
 }
 
 std::vector<BenchResult> RunBench(const EnvConfig& config, const BenchOptions& options) {
-  std::shared_ptr<const CloverModel> model = LoadModel(config);
+  std::shared_ptr<const QuadrotorModel> model = LoadModel(config);
   CheckVecEnvMemory(*model, config, options.envs);
   const int per_agent_step =
       static_cast<int>(std::lround(model->physics_rate_hz() / config.task.agent_rate_hz));

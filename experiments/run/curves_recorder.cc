@@ -7,7 +7,7 @@
 
 namespace airpilot {
 
-CurvesRecorder::CurvesRecorder(CloverVecEnv& vec, TrainingCurves* curves)
+CurvesRecorder::CurvesRecorder(DroneVecEnv& vec, TrainingCurves* curves)
     : vec_(vec),
       curves_(curves),
       gain_sums_(vec.num_envs(), Eigen::Vector3d::Zero()),

@@ -1,4 +1,4 @@
-// CurvesRecorder: told after every step of a CloverVecEnv, it files the finished episodes and
+// CurvesRecorder: told after every step of a DroneVecEnv, it files the finished episodes and
 // legs (with the mean gains each leg flew, read from the env's state) into TrainingCurves.
 // An observer of the generic VecEnv: PPO steps the VecEnv itself, as it steps any env.
 #pragma once
@@ -8,7 +8,7 @@
 #include <iosfwd>
 #include <vector>
 
-#include "envs/clover_vec_env.h"
+#include "envs/drone_vec_env.h"
 #include "experiments/run/training_curves.h"
 
 namespace airpilot {
@@ -16,7 +16,7 @@ namespace airpilot {
 class CurvesRecorder final : public core::VecEnvObserver {
  public:
   // Registers itself as vec's observer; `vec` and `curves` (nullptr: count only) must outlive it.
-  CurvesRecorder(CloverVecEnv& vec, TrainingCurves* curves);
+  CurvesRecorder(DroneVecEnv& vec, TrainingCurves* curves);
   ~CurvesRecorder() override;
   CurvesRecorder(const CurvesRecorder&) = delete;
   CurvesRecorder& operator=(const CurvesRecorder&) = delete;
@@ -29,7 +29,7 @@ class CurvesRecorder final : public core::VecEnvObserver {
   void ReadState(std::istream& in);
 
  private:
-  CloverVecEnv& vec_;
+  DroneVecEnv& vec_;
   TrainingCurves* curves_;
   int64_t timesteps_ = 0;
   // Per env: sums of (Kp, Ki, Kd) and steps since its current leg began.

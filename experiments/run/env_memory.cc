@@ -10,7 +10,7 @@
 #include <stdexcept>
 
 #include "common/errors.h"
-#include "envs/clover_env.h"
+#include "envs/drone_env.h"
 
 namespace airpilot {
 namespace {
@@ -47,7 +47,7 @@ void RlimitLeft(AvailableMemory& a, int resource, int statm_field, const std::st
 
 }  // namespace
 
-EnvMemoryEstimate EstimateEnvMemory(const CloverModel& model, const EnvConfig& config) {
+EnvMemoryEstimate EstimateEnvMemory(const QuadrotorModel& model, const EnvConfig& config) {
   EnvMemoryEstimate e;
   // mj_makeData's three allocations; making one is the only way MuJoCo 2.2 tells its buffer size
   // (a few hundred KiB for one drone).
@@ -59,7 +59,7 @@ EnvMemoryEstimate EstimateEnvMemory(const CloverModel& model, const EnvConfig& c
   // observation, final observation and action matrices, reward, flags and info. What the env
   // allocates besides is measured by tests/experiments/run/env_memory_test.cc.
   const size_t floats = 2 * config.task.ObservationSize() + TaskParams::kActionSize + 1;
-  e.own_bytes = sizeof(CloverEnv) + sizeof(StepInfo) + sizeof(void*) + floats * sizeof(float) + 2;
+  e.own_bytes = sizeof(DroneEnv) + sizeof(StepInfo) + sizeof(void*) + floats * sizeof(float) + 2;
   return e;
 }
 
@@ -87,7 +87,7 @@ AvailableMemory AvailableMemoryNow() {
   return a;
 }
 
-void CheckVecEnvMemory(const CloverModel& model, const EnvConfig& config, int num_envs,
+void CheckVecEnvMemory(const QuadrotorModel& model, const EnvConfig& config, int num_envs,
                        const AvailableMemory& available) {
   const EnvMemoryEstimate e = EstimateEnvMemory(model, config);
   const double total = static_cast<double>(e.per_env_bytes()) * num_envs;

@@ -10,8 +10,8 @@
 #include <string>
 
 #include "common/errors.h"
-#include "envs/clover_model.h"
 #include "envs/env_config.h"
+#include "envs/quadrotor_model.h"
 
 namespace airpilot {
 
@@ -21,7 +21,7 @@ struct EnvMemoryEstimate {
   size_t per_env_bytes() const { return mjdata_bytes + own_bytes; }
 };
 
-EnvMemoryEstimate EstimateEnvMemory(const CloverModel& model, const EnvConfig& config);
+EnvMemoryEstimate EstimateEnvMemory(const QuadrotorModel& model, const EnvConfig& config);
 
 struct AvailableMemory {
   size_t bytes = 0;    // SIZE_MAX where nothing could be read
@@ -34,7 +34,7 @@ AvailableMemory AvailableMemoryNow();
 // Throws BadInputError naming vec_env.num_envs, the estimate per env and in all, and the
 // limit, where num_envs envs of `model` and `config` would not fit in `available`
 // (AvailableMemoryNow() by default).
-void CheckVecEnvMemory(const CloverModel& model, const EnvConfig& config, int num_envs,
+void CheckVecEnvMemory(const QuadrotorModel& model, const EnvConfig& config, int num_envs,
                        const AvailableMemory& available = AvailableMemoryNow());
 
 }  // namespace airpilot

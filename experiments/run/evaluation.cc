@@ -19,19 +19,19 @@ Eigen::Vector3d EvaluationTarget(const TaskParams& task, uint64_t seed, int k) {
 }
 
 EvaluationResult Evaluate(
-    std::shared_ptr<const CloverModel> model, EnvConfig config,
+    std::shared_ptr<const QuadrotorModel> model, EnvConfig config,
     const std::function<std::unique_ptr<agents::Controller>()>& make_controller, int episodes,
     uint64_t seed, const std::optional<Eigen::Vector3d>& target,
-    const std::function<void(int, const CloverEnv&)>& on_step) {
+    const std::function<void(int, const DroneEnv&)>& on_step) {
   config.task.random_targets = false;
   EvaluationResult result;
   for (int k = 0; k < episodes; ++k) {
     const Eigen::Vector3d t = target ? *target : EvaluationTarget(config.task, seed, k);
     for (int i = 0; i < 3; ++i) config.task.first_target[i] = t[i];
-    CloverEnv env(model, config, seed + static_cast<uint64_t>(k));
+    DroneEnv env(model, config, seed + static_cast<uint64_t>(k));
     std::unique_ptr<agents::Controller> controller = make_controller();
     StepObserver observe;
-    if (on_step) observe = [&, k](const CloverEnv& e) { on_step(k, e); };
+    if (on_step) observe = [&, k](const DroneEnv& e) { on_step(k, e); };
     const FlightResult flight = FlyEpisode(env, *controller, /*stop_at_first_leg=*/true, observe);
     if (!flight.legs.empty()) result.legs.push_back(flight.legs.front());
     result.returns.push_back(flight.episode_return);

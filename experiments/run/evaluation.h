@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "agents/baselines/controller.h"
-#include "envs/clover_env.h"
+#include "envs/drone_env.h"
 
 namespace airpilot {
 
@@ -45,10 +45,10 @@ Eigen::Vector3d EvaluationTarget(const TaskParams& task, uint64_t seed, int k);
 // (wind, noise, randomisation). make_controller is called once per episode, so stateful controllers
 // start fresh. on_step(k, env) sees episode k's env after every agent step.
 EvaluationResult Evaluate(
-    std::shared_ptr<const CloverModel> model, EnvConfig config,
+    std::shared_ptr<const QuadrotorModel> model, EnvConfig config,
     const std::function<std::unique_ptr<agents::Controller>()>& make_controller, int episodes,
     uint64_t seed, const std::optional<Eigen::Vector3d>& target = std::nullopt,
-    const std::function<void(int, const CloverEnv&)>& on_step = {});
+    const std::function<void(int, const DroneEnv&)>& on_step = {});
 
 EvaluationSummary Summarise(const std::vector<LegMetrics>& legs,
                             const std::vector<double>& returns);

@@ -28,7 +28,7 @@ struct EvaluationReport {
 
 EvaluationReport RunEvaluationReport(const std::string& controller,
                                      const ControllerFactory& factory, const EnvConfig& env,
-                                     std::shared_ptr<const CloverModel> model, int episodes,
+                                     std::shared_ptr<const QuadrotorModel> model, int episodes,
                                      uint64_t seed, double wind_mps,
                                      const std::optional<Eigen::Vector3d>& target);
 

@@ -7,7 +7,7 @@
 
 namespace airpilot {
 
-StepResult StepWithController(CloverEnv& env, agents::Controller& controller,
+StepResult StepWithController(DroneEnv& env, agents::Controller& controller,
                               std::vector<float>& obs, float* action) {
   agents::ControllerInput input;
   input.observation = obs.data();
@@ -20,7 +20,7 @@ StepResult StepWithController(CloverEnv& env, agents::Controller& controller,
   return env.Step(action, obs.data());
 }
 
-FlightResult FlyEpisode(CloverEnv& env, agents::Controller& controller, bool stop_at_first_leg,
+FlightResult FlyEpisode(DroneEnv& env, agents::Controller& controller, bool stop_at_first_leg,
                         const StepObserver& on_step) {
   if (controller.action_mode() != env.config().task.action_mode) {
     throw BadInputError("controller '" + controller.name() +
@@ -28,7 +28,7 @@ FlightResult FlyEpisode(CloverEnv& env, agents::Controller& controller, bool sto
                         ", the env has " + env.config().task.action_mode);
   }
   std::vector<float> obs(env.observation_size());
-  float action[CloverEnv::action_size()];
+  float action[DroneEnv::action_size()];
   env.Reset(obs.data());
   FlightResult result;
   for (;;) {

@@ -1,4 +1,4 @@
-// Flight: one CloverEnv + one Controller -> an episode flown to its end -> the legs' metrics and
+// Flight: one DroneEnv + one Controller -> an episode flown to its end -> the legs' metrics and
 // the episode's return. The loop shared by the main job, evaluation and tests.
 #pragma once
 
@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "agents/baselines/controller.h"
-#include "envs/clover_env.h"
+#include "envs/drone_env.h"
 
 namespace airpilot {
 
@@ -22,13 +22,13 @@ struct FlightResult {
 // Resets the env and flies until the episode ends (task.episode_steps, a crash, divergence), or,
 // with stop_at_first_leg, as soon as the first leg is done (settled or cut short).
 // on_step, if set, sees the env after every agent step (for gain schedules and trajectories).
-using StepObserver = std::function<void(const CloverEnv&)>;
+using StepObserver = std::function<void(const DroneEnv&)>;
 
 // One agent step: the controller acts on the env's observation, target and measured position,
 // and the env steps; obs holds the next observation after it.
-StepResult StepWithController(CloverEnv& env, agents::Controller& controller,
+StepResult StepWithController(DroneEnv& env, agents::Controller& controller,
                               std::vector<float>& obs, float* action);
-FlightResult FlyEpisode(CloverEnv& env, agents::Controller& controller,
+FlightResult FlyEpisode(DroneEnv& env, agents::Controller& controller,
                         bool stop_at_first_leg = false, const StepObserver& on_step = {});
 
 }  // namespace airpilot

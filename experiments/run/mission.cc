@@ -7,7 +7,7 @@
 #include <stdexcept>
 
 #include "common/errors.h"
-#include "envs/clover_env.h"
+#include "envs/drone_env.h"
 #include "experiments/run/flight.h"
 
 namespace airpilot {
@@ -82,7 +82,7 @@ ScenePlan PlanInScene(const mjModel* model, const std::string& source,
   return r;
 }
 
-MissionResult FlyMission(std::shared_ptr<const CloverModel> model, EnvConfig config,
+MissionResult FlyMission(std::shared_ptr<const QuadrotorModel> model, EnvConfig config,
                          const MissionParams& params, const SceneObstacles& scene,
                          const planning::PlanResult& plan, agents::Controller& controller,
                          uint64_t seed) {
@@ -101,9 +101,9 @@ MissionResult FlyMission(std::shared_ptr<const CloverModel> model, EnvConfig con
   task.episode_steps = std::max(
       task.settle_steps + 1, static_cast<int>(std::ceil(params.time_limit * task.agent_rate_hz)));
 
-  CloverEnv env(std::move(model), config, seed);
+  DroneEnv env(std::move(model), config, seed);
   std::vector<float> obs(env.observation_size());
-  float action[CloverEnv::action_size()];
+  float action[DroneEnv::action_size()];
   env.Reset(obs.data());
 
   MissionResult r;

@@ -14,8 +14,8 @@
 #include "agents/planning/planner.h"
 #include "common/errors.h"
 #include "common/params.h"
-#include "envs/clover_model.h"
 #include "envs/env_config.h"
+#include "envs/quadrotor_model.h"
 #include "envs/trajectory.h"
 #include "experiments/config/env_setup.h"
 #include "experiments/config/section.h"
@@ -90,7 +90,7 @@ struct MissionResult {
 // is configured from `config` with the mission's start, first waypoint, room as arena, no random
 // targets, and an episode as long as params.time_limit. Ends when the drone settles at the goal,
 // crashes (the env terminates on contact), leaves the room or runs out of time.
-MissionResult FlyMission(std::shared_ptr<const CloverModel> model, EnvConfig config,
+MissionResult FlyMission(std::shared_ptr<const QuadrotorModel> model, EnvConfig config,
                          const MissionParams& params, const SceneObstacles& scene,
                          const planning::PlanResult& plan, agents::Controller& controller,
                          uint64_t seed);

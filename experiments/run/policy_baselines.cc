@@ -21,11 +21,11 @@ PolicyFunction PolicyOf(std::shared_ptr<agents::PpoTrainer> policy) {
   };
 }
 
-std::function<void(int, const CloverEnv&)> RecordGainSchedule(const EnvConfig& config,
-                                                              std::vector<GainSample>& schedule) {
+std::function<void(int, const DroneEnv&)> RecordGainSchedule(const EnvConfig& config,
+                                                             std::vector<GainSample>& schedule) {
   const double agent_dt = 1.0 / config.task.agent_rate_hz;
   const bool gains = config.task.ActionModeKind() == ActionMode::kGains;
-  return [&schedule, agent_dt, gains](int k, const CloverEnv& env) {
+  return [&schedule, agent_dt, gains](int k, const DroneEnv& env) {
     if (k != 0 || !gains) return;
     const PidGains& g = env.task_state().gains;
     const double pe = (env.target() - env.position()).norm();
@@ -34,14 +34,14 @@ std::function<void(int, const CloverEnv&)> RecordGainSchedule(const EnvConfig& c
 }
 
 agents::Gains SteadyStateGains(const PolicyFunction& policy, const RunConfig& config,
-                               std::shared_ptr<const CloverModel> model) {
+                               std::shared_ptr<const QuadrotorModel> model) {
   const int window = config.env.task.settle_steps;
   std::vector<std::vector<agents::Gains>> flown(config.train.eval_episodes);
   const EvaluationResult r = Evaluate(
       model, config.env,
       [&] { return std::make_unique<PolicyController>(policy, "airpilot", "gains"); },
       config.train.eval_episodes, static_cast<uint64_t>(config.train.eval_seed), std::nullopt,
-      [&](int k, const CloverEnv& env) {
+      [&](int k, const DroneEnv& env) {
         const PidGains& g = env.task_state().gains;
         flown[k].push_back({g.kp, g.ki, g.kd});
       });
@@ -65,7 +65,7 @@ agents::Gains SteadyStateGains(const PolicyFunction& policy, const RunConfig& co
 ControllerFactory MakePolicyBaseline(const std::string& name,
                                      std::shared_ptr<agents::PpoTrainer> policy,
                                      const RunConfig& config,
-                                     std::shared_ptr<const CloverModel> model) {
+                                     std::shared_ptr<const QuadrotorModel> model) {
   const agents::ActorCriticShape& shape = policy->layout().shape;
   if (shape.observation_size != config.env.task.ObservationSize() ||
       shape.action_size != TaskParams::kActionSize) {
@@ -83,7 +83,7 @@ ControllerFactory MakePolicyBaseline(const std::string& name,
 
 ControllerFactory MakePolicyBaseline(const std::string& name, PolicyFunction policy,
                                      const RunConfig& config,
-                                     std::shared_ptr<const CloverModel> model) {
+                                     std::shared_ptr<const QuadrotorModel> model) {
   const std::string& mode = config.env.task.action_mode;
   const ControllerInfo& info = FindController(name);
   const std::string& needed = info.action_mode;

@@ -11,7 +11,7 @@
 #include "agents/baselines/gain_tuner.h"
 #include "agents/ppo/ppo_trainer.h"
 #include "common/errors.h"
-#include "envs/clover_env.h"
+#include "envs/drone_env.h"
 #include "experiments/config/env_setup.h"
 #include "experiments/run/baselines.h"
 #include "experiments/run/policy_controller.h"
@@ -29,12 +29,12 @@ struct GainSample {
 // leg that settled, the mean gains over its settling window (its last settle_steps agent steps);
 // their mean over those legs. Throws std::runtime_error if no leg settled.
 agents::Gains SteadyStateGains(const PolicyFunction& policy, const RunConfig& config,
-                               std::shared_ptr<const CloverModel> model);
+                               std::shared_ptr<const QuadrotorModel> model);
 
 // An Evaluate on_step that records the first episode's gains (gains action mode only) into
 // `schedule`, which must outlive the evaluation.
-std::function<void(int, const CloverEnv&)> RecordGainSchedule(const EnvConfig& config,
-                                                              std::vector<GainSample>& schedule);
+std::function<void(int, const DroneEnv&)> RecordGainSchedule(const EnvConfig& config,
+                                                             std::vector<GainSample>& schedule);
 
 // "airpilot", "pure-drl" or "steady-state" flying `policy`; the config's task.action_mode must
 // be the one the policy was trained for. The first form checks the PPO policy's sizes against
@@ -42,9 +42,9 @@ std::function<void(int, const CloverEnv&)> RecordGainSchedule(const EnvConfig& c
 ControllerFactory MakePolicyBaseline(const std::string& name,
                                      std::shared_ptr<agents::PpoTrainer> policy,
                                      const RunConfig& config,
-                                     std::shared_ptr<const CloverModel> model);
+                                     std::shared_ptr<const QuadrotorModel> model);
 ControllerFactory MakePolicyBaseline(const std::string& name, PolicyFunction policy,
                                      const RunConfig& config,
-                                     std::shared_ptr<const CloverModel> model);
+                                     std::shared_ptr<const QuadrotorModel> model);
 
 }  // namespace airpilot

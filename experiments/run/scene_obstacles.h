@@ -10,7 +10,7 @@
 
 #include "agents/planning/occupancy_grid.h"
 #include "agents/planning/shapes.h"
-#include "envs/clover_model.h"
+#include "envs/quadrotor_model.h"
 
 namespace airpilot {
 

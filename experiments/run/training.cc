@@ -51,7 +51,7 @@ std::string SnapshotFile(const std::string& dir, int64_t timesteps) {
 }
 
 EvaluationResult EvaluatePolicy(const PolicyFunction& policy, const RunConfig& config,
-                                std::shared_ptr<const CloverModel> model) {
+                                std::shared_ptr<const QuadrotorModel> model) {
   if (config.train.env == "pendulum") {
     EvaluationResult r;
     r.summary.mean_return = PendulumMeanReturn(policy, config);
@@ -102,9 +102,9 @@ TrainResult RunTraining(const RunConfig& config, const std::string& config_toml,
 
   TrainResult result;
   const bool pendulum = config.train.env == "pendulum";
-  std::shared_ptr<const CloverModel> model =
+  std::shared_ptr<const QuadrotorModel> model =
       pendulum ? nullptr : LoadModel(config.env, options.models);
-  std::unique_ptr<CloverVecEnv> clover;
+  std::unique_ptr<DroneVecEnv> clover;
   std::unique_ptr<CurvesRecorder> recorder;  // of the Clover's steps
   std::unique_ptr<pendulum::PendulumVecEnv> pend;
   core::VectorEnv* env;
@@ -113,7 +113,7 @@ TrainResult RunTraining(const RunConfig& config, const std::string& config_toml,
     env = pend.get();
   } else {
     CheckVecEnvMemory(*model, config.env, config.env.vec_env.num_envs);
-    clover = std::make_unique<CloverVecEnv>(model, config.env);
+    clover = std::make_unique<DroneVecEnv>(model, config.env);
     recorder = std::make_unique<CurvesRecorder>(*clover, &result.curves);
     env = clover.get();
   }

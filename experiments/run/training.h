@@ -53,6 +53,6 @@ LoadedPolicy LoadPolicy(const std::string& checkpoint_path);
 // pendulum episodes for mean_return): the periodic and final evaluations of a training run, for
 // our PPO and for SB3's (a Python policy through the bindings) alike.
 EvaluationResult EvaluatePolicy(const PolicyFunction& policy, const RunConfig& config,
-                                std::shared_ptr<const CloverModel> model);
+                                std::shared_ptr<const QuadrotorModel> model);
 
 }  // namespace airpilot

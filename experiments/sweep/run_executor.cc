@@ -31,7 +31,7 @@ RunRecord ExecuteRun(RunConfig config, const std::string& config_toml, const Run
   const auto progress = [&](const char* phase, int64_t done, int64_t total) {
     if (options.on_progress) options.on_progress({phase, done, total});
   };
-  std::shared_ptr<const CloverModel> model = LoadModel(config.env, models);
+  std::shared_ptr<const QuadrotorModel> model = LoadModel(config.env, models);
   ControllerFactory factory;
   std::optional<TrainingCurves> training;
   if (FindController(config.run.controller).needs_policy) {
@@ -75,7 +75,7 @@ RunRecord ExecuteRun(RunConfig config, const std::string& config_toml, const Run
 
 RunRecord EvaluateRun(const RunConfig& config, const std::string& config_toml,
                       const ControllerFactory& factory, std::optional<TrainingCurves> training,
-                      const RunOptions& options, std::shared_ptr<const CloverModel> model,
+                      const RunOptions& options, std::shared_ptr<const QuadrotorModel> model,
                       const RunInputs* inputs) {
   const auto progress = [&](const char* phase, int64_t done, int64_t total) {
     if (options.on_progress) options.on_progress({phase, done, total});
@@ -103,7 +103,7 @@ RunRecord EvaluateRun(const RunConfig& config, const std::string& config_toml,
   int last_episode = -1;
   record.evaluation = Evaluate(model, config.env, factory, e.episodes,
                                static_cast<uint64_t>(e.seed) + config.run.seed, target,
-                               [&](int k, const CloverEnv& env) {
+                               [&](int k, const DroneEnv& env) {
                                  if (k != last_episode) {
                                    progress("evaluate", k, e.episodes);
                                    last_episode = k;

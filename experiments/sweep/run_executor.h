@@ -50,7 +50,7 @@ RunRecord ExecuteRun(const std::string& config_toml, const std::string& source,
 // id is RunId(config_toml, inputs).
 RunRecord EvaluateRun(const RunConfig& config, const std::string& config_toml,
                       const ControllerFactory& factory, std::optional<TrainingCurves> training,
-                      const RunOptions& options, std::shared_ptr<const CloverModel> model,
+                      const RunOptions& options, std::shared_ptr<const QuadrotorModel> model,
                       const RunInputs* inputs = nullptr);
 
 // A results file holding one run (as `airpilot run` writes it), written atomically to `out`.

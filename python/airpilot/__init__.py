@@ -89,7 +89,7 @@ def make_env(config=None, overrides=None, seed=None, env="clover", render_mode=N
         raise ValueError(f"render_mode {render_mode!r} is offered by the Clover env only")
     seed_value = 0 if seed is None else int(seed)
     if env == "clover":
-        core = _core.CloverEnv(_config(config), _sets(overrides, env), seed_value,
+        core = _core.DroneEnv(_config(config), _sets(overrides, env), seed_value,
                                rgb_array=render_mode == "rgb_array")
     else:
         core = _core.PendulumEnv(_config(config), _sets(overrides, env), seed_value)

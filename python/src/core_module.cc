@@ -10,8 +10,8 @@
 
 #include "common/atomic_file.h"
 #include "common/errors.h"
-#include "envs/clover_model.h"
 #include "envs/mujoco_errors.h"
+#include "envs/quadrotor_model.h"
 #include "experiments/config/config_error.h"
 #include "py_config.h"
 #include "py_envs.h"

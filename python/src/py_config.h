@@ -17,8 +17,8 @@ std::shared_ptr<ModelCache> Models();
 
 struct LoadedRun {
   RunConfig config;
-  std::string toml;                          // the resolved config
-  std::shared_ptr<const CloverModel> model;  // null unless asked for
+  std::string toml;                             // the resolved config
+  std::shared_ptr<const QuadrotorModel> model;  // null unless asked for
 };
 
 // `config_path` "" for the defaults. A sweep file's [sweep] table is ignored (its base config is

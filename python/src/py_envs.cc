@@ -9,11 +9,11 @@
 namespace airpilot::python {
 namespace {
 
-std::unique_ptr<CloverSingle> MakeCloverEnv(const std::string& config,
-                                            const std::vector<std::string>& sets, uint64_t seed,
-                                            bool rgb_array) {
+std::unique_ptr<DroneSingle> MakeDroneEnv(const std::string& config,
+                                          const std::vector<std::string>& sets, uint64_t seed,
+                                          bool rgb_array) {
   LoadedRun run = Load(config, sets, /*needs_model=*/true);
-  auto env = std::make_unique<CloverSingle>(seed, run.model, run.config.env);
+  auto env = std::make_unique<DroneSingle>(seed, run.model, run.config.env);
   if (rgb_array) env->EnableRendering(run.config.render.video);
   return env;
 }
@@ -25,11 +25,11 @@ std::unique_ptr<PendulumSingle> MakePendulumEnv(const std::string& config,
   return std::make_unique<PendulumSingle>(seed, run.config.pendulum);
 }
 
-std::shared_ptr<CloverVector> MakeCloverVecEnv(const std::string& config,
-                                               const std::vector<std::string>& sets) {
+std::shared_ptr<DroneVector> MakeDroneVecEnv(const std::string& config,
+                                             const std::vector<std::string>& sets) {
   LoadedRun run = Load(config, sets, /*needs_model=*/true);
   CheckVecEnvMemory(*run.model, run.config.env, run.config.env.vec_env.num_envs);
-  return std::make_shared<CloverVector>(std::make_shared<CloverVecEnv>(run.model, run.config.env));
+  return std::make_shared<DroneVector>(std::make_shared<DroneVecEnv>(run.model, run.config.env));
 }
 
 std::shared_ptr<PendulumVector> MakePendulumVecEnv(const std::string& config,
@@ -53,20 +53,20 @@ void BindVector(py::module_& m, const char* name) {
 }  // namespace
 
 void BindEnvs(py::module_& m) {
-  py::class_<CloverSingle>(m, "CloverEnv")
-      .def(py::init(&MakeCloverEnv), py::arg("config"), py::arg("sets"), py::arg("seed"),
+  py::class_<DroneSingle>(m, "DroneEnv")
+      .def(py::init(&MakeDroneEnv), py::arg("config"), py::arg("sets"), py::arg("seed"),
            py::arg("rgb_array") = false)
-      .def("spec", &CloverSingle::spec)
-      .def("seed", &CloverSingle::Seed)
-      .def("reset", &CloverSingle::Reset)
-      .def("step", &CloverSingle::Step)
-      .def("render", &CloverSingle::Render)
+      .def("spec", &DroneSingle::spec)
+      .def("seed", &DroneSingle::Seed)
+      .def("reset", &DroneSingle::Reset)
+      .def("step", &DroneSingle::Step)
+      .def("render", &DroneSingle::Render)
       .def("position",
-           [](CloverSingle& e) {
+           [](DroneSingle& e) {
              EnvUse::Entry entry(e.use(), "position");
              return e.env().position();
            })
-      .def("target", [](CloverSingle& e) {
+      .def("target", [](DroneSingle& e) {
         EnvUse::Entry entry(e.use(), "target");
         return e.env().target();
       });
@@ -76,9 +76,9 @@ void BindEnvs(py::module_& m) {
       .def("seed", &PendulumSingle::Seed)
       .def("reset", &PendulumSingle::Reset)
       .def("step", &PendulumSingle::Step);
-  BindVector<CloverVector>(m, "CloverVecEnv");
+  BindVector<DroneVector>(m, "DroneVecEnv");
   BindVector<PendulumVector>(m, "PendulumVecEnv");
-  m.def("make_clover_vec_env", &MakeCloverVecEnv, py::arg("config"), py::arg("sets"));
+  m.def("make_clover_vec_env", &MakeDroneVecEnv, py::arg("config"), py::arg("sets"));
   m.def("make_pendulum_vec_env", &MakePendulumVecEnv, py::arg("config"), py::arg("sets"));
 }
 

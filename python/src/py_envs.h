@@ -1,5 +1,5 @@
-// The envs for Python. SingleEnv: one C++ env, Gymnasium's step semantics (no auto-reset; the
-// Python side enforces reset after an end). VectorEnv: a core::VecEnv on its thread pool
+// The envs for Python. PySingleEnv: one C++ env, Gymnasium's step semantics (no auto-reset; the
+// Python side enforces reset after an end). PyVecEnv: a core::VecEnv on its thread pool
 // (auto-reset, final observations), stepped with the GIL released; actions copied in and the
 // batch buffers copied out, one memcpy each, plus one small info dict per env. One thread at a
 // time per env (EnvUse); an env whose step raised (a MuJoCo error) refuses further calls.
@@ -16,9 +16,9 @@
 #include <type_traits>
 #include <vector>
 
-#include "envs/clover_env.h"
-#include "envs/clover_vec_env.h"
 #include "envs/core/episode_tally.h"
+#include "envs/drone_env.h"
+#include "envs/drone_vec_env.h"
 #include "envs/pendulum/pendulum_env.h"
 #include "py_arrays.h"
 #include "py_render.h"
@@ -72,10 +72,10 @@ class EnvUse {
 };
 
 template <class E>
-class SingleEnv {
+class PySingleEnv {
  public:
   template <class... Args>
-  explicit SingleEnv(uint64_t seed, const Args&... args)
+  explicit PySingleEnv(uint64_t seed, const Args&... args)
       : env_(std::make_unique<E>(args..., seed)) {
     observation_.resize(env_->spec().observation_size);
   }
@@ -98,7 +98,7 @@ class SingleEnv {
       py::gil_scoped_release release;
       r = entry.Run([&] { return env_->Step(action.data(), observation_.data()); });
     }
-    if constexpr (std::is_same_v<E, CloverEnv>) {
+    if constexpr (std::is_same_v<E, DroneEnv>) {
       if (renderer_) renderer_->OnStep(*env_);
     }
     return py::make_tuple(Row(observation_.data(), static_cast<int>(observation_.size())), r.reward,
@@ -110,7 +110,7 @@ class SingleEnv {
   }
   py::array_t<uint8_t> Render() {
     EnvUse::Entry entry(use_, "render");
-    if constexpr (std::is_same_v<E, CloverEnv>) {
+    if constexpr (std::is_same_v<E, DroneEnv>) {
       if (renderer_) return renderer_->Render(*env_);
     }
     throw py::value_error("this env was made without render_mode=\"rgb_array\"");
@@ -126,9 +126,9 @@ class SingleEnv {
 };
 
 template <class V>
-class VectorEnv {
+class PyVecEnv {
  public:
-  explicit VectorEnv(std::shared_ptr<V> vec)
+  explicit PyVecEnv(std::shared_ptr<V> vec)
       : vec_(std::move(vec)),
         episodes_(vec_->num_envs()),
         start_(std::chrono::steady_clock::now()) {
@@ -211,10 +211,10 @@ class VectorEnv {
   std::chrono::steady_clock::time_point start_;
 };
 
-using CloverSingle = SingleEnv<CloverEnv>;
-using PendulumSingle = SingleEnv<pendulum::PendulumEnv>;
-using CloverVector = VectorEnv<CloverVecEnv>;
-using PendulumVector = VectorEnv<pendulum::PendulumVecEnv>;
+using DroneSingle = PySingleEnv<DroneEnv>;
+using PendulumSingle = PySingleEnv<pendulum::PendulumEnv>;
+using DroneVector = PyVecEnv<DroneVecEnv>;
+using PendulumVector = PyVecEnv<pendulum::PendulumVecEnv>;
 
 // The env classes and their factories (config path, `--set` overrides) in module m.
 void BindEnvs(py::module_& m);

@@ -4,7 +4,7 @@
 
 namespace airpilot::python {
 
-pybind11::array_t<uint8_t> LiveRenderer::Render(const CloverEnv& env) {
+pybind11::array_t<uint8_t> LiveRenderer::Render(const DroneEnv& env) {
   const Eigen::Vector3d position = env.position();
   const Eigen::Vector3d target = env.target();
   if (!scene_) {

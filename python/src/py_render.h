@@ -1,4 +1,4 @@
-// LiveRenderer: a CloverEnv as it is now (pose, target, the path flown since the last reset) ->
+// LiveRenderer: a DroneEnv as it is now (pose, target, the path flown since the last reset) ->
 // the offscreen SceneRenderer of `airpilot render` -> one RGB frame (height, width, 3), top row
 // first: Gymnasium's render_mode="rgb_array". The chase camera looks along the first leg's
 // direction (fixed when the renderer is made, as a video's is).
@@ -10,7 +10,7 @@
 #include <memory>
 #include <vector>
 
-#include "envs/clover_env.h"
+#include "envs/drone_env.h"
 #include "envs/render/render_params.h"
 #include "envs/render/scene_renderer.h"
 
@@ -22,8 +22,8 @@ class LiveRenderer {
     render::CheckRenderParams(params_);
   }
   void OnReset() { trail_.clear(); }
-  void OnStep(const CloverEnv& env) { trail_.push_back(env.position()); }
-  pybind11::array_t<uint8_t> Render(const CloverEnv& env);
+  void OnStep(const DroneEnv& env) { trail_.push_back(env.position()); }
+  pybind11::array_t<uint8_t> Render(const DroneEnv& env);
 
  private:
   render::RenderParams params_;

@@ -40,9 +40,9 @@ Sb3Run::Sb3Run(const std::string& config_path, const std::string& out, int threa
   if (threads > 0) config_.env.vec_env.threads = threads;
   model_ = LoadModel(config_.env, Models());
   CheckVecEnvMemory(*model_, config_.env, config_.env.vec_env.num_envs);
-  vec_ = std::make_shared<CloverVecEnv>(model_, config_.env);
+  vec_ = std::make_shared<DroneVecEnv>(model_, config_.env);
   recorder_ = std::make_unique<CurvesRecorder>(*vec_, &curves_);
-  vec_env_ = std::make_shared<CloverVector>(vec_);
+  vec_env_ = std::make_shared<DroneVector>(vec_);
 }
 
 Sb3Run::~Sb3Run() = default;

@@ -1,4 +1,4 @@
-// Sb3Run: a run's config, loaded as `airpilot run` loads it -> the CloverVecEnv SB3 trains on,
+// Sb3Run: a run's config, loaded as `airpilot run` loads it -> the DroneVecEnv SB3 trains on,
 // observed by the same CurvesRecorder as our PPO's runs (episodes, legs with the gains flown) ->
 // SB3's updates and the periodic evaluations filed as they come -> EvaluateRun + WriteRunFile:
 // the results file of an `airpilot run`, in the same schema. Driven by airpilot/sb3_run.py.
@@ -24,7 +24,7 @@ class Sb3Run {
 
   const std::string& config_toml() const { return toml_; }
   const std::string& id() const { return id_; }
-  std::shared_ptr<CloverVector> vec_env() const { return vec_env_; }
+  std::shared_ptr<DroneVector> vec_env() const { return vec_env_; }
 
   // One SB3 update: a dict of PpoStats' fields (docs/metrics.md, updates); missing ones are NaN.
   // The episodes and their mean return over the last 100 come from the recorded episodes.
@@ -49,9 +49,9 @@ class Sb3Run {
   RunConfig config_;
   std::string toml_, id_, out_;
   RunInputs inputs_;  // the model files, hashed into the id and the training key
-  std::shared_ptr<const CloverModel> model_;
-  std::shared_ptr<CloverVecEnv> vec_;
-  std::shared_ptr<CloverVector> vec_env_;
+  std::shared_ptr<const QuadrotorModel> model_;
+  std::shared_ptr<DroneVecEnv> vec_;
+  std::shared_ptr<DroneVector> vec_env_;
   TrainingCurves curves_;
   std::unique_ptr<CurvesRecorder> recorder_;  // observes vec_ (declared after it: dropped first)
 };

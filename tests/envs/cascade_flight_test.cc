@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "envs/clover_env.h"
+#include "envs/drone_env.h"
 #include "tests/envs/mujoco_test_support.h"
 
 namespace airpilot {
@@ -19,7 +19,7 @@ class CascadeFlightTest : public MujocoTest {
  protected:
   // Flies `seconds` with a constant action; returns the max over time of f(env).
   template <class F>
-  double Fly(CloverEnv& env, const std::array<float, 3>& action, double seconds, F&& track) {
+  double Fly(DroneEnv& env, const std::array<float, 3>& action, double seconds, F&& track) {
     std::vector<float> obs(env.observation_size());
     double worst = -1e300;
     const int steps = static_cast<int>(seconds * env.config().task.agent_rate_hz);
@@ -41,21 +41,21 @@ class CascadeFlightTest : public MujocoTest {
 };
 
 TEST_F(CascadeFlightTest, HoverHoldsAtTheStart) {
-  CloverEnv env(SharedScene(), PositionConfig(), 1);
+  DroneEnv env(SharedScene(), PositionConfig(), 1);
   std::vector<float> obs(env.observation_size());
   env.Reset(obs.data());
   const Vector3d start = env.position();
   const double worst = Fly(env, {0.0f, 0.0f, 1.0f}, 10.0,
-                           [&](const CloverEnv& e) { return (e.position() - start).norm(); });
+                           [&](const DroneEnv& e) { return (e.position() - start).norm(); });
   EXPECT_LT(worst, 0.01);
 }
 
 TEST_F(CascadeFlightTest, OneMetreStepSettlesWithBoundedOvershoot) {
-  CloverEnv env(SharedScene(), PositionConfig(), 1);
+  DroneEnv env(SharedScene(), PositionConfig(), 1);
   std::vector<float> obs(env.observation_size());
   env.Reset(obs.data());
   const double max_x =
-      Fly(env, {1.0f, 0.0f, 1.0f}, 8.0, [](const CloverEnv& e) { return e.position().x(); });
+      Fly(env, {1.0f, 0.0f, 1.0f}, 8.0, [](const DroneEnv& e) { return e.position().x(); });
   EXPECT_LT(max_x - 1.0, 0.25) << "overshoot of a 1 m step";
   EXPECT_GT(max_x, 0.97);
   EXPECT_LT((env.position() - Vector3d(1, 0, 1)).norm(), 0.03);
@@ -66,17 +66,17 @@ TEST_F(CascadeFlightTest, OffboardVelocitySetpointIsTracked) {
   EnvConfig c = TestConfig();
   c.task.action_mode = "velocity";
   c.task.episode_steps = 100000;
-  CloverEnv env(SharedScene(), c, 1);
+  DroneEnv env(SharedScene(), c, 1);
   std::vector<float> obs(env.observation_size());
   env.Reset(obs.data());
-  Fly(env, {0.5f, -0.25f, 0.0f}, 4.0, [](const CloverEnv&) { return 0.0; });
+  Fly(env, {0.5f, -0.25f, 0.0f}, 4.0, [](const DroneEnv&) { return 0.0; });
   EXPECT_NEAR(env.velocity().x(), 0.5, 0.03);
   EXPECT_NEAR(env.velocity().y(), -0.25, 0.03);
   EXPECT_NEAR(env.velocity().z(), 0.0, 0.03);
 }
 
 TEST_F(CascadeFlightTest, RecoversFromSixtyDegreeTilt) {
-  CloverEnv env(SharedScene(), PositionConfig(), 1);
+  DroneEnv env(SharedScene(), PositionConfig(), 1);
   std::vector<float> obs(env.observation_size());
   env.Reset(obs.data());
   // 60 degrees of roll at 2 m, at rest: the attitude loop must bring it back level.
@@ -87,13 +87,13 @@ TEST_F(CascadeFlightTest, RecoversFromSixtyDegreeTilt) {
   // Level again within 0.4 s (the attitude loop), then the position loop brakes the sideways
   // speed the tilt built up and brings the drone back.
   double min_tilt = 90.0;
-  Fly(env, {0.0f, 0.0f, 2.0f}, 0.4, [&](const CloverEnv& e) {
+  Fly(env, {0.0f, 0.0f, 2.0f}, 0.4, [&](const DroneEnv& e) {
     min_tilt = std::min(min_tilt, e.tilt_deg());
     return 0.0;
   });
   EXPECT_LT(min_tilt, 5.0);
   const double lowest =
-      -Fly(env, {0.0f, 0.0f, 2.0f}, 15.0, [](const CloverEnv& e) { return -e.position().z(); });
+      -Fly(env, {0.0f, 0.0f, 2.0f}, 15.0, [](const DroneEnv& e) { return -e.position().z(); });
   EXPECT_GT(lowest, 1.9) << "altitude held while recovering";
   EXPECT_LT(env.tilt_deg(), 1.0);
   EXPECT_LT((env.position() - Vector3d(0, 0, 2)).norm(), 0.05);
@@ -102,10 +102,10 @@ TEST_F(CascadeFlightTest, RecoversFromSixtyDegreeTilt) {
 TEST_F(CascadeFlightTest, YawSetpointIsReachedWithTheRightSign) {
   EnvConfig c = PositionConfig();
   c.task.yaw = M_PI / 2;  // ENU: nose north
-  CloverEnv env(SharedScene(), c, 1);
+  DroneEnv env(SharedScene(), c, 1);
   std::vector<float> obs(env.observation_size());
   env.Reset(obs.data());
-  Fly(env, {0.0f, 0.0f, 1.0f}, 6.0, [](const CloverEnv&) { return 0.0; });
+  Fly(env, {0.0f, 0.0f, 1.0f}, 6.0, [](const DroneEnv&) { return 0.0; });
   const Vector3d nose = env.attitude() * Vector3d::UnitX();
   EXPECT_NEAR(std::atan2(nose.y(), nose.x()), M_PI / 2, 0.03);
   EXPECT_LT((env.position() - Vector3d(0, 0, 1)).norm(), 0.05);
@@ -115,11 +115,11 @@ TEST_F(CascadeFlightTest, WindPushesTheDroneDownwindAndItLeansIntoIt) {
   EnvConfig c = PositionConfig();
   c.disturbances.wind_mode = "constant";
   c.disturbances.wind_velocity = {5.0, 0.0, 0.0};  // from the west, blowing east
-  CloverEnv env(SharedScene(), c, 1);
+  DroneEnv env(SharedScene(), c, 1);
   std::vector<float> obs(env.observation_size());
   env.Reset(obs.data());
   const double max_east =
-      Fly(env, {0.0f, 0.0f, 1.0f}, 25.0, [](const CloverEnv& e) { return e.position().x(); });
+      Fly(env, {0.0f, 0.0f, 1.0f}, 25.0, [](const DroneEnv& e) { return e.position().x(); });
   EXPECT_GT(max_east, 0.3) << "pushed downwind";
   EXPECT_LT(std::abs(env.position().y()), 0.02);
   // Holding against an east wind needs thrust pointing west: body z leans to -x.
@@ -132,7 +132,7 @@ TEST_F(CascadeFlightTest, FixedGainLawFliesToThePaperTarget) {
   EnvConfig c = TestConfig();
   c.task.random_targets = false;
   c.task.episode_steps = 100000;
-  CloverEnv env(SharedScene(), c, 1);
+  DroneEnv env(SharedScene(), c, 1);
   std::vector<float> obs(env.observation_size());
   env.Reset(obs.data());
   // Kp at mid-range, Ki at minimum, Kd at minimum: Eq. 6/7 with a 1 m/s limit.

@@ -2,7 +2,7 @@
 
 #include <sstream>
 
-#include "envs/clover_vec_env.h"
+#include "envs/drone_vec_env.h"
 #include "tests/envs/mujoco_test_support.h"
 
 namespace airpilot {
@@ -30,7 +30,7 @@ EnvConfig Disturbed() {
   return c;
 }
 
-std::vector<float> Fly(CloverVecEnv& vec, Rng& rng, int steps) {
+std::vector<float> Fly(DroneVecEnv& vec, Rng& rng, int steps) {
   BatchMatrix actions(vec.num_envs(), vec.action_size());
   std::vector<float> trace;
   for (int k = 0; k < steps; ++k) {
@@ -48,14 +48,14 @@ std::vector<float> Fly(CloverVecEnv& vec, Rng& rng, int steps) {
 // same numbers bit for bit (what --resume relies on).
 TEST_F(EnvStateIoTest, ReadStateContinuesBitForBit) {
   EnvConfig c = Disturbed();
-  CloverVecEnv a(SharedScene(), c);
+  DroneVecEnv a(SharedScene(), c);
   a.Reset();
   Rng actions(1);
   Fly(a, actions, 45);
   std::stringstream state;
   a.WriteState(state);
   c.vec_env.seed = 99;
-  CloverVecEnv b(SharedScene(), c);
+  DroneVecEnv b(SharedScene(), c);
   b.Reset();
   b.ReadState(state);
   EXPECT_EQ(a.observations(), b.observations());
@@ -66,7 +66,7 @@ TEST_F(EnvStateIoTest, ReadStateContinuesBitForBit) {
 // What the next steps read and what they add up, as doubles: mjData's step state, the leg's sums
 // and the episode's (observations and rewards, floats, hid a last-bit difference in qpos that
 // the training legs then showed: issue 29).
-std::vector<double> DoublesOf(const CloverVecEnv& vec) {
+std::vector<double> DoublesOf(const DroneVecEnv& vec) {
   std::vector<double> out;
   for (int i = 0; i < vec.num_envs(); ++i) {
     std::vector<mjtNum> mj;
@@ -92,17 +92,17 @@ TEST_F(EnvStateIoTest, ReadStateThenStepEqualsStepWithoutTheSave) {
   EnvConfig c = Disturbed();
   c.vec_env.num_envs = 8;
   c.task.episode_steps = 90;
-  CloverVecEnv a(SharedScene(), c);
+  DroneVecEnv a(SharedScene(), c);
   a.Reset();
   Rng actions(4);
   BatchMatrix act(a.num_envs(), a.action_size());
-  std::vector<std::unique_ptr<CloverVecEnv>> restored;  // one per save, stepping beside `a`
+  std::vector<std::unique_ptr<DroneVecEnv>> restored;  // one per save, stepping beside `a`
   for (int k = 0; k < 240; ++k) {
     if (k % 40 == 7) {
       std::stringstream saved;
       a.WriteState(saved);
       c.vec_env.seed = 1000 + k;
-      restored.push_back(std::make_unique<CloverVecEnv>(SharedScene(), c));
+      restored.push_back(std::make_unique<DroneVecEnv>(SharedScene(), c));
       restored.back()->ReadState(saved);  // into a fresh VecEnv, as a resumed training does
       ASSERT_EQ(DoublesOf(*restored.back()), DoublesOf(a)) << "step " << k;
     }
@@ -120,16 +120,16 @@ TEST_F(EnvStateIoTest, ReadStateThenStepEqualsStepWithoutTheSave) {
 
 TEST_F(EnvStateIoTest, TruncatedOrForeignStateIsRefused) {
   EnvConfig c = Disturbed();
-  CloverVecEnv a(SharedScene(), c);
+  DroneVecEnv a(SharedScene(), c);
   a.Reset();
   std::stringstream state;
   a.WriteState(state);
   const std::string bytes = state.str();
   std::stringstream truncated(bytes.substr(0, bytes.size() / 2));
-  CloverVecEnv b(SharedScene(), c);
+  DroneVecEnv b(SharedScene(), c);
   EXPECT_THROW(b.ReadState(truncated), std::runtime_error);
   c.vec_env.num_envs = 2;
-  CloverVecEnv other(SharedScene(), c);
+  DroneVecEnv other(SharedScene(), c);
   std::stringstream again(bytes);
   EXPECT_THROW(other.ReadState(again), std::runtime_error);
 }

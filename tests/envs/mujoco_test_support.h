@@ -11,8 +11,8 @@
 #include <sstream>
 #include <string>
 
-#include "envs/clover_env.h"
-#include "envs/clover_model.h"
+#include "envs/drone_env.h"
+#include "envs/quadrotor_model.h"
 #include "tests/support/temp_dir.h"
 
 namespace airpilot::testing {
@@ -56,8 +56,9 @@ class MujocoTest : public ::testing::Test {
   }
 };
 
-inline std::shared_ptr<const CloverModel> SharedScene() {
-  static std::shared_ptr<const CloverModel> model = std::make_shared<CloverModel>(ScenePath());
+inline std::shared_ptr<const QuadrotorModel> SharedScene() {
+  static std::shared_ptr<const QuadrotorModel> model =
+      std::make_shared<QuadrotorModel>(ScenePath());
   return model;
 }
 

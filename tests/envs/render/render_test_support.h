@@ -30,7 +30,7 @@ inline TestModel LoadTinyScene() {
   return m;
 }
 
-// Samples at (i + 1) / rate s (what CloverEnv's clock gives), moving from `from` to `to`.
+// Samples at (i + 1) / rate s (what DroneEnv's clock gives), moving from `from` to `to`.
 inline Trajectory Line(const Eigen::Vector3d& from, const Eigen::Vector3d& to, int samples,
                        double rate_hz = 25.0, const std::string& controller = "test-pid") {
   Trajectory t;

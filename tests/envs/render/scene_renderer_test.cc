@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "envs/clover_env.h"
+#include "envs/drone_env.h"
 #include "envs/render/render_trajectory.h"
 #include "tests/envs/render/render_test_support.h"
 
@@ -225,7 +225,7 @@ TEST_F(RenderTest, PaperQualityTurnsOnMultisamplingShadowsAndReflections) {
 // A flight of the real env, recorded with SampleOf and replayed: the rendered mjData holds the
 // recorded positions bit for bit, and the recorded attitudes.
 TEST_F(RenderTest, ReplayOfARecordedFlightReproducesItsPositionsExactly) {
-  CloverEnv env(airpilot::testing::SharedScene(), airpilot::testing::TestConfig(), 7);
+  DroneEnv env(airpilot::testing::SharedScene(), airpilot::testing::TestConfig(), 7);
   std::vector<float> obs(env.observation_size());
   env.Reset(obs.data());
   Trajectory run;

@@ -18,14 +18,14 @@ namespace {
 TEST(ControllersTest, EveryControllerLoadsWithItsActionMode) {
   for (const ControllerInfo& c : Controllers()) {
     const RunConfig config =
-        LoadRunConfig("", {"run.controller=" + c.name, "task.action_mode=" + c.action_mode});
+        ReadRunConfig("", {"run.controller=" + c.name, "task.action_mode=" + c.action_mode});
     EXPECT_EQ(config.run.controller, c.name);
     EXPECT_EQ(config.env.task.action_mode, c.action_mode);
   }
 }
 
 TEST(ControllersTest, UnknownNamesAreRefusedWithTheKnownOnes) {
-  EXPECT_THROW(LoadRunConfig("", {"run.controller=nobody"}), config::ConfigError);
+  EXPECT_THROW(ReadRunConfig("", {"run.controller=nobody"}), config::ConfigError);
   try {
     FindController("nobody");
     ADD_FAILURE() << "no exception";

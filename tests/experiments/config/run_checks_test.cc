@@ -15,7 +15,7 @@ namespace {
 
 std::string ErrorOf(const std::vector<std::string>& sets) {
   try {
-    LoadRunConfig("", sets);
+    ReadRunConfig("", sets);
   } catch (const config::ConfigError& e) {
     return e.what();
   }

@@ -9,11 +9,11 @@
 namespace airpilot {
 namespace {
 
-std::shared_ptr<const CloverModel> Model(const EnvConfig& c) { return LoadModel(c); }
+std::shared_ptr<const QuadrotorModel> Model(const EnvConfig& c) { return LoadModel(c); }
 
 // Every fixed baseline reaches a target in calm air.
 TEST(BaselinesTest, EachFixedBaselineReachesATargetInCalmAir) {
-  RunConfig config = LoadRunConfig("", {"baselines.tune_budget=8", "baselines.tune_targets=2"});
+  RunConfig config = ReadRunConfig("", {"baselines.tune_budget=8", "baselines.tune_targets=2"});
   const auto model = Model(config.env);
   for (const std::string& name : ControllerNames(/*with_policy=*/false)) {
     EnvConfig env = config.env;
@@ -27,7 +27,7 @@ TEST(BaselinesTest, EachFixedBaselineReachesATargetInCalmAir) {
 
 // tuned-pid is never worse than fixed-pid's defaults on its own training targets.
 TEST(BaselinesTest, TunedPidIsNeverWorseThanTheDefaultsOnItsTrainingTargets) {
-  RunConfig config = LoadRunConfig("", {"baselines.tune_budget=24", "baselines.tune_targets=2",
+  RunConfig config = ReadRunConfig("", {"baselines.tune_budget=24", "baselines.tune_targets=2",
                                         "baselines.tune_population=8", "baselines.tune_elites=2"});
   const auto model = Model(config.env);
   const agents::GainTunerResult tuned = TunePidGains(model, config.env, config.baselines);
@@ -46,7 +46,7 @@ TEST(BaselinesTest, TunedPidIsNeverWorseThanTheDefaultsOnItsTrainingTargets) {
 // overshoots by metres, as the paper's Fig. 11/12 PID does; the same gains with a 1 m s limit
 // overshoot less and settle sooner.
 TEST(BaselinesTest, PaperPidOvershootsMoreWithAnUnlimitedIntegral) {
-  RunConfig config = LoadRunConfig("", {});
+  RunConfig config = ReadRunConfig("", {});
   const auto model = Model(config.env);
   EnvConfig env = config.env;
   env.task.action_mode = FindController("paper-pid").action_mode;
@@ -65,7 +65,7 @@ TEST(BaselinesTest, PaperPidOvershootsMoreWithAnUnlimitedIntegral) {
 // task.velocity_norm = per_axis lets the fixed PID fly faster on the (5, 5) diagonal: each
 // horizontal component may approach 1 m/s instead of the speed.
 TEST(BaselinesTest, PerAxisNormalisationIsFasterOnTheDiagonal) {
-  RunConfig config = LoadRunConfig("", {});
+  RunConfig config = ReadRunConfig("", {});
   const auto model = Model(config.env);
   const Eigen::Vector3d target(5.0, 5.0, 1.5);
   auto speed = [&](const std::string& norm) {

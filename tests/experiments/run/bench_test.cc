@@ -15,7 +15,7 @@ namespace {
 // numbers, contacts (the warm start) and applied forces (the drone's drag) included.
 TEST(BenchTest, ACopiedStateStepsToTheSameNumbers) {
   EnvConfig config;
-  const std::shared_ptr<const CloverModel> model = LoadModel(config);
+  const std::shared_ptr<const QuadrotorModel> model = LoadModel(config);
   const mjModel* m = model->model();
   mjData* flying = mj_makeData(m);
   mjData* copy = mj_makeData(m);

@@ -11,7 +11,7 @@
 #include <string>
 
 #include "common/errors.h"
-#include "envs/clover_vec_env.h"
+#include "envs/drone_vec_env.h"
 #include "experiments/config/env_setup.h"
 
 namespace airpilot {
@@ -26,13 +26,13 @@ size_t HeapInUse() {
 // of the heap that 64 envs take (so 500000 envs are refused for what they would cost).
 TEST(EnvMemoryTest, TheEstimatePerEnvIsWhatAVecEnvTakes) {
   EnvConfig config;
-  const std::shared_ptr<const CloverModel> model = LoadModel(config);
+  const std::shared_ptr<const QuadrotorModel> model = LoadModel(config);
   const EnvMemoryEstimate e = EstimateEnvMemory(*model, config);
   EXPECT_GT(e.mjdata_bytes, 10000u);  // the mjData dominates
-  EXPECT_GT(e.own_bytes, sizeof(CloverEnv));
+  EXPECT_GT(e.own_bytes, sizeof(DroneEnv));
   config.vec_env.num_envs = 64;
   const size_t before = HeapInUse();
-  auto vec = std::make_unique<CloverVecEnv>(model, config);
+  auto vec = std::make_unique<DroneVecEnv>(model, config);
   const double measured = static_cast<double>(HeapInUse() - before) / 64;
   // A sanitizer's allocator keeps no statistics in glibc's mallinfo2.
   if (measured < 1000) GTEST_SKIP() << "no heap statistics from this allocator";
@@ -42,7 +42,7 @@ TEST(EnvMemoryTest, TheEstimatePerEnvIsWhatAVecEnvTakes) {
 
 TEST(EnvMemoryTest, TooManyEnvsAreRefusedWithTheEstimateBeforeAnyIsMade) {
   EnvConfig config;
-  const std::shared_ptr<const CloverModel> model = LoadModel(config);
+  const std::shared_ptr<const QuadrotorModel> model = LoadModel(config);
   const AvailableMemory gib{size_t{1} << 30, "a test's limit"};
   CheckVecEnvMemory(*model, config, 8, gib);  // fits
   try {

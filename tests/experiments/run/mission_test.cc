@@ -16,7 +16,7 @@ const Eigen::Vector3d kStart(0.5, 0.5, 1.0), kGoal(9.5, 9.5, 1.5);
 
 struct MissionSetup {
   MissionConfig config;
-  std::shared_ptr<const CloverModel> model;
+  std::shared_ptr<const QuadrotorModel> model;
   std::string path;
 };
 

@@ -46,7 +46,7 @@ TEST(SceneObstaclesTest, ShippedRoomsSpanTheRoomAndKeepStartAndGoalClear) {
     SCOPED_TRACE(name);
     const ModelPtr model = LoadSceneModel(ScenePath(name));
     // Each room is a Clover scene too: the env's loader accepts it.
-    EXPECT_NO_THROW(CloverModel{ScenePath(name)});
+    EXPECT_NO_THROW(QuadrotorModel{ScenePath(name)});
     const SceneObstacles scene = ReadSceneObstacles(model.get(), ScenePath(name));
     EXPECT_EQ(scene.room.min, Eigen::Vector3d(0, 0, 0));
     EXPECT_EQ(scene.room.max, Eigen::Vector3d(10, 10, 3));

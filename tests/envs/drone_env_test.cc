@@ -1,4 +1,4 @@
-#include "envs/clover_env.h"
+#include "envs/drone_env.h"
 
 #include <gtest/gtest.h>
 
@@ -17,10 +17,10 @@ using testing::MujocoTest;
 using testing::SharedScene;
 using testing::TestConfig;
 
-class CloverEnvTest : public MujocoTest {};
+class DroneEnvTest : public MujocoTest {};
 
-TEST_F(CloverEnvTest, PaperObservationAtResetIsTheDistanceToTheFirstTarget) {
-  CloverEnv env(SharedScene(), TestConfig(), 3);
+TEST_F(DroneEnvTest, PaperObservationAtResetIsTheDistanceToTheFirstTarget) {
+  DroneEnv env(SharedScene(), TestConfig(), 3);
   ASSERT_EQ(env.observation_size(), 3);
   std::vector<float> obs(3);
   env.Reset(obs.data());
@@ -30,10 +30,10 @@ TEST_F(CloverEnvTest, PaperObservationAtResetIsTheDistanceToTheFirstTarget) {
   EXPECT_EQ(env.position(), Vector3d(0, 0, 1));
 }
 
-TEST_F(CloverEnvTest, RichObservationHasErrorVelocityIntegralAndBodyAxis) {
+TEST_F(DroneEnvTest, RichObservationHasErrorVelocityIntegralAndBodyAxis) {
   EnvConfig c = TestConfig();
   c.task.observation = "rich";
-  CloverEnv env(SharedScene(), c, 3);
+  DroneEnv env(SharedScene(), c, 3);
   ASSERT_EQ(env.observation_size(), 12);
   std::vector<float> obs(12);
   env.Reset(obs.data());
@@ -43,8 +43,8 @@ TEST_F(CloverEnvTest, RichObservationHasErrorVelocityIntegralAndBodyAxis) {
   EXPECT_FLOAT_EQ(obs[11], 1.0f);  // level: body z is world z
 }
 
-TEST_F(CloverEnvTest, NonFiniteAndOutOfRangeActionsAreFlaggedNotFatal) {
-  CloverEnv env(SharedScene(), TestConfig(), 3);
+TEST_F(DroneEnvTest, NonFiniteAndOutOfRangeActionsAreFlaggedNotFatal) {
+  DroneEnv env(SharedScene(), TestConfig(), 3);
   std::vector<float> obs(3);
   env.Reset(obs.data());
   const float nan = std::numeric_limits<float>::quiet_NaN();
@@ -64,8 +64,8 @@ TEST_F(CloverEnvTest, NonFiniteAndOutOfRangeActionsAreFlaggedNotFatal) {
   EXPECT_EQ(env.info().flags & (kActionClipped | kActionInvalid), 0u);
 }
 
-TEST_F(CloverEnvTest, NonFiniteStateTruncatesTheEpisodeAndIsFlagged) {
-  CloverEnv env(SharedScene(), TestConfig(), 3);
+TEST_F(DroneEnvTest, NonFiniteStateTruncatesTheEpisodeAndIsFlagged) {
+  DroneEnv env(SharedScene(), TestConfig(), 3);
   std::vector<float> obs(3);
   env.Reset(obs.data());
   env.mutable_data()->qvel[0] = std::numeric_limits<double>::quiet_NaN();
@@ -81,23 +81,23 @@ TEST_F(CloverEnvTest, NonFiniteStateTruncatesTheEpisodeAndIsFlagged) {
   EXPECT_FALSE(env.Step(action, obs.data()).truncated);
 }
 
-TEST_F(CloverEnvTest, RatesThatDoNotDivideAreRejectedWithTheirKey) {
+TEST_F(DroneEnvTest, RatesThatDoNotDivideAreRejectedWithTheirKey) {
   EnvConfig c = TestConfig();
   c.task.agent_rate_hz = 30.0;
   try {
-    CloverEnv env(SharedScene(), c, 0);
+    DroneEnv env(SharedScene(), c, 0);
     FAIL();
   } catch (const airpilot::BadInputError& e) {
     EXPECT_NE(std::string(e.what()).find("task.agent_rate_hz"), std::string::npos) << e.what();
   }
   c = TestConfig();
   c.cascade.position_loop_hz = 300.0;  // does not divide 500 Hz
-  EXPECT_THROW(CloverEnv(SharedScene(), c, 0), airpilot::BadInputError);
+  EXPECT_THROW(DroneEnv(SharedScene(), c, 0), airpilot::BadInputError);
 }
 
 // The physics steps per agent step are bounded (kMaxPhysicsStepsPerAgentStep): the default model
 // takes 20; a timestep that needs more, or is not positive, is refused before anything else.
-TEST_F(CloverEnvTest, APhysicsRateBeyondTheStepBoundIsRejected) {
+TEST_F(DroneEnvTest, APhysicsRateBeyondTheStepBoundIsRejected) {
   const EnvConfig c = TestConfig();
   EXPECT_EQ(c.task.agent_rate_hz * kMaxPhysicsStepsPerAgentStep, 25000.0);
   EXPECT_TRUE(ValidateRates(c, 25000.0).empty());  // 1000 steps: the bound itself
@@ -115,7 +115,7 @@ TEST_F(CloverEnvTest, APhysicsRateBeyondTheStepBoundIsRejected) {
 
 // Save at step k, fly on, restore, fly the same actions again: bit for bit the same, with every
 // disturbance on so that RNG, wind, sensor and randomisation state are all part of the test.
-TEST_F(CloverEnvTest, SaveRestoreReplaysBitForBit) {
+TEST_F(DroneEnvTest, SaveRestoreReplaysBitForBit) {
   EnvConfig c = TestConfig();
   c.disturbances.wind_mode = "random";
   c.disturbances.gusts = "dryden";
@@ -127,7 +127,7 @@ TEST_F(CloverEnvTest, SaveRestoreReplaysBitForBit) {
   c.disturbances.randomize_motor_constant = 0.05;
   c.task.settle_steps = 5;
   c.task.tolerance = 0.5;
-  CloverEnv env(SharedScene(), c, 11);
+  DroneEnv env(SharedScene(), c, 11);
   std::vector<float> obs(3);
   env.Reset(obs.data());
   Rng action_rng(5);
@@ -166,15 +166,15 @@ TEST_F(CloverEnvTest, SaveRestoreReplaysBitForBit) {
   EXPECT_EQ(first_pos, second_pos);
 }
 
-TEST_F(CloverEnvTest, RandomisationDrawsMassPerEpisodeWithinItsBounds) {
+TEST_F(DroneEnvTest, RandomisationDrawsMassPerEpisodeWithinItsBounds) {
   EnvConfig c = TestConfig();
   c.disturbances.randomize_mass = 0.2;
-  CloverEnv env(SharedScene(), c, 4);
+  DroneEnv env(SharedScene(), c, 4);
   std::vector<float> obs(3);
   double lo = 1e9, hi = -1e9;
   for (int e = 0; e < 20; ++e) {
     env.Reset(obs.data());
-    const double mass = env.mj_model()->body_mass[env.clover_model().ids().body];
+    const double mass = env.mj_model()->body_mass[env.quadrotor_model().ids().body];
     lo = std::min(lo, mass);
     hi = std::max(hi, mass);
   }
@@ -183,10 +183,10 @@ TEST_F(CloverEnvTest, RandomisationDrawsMassPerEpisodeWithinItsBounds) {
   EXPECT_GT(hi - lo, 0.1);
 }
 
-TEST_F(CloverEnvTest, CrashIntoTheFloorTerminates) {
+TEST_F(DroneEnvTest, CrashIntoTheFloorTerminates) {
   EnvConfig c = TestConfig();
   c.task.action_mode = "position";
-  CloverEnv env(SharedScene(), c, 4);
+  DroneEnv env(SharedScene(), c, 4);
   std::vector<float> obs(3);
   env.Reset(obs.data());
   const float down[3] = {0.0f, 0.0f, -1.0f};  // below the floor: clipped to the arena's z = 0
@@ -208,7 +208,7 @@ namespace airpilot {
 namespace {
 
 // "Randomised" for the disturbances that are per episode: latency, noise level, gust intensity.
-TEST_F(CloverEnvTest, RandomisedDisturbancesChangePerEpisodeWithinTheirBounds) {
+TEST_F(DroneEnvTest, RandomisedDisturbancesChangePerEpisodeWithinTheirBounds) {
   EnvConfig c = testing::TestConfig();
   c.disturbances.noise_level = "onboard";
   c.disturbances.noise_randomize = true;
@@ -216,7 +216,7 @@ TEST_F(CloverEnvTest, RandomisedDisturbancesChangePerEpisodeWithinTheirBounds) {
   c.disturbances.latency_randomize = true;
   c.disturbances.gusts = "dryden";
   c.disturbances.turbulence_intensity = "random";
-  CloverEnv env(testing::SharedScene(), c, 8);
+  DroneEnv env(testing::SharedScene(), c, 8);
   std::vector<float> obs(3);
   std::set<int> latencies;
   std::set<double> intensities, noise;
@@ -242,17 +242,17 @@ namespace airpilot {
 namespace {
 
 // The scene model is megabytes (textures): envs share it unless their mass or inertia differ.
-TEST_F(CloverEnvTest, EnvsShareTheModelUnlessMassOrInertiaVary) {
+TEST_F(DroneEnvTest, EnvsShareTheModelUnlessMassOrInertiaVary) {
   const auto model = testing::SharedScene();
-  CloverEnv shared(model, testing::TestConfig(), 1);
+  DroneEnv shared(model, testing::TestConfig(), 1);
   EXPECT_EQ(shared.mj_model(), model->model());
   EnvConfig c = testing::TestConfig();
   c.disturbances.randomize_inertia = 0.1;
-  CloverEnv own(model, c, 1);
+  DroneEnv own(model, c, 1);
   EXPECT_NE(own.mj_model(), model->model());
   c = testing::TestConfig();
   c.model.mass_set = "clover-cad";
-  CloverEnv cad(model, c, 1);
+  DroneEnv cad(model, c, 1);
   std::vector<float> obs(3);
   cad.Reset(obs.data());
   EXPECT_DOUBLE_EQ(cad.mj_model()->body_mass[model->ids().body], 0.7);

@@ -1,4 +1,4 @@
-#include "envs/clover_model.h"
+#include "envs/quadrotor_model.h"
 
 #include <gtest/gtest.h>
 
@@ -13,7 +13,7 @@ using testing::ReadFile;
 using testing::ScenePath;
 using testing::WriteTemp;
 
-class CloverModelTest : public MujocoTest {};
+class QuadrotorModelTest : public MujocoTest {};
 
 // A copy of the drone MJCF with every `from` replaced by `to`, loaded from a temporary file;
 // returns the ModelError's message, which must name the file.
@@ -25,7 +25,7 @@ std::string ThrowsFor(const std::string& from, const std::string& to) {
   }
   const std::string path = WriteTemp("clover4.xml", xml);
   try {
-    CloverModel model(path);
+    QuadrotorModel model(path);
   } catch (const ModelError& e) {
     const std::string message = e.what();
     EXPECT_NE(message.find(path), std::string::npos) << message;
@@ -35,8 +35,8 @@ std::string ThrowsFor(const std::string& from, const std::string& to) {
   return "";
 }
 
-TEST_F(CloverModelTest, LoadsTheShippedSceneWithEveryNamedElement) {
-  CloverModel model(ScenePath());
+TEST_F(QuadrotorModelTest, LoadsTheShippedSceneWithEveryNamedElement) {
+  QuadrotorModel model(ScenePath());
   EXPECT_DOUBLE_EQ(model.physics_rate_hz(), 500.0);
   EXPECT_DOUBLE_EQ(model.mass(), 1.5);
   EXPECT_DOUBLE_EQ(model.rotor().motor_constant, 8.54858e-06);
@@ -58,21 +58,21 @@ TEST_F(CloverModelTest, LoadsTheShippedSceneWithEveryNamedElement) {
   EXPECT_EQ(model.geometry().spin[0], -model.geometry().spin[2]);
 }
 
-TEST_F(CloverModelTest, MissingFileNamesIt) {
+TEST_F(QuadrotorModelTest, MissingFileNamesIt) {
   try {
-    CloverModel model("/nonexistent/clover.xml");
+    QuadrotorModel model("/nonexistent/clover.xml");
     FAIL();
   } catch (const ModelError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/clover.xml"), std::string::npos);
   }
 }
 
-TEST_F(CloverModelTest, MalformedXmlNamesTheFile) {
+TEST_F(QuadrotorModelTest, MalformedXmlNamesTheFile) {
   const std::string message = ThrowsFor("<actuator>", "<actuator><oops");
   EXPECT_NE(message.find("cannot load MJCF"), std::string::npos) << message;
 }
 
-TEST_F(CloverModelTest, MissingElementsAreNamed) {
+TEST_F(QuadrotorModelTest, MissingElementsAreNamed) {
   // Every sensor and actuator renamed along with the site: only the env's own check can object.
   EXPECT_NE(ThrowsFor("\"rotor3\"", "\"rotor_c\"").find("site named 'rotor3'"), std::string::npos);
   EXPECT_NE(ThrowsFor("\"imu\"", "\"marker\"").find("site named 'imu'"), std::string::npos);
@@ -88,7 +88,7 @@ TEST_F(CloverModelTest, MissingElementsAreNamed) {
             std::string::npos);
 }
 
-TEST_F(CloverModelTest, YawGearThatContradictsTheSpinIsRejected) {
+TEST_F(QuadrotorModelTest, YawGearThatContradictsTheSpinIsRejected) {
   const std::string message = ThrowsFor("site=\"rotor1\" gear=\"0 0 1 0 0 -0.06\"",
                                         "site=\"rotor1\" gear=\"0 0 1 0 0 0.06\"");
   EXPECT_NE(message.find("gear"), std::string::npos) << message;
@@ -96,8 +96,8 @@ TEST_F(CloverModelTest, YawGearThatContradictsTheSpinIsRejected) {
 
 // The physics, not the file: extra thrust on one rotor lifts, rolls and pitches the body
 // according to where the rotor sits, and yaws it against the rotor's spin.
-TEST_F(CloverModelTest, EachRotorLiftsTiltsAndYawsWithTheRightSign) {
-  CloverModel model(ScenePath());
+TEST_F(QuadrotorModelTest, EachRotorLiftsTiltsAndYawsWithTheRightSign) {
+  QuadrotorModel model(ScenePath());
   const mjModel* m = model.model();
   for (int i = 0; i < 4; ++i) {
     mjData* d = mj_makeData(m);
@@ -116,8 +116,8 @@ TEST_F(CloverModelTest, EachRotorLiftsTiltsAndYawsWithTheRightSign) {
   }
 }
 
-TEST_F(CloverModelTest, HoverKeyframeHolds) {
-  CloverModel model(ScenePath());
+TEST_F(QuadrotorModelTest, HoverKeyframeHolds) {
+  QuadrotorModel model(ScenePath());
   mjData* d = mj_makeData(model.model());
   mj_resetDataKeyframe(model.model(), d, model.ids().hover_key);
   const Eigen::Vector3d start(d->qpos);

@@ -1,4 +1,4 @@
-// CloverModel: MJCF file -> compiled mjModel + the ids of every named element the env needs +
+// QuadrotorModel: MJCF file -> compiled mjModel + the ids of every named element the env needs +
 // the rotor constants read from the model's <custom> numerics. Read-only after loading.
 #pragma once
 
@@ -21,7 +21,7 @@ class ModelError : public BadInputError {
   using BadInputError::BadInputError;
 };
 
-struct CloverIds {
+struct QuadrotorIds {
   int body = -1;                     // the drone's body
   int qpos_adr = -1, qvel_adr = -1;  // of its free joint
   int imu_site = -1;
@@ -37,14 +37,14 @@ struct ModelDeleter {
 };
 using ModelPtr = std::unique_ptr<mjModel, ModelDeleter>;
 
-class CloverModel {
+class QuadrotorModel {
  public:
   // Loads and checks the model; throws ModelError naming `path` and what is wrong.
-  explicit CloverModel(const std::string& path);
+  explicit QuadrotorModel(const std::string& path);
 
   const mjModel* model() const { return model_.get(); }
   const std::string& path() const { return path_; }
-  const CloverIds& ids() const { return ids_; }
+  const QuadrotorIds& ids() const { return ids_; }
   const control::RotorParams& rotor() const { return rotor_; }
   // Rotor positions relative to the centre of mass (body FRD) and spins, for the allocator.
   const control::QuadGeometry& geometry() const { return geometry_; }
@@ -56,7 +56,7 @@ class CloverModel {
  private:
   std::string path_;
   ModelPtr model_;
-  CloverIds ids_;
+  QuadrotorIds ids_;
   control::RotorParams rotor_;
   control::QuadGeometry geometry_;
   double rotor_drag_coefficient_ = 0.0;

@@ -1,4 +1,4 @@
-// CloverEnv: action -> AirPilotTask (setpoint) -> Drone (cascade, rotors, MuJoCo physics,
+// DroneEnv: action -> AirPilotTask (setpoint) -> Drone (cascade, rotors, MuJoCo physics,
 // disturbances) -> AirPilotTask (reward, leg metrics, flags) -> observation. It composes the two
 // and owns the env's interface (spec, seeding, save / restore, checkpoints).
 #pragma once
@@ -13,11 +13,11 @@
 
 #include "common/errors.h"
 #include "envs/airpilot_task.h"
-#include "envs/clover_model.h"
 #include "envs/control/cascade.h"
 #include "envs/core/env.h"
 #include "envs/drone.h"
 #include "envs/env_config.h"
+#include "envs/quadrotor_model.h"
 
 namespace airpilot {
 
@@ -27,24 +27,24 @@ using core::StepResult;
 
 // Everything of an env that changes while it runs, apart from mjData: copied to save and
 // restore, which is what makes replay exact.
-struct CloverEnvState {
+struct DroneEnvState {
   DroneState drone;
   AirPilotTaskState task;
 };
 
 struct EnvSnapshot {
-  std::optional<CloverEnvState> state;  // empty until the first Save
-  std::vector<mjtNum> mj;               // time, qpos, qvel, act, qacc_warmstart, ctrl
+  std::optional<DroneEnvState> state;  // empty until the first Save
+  std::vector<mjtNum> mj;              // time, qpos, qvel, act, qacc_warmstart, ctrl
 };
 
 // action -> AirPilotTask -> Drone::Step -> AirPilotTask::Evaluate -> observation, StepResult.
-class CloverEnv {
+class DroneEnv {
  public:
   // `config` must have passed validation (the config layer and ValidateRates); the constructor
   // still checks ValidateRates and throws BadInputError naming the key.
-  CloverEnv(std::shared_ptr<const CloverModel> model, const EnvConfig& config, uint64_t seed);
-  CloverEnv(const CloverEnv&) = delete;
-  CloverEnv& operator=(const CloverEnv&) = delete;
+  DroneEnv(std::shared_ptr<const QuadrotorModel> model, const EnvConfig& config, uint64_t seed);
+  DroneEnv(const DroneEnv&) = delete;
+  DroneEnv& operator=(const DroneEnv&) = delete;
 
   using Info = StepInfo;  // for core::VecEnv
 
@@ -62,7 +62,7 @@ class CloverEnv {
   // Step() of n envs (at most kStepsTogether) at once, their drones in lockstep
   // (Drone::StepTogether): the same numbers as n calls of Step(), in less time.
   static constexpr int kStepsTogether = Drone::kMaxTogether;
-  static void StepTogether(CloverEnv* const* envs, const float* const* actions,
+  static void StepTogether(DroneEnv* const* envs, const float* const* actions,
                            float* const* observations, StepResult* results, int n);
   const StepInfo& info() const { return info_; }
   // Starts a new leg toward `target` from where the drone is now, without a reset (missions
@@ -93,7 +93,7 @@ class CloverEnv {
     return drone_.state().cascade.outputs();
   }
   const EnvConfig& config() const { return config_; }
-  const CloverModel& clover_model() const { return drone_.clover_model(); }
+  const QuadrotorModel& quadrotor_model() const { return drone_.quadrotor_model(); }
   const mjModel* mj_model() const { return drone_.mj_model(); }
   mjData* mutable_data() { return drone_.mutable_data(); }  // for tests that inject faults
   int physics_steps_per_agent_step() const { return drone_.physics_steps_per_step(); }

@@ -1,4 +1,4 @@
-#include "envs/clover_model.h"
+#include "envs/quadrotor_model.h"
 
 #include <cmath>
 #include <cstdio>
@@ -47,7 +47,7 @@ const mjtNum* RequireNumeric(const mjModel* m, const char* name, int size,
 
 }  // namespace
 
-CloverModel::CloverModel(const std::string& path) : path_(path) {
+QuadrotorModel::QuadrotorModel(const std::string& path) : path_(path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {
     throw ModelError(path + ": no such model file");

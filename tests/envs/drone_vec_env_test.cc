@@ -1,4 +1,4 @@
-#include "envs/clover_vec_env.h"
+#include "envs/drone_vec_env.h"
 
 #include <gtest/gtest.h>
 
@@ -27,7 +27,7 @@ Trace RunVec(int threads, int steps, EnvConfig c, int* group_size = nullptr) {
   c.vec_env.num_envs = 5;
   c.vec_env.threads = threads;
   c.vec_env.seed = 42;
-  CloverVecEnv vec(SharedScene(), c);
+  DroneVecEnv vec(SharedScene(), c);
   if (group_size) *group_size = vec.group_size();
   vec.Reset();
   Rng rng(9);
@@ -76,7 +76,7 @@ TEST_F(VecEnvTest, EnvsSteppedTogetherGiveWhatEachGivesAlone) {
   int grouped = 0, single = 0;
   const Trace together = RunVec(1, 120, c, &grouped);
   const Trace alone = RunVec(5, 120, c, &single);
-  ASSERT_GE(CloverEnv::kStepsTogether, 5);
+  ASSERT_GE(DroneEnv::kStepsTogether, 5);
   EXPECT_EQ(grouped, 5);
   EXPECT_EQ(single, 1);
   EXPECT_EQ(together.obs, alone.obs);
@@ -92,12 +92,12 @@ TEST_F(VecEnvTest, EnvIIsSeededSeedPlusI) {
   c.task.settle_steps = 1;
   c.vec_env.num_envs = 3;
   c.vec_env.seed = 7;
-  CloverVecEnv vec(SharedScene(), c);
+  DroneVecEnv vec(SharedScene(), c);
   vec.Reset();
   BatchMatrix actions = BatchMatrix::Zero(3, 3);
   vec.Step(actions);
   for (int i = 0; i < 3; ++i) {
-    CloverEnv single(SharedScene(), c, 7 + i);
+    DroneEnv single(SharedScene(), c, 7 + i);
     std::vector<float> obs(3);
     single.Reset(obs.data());
     const float a[3] = {0, 0, 0};
@@ -111,7 +111,7 @@ TEST_F(VecEnvTest, AutoResetKeepsTheFinalObservationAndSeparatesTruncation) {
   EnvConfig c = TestConfig();
   c.task.episode_steps = 10;
   c.vec_env.num_envs = 2;
-  CloverVecEnv vec(SharedScene(), c);
+  DroneVecEnv vec(SharedScene(), c);
   vec.Reset();
   const BatchMatrix first_obs = vec.observations();
   BatchMatrix actions = BatchMatrix::Zero(2, 3);
@@ -138,7 +138,7 @@ TEST_F(VecEnvTest, OneDivergedEnvDoesNotStopTheOthers) {
   EnvConfig c = TestConfig();
   c.vec_env.num_envs = 3;
   c.vec_env.threads = 2;
-  CloverVecEnv vec(SharedScene(), c);
+  DroneVecEnv vec(SharedScene(), c);
   vec.Reset();
   vec.env(1).mutable_data()->qpos[0] = std::numeric_limits<double>::infinity();
   BatchMatrix actions = BatchMatrix::Zero(3, 3);
@@ -161,7 +161,7 @@ TEST_F(VecEnvTest, SteppingAllocatesNothingAfterReset) {
   c.disturbances.latency_s = 0.02;
   c.vec_env.num_envs = 4;
   c.vec_env.threads = 2;
-  CloverVecEnv vec(SharedScene(), c);
+  DroneVecEnv vec(SharedScene(), c);
   vec.Reset();
   BatchMatrix actions = BatchMatrix::Constant(4, 3, 0.3f);
   vec.Step(actions);
