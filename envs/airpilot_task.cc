@@ -114,61 +114,103 @@ bool AirPilotTask::OutsideArena(const Eigen::Vector3d& p) const {
 
 core::StepResult AirPilotTask::Evaluate(const Drone& drone, const DroneStepResult& physics,
                                         double distance_before, StepInfo& info) {
-  const double energy = physics.energy_j;
-  const double max_tilt = physics.max_tilt_deg;
-  const bool diverged = physics.diverged;
-  state_.total_energy_j += energy;
+  state_.total_energy_j += physics.energy_j;
+  const StepOutcome outcome = JudgeStep(drone, physics);
+  const bool settled = UpdateLeg(drone, physics, outcome, info.flags);
+  core::StepResult result = EndOfEpisode(outcome);
+  ReportFinishedLeg(settled, outcome, result, info);
+  info.flags |= outcome.Flags();
+  // Before the next leg begins: the reward reads the distances of the leg this step flew.
+  result.reward = StepReward(physics, outcome, distance_before, settled, info);
+  state_.episode.Add(result.reward);
+  info.episode_return = state_.episode.episode_return;
+  info.episode_length = static_cast<int>(state_.episode.length);
+  const bool new_leg = settled && StartNextLeg(drone);
+  // A new leg starts with a zero integral, and a diverged step has no position to integrate.
+  if (!new_leg && !outcome.diverged) UpdateErrorIntegral(drone.measurement().position);
+  return result;
+}
 
-  core::StepResult result;
-  const Eigen::Vector3d p = drone.position();
+uint32_t AirPilotTask::StepOutcome::Flags() const {
+  return (crashed ? kCrashed : 0u) | (out_of_bounds ? kOutOfBounds : 0u) |
+         (diverged ? kDiverged : 0u);
+}
+
+AirPilotTask::StepOutcome AirPilotTask::JudgeStep(const Drone& drone,
+                                                  const DroneStepResult& physics) const {
+  // A diverged state is no position or attitude: it is neither a crash nor a flight out of the
+  // arena, only a truncation.
+  StepOutcome outcome;
+  outcome.diverged = physics.diverged;
+  if (outcome.diverged) return outcome;
   const bool touched = physics.contact_geom >= 0;
-  const bool crashed = !diverged && (touched || drone.tilt_deg() > task_.crash_tilt);
-  const bool out = !diverged && OutsideArena(p);
-  if (info.flags & kActionInvalid) state_.leg.CountInvalidAction();
-  bool settled = false;
-  if (diverged)
-    state_.leg.Diverge();  // the step ends the leg: reported, never silently dropped
-  else
-    settled = state_.leg.Update(p, max_tilt, energy);
+  outcome.crashed = touched || drone.tilt_deg() > task_.crash_tilt;
+  outcome.out_of_bounds = OutsideArena(drone.position());
+  return outcome;
+}
 
+// The leg's bookkeeping for the step: an invalid action is counted in the leg that flew it, and
+// a diverged step ends the leg (reported, never silently dropped). True on the step it settles.
+bool AirPilotTask::UpdateLeg(const Drone& drone, const DroneStepResult& physics,
+                             const StepOutcome& outcome, uint32_t action_flags) {
+  if (action_flags & kActionInvalid) state_.leg.CountInvalidAction();
+  if (outcome.diverged) {
+    state_.leg.Diverge();
+    return false;
+  }
+  return state_.leg.Update(drone.position(), physics.max_tilt_deg, physics.energy_j);
+}
+
+// Crashes and leaving the arena are the task's failures (terminated: no bootstrap); divergence
+// and the step limit only cut the episode short (truncated: bootstrap from the final observation).
+core::StepResult AirPilotTask::EndOfEpisode(const StepOutcome& outcome) const {
+  core::StepResult result;
+  result.terminated = outcome.crashed || outcome.out_of_bounds;
+  result.truncated =
+      !result.terminated && (outcome.diverged || state_.episode.length + 1 >= task_.episode_steps);
+  return result;
+}
+
+// A leg ends when it settles, or unsettled when the episode ends on it: either way its metrics
+// go into `info` once (a leg that settled earlier and is still being flown is not reported twice).
+void AirPilotTask::ReportFinishedLeg(bool settled, const StepOutcome& outcome,
+                                     const core::StepResult& end, StepInfo& info) const {
+  if (settled) {
+    info.flags |= kSettled | kLegDone;
+    info.leg = state_.leg.MetricsSoFar(false);
+  } else if ((end.terminated || end.truncated) && state_.leg.steps() > 0 &&
+             !(state_.leg.MetricsSoFar(false).settled)) {
+    info.flags |= kLegDone;
+    info.leg = state_.leg.MetricsSoFar(outcome.crashed);
+  }
+}
+
+// The reward variant on this step's summary; zero for a diverged step, whose numbers are no
+// flight.
+double AirPilotTask::StepReward(const DroneStepResult& physics, const StepOutcome& outcome,
+                                double distance_before, bool settled, const StepInfo& info) const {
+  if (outcome.diverged) return 0.0;
   StepSummary summary;
   summary.distance_before = distance_before;
   summary.distance_after = state_.leg.distance_to_target();
   summary.settled = settled;
-  summary.max_tilt_deg = max_tilt;
-  summary.energy_j = energy;
+  if (settled) summary.effective_speed = info.leg.effective_speed_mps;
+  summary.max_tilt_deg = physics.max_tilt_deg;
+  summary.energy_j = physics.energy_j;
   summary.dt = agent_dt_;
-  summary.crashed = crashed;
-  result.terminated = crashed || out;
-  result.truncated =
-      !result.terminated && (diverged || state_.episode.length + 1 >= task_.episode_steps);
+  summary.crashed = outcome.crashed;
+  return ComputeReward(reward_, reward_variant_, summary);
+}
 
-  bool new_leg = false;
-  if (settled) {
-    info.flags |= kSettled | kLegDone;
-    info.leg = state_.leg.MetricsSoFar(false);
-    summary.effective_speed = info.leg.effective_speed_mps;
-    if (task_.random_targets) {
-      ++state_.leg_index;
-      const Eigen::Vector3d from = drone.position();
-      StartLeg(from, DrawTarget(from));
-      new_leg = true;
-    }
-  } else if ((result.terminated || result.truncated) && state_.leg.steps() > 0 &&
-             !(state_.leg.MetricsSoFar(false).settled)) {
-    info.flags |= kLegDone;
-    info.leg = state_.leg.MetricsSoFar(crashed);
-  }
-  if (crashed) info.flags |= kCrashed;
-  if (out) info.flags |= kOutOfBounds;
-  if (diverged) info.flags |= kDiverged;
-
-  result.reward = diverged ? 0.0 : ComputeReward(reward_, reward_variant_, summary);
-  state_.episode.Add(result.reward);
-  info.episode_return = state_.episode.episode_return;
-  info.episode_length = static_cast<int>(state_.episode.length);
-  if (!new_leg && !diverged) UpdateErrorIntegral(drone.measurement().position);
-  return result;
+// After a settled leg: with random targets the next leg starts here, toward a fresh target;
+// without, the drone keeps holding the settled one (an evaluation sets the next by SetTarget).
+// True when a leg began.
+bool AirPilotTask::StartNextLeg(const Drone& drone) {
+  if (!task_.random_targets) return false;
+  ++state_.leg_index;
+  const Eigen::Vector3d from = drone.position();
+  StartLeg(from, DrawTarget(from));
+  return true;
 }
 
 void AirPilotTask::SetTarget(const Eigen::Vector3d& target, const Drone& drone,

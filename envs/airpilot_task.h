@@ -71,8 +71,10 @@ class AirPilotTask {
   // The action (action_size() values, unbounded) -> the drone's setpoint; kActionClipped /
   // kActionInvalid into `flags`.
   void ApplyAction(const float* action, Drone& drone, uint32_t& flags);
-  // After the drone's physics steps: leg, settle, next target, reward, flags into `info`, whose
-  // flags already hold ApplyAction's (an invalid action is counted in the leg).
+  // After the drone's physics steps, in named stages: the step judged (divergence, crash,
+  // arena), the leg's bookkeeping and settle, termination, the finished leg and flags into
+  // `info`, the reward, the next leg and the error integral. `info`'s flags already hold
+  // ApplyAction's (an invalid action is counted in the leg).
   // `distance_before` is distance_to_target() before the physics steps.
   core::StepResult Evaluate(const Drone& drone, const DroneStepResult& physics,
                             double distance_before, StepInfo& info);
@@ -87,6 +89,26 @@ class AirPilotTask {
   void set_state(const AirPilotTaskState& state) { state_ = state; }
 
  private:
+  // What a physics step did, judged once from the drone: the termination conditions that every
+  // later stage of Evaluate (leg, termination, reward, flags) reads.
+  struct StepOutcome {
+    bool diverged = false;       // the physics went non-finite: nothing else is judged
+    bool crashed = false;        // contact, or tilt past crash_tilt
+    bool out_of_bounds = false;  // left the arena
+    uint32_t Flags() const;      // kDiverged, kCrashed, kOutOfBounds
+  };
+
+  // Evaluate's stages, in the order it runs them.
+  StepOutcome JudgeStep(const Drone& drone, const DroneStepResult& physics) const;
+  bool UpdateLeg(const Drone& drone, const DroneStepResult& physics, const StepOutcome& outcome,
+                 uint32_t action_flags);
+  core::StepResult EndOfEpisode(const StepOutcome& outcome) const;
+  void ReportFinishedLeg(bool settled, const StepOutcome& outcome, const core::StepResult& end,
+                         StepInfo& info) const;
+  double StepReward(const DroneStepResult& physics, const StepOutcome& outcome,
+                    double distance_before, bool settled, const StepInfo& info) const;
+  bool StartNextLeg(const Drone& drone);
+
   void StartLeg(const Eigen::Vector3d& start, const Eigen::Vector3d& target);
   Eigen::Vector3d DrawTarget(const Eigen::Vector3d& from);
   void UpdateErrorIntegral(const Eigen::Vector3d& measured_position);
