@@ -22,6 +22,90 @@ void CopyTo(const Eigen::Vector3d& v, Vec3Param& p) {
   for (int i = 0; i < 3; ++i) p[i] = v[i];
 }
 
+// Before the env is built: a plan to fly, and a controller whose actions the task takes.
+void CheckMissionInputs(const std::vector<Eigen::Vector3d>& waypoints,
+                        const agents::Controller& controller, const TaskParams& task) {
+  if (waypoints.size() < 2) throw BadInputError("mission: the plan has no waypoints");
+  if (controller.action_mode() != task.action_mode) {
+    throw BadInputError("controller '" + controller.name() +
+                        "' needs task.action_mode = " + controller.action_mode());
+  }
+}
+
+// The env's task as the mission flies it: from the plan's start toward its first waypoint, in the
+// scene's room as the arena, with no random targets (the mission sends each next waypoint itself)
+// and an episode as long as time_limit (but long enough to settle once).
+void AimTaskAlongPlan(const std::vector<Eigen::Vector3d>& waypoints, const SceneObstacles& scene,
+                      double time_limit, TaskParams& task) {
+  CopyTo(waypoints.front(), task.start);
+  CopyTo(waypoints[1], task.first_target);
+  CopyTo(scene.room.min, task.arena_min);
+  CopyTo(scene.room.max, task.arena_max);
+  task.random_targets = false;
+  task.episode_steps =
+      std::max(task.settle_steps + 1, static_cast<int>(std::ceil(time_limit * task.agent_rate_hz)));
+}
+
+// The distance from the drone to the planned path, summed over agent steps for the mean.
+struct PathError {
+  double sum = 0.0;
+  int steps = 0;
+};
+
+// Obstacle geoms only (the floor is none): each contact step counted, each obstacle named once,
+// in the order of its first contact.
+void RecordObstacleContact(const mjModel* m, int geom, MissionResult& r) {
+  if (geom < 0 || !IsObstacleGeom(m, geom)) return;
+  ++r.obstacle_contacts;
+  const std::string name = mj_id2name(m, mjOBJ_GEOM, geom);
+  if (std::find(r.obstacles_touched.begin(), r.obstacles_touched.end(), name) ==
+      r.obstacles_touched.end()) {
+    r.obstacles_touched.push_back(name);
+  }
+}
+
+// After each agent step: the flown sample, its distance from the planned path, obstacle contacts,
+// and the env's crash / out-of-bounds / divergence flags, kept once seen.
+void RecordStep(const DroneEnv& env, const std::vector<Eigen::Vector3d>& path, uint32_t flags,
+                PathError& path_error, MissionResult& r) {
+  const Eigen::Vector3d p = env.position();
+  r.flown_m += (p - r.trajectory.samples.back().position).norm();
+  r.trajectory.samples.push_back(SampleOf(env));
+  const double error = planning::DistanceToPolyline(path, p);
+  ++path_error.steps;
+  path_error.sum += error;
+  r.max_path_error_m = std::max(r.max_path_error_m, error);
+  RecordObstacleContact(env.mj_model(), env.last_contact_geom(), r);
+  r.crashed = r.crashed || (flags & kCrashed);
+  r.out_of_bounds = r.out_of_bounds || (flags & kOutOfBounds);
+  r.diverged = r.diverged || (flags & kDiverged);
+}
+
+// The waypoint to fly to after this step: the next one on arrival at the current one (reach), or
+// the one the 1 Hz clock has come to (timed).
+size_t NextWaypoint(const MissionParams& params, const std::vector<Eigen::Vector3d>& waypoints,
+                    size_t current, const Eigen::Vector3d& position, double time_s) {
+  const size_t last = waypoints.size() - 1;
+  if (params.setpoints != "reach") {
+    return std::min(last, 1 + static_cast<size_t>(time_s * planning::kSetpointRateHz));
+  }
+  if (current < last && (position - waypoints[current]).norm() <= params.acceptance_radius) {
+    return current + 1;
+  }
+  return current;
+}
+
+// The flight's totals once it has ended; a diverged flight has no path errors or flown length
+// (NaN), since its last state is no flight.
+void FinishMissionResult(double flight_s, const PathError& path_error, MissionResult& r) {
+  r.flight_s = flight_s;
+  if (!r.reached_goal) r.time_s = r.flight_s;
+  r.mean_path_error_m = path_error.steps > 0 ? path_error.sum / path_error.steps : 0.0;
+  if (r.diverged) {
+    r.mean_path_error_m = r.max_path_error_m = r.flown_m = std::nan("");
+  }
+}
+
 }  // namespace
 
 void MissionParams::Describe(ParamList& p) {
@@ -87,19 +171,8 @@ MissionResult FlyMission(std::shared_ptr<const QuadrotorModel> model, EnvConfig 
                          const planning::PlanResult& plan, agents::Controller& controller,
                          uint64_t seed) {
   const std::vector<Eigen::Vector3d>& waypoints = plan.waypoints;
-  if (waypoints.size() < 2) throw BadInputError("mission: the plan has no waypoints");
-  if (controller.action_mode() != config.task.action_mode) {
-    throw BadInputError("controller '" + controller.name() +
-                        "' needs task.action_mode = " + controller.action_mode());
-  }
-  TaskParams& task = config.task;
-  CopyTo(waypoints.front(), task.start);
-  CopyTo(waypoints[1], task.first_target);
-  CopyTo(scene.room.min, task.arena_min);
-  CopyTo(scene.room.max, task.arena_max);
-  task.random_targets = false;
-  task.episode_steps = std::max(
-      task.settle_steps + 1, static_cast<int>(std::ceil(params.time_limit * task.agent_rate_hz)));
+  CheckMissionInputs(waypoints, controller, config.task);
+  AimTaskAlongPlan(waypoints, scene, params.time_limit, config.task);
 
   DroneEnv env(std::move(model), config, seed);
   std::vector<float> obs(env.observation_size());
@@ -110,60 +183,28 @@ MissionResult FlyMission(std::shared_ptr<const QuadrotorModel> model, EnvConfig 
   r.trajectory.controller = controller.name();
   r.trajectory.planned_path = plan.path;
   r.trajectory.samples.push_back(SampleOf(env));
-  const size_t last = waypoints.size() - 1;
-  size_t current = 1;
-  double error_sum = 0.0;
-  int steps = 0;
-  const mjModel* m = env.mj_model();
+  PathError path_error;
+  size_t current = 1;  // the waypoint flown to; 0 is the start
   for (;;) {
     const StepResult step = StepWithController(env, controller, obs, action);
     const StepInfo& info = env.info();
-    ++steps;
-    const Eigen::Vector3d p = env.position();
-    r.flown_m += (p - r.trajectory.samples.back().position).norm();
-    r.trajectory.samples.push_back(SampleOf(env));
-    const double error = planning::DistanceToPolyline(plan.path, p);
-    error_sum += error;
-    r.max_path_error_m = std::max(r.max_path_error_m, error);
-    const int touched = env.last_contact_geom();
-    if (touched >= 0 && IsObstacleGeom(m, touched)) {
-      ++r.obstacle_contacts;
-      const std::string name = mj_id2name(m, mjOBJ_GEOM, touched);
-      if (std::find(r.obstacles_touched.begin(), r.obstacles_touched.end(), name) ==
-          r.obstacles_touched.end()) {
-        r.obstacles_touched.push_back(name);
-      }
-    }
-    r.crashed = r.crashed || (info.flags & kCrashed);
-    r.out_of_bounds = r.out_of_bounds || (info.flags & kOutOfBounds);
-    r.diverged = r.diverged || (info.flags & kDiverged);
-    if (current == last && (info.flags & kSettled)) {
+    RecordStep(env, plan.path, info.flags, path_error, r);
+    if (current == waypoints.size() - 1 && (info.flags & kSettled)) {
       r.reached_goal = true;
+      // The leg's start plus its settling time: when the drone entered the goal's tolerance for
+      // good, not the settle_steps later step that confirmed it.
       r.time_s = env.time() - info.leg.duration_s + info.leg.settling_time_s;
       break;
     }
     if (step.terminated || step.truncated) break;
-    // The next setpoint: on arrival (reach), or on the 1 Hz clock (timed).
-    size_t next = current;
-    if (params.setpoints == "reach") {
-      if (current < last && (p - waypoints[current]).norm() <= params.acceptance_radius) {
-        next = current + 1;
-      }
-    } else {
-      next = std::min(last, 1 + static_cast<size_t>(env.time() * planning::kSetpointRateHz));
-    }
+    const size_t next = NextWaypoint(params, waypoints, current, env.position(), env.time());
     if (next != current) {
       r.setpoints_sent += static_cast<int>(next - current);
       current = next;
       env.SetTarget(waypoints[current], obs.data());
     }
   }
-  r.flight_s = env.time();
-  if (!r.reached_goal) r.time_s = r.flight_s;
-  r.mean_path_error_m = steps > 0 ? error_sum / steps : 0.0;
-  if (r.diverged) {
-    r.mean_path_error_m = r.max_path_error_m = r.flown_m = std::nan("");
-  }
+  FinishMissionResult(env.time(), path_error, r);
   return r;
 }
 
