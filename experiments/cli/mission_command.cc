@@ -75,89 +75,97 @@ void WriteMissionFile(const std::string& out, const std::string& config_toml,
   });
 }
 
-int RunMission(const MissionOptions& o, const CLI::App& cmd) {
-  const auto started = std::chrono::steady_clock::now();
-  const std::string path = ResolveScenePath(o.scene);
-  std::optional<OutputLock> lock;  // one writer per output
-  if (!o.out.empty()) {
-    lock.emplace(o.out, "mission");
-    CheckNewOutputFile(o.out);  // before anything is flown
-  }
+// What the mission flies, as its config and flags give it: the resolved config, its sections
+// (bound to `config`, which is why the struct is neither copied nor moved) and the trained policy
+// when the controller flies one.
+struct MissionSetup {
+  MissionConfig config;
+  std::vector<config::Section> sections;
+  std::shared_ptr<ModelCache> cache = std::make_shared<ModelCache>();
+  LoadedPolicy loaded;
+
+  MissionSetup() = default;
+  MissionSetup(const MissionSetup&) = delete;
+  MissionSetup& operator=(const MissionSetup&) = delete;
+};
+
+// The flags as config keys (so that the flight's stored config names everything that flew it),
+// the policy's checkpoint when the controller needs one, and the config: the user's, or else
+// the policy's own training config, so that observations and actions mean what they meant.
+void LoadMissionSetup(const MissionOptions& o, const CLI::App& cmd, const std::string& scene_path,
+                      MissionSetup& setup) {
   FlagOverrides flags(cmd);
-  flags.AddDerived(flags.Named("--scene"), "model.path=" + config::QuoteTomlString(path));
+  flags.AddDerived(flags.Named("--scene"), "model.path=" + config::QuoteTomlString(scene_path));
   flags.AddDerived("--controller " + o.controller, "run.controller=" + o.controller);
   const ControllerInfo& info = FindController(o.controller);
-  LoadedPolicy loaded;
   if (info.needs_policy) {
     if (o.checkpoint.empty()) {
       throw BadInputError("--controller " + o.controller + " needs --checkpoint FILE");
     }
-    loaded = LoadPolicy(o.checkpoint);
+    setup.loaded = LoadPolicy(o.checkpoint);
   } else {
     flags.AddDerived("--controller " + o.controller, "task.action_mode=" + info.action_mode);
   }
   flags.Add("--start", {"mission.start"});
   flags.Add("--goal", {"mission.goal"});
   flags.Add("--seed", {"mission.seed"});
-  MissionConfig config;
-  auto cache = std::make_shared<ModelCache>();
-  std::vector<config::Section> sections = MissionSections(config, cache);
-  if (o.common.config.empty() && !loaded.config_toml.empty()) {
-    // The policy's own training config, so that observations and actions mean what they meant.
-    config::LoadConfigText(loaded.config_toml, o.checkpoint, o.common.sets, sections, {},
-                           flags.list());
+  setup.sections = MissionSections(setup.config, setup.cache);
+  if (o.common.config.empty() && !setup.loaded.config_toml.empty()) {
+    config::LoadConfigText(setup.loaded.config_toml, o.checkpoint, o.common.sets, setup.sections,
+                           {}, flags.list());
   } else {
-    config::LoadConfig(o.common.config, o.common.sets, sections, {}, flags.list());
+    config::LoadConfig(o.common.config, o.common.sets, setup.sections, {}, flags.list());
   }
-  const std::shared_ptr<const QuadrotorModel> model = LoadModel(config.run.env, cache);
-  const Eigen::Vector3d start(config.mission.start.data()), goal(config.mission.goal.data());
-  // Planned before any controller is built or tuned: bad input stops here, nothing flown.
-  const ScenePlan plan = PlanInScene(model->model(), path, config.planner, start, goal);
+}
+
+// The controller the user named: the trained policy's, or a baseline built (and tuned) for the
+// mission's model and config.
+std::unique_ptr<agents::Controller> MakeMissionController(
+    const MissionOptions& o, const MissionSetup& setup,
+    const std::shared_ptr<const QuadrotorModel>& model) {
+  const MissionConfig& config = setup.config;
   const ControllerFactory factory =
-      loaded.policy ? MakePolicyBaseline(o.controller, loaded.policy, config.run, model)
-                    : MakeBaseline(o.controller, model, config.run.env, config.run.baselines);
-  const std::unique_ptr<agents::Controller> controller = factory();
-  MissionResult r = FlyMission(model, config.run.env, config.mission, plan.scene, plan.plan,
-                               *controller, static_cast<uint64_t>(config.mission.seed));
-  r.trajectory.controller = o.controller;  // tuned-pid flies a controller named fixed-pid
-  const double wall_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  if (!o.out.empty()) {
-    WriteMissionFile(o.out, config::ToToml(sections), o, config, plan, r, wall_s);
-  }
-  if (o.common.json) {
-    JsonWriter j;
-    j.BeginObject()
-        .Value("scene", path)
-        .Value("controller", o.controller)
-        .Value("setpoints", config.mission.setpoints)
-        .Vector3("start", start)
-        .Vector3("goal", goal)
-        .Value("reached_goal", r.reached_goal)
-        .Value("time_s", r.time_s)
-        .Value("flight_s", r.flight_s)
-        .Value("collisions", r.obstacle_contacts)
-        .BeginArray("obstacles_touched");
-    for (const std::string& name : r.obstacles_touched) j.Value(nullptr, name);
-    j.EndArray()
-        .Value("crashed", r.crashed)
-        .Value("out_of_bounds", r.out_of_bounds)
-        .Value("diverged", r.diverged)
-        .Value("mean_path_error_m", r.mean_path_error_m)
-        .Value("max_path_error_m", r.max_path_error_m)
-        .Value("flown_m", r.flown_m)
-        .Value("length_m", plan.plan.length_m)
-        .Value("plan_ms", plan.plan_ms)
-        .Value("expanded", static_cast<long>(plan.plan.expanded))
-        .Value("waypoints", static_cast<int>(plan.plan.waypoints.size()))
-        .Value("setpoints_sent", r.setpoints_sent)
-        .Value("samples", static_cast<int>(r.trajectory.samples.size()))
-        .EndObject();
-    fmt::print("{}\n", j.str());
-    return kExitOk;
-  }
+      setup.loaded.policy ? MakePolicyBaseline(o.controller, setup.loaded.policy, config.run, model)
+                          : MakeBaseline(o.controller, model, config.run.env, config.run.baselines);
+  return factory();
+}
+
+void PrintMissionJson(const std::string& scene_path, const MissionOptions& o,
+                      const MissionConfig& config, const ScenePlan& plan, const MissionResult& r) {
+  JsonWriter j;
+  j.BeginObject()
+      .Value("scene", scene_path)
+      .Value("controller", o.controller)
+      .Value("setpoints", config.mission.setpoints)
+      .Vector3("start", Eigen::Vector3d(config.mission.start.data()))
+      .Vector3("goal", Eigen::Vector3d(config.mission.goal.data()))
+      .Value("reached_goal", r.reached_goal)
+      .Value("time_s", r.time_s)
+      .Value("flight_s", r.flight_s)
+      .Value("collisions", r.obstacle_contacts)
+      .BeginArray("obstacles_touched");
+  for (const std::string& name : r.obstacles_touched) j.Value(nullptr, name);
+  j.EndArray()
+      .Value("crashed", r.crashed)
+      .Value("out_of_bounds", r.out_of_bounds)
+      .Value("diverged", r.diverged)
+      .Value("mean_path_error_m", r.mean_path_error_m)
+      .Value("max_path_error_m", r.max_path_error_m)
+      .Value("flown_m", r.flown_m)
+      .Value("length_m", plan.plan.length_m)
+      .Value("plan_ms", plan.plan_ms)
+      .Value("expanded", static_cast<long>(plan.plan.expanded))
+      .Value("waypoints", static_cast<int>(plan.plan.waypoints.size()))
+      .Value("setpoints_sent", r.setpoints_sent)
+      .Value("samples", static_cast<int>(r.trajectory.samples.size()))
+      .EndObject();
+  fmt::print("{}\n", j.str());
+}
+
+void PrintMissionText(const std::string& scene_path, const MissionOptions& o,
+                      const MissionConfig& config, const ScenePlan& plan, const MissionResult& r) {
   fmt::print("planned {:.2f} m through {} obstacles of {} in {:.1f} ms ({} waypoints)\n",
-             plan.plan.length_m, plan.scene.shapes.size(), path, plan.plan_ms,
+             plan.plan.length_m, plan.scene.shapes.size(), scene_path, plan.plan_ms,
              plan.plan.waypoints.size());
   fmt::print(
       "{} flew it ({} setpoints): {} after {:.2f} s; {} collision(s){}{}{}; path error "
@@ -170,6 +178,37 @@ int RunMission(const MissionOptions& o, const CLI::App& cmd) {
           : " with " + fmt::format("{}", fmt::join(r.obstacles_touched, ", ")),
       r.crashed ? ", crashed" : "", r.diverged ? ", the physics DIVERGED" : "", r.mean_path_error_m,
       r.max_path_error_m, r.flown_m);
+}
+
+int RunMission(const MissionOptions& o, const CLI::App& cmd) {
+  const auto started = std::chrono::steady_clock::now();
+  const std::string path = ResolveScenePath(o.scene);
+  std::optional<OutputLock> lock;  // one writer per output
+  if (!o.out.empty()) {
+    lock.emplace(o.out, "mission");
+    CheckNewOutputFile(o.out);  // before anything is flown
+  }
+  MissionSetup setup;
+  LoadMissionSetup(o, cmd, path, setup);
+  const MissionConfig& config = setup.config;
+  const std::shared_ptr<const QuadrotorModel> model = LoadModel(config.run.env, setup.cache);
+  const Eigen::Vector3d start(config.mission.start.data()), goal(config.mission.goal.data());
+  // Planned before any controller is built or tuned: bad input stops here, nothing flown.
+  const ScenePlan plan = PlanInScene(model->model(), path, config.planner, start, goal);
+  const std::unique_ptr<agents::Controller> controller = MakeMissionController(o, setup, model);
+  MissionResult r = FlyMission(model, config.run.env, config.mission, plan.scene, plan.plan,
+                               *controller, static_cast<uint64_t>(config.mission.seed));
+  r.trajectory.controller = o.controller;  // tuned-pid flies a controller named fixed-pid
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  if (!o.out.empty()) {
+    WriteMissionFile(o.out, config::ToToml(setup.sections), o, config, plan, r, wall_s);
+  }
+  if (o.common.json) {
+    PrintMissionJson(path, o, config, plan, r);
+  } else {
+    PrintMissionText(path, o, config, plan, r);
+  }
   return kExitOk;
 }
 
