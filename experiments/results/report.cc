@@ -49,6 +49,110 @@ std::string Context(const std::map<std::string, std::string>& context) {
   return text.empty() ? "all" : text;
 }
 
+// The complete runs, with the controller as one of their keys and the seed not (seeds are what a
+// group averages over); complete and failed runs counted into `report`.
+std::vector<RunRecord> ReadCompleteRuns(const h5::Group& root, Report& report) {
+  std::vector<RunRecord> runs;
+  const h5::Group run_groups = root.OpenGroup("runs");
+  for (const std::string& id : RunIds(root)) {
+    RunRecord r = ReadRun(run_groups.OpenGroup(id), /*with_data=*/false);
+    if (r.status != RunStatus::kComplete) {
+      ++report.runs_failed;
+      continue;
+    }
+    ++report.runs_complete;
+    r.axes[kController] = r.controller;
+    r.axes.erase("run.seed");
+    runs.push_back(std::move(r));
+  }
+  return runs;
+}
+
+// Every key some run has, run.controller first and the rest sorted, so that a table's columns do
+// not depend on which run came first.
+std::vector<std::string> GroupKeyNames(const std::vector<RunRecord>& runs) {
+  std::set<std::string> key_set = {kController};
+  for (const RunRecord& r : runs) {
+    for (const auto& [k, v] : r.axes) key_set.insert(k);
+  }
+  std::vector<std::string> names = {kController};
+  for (const std::string& k : key_set) {
+    if (k != kController) names.push_back(k);
+  }
+  return names;
+}
+
+// Key name -> value ("" where a run lacks the key).
+using GroupKeys = std::map<std::string, std::string>;
+
+struct RunGroup {
+  GroupKeys keys;
+  std::vector<const RunRecord*> runs;  // in sweep order
+};
+
+// Runs grouped by their values of `key_names`, the groups in the order their first run appears in
+// the sweep.
+std::vector<RunGroup> GroupRuns(const std::vector<RunRecord>& runs,
+                                const std::vector<std::string>& key_names) {
+  std::vector<RunGroup> groups;
+  std::map<GroupKeys, size_t> index;
+  for (const RunRecord& r : runs) {
+    GroupKeys keys;
+    for (const std::string& k : key_names) {
+      const auto it = r.axes.find(k);
+      keys[k] = it == r.axes.end() ? "" : it->second;
+    }
+    const auto [it, added] = index.emplace(keys, groups.size());
+    if (added) groups.push_back({std::move(keys), {}});
+    groups[it->second].runs.push_back(&r);
+  }
+  return groups;
+}
+
+// Mean and 95 % CI over the group's runs (its seeds) of every summary metric but the leg count.
+GroupStats StatsOf(const RunGroup& group) {
+  GroupStats g;
+  g.keys = group.keys;
+  for (const auto& field : SummaryFields()) {
+    if (field.name == "legs") continue;
+    std::vector<double> values;
+    for (const RunRecord* r : group.runs) values.push_back(field.get(r->evaluation.summary));
+    g.metrics.emplace_back(field.name, stats::MeanWithCi95(values));
+  }
+  return g;
+}
+
+// Each paper claim for each airpilot group that has its comparator's group with the same other
+// keys: the change of the mean beside the paper's.
+std::vector<Comparison> PaperComparisons(const std::vector<GroupStats>& groups) {
+  std::vector<Comparison> comparisons;
+  for (const GroupStats& g : groups) {
+    if (g.keys.at(kController) != "airpilot") continue;
+    for (const Claim& claim : kClaims) {
+      GroupKeys want = g.keys;
+      want[kController] = claim.versus;
+      const auto other = std::find_if(groups.begin(), groups.end(),
+                                      [&](const GroupStats& o) { return o.keys == want; });
+      if (other == groups.end()) continue;
+      const stats::MeanCi* a = g.Find(claim.metric);
+      const stats::MeanCi* b = other->Find(claim.metric);
+      Comparison c;
+      c.metric = claim.metric;
+      c.versus = claim.versus;
+      c.context = g.keys;
+      c.context.erase(kController);
+      c.ours = a->mean;
+      c.theirs = b->mean;
+      c.change_pct = 100.0 * (a->mean - b->mean) / b->mean;
+      c.paper_pct = claim.paper_pct;
+      c.n_ours = a->n;
+      c.n_theirs = b->n;
+      comparisons.push_back(c);
+    }
+  }
+  return comparisons;
+}
+
 }  // namespace
 
 const stats::MeanCi* GroupStats::Find(const std::string& metric) const {
@@ -69,74 +173,12 @@ Report BuildReport(const std::string& path) {
   report.sweep_id = header.sweep_id;
   report.runs_planned = header.runs_planned;
 
-  std::vector<RunRecord> runs;
-  std::set<std::string> key_set = {kController};
-  const h5::Group run_groups = root.OpenGroup("runs");
-  for (const std::string& id : RunIds(root)) {
-    RunRecord r = ReadRun(run_groups.OpenGroup(id), /*with_data=*/false);
-    if (r.status != RunStatus::kComplete) {
-      ++report.runs_failed;
-      continue;
-    }
-    ++report.runs_complete;
-    r.axes[kController] = r.controller;
-    r.axes.erase("run.seed");
-    for (const auto& [k, v] : r.axes) key_set.insert(k);
-    runs.push_back(std::move(r));
+  const std::vector<RunRecord> runs = ReadCompleteRuns(root, report);
+  report.key_names = GroupKeyNames(runs);
+  for (const RunGroup& group : GroupRuns(runs, report.key_names)) {
+    report.groups.push_back(StatsOf(group));
   }
-  report.key_names.push_back(kController);
-  for (const std::string& k : key_set) {
-    if (k != kController) report.key_names.push_back(k);
-  }
-
-  // Groups in the order their first run appears in the sweep.
-  std::vector<std::map<std::string, std::string>> order;
-  std::map<std::map<std::string, std::string>, std::vector<const RunRecord*>> members;
-  for (const RunRecord& r : runs) {
-    std::map<std::string, std::string> keys;
-    for (const std::string& k : report.key_names) {
-      const auto it = r.axes.find(k);
-      keys[k] = it == r.axes.end() ? "" : it->second;
-    }
-    if (!members.count(keys)) order.push_back(keys);
-    members[keys].push_back(&r);
-  }
-  for (const auto& keys : order) {
-    GroupStats g;
-    g.keys = keys;
-    for (const auto& field : SummaryFields()) {
-      if (field.name == "legs") continue;
-      std::vector<double> values;
-      for (const RunRecord* r : members[keys]) values.push_back(field.get(r->evaluation.summary));
-      g.metrics.emplace_back(field.name, stats::MeanWithCi95(values));
-    }
-    report.groups.push_back(std::move(g));
-  }
-
-  for (const GroupStats& g : report.groups) {
-    if (g.keys.at(kController) != "airpilot") continue;
-    for (const Claim& claim : kClaims) {
-      std::map<std::string, std::string> want = g.keys;
-      want[kController] = claim.versus;
-      const auto other = std::find_if(report.groups.begin(), report.groups.end(),
-                                      [&](const GroupStats& o) { return o.keys == want; });
-      if (other == report.groups.end()) continue;
-      const stats::MeanCi* a = g.Find(claim.metric);
-      const stats::MeanCi* b = other->Find(claim.metric);
-      Comparison c;
-      c.metric = claim.metric;
-      c.versus = claim.versus;
-      c.context = g.keys;
-      c.context.erase(kController);
-      c.ours = a->mean;
-      c.theirs = b->mean;
-      c.change_pct = 100.0 * (a->mean - b->mean) / b->mean;
-      c.paper_pct = claim.paper_pct;
-      c.n_ours = a->n;
-      c.n_theirs = b->n;
-      report.comparisons.push_back(c);
-    }
-  }
+  report.comparisons = PaperComparisons(report.groups);
   return report;
 }
 
