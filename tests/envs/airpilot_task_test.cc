@@ -279,5 +279,46 @@ TEST_F(AirPilotTaskTest, EpisodeEndsAtItsStepLimit) {
   EXPECT_TRUE(task_->Evaluate(*drone_, physics, 1.0, info).truncated);
 }
 
+// The step a leg settles on, in Evaluate's stage order: the leg is reported and rewarded as the
+// finished leg (the dense reward's progress to its own target, not the next one's), and with
+// random targets the next leg begins there with zero integrals, this step's error not in them.
+TEST_F(AirPilotTaskTest, ASettlingStepRewardsTheFinishedLegAndBeginsTheNextWithZeroIntegrals) {
+  EnvConfig c = TestConfig();
+  c.task.settle_steps = 3;
+  c.reward.variant = "dense";
+  Make(c);
+  const Vector3d here = drone_->position();
+  const Vector3d near = here + Vector3d(0.05, 0, 0);  // inside the 0.1 m tolerance
+  task_->SetTarget(near, *drone_, obs_.data());
+  const DroneStepResult physics;
+  StepInfo info;
+  for (int k = 0; k < 2; ++k) {
+    info = {};
+    task_->Evaluate(*drone_, physics, 0.05, info);
+    EXPECT_FALSE(info.flags & kSettled) << k;
+  }
+  EXPECT_GT(task_->state().pe_integral, 0.0);  // integrated while the leg lasted
+  info = {};
+  const core::StepResult r = task_->Evaluate(*drone_, physics, 0.05, info);
+  ASSERT_TRUE(info.flags & kSettled);
+  ASSERT_TRUE(info.flags & kLegDone);
+  EXPECT_TRUE(info.leg.settled);
+  EXPECT_EQ(info.leg.leg_index, 1);
+  EXPECT_EQ(info.leg.target, near);
+  StepSummary finished;
+  finished.distance_before = 0.05;
+  finished.distance_after = (near - here).norm();
+  finished.settled = true;
+  finished.effective_speed = info.leg.effective_speed_mps;
+  finished.dt = task_->agent_dt();
+  EXPECT_DOUBLE_EQ(r.reward, ComputeReward(c.reward, finished));
+  EXPECT_FALSE(r.terminated || r.truncated);
+  // The next leg: a new random target, at least min_target_distance away, and zero integrals.
+  EXPECT_EQ(task_->state().leg_index, 2);
+  EXPECT_GE((task_->target() - here).norm(), c.task.min_target_distance);
+  EXPECT_EQ(task_->state().error_integral, Vector3d::Zero());
+  EXPECT_EQ(task_->state().pe_integral, 0.0);
+}
+
 }  // namespace
 }  // namespace airpilot
