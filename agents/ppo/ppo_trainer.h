@@ -125,7 +125,8 @@ class PpoTrainer {
   void ResetEnvOnNextRollout() { state_.env_started = false; }
 
   // The full training state in a versioned binary format whose header names the architecture
-  // and stores the hyperparameters. Save between updates (from the callback or after Learn).
+  // and stores the hyperparameters (agents/ppo/ppo_checkpoint.h). Save between updates (from the
+  // callback or after Learn).
   void Save(std::ostream& out) const;
   // Replaces the state with a checkpoint's. Throws std::runtime_error (and keeps the current
   // state) if the stream is not a checkpoint, is truncated, holds a non-finite value (see
