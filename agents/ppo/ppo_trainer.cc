@@ -35,6 +35,22 @@ ActorCriticShape ShapeOf(int observation_size, int action_size, const PpoParams&
   return shape;
 }
 
+PpoLossCoefficients LossCoefficientsOf(const PpoParams& params) {
+  PpoLossCoefficients coefficients;
+  coefficients.clip_range = params.clip_range;
+  coefficients.ent_coef = params.ent_coef;
+  coefficients.vf_coef = params.vf_coef;
+  coefficients.normalize_advantage = params.normalize_advantage;
+  return coefficients;
+}
+
+nn::AdamParams AdamParamsOf(const PpoParams& params) {
+  nn::AdamParams adam;
+  adam.learning_rate = params.learning_rate;
+  adam.eps = params.adam_eps;
+  return adam;
+}
+
 }  // namespace
 
 std::string NonFinitePart(const PpoState& s) {
@@ -182,78 +198,99 @@ void PpoTrainer::Learn(VectorEnv& env, int64_t total_timesteps, const PpoCallbac
 void PpoTrainer::CollectRollout(VectorEnv& env) {
   CheckEnv(env);
   if (!state_.env_started) StartEnv(env);
+  const float log_norm = PrepareActionNoise();
+  for (int t = 0; t < params_.n_steps; ++t) {
+    const int row0 = t * num_envs_;
+    SampleActions(env, row0, log_norm);
+    env.Step(clipped_actions_);
+    state_.timesteps += num_envs_;
+    RecordStep(env, row0);
+    BootstrapTruncations(env, row0);
+  }
+  FinishRollout(env);
+}
+
+float PpoTrainer::PrepareActionNoise() {
+  const int a = layout_.shape.action_size;
+  const float* log_std = state_.parameters.data() + layout_.log_std_offset;
+  for (int j = 0; j < a; ++j) inverse_variance_(j) = GaussianInverseVariance(log_std[j]);
+  return GaussianLogNormalizer(log_std, a);
+}
+
+void PpoTrainer::SampleActions(const VectorEnv& env, int row0, float log_norm) {
   const int n = num_envs_;
   const int a = layout_.shape.action_size;
-  const float gamma = static_cast<float>(params_.gamma);
   const float* p = state_.parameters.data();
   const float* log_std = p + layout_.log_std_offset;
-  for (int j = 0; j < a; ++j) inverse_variance_(j) = GaussianInverseVariance(log_std[j]);
-  const float log_norm = GaussianLogNormalizer(log_std, a);
-
-  for (int t = 0; t < params_.n_steps; ++t) {
-    const int row0 = t * n;
-    auto observations = rollout_.observations.middleRows(row0, n);
-    PolicyInput(env.observations(), observations);
-    ActorCriticForward<float>(layout_, p, observations, rollout_ws_);
-    const auto means = ActionMeans(layout_, rollout_ws_, n);
-    const auto values = Values(layout_, rollout_ws_, n);
-    for (int i = 0; i < n; ++i) {
-      for (int j = 0; j < a; ++j) {
-        const float noise = static_cast<float>(state_.rollout_rng.Normal());
-        step_actions_(i, j) = means(i, j) + std::exp(log_std[j]) * noise;
-      }
-      rollout_.values(row0 + i) = values(i);
-      rollout_.log_probs(row0 + i) = DiagGaussianLogProb(
-          step_actions_.row(i).data(), means.row(i).data(), inverse_variance_.data(), log_norm, a);
+  auto observations = rollout_.observations.middleRows(row0, n);
+  PolicyInput(env.observations(), observations);
+  ActorCriticForward<float>(layout_, p, observations, rollout_ws_);
+  const auto means = ActionMeans(layout_, rollout_ws_, n);
+  const auto values = Values(layout_, rollout_ws_, n);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < a; ++j) {
+      const float noise = static_cast<float>(state_.rollout_rng.Normal());
+      step_actions_(i, j) = means(i, j) + std::exp(log_std[j]) * noise;
     }
-    rollout_.actions.middleRows(row0, n) = step_actions_;
-    clipped_actions_ = step_actions_;
-    ClipToActionBounds(env.spec(), clipped_actions_);
-
-    env.Step(clipped_actions_);
-    state_.timesteps += n;
-    // As VecNormalize: the statistics take in the new observations (reset ones where an
-    // episode ended) before they normalise anything, final observations included.
-    if (params_.normalize_observations) {
-      UpdateRunningMeanStd(env.observations(), state_.observation_rms);
-    }
-    const Eigen::VectorXf& rewards = env.rewards();
-    const std::vector<uint8_t>& terminated = env.terminated();
-    const std::vector<uint8_t>& truncated = env.truncated();
-    bootstrap_rows_.clear();
-    for (int i = 0; i < n; ++i) {
-      state_.running_episodes[i].Add(rewards(i));
-      const bool done = terminated[i] || truncated[i];
-      rollout_.dones[row0 + i] = done;
-      rollout_.rewards(row0 + i) = rewards(i);
-      if (done) {
-        const core::EpisodeTally episode = state_.running_episodes[i].TakeAndClear();
-        RecordEpisode(episode.episode_return, episode.length);
-      }
-      if (truncated[i] && !terminated[i]) bootstrap_rows_.push_back(i);
-    }
-    if (!bootstrap_rows_.empty()) {
-      const int k = static_cast<int>(bootstrap_rows_.size());
-      for (int r = 0; r < k; ++r) {
-        final_input_.row(r) = env.final_observations().row(bootstrap_rows_[r]);
-      }
-      auto finals = final_input_.topRows(k);
-      if (params_.normalize_observations) {
-        NormalizeObservations(state_.observation_rms, finals, finals);
-      }
-      ActorCriticForward<float>(layout_, p, finals, rollout_ws_);
-      const auto final_values = Values(layout_, rollout_ws_, k);
-      for (int r = 0; r < k; ++r) {
-        const int i = bootstrap_rows_[r];
-        rollout_.rewards(row0 + i) =
-            BootstrappedReward(rewards(i), false, true, final_values(r), gamma);
-      }
-    }
+    rollout_.values(row0 + i) = values(i);
+    rollout_.log_probs(row0 + i) = DiagGaussianLogProb(
+        step_actions_.row(i).data(), means.row(i).data(), inverse_variance_.data(), log_norm, a);
   }
+  rollout_.actions.middleRows(row0, n) = step_actions_;
+  clipped_actions_ = step_actions_;
+  ClipToActionBounds(env.spec(), clipped_actions_);
+}
+
+void PpoTrainer::RecordStep(const VectorEnv& env, int row0) {
+  // As VecNormalize: the statistics take in the new observations (reset ones where an
+  // episode ended) before they normalise anything, final observations included.
+  if (params_.normalize_observations) {
+    UpdateRunningMeanStd(env.observations(), state_.observation_rms);
+  }
+  const Eigen::VectorXf& rewards = env.rewards();
+  const std::vector<uint8_t>& terminated = env.terminated();
+  const std::vector<uint8_t>& truncated = env.truncated();
+  bootstrap_rows_.clear();
+  for (int i = 0; i < num_envs_; ++i) {
+    state_.running_episodes[i].Add(rewards(i));
+    const bool done = terminated[i] || truncated[i];
+    rollout_.dones[row0 + i] = done;
+    rollout_.rewards(row0 + i) = rewards(i);
+    if (done) {
+      const core::EpisodeTally episode = state_.running_episodes[i].TakeAndClear();
+      RecordEpisode(episode.episode_return, episode.length);
+    }
+    if (truncated[i] && !terminated[i]) bootstrap_rows_.push_back(i);
+  }
+}
+
+void PpoTrainer::BootstrapTruncations(const VectorEnv& env, int row0) {
+  if (bootstrap_rows_.empty()) return;
+  const float gamma = static_cast<float>(params_.gamma);
+  const Eigen::VectorXf& rewards = env.rewards();
+  const int k = static_cast<int>(bootstrap_rows_.size());
+  for (int r = 0; r < k; ++r) {
+    final_input_.row(r) = env.final_observations().row(bootstrap_rows_[r]);
+  }
+  auto finals = final_input_.topRows(k);
+  if (params_.normalize_observations) {
+    NormalizeObservations(state_.observation_rms, finals, finals);
+  }
+  ActorCriticForward<float>(layout_, state_.parameters.data(), finals, rollout_ws_);
+  const auto final_values = Values(layout_, rollout_ws_, k);
+  for (int r = 0; r < k; ++r) {
+    const int i = bootstrap_rows_[r];
+    rollout_.rewards(row0 + i) =
+        BootstrappedReward(rewards(i), false, true, final_values(r), gamma);
+  }
+}
+
+void PpoTrainer::FinishRollout(const VectorEnv& env) {
   PolicyInput(env.observations(), step_input_);
-  ActorCriticForward<float>(layout_, p, step_input_, rollout_ws_);
-  last_values_ = Values(layout_, rollout_ws_, n);
-  ComputeGae(last_values_, gamma, static_cast<float>(params_.gae_lambda), rollout_);
+  ActorCriticForward<float>(layout_, state_.parameters.data(), step_input_, rollout_ws_);
+  last_values_ = Values(layout_, rollout_ws_, num_envs_);
+  ComputeGae(last_values_, static_cast<float>(params_.gamma),
+             static_cast<float>(params_.gae_lambda), rollout_);
 }
 
 void PpoTrainer::SetParameters(const Eigen::VectorXf& parameters) {
@@ -265,60 +302,75 @@ void PpoTrainer::SetParameters(const Eigen::VectorXf& parameters) {
   state_.adam = nn::MakeAdamState(layout_.parameter_count);
 }
 
+// Sums over one update's minibatches, for its statistics.
+struct PpoTrainer::UpdateSums {
+  double policy_loss = 0.0, value_loss = 0.0, entropy_loss = 0.0, clip_fraction = 0.0;
+  double grad_norm = 0.0;
+  double last_epoch_kl = 0.0, last_loss = 0.0;
+  int64_t minibatches = 0, last_epoch_minibatches = 0;
+};
+
 PpoStats PpoTrainer::Update() {
   const int total = rollout_.size();
   const int batch = params_.batch_size;
-  PpoLossCoefficients coefficients;
-  coefficients.clip_range = params_.clip_range;
-  coefficients.ent_coef = params_.ent_coef;
-  coefficients.vf_coef = params_.vf_coef;
-  coefficients.normalize_advantage = params_.normalize_advantage;
-  nn::AdamParams adam;
-  adam.learning_rate = params_.learning_rate;
-  adam.eps = params_.adam_eps;
-
-  double policy_sum = 0.0, value_sum = 0.0, entropy_sum = 0.0, clip_sum = 0.0, norm_sum = 0.0;
-  double kl_sum = 0.0, last_loss = 0.0;
-  int64_t minibatches = 0, last_epoch_minibatches = 0;
+  const PpoLossCoefficients coefficients = LossCoefficientsOf(params_);
+  const nn::AdamParams adam = AdamParamsOf(params_);
+  UpdateSums sums;
   for (int epoch = 0; epoch < params_.n_epochs; ++epoch) {
-    // A fresh permutation of all samples each epoch (np.random.permutation in SB3), by
-    // Fisher-Yates on this trainer's own Rng.
-    for (int i = 0; i < total; ++i) permutation_[i] = i;
-    for (int i = total - 1; i > 0; --i) {
-      const int j = static_cast<int>(state_.shuffle_rng.Uniform() * (i + 1));
-      std::swap(permutation_[i], permutation_[j]);
-    }
-    kl_sum = 0.0;
-    last_epoch_minibatches = 0;
+    ShuffleSamples();
+    sums.last_epoch_kl = 0.0;
+    sums.last_epoch_minibatches = 0;
     for (int start = 0; start < total; start += batch) {
       const int m = std::min(batch, total - start);
-      for (int k = 0; k < m; ++k) {
-        const int src = permutation_[start + k];
-        minibatch_observations_.row(k) = rollout_.observations.row(src);
-        minibatch_actions_.row(k) = rollout_.actions.row(src);
-        minibatch_log_probs_(k) = rollout_.log_probs(src);
-        minibatch_advantages_(k) = rollout_.advantages(src);
-        minibatch_returns_(k) = rollout_.returns(src);
-      }
-      const PpoLossStats s = PpoLossAndGradient<float>(
-          layout_, state_.parameters.data(), minibatch_observations_.topRows(m),
-          minibatch_actions_.topRows(m), minibatch_log_probs_.head(m),
-          minibatch_advantages_.head(m), minibatch_returns_.head(m), coefficients, loss_ws_,
-          gradient_.data());
-      norm_sum += nn::ClipGradientNorm(gradient_, params_.max_grad_norm);
-      nn::AdamStep(adam, gradient_, state_.adam, state_.parameters);
-      policy_sum += s.policy_loss;
-      value_sum += s.value_loss;
-      entropy_sum += s.entropy_loss;
-      clip_sum += s.clip_fraction;
-      kl_sum += s.approx_kl;
-      last_loss = s.loss;
-      ++minibatches;
-      ++last_epoch_minibatches;
+      GatherMinibatch(start, m);
+      TrainMinibatch(m, coefficients, adam, sums);
     }
   }
   ++state_.iterations;
+  return StatsOf(sums);
+}
 
+void PpoTrainer::ShuffleSamples() {
+  // A fresh permutation of all samples each epoch (np.random.permutation in SB3), by
+  // Fisher-Yates on this trainer's own Rng.
+  const int total = rollout_.size();
+  for (int i = 0; i < total; ++i) permutation_[i] = i;
+  for (int i = total - 1; i > 0; --i) {
+    const int j = static_cast<int>(state_.shuffle_rng.Uniform() * (i + 1));
+    std::swap(permutation_[i], permutation_[j]);
+  }
+}
+
+void PpoTrainer::GatherMinibatch(int start, int m) {
+  for (int k = 0; k < m; ++k) {
+    const int src = permutation_[start + k];
+    minibatch_observations_.row(k) = rollout_.observations.row(src);
+    minibatch_actions_.row(k) = rollout_.actions.row(src);
+    minibatch_log_probs_(k) = rollout_.log_probs(src);
+    minibatch_advantages_(k) = rollout_.advantages(src);
+    minibatch_returns_(k) = rollout_.returns(src);
+  }
+}
+
+void PpoTrainer::TrainMinibatch(int m, const PpoLossCoefficients& coefficients,
+                                const nn::AdamParams& adam, UpdateSums& sums) {
+  const PpoLossStats s = PpoLossAndGradient<float>(
+      layout_, state_.parameters.data(), minibatch_observations_.topRows(m),
+      minibatch_actions_.topRows(m), minibatch_log_probs_.head(m), minibatch_advantages_.head(m),
+      minibatch_returns_.head(m), coefficients, loss_ws_, gradient_.data());
+  sums.grad_norm += nn::ClipGradientNorm(gradient_, params_.max_grad_norm);
+  nn::AdamStep(adam, gradient_, state_.adam, state_.parameters);
+  sums.policy_loss += s.policy_loss;
+  sums.value_loss += s.value_loss;
+  sums.entropy_loss += s.entropy_loss;
+  sums.clip_fraction += s.clip_fraction;
+  sums.last_epoch_kl += s.approx_kl;
+  sums.last_loss = s.loss;
+  ++sums.minibatches;
+  ++sums.last_epoch_minibatches;
+}
+
+PpoStats PpoTrainer::StatsOf(const UpdateSums& sums) const {
   PpoStats stats;
   stats.timesteps = state_.timesteps;
   stats.iterations = state_.iterations;
@@ -327,13 +379,13 @@ PpoStats PpoTrainer::Update() {
   const int64_t window = std::min<int64_t>(state_.recent_count, kEpisodeWindow);
   stats.mean_episode_length = window == 0 ? std::numeric_limits<double>::quiet_NaN()
                                           : state_.recent_lengths.head(window).mean();
-  stats.policy_loss = policy_sum / minibatches;
-  stats.value_loss = value_sum / minibatches;
-  stats.entropy_loss = entropy_sum / minibatches;
-  stats.clip_fraction = clip_sum / minibatches;
-  stats.grad_norm = norm_sum / minibatches;
-  stats.approx_kl = kl_sum / last_epoch_minibatches;
-  stats.loss = last_loss;
+  stats.policy_loss = sums.policy_loss / sums.minibatches;
+  stats.value_loss = sums.value_loss / sums.minibatches;
+  stats.entropy_loss = sums.entropy_loss / sums.minibatches;
+  stats.clip_fraction = sums.clip_fraction / sums.minibatches;
+  stats.grad_norm = sums.grad_norm / sums.minibatches;
+  stats.approx_kl = sums.last_epoch_kl / sums.last_epoch_minibatches;
+  stats.loss = sums.last_loss;
   stats.explained_variance = ExplainedVariance(rollout_);
   const auto log_std = state_.parameters.segment(layout_.log_std_offset, layout_.shape.action_size);
   stats.std = 0.0;

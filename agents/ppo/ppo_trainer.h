@@ -153,6 +153,31 @@ class PpoTrainer {
   void RecordEpisode(double episode_return, int64_t length);
   void EnsureActCapacity(int n);
 
+  // CollectRollout's stages, one rollout step at rows row0 ... row0 + n_envs - 1 of the buffer.
+  // The Gaussian's inverse variances (into inverse_variance_) and its log normaliser, for the
+  // rollout's log-probabilities.
+  float PrepareActionNoise();
+  // The policy on the env's observations: sampled actions, values and log-probabilities into
+  // the buffer, the sampled actions clipped to the env's bounds into clipped_actions_.
+  void SampleActions(const VectorEnv& env, int row0, float log_norm);
+  // After env.Step: the observation statistics, rewards, dones and finished episodes; the rows
+  // truncated (not terminated) into bootstrap_rows_.
+  void RecordStep(const VectorEnv& env, int row0);
+  // reward += gamma * V(final observation) on the rows truncated this step.
+  void BootstrapTruncations(const VectorEnv& env, int row0);
+  // The values of the observations after the last step, then GAE over the buffer.
+  void FinishRollout(const VectorEnv& env);
+
+  // Update's stages: a new permutation of the buffer's samples per epoch, samples start ...
+  // start + m - 1 of it into the minibatch buffers, one loss-gradient-clip-Adam step on them
+  // (its losses added to the update's sums), and the update's PpoStats from those sums.
+  struct UpdateSums;
+  void ShuffleSamples();
+  void GatherMinibatch(int start, int m);
+  void TrainMinibatch(int m, const PpoLossCoefficients& coefficients, const nn::AdamParams& adam,
+                      UpdateSums& sums);
+  PpoStats StatsOf(const UpdateSums& sums) const;
+
   PpoParams params_;
   int num_envs_;
   ActorCriticLayout layout_;
