@@ -128,10 +128,9 @@ class VecEnv : public VectorEnv {
   // Not owned; nullptr for none.
   void set_observer(VecEnvObserver* observer) { observer_ = observer; }
 
-  // Every env's state and the batch buffers, for checkpoints: a VecEnv read back steps on
-  // exactly as the written one. ReadState throws std::runtime_error on a truncated stream or
-  // one for another number of envs or observation size.
-  void WriteState(std::ostream& stream) const {
+  // VectorEnv's state I/O over each env's own: a tag, the shape, every env's WriteState, then
+  // the batch buffers. ReadState refuses another number of envs or observation size.
+  void WriteState(std::ostream& stream) const override {
     BinaryWriter out(stream);
     out.Tag("VENV");
     out.Scalar<int64_t>(num_envs());
@@ -143,7 +142,7 @@ class VecEnv : public VectorEnv {
     out.ByteVector(terminated_);
     out.ByteVector(truncated_);
   }
-  void ReadState(std::istream& stream) {
+  void ReadState(std::istream& stream) override {
     BinaryReader in(stream);
     in.Tag("VENV");
     if (in.Scalar<int64_t>("num_envs") != num_envs() ||

@@ -1,12 +1,14 @@
 // VectorEnv: a batch of actions (num_envs x action_size, row-major, one env per row) -> one step
 // of every env -> observations, rewards and separate terminated/truncated flags in batch
 // buffers; a finished env is reset at once and its last observation kept in
-// final_observations. What agents (PPO) step: it names no concrete env, so agents/ knows
-// nothing of MuJoCo. One virtual call per batch step, none per env or physics step.
+// final_observations. What agents (PPO) step and training checkpoints: it names no concrete env,
+// so agents/ knows nothing of MuJoCo. One virtual call per batch step, none per env or physics
+// step.
 #pragma once
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <iosfwd>
 #include <vector>
 
 #include "envs/core/env.h"
@@ -31,6 +33,12 @@ class VectorEnv {
   virtual const Eigen::VectorXf& rewards() const = 0;
   virtual const std::vector<uint8_t>& terminated() const = 0;
   virtual const std::vector<uint8_t>& truncated() const = 0;
+
+  // Every env's state and the batch buffers, for checkpoints: an env read back steps on exactly
+  // as the written one did. ReadState throws std::runtime_error on a truncated stream or one
+  // written by an env of another shape.
+  virtual void WriteState(std::ostream& out) const = 0;
+  virtual void ReadState(std::istream& in) = 0;
 };
 
 // Clips every row of `actions` to the spec's bounds (as SB3 does with a Box action space before

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 
 #include "common/errors.h"
@@ -279,6 +280,12 @@ class ScriptedEnv : public VectorEnv {
   const Eigen::VectorXf& rewards() const override { return rewards_; }
   const std::vector<uint8_t>& terminated() const override { return terminated_; }
   const std::vector<uint8_t>& truncated() const override { return truncated_; }
+  void WriteState(std::ostream&) const override {
+    throw std::logic_error("ScriptedEnv is not checkpointed");
+  }
+  void ReadState(std::istream&) override {
+    throw std::logic_error("ScriptedEnv is not checkpointed");
+  }
 
   // Actions sent, final observations and observations after the reset and after each step.
   std::vector<BatchMatrix> received, finals, observed;

@@ -216,11 +216,13 @@ TEST(VecEnvTest, SaveRestoreReplaysExactly) {
   Rng actions_a(11);
   Fly(a, actions_a, 23);  // mid-episode, after some resets
   std::stringstream state;
-  a.WriteState(state);
+  const VectorEnv& written = a;  // through the interface, as a training checkpoints any env
+  written.WriteState(state);
   Rng actions_b = actions_a;
 
   WalkVec b(VecEnvOptions{3, 1, 999}, 15);  // another seed: everything comes from the stream
-  b.ReadState(state);
+  VectorEnv& read = b;
+  read.ReadState(state);
   EXPECT_EQ(b.observations(), a.observations());
   // Infos are the envs' own after a read (the batch's are read right after each Step only).
   for (int i = 0; i < 3; ++i) EXPECT_EQ(b.infos()[i].steps, a.env(i).info().steps);
