@@ -4,8 +4,12 @@
 
 #include <chrono>
 #include <filesystem>
+#include <istream>
+#include <memory>
+#include <ostream>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 #include "common/errors.h"
 #include "experiments/config/toml_writer.h"
@@ -75,109 +79,171 @@ LoadedPolicy LoadPolicy(const std::string& path) {
   return loaded;
 }
 
-TrainResult RunTraining(const RunConfig& config, const std::string& config_toml,
-                        const TrainOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
+namespace {
+
+void CheckLearner(const RunConfig& config) {
   if (config.train.learner != "ppo") {
     throw BadInputError("train.learner = \"" + config.train.learner +
                         "\" trains in Python: `airpilot run` hands such a run to "
                         "python3 -m airpilot.sb3_run; this trains our PPO only");
   }
+}
+
+// The output folder's checkpoint files, once the folder exists and holds a checkpoint exactly
+// when the run resumes.
+struct OutputFiles {
+  std::string checkpoint;        // OUT/checkpoint.ckpt: the latest, what --resume reads
+  std::string final_checkpoint;  // OUT/final.ckpt
+};
+
+OutputFiles PrepareOutput(const TrainOptions& options) {
   std::error_code ec;
   fs::create_directories(options.out_dir, ec);
   if (ec || !fs::is_directory(options.out_dir)) {
     throw BadInputError(options.out_dir + ": cannot create the output folder (" +
                         (ec ? ec.message() : "a file of that name exists") + ")");
   }
-  const std::string checkpoint = (fs::path(options.out_dir) / "checkpoint.ckpt").string();
-  const std::string final_path = (fs::path(options.out_dir) / "final.ckpt").string();
-  if (!options.resume && fs::exists(checkpoint)) {
-    throw BadInputError(checkpoint +
+  OutputFiles files;
+  files.checkpoint = (fs::path(options.out_dir) / "checkpoint.ckpt").string();
+  files.final_checkpoint = (fs::path(options.out_dir) / "final.ckpt").string();
+  if (!options.resume && fs::exists(files.checkpoint)) {
+    throw BadInputError(files.checkpoint +
                         " exists: pass --resume to continue that run, or "
                         "choose another --out (nothing was overwritten)");
   }
-  if (options.resume && !fs::exists(checkpoint)) {
-    throw BadInputError(checkpoint + ": no checkpoint to resume from");
+  if (options.resume && !fs::exists(files.checkpoint)) {
+    throw BadInputError(files.checkpoint + ": no checkpoint to resume from");
   }
+  return files;
+}
 
-  TrainResult result;
-  const bool pendulum = config.train.env == "pendulum";
-  std::shared_ptr<const QuadrotorModel> model =
-      pendulum ? nullptr : LoadModel(config.env, options.models);
-  std::unique_ptr<DroneVecEnv> clover;
-  std::unique_ptr<CurvesRecorder> recorder;  // of the Clover's steps
-  std::unique_ptr<pendulum::PendulumVecEnv> pend;
-  core::VectorEnv* env;
-  if (pendulum) {
-    pend = std::make_unique<pendulum::PendulumVecEnv>(config.pendulum);
-    env = pend.get();
-  } else {
-    CheckVecEnvMemory(*model, config.env, config.env.vec_env.num_envs);
-    clover = std::make_unique<DroneVecEnv>(model, config.env);
-    recorder = std::make_unique<CurvesRecorder>(*clover, &result.curves);
-    env = clover.get();
+// The env a training steps and checkpoints: the pendulum's VecEnv, or the drone's with the
+// recorder that files its episodes and legs into the curves (whose running sums follow the
+// env's state in a checkpoint).
+struct TrainingEnv {
+  std::unique_ptr<core::VectorEnv> vec;
+  std::unique_ptr<CurvesRecorder> recorder;  // the drone's only; destroyed before vec
+
+  void WriteState(std::ostream& out) const {
+    vec->WriteState(out);
+    if (recorder) recorder->WriteState(out);
   }
-  auto write_env = [&](std::ostream& out) {
-    if (pend) {
-      pend->WriteState(out);
-    } else {
-      clover->WriteState(out);
-      recorder->WriteState(out);
-    }
-  };
+  void ReadState(std::istream& in) {
+    vec->ReadState(in);
+    if (recorder) recorder->ReadState(in);
+  }
+};
 
+// `model`: the drone's (unused for the pendulum); the recorder files into `curves`.
+TrainingEnv MakeTrainingEnv(const RunConfig& config,
+                            const std::shared_ptr<const QuadrotorModel>& model,
+                            TrainingCurves* curves) {
+  TrainingEnv env;
+  if (config.train.env == "pendulum") {
+    env.vec = std::make_unique<pendulum::PendulumVecEnv>(config.pendulum);
+    return env;
+  }
+  CheckVecEnvMemory(*model, config.env, config.env.vec_env.num_envs);
+  auto drone = std::make_unique<DroneVecEnv>(model, config.env);
+  env.recorder = std::make_unique<CurvesRecorder>(*drone, curves);
+  env.vec = std::move(drone);
+  return env;
+}
+
+// The trainer, the env and the curves as `checkpoint` holds them; throws BadInputError if it
+// was written with another configuration outside [train].
+std::shared_ptr<agents::PpoTrainer> Resume(const std::string& checkpoint,
+                                           const std::string& config_toml, TrainingEnv& env,
+                                           TrainingCurves& curves) {
   std::shared_ptr<agents::PpoTrainer> trainer;
-  if (options.resume) {
-    const std::string stored = ReadCheckpointFile(checkpoint, [&](std::istream& in) {
-      trainer = std::make_shared<agents::PpoTrainer>(agents::PpoTrainer::FromCheckpoint(in));
-      if (pend) {
-        pend->ReadState(in);
-      } else {
-        clover->ReadState(in);
-        recorder->ReadState(in);
-      }
-      BinaryReader reader(in);
-      result.curves.Read(reader);
-    });
-    if (TrainedPart(stored) != TrainedPart(config_toml)) {
-      throw BadInputError(checkpoint +
-                          " was written with another configuration (outside "
-                          "[train]); resume with the run's own config");
-    }
-  } else {
-    trainer = std::make_shared<agents::PpoTrainer>(env->observation_size(), env->action_size(),
-                                                   env->num_envs(), config.ppo);
+  const std::string stored = ReadCheckpointFile(checkpoint, [&](std::istream& in) {
+    trainer = std::make_shared<agents::PpoTrainer>(agents::PpoTrainer::FromCheckpoint(in));
+    env.ReadState(in);
+    BinaryReader reader(in);
+    curves.Read(reader);
+  });
+  if (TrainedPart(stored) != TrainedPart(config_toml)) {
+    throw BadInputError(checkpoint +
+                        " was written with another configuration (outside "
+                        "[train]); resume with the run's own config");
   }
+  return trainer;
+}
 
-  // A diverged update (NaN or infinite weights) ends the training with an error before it is
-  // written anywhere: the last checkpoint stays the last good one.
-  int64_t last_saved = options.resume ? trainer->timesteps() : -1;
-  const auto check_finite = [&] {
-    const std::string bad = agents::NonFinitePart(trainer->state());
+// Writes checkpoint files (the config, the trainer, the env, the curves), each only while the
+// policy is finite: a diverged update (NaN or infinite weights) ends the training with an error
+// before it is written anywhere, so the last checkpoint stays the last good one.
+class CheckpointWriter {
+ public:
+  // `last_saved`: the timesteps of the checkpoint already on disk (a resume's), -1 for none.
+  // The config, trainer, env and curves are not copied: they must outlive the writer.
+  CheckpointWriter(const std::string& config_toml, const std::string& checkpoint,
+                   const agents::PpoTrainer& trainer, const TrainingEnv& env,
+                   const TrainingCurves& curves, int64_t last_saved)
+      : config_toml_(config_toml),
+        checkpoint_(checkpoint),
+        trainer_(trainer),
+        env_(env),
+        curves_(curves),
+        last_saved_(last_saved) {}
+
+  // Throws std::runtime_error naming the diverged part and the last good checkpoint.
+  void CheckFinite() const {
+    const std::string bad = agents::NonFinitePart(trainer_.state());
     if (bad.empty()) return;
     throw std::runtime_error(fmt::format(
         "training diverged at {} timesteps: the policy's {} are no longer finite (NaN or "
         "infinity); nothing of it was written{}",
-        trainer->timesteps(), bad,
-        last_saved >= 0 ? fmt::format("; the last good checkpoint, {} at {} timesteps, is kept",
-                                      checkpoint, last_saved)
-                        : ""));
-  };
-  const auto save = [&](const std::string& path) {
-    check_finite();
-    last_saved = trainer->timesteps();
-    WriteCheckpointFile(path, config_toml, [&](std::ostream& out) {
-      trainer->Save(out);
-      write_env(out);
+        trainer_.timesteps(), bad,
+        last_saved_ >= 0 ? fmt::format("; the last good checkpoint, {} at {} timesteps, is kept",
+                                       checkpoint_, last_saved_)
+                         : ""));
+  }
+
+  void Save(const std::string& path) {
+    CheckFinite();
+    last_saved_ = trainer_.timesteps();
+    WriteCheckpointFile(path, config_toml_, [&](std::ostream& out) {
+      trainer_.Save(out);
+      env_.WriteState(out);
       BinaryWriter writer(out);
-      result.curves.Write(writer);
+      curves_.Write(writer);
     });
-  };
+  }
+
+ private:
+  const std::string& config_toml_;
+  std::string checkpoint_;  // named in the divergence error
+  const agents::PpoTrainer& trainer_;
+  const TrainingEnv& env_;
+  const TrainingCurves& curves_;
+  int64_t last_saved_;
+};
+
+}  // namespace
+
+TrainResult RunTraining(const RunConfig& config, const std::string& config_toml,
+                        const TrainOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  CheckLearner(config);
+  const OutputFiles files = PrepareOutput(options);
+  TrainResult result;
+  std::shared_ptr<const QuadrotorModel> model =
+      config.train.env == "pendulum" ? nullptr : LoadModel(config.env, options.models);
+  TrainingEnv env = MakeTrainingEnv(config, model, &result.curves);
+  std::shared_ptr<agents::PpoTrainer> trainer =
+      options.resume ? Resume(files.checkpoint, config_toml, env, result.curves)
+                     : std::make_shared<agents::PpoTrainer>(env.vec->observation_size(),
+                                                            env.vec->action_size(),
+                                                            env.vec->num_envs(), config.ppo);
+  CheckpointWriter writer(config_toml, files.checkpoint, *trainer, env, result.curves,
+                          options.resume ? trainer->timesteps() : -1);
+
   const int64_t eval_every = config.train.eval_interval;
   const int64_t ckpt_every = config.train.checkpoint_interval;
   int64_t last = trainer->timesteps();
-  trainer->Learn(*env, config.train.timesteps, [&](const agents::PpoStats& stats) {
-    check_finite();
+  trainer->Learn(*env.vec, config.train.timesteps, [&](const agents::PpoStats& stats) {
+    writer.CheckFinite();
     result.curves.updates.push_back(stats);
     const int64_t now = stats.timesteps;
     if (eval_every > 0 && now / eval_every != last / eval_every) {
@@ -185,21 +251,21 @@ TrainResult RunTraining(const RunConfig& config, const std::string& config_toml,
           {now, EvaluatePolicy(PolicyOf(trainer), config, model).summary});
     }
     if (ckpt_every > 0 && now / ckpt_every != last / ckpt_every) {
-      save(checkpoint);
-      if (!options.snapshot_dir.empty()) save(SnapshotFile(options.snapshot_dir, now));
+      writer.Save(files.checkpoint);
+      if (!options.snapshot_dir.empty()) writer.Save(SnapshotFile(options.snapshot_dir, now));
     }
     last = now;
     if (options.on_update) options.on_update(stats);
     return true;
   });
-  save(checkpoint);
-  save(final_path);
+  writer.Save(files.checkpoint);
+  writer.Save(files.final_checkpoint);
   if (!options.snapshot_dir.empty()) {
-    save(SnapshotFile(options.snapshot_dir, trainer->timesteps()));
+    writer.Save(SnapshotFile(options.snapshot_dir, trainer->timesteps()));
   }
   result.final_evaluation = EvaluatePolicy(PolicyOf(trainer), config, model).summary;
   result.timesteps = trainer->timesteps();
-  result.final_checkpoint = final_path;
+  result.final_checkpoint = files.final_checkpoint;
   result.policy = trainer;
   result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
