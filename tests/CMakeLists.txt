@@ -63,7 +63,8 @@ airpilot_tests(nn_test DEPS airpilot_nn
   SOURCES agents/nn/adam_test.cc agents/nn/gradient_clipping_test.cc agents/nn/mlp_test.cc
       agents/nn/orthogonal_init_test.cc)
 airpilot_tests(ppo_test COUNT_ALLOCATIONS DEPS airpilot_ppo airpilot_pendulum
-  SOURCES agents/ppo/actor_critic_test.cc agents/ppo/ppo_loss_test.cc
+  SOURCES agents/ppo/actor_critic_test.cc agents/ppo/ppo_checkpoint_test.cc
+      agents/ppo/ppo_loss_test.cc
       agents/ppo/ppo_params_test.cc agents/ppo/ppo_pendulum_learning_test.cc
       agents/ppo/ppo_trainer_test.cc agents/ppo/rollout_buffer_test.cc
       agents/ppo/running_mean_std_test.cc)

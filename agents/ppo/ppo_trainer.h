@@ -95,7 +95,7 @@ class PpoTrainer {
   // ends), or until the callback returns false; returns after an update either way. The first
   // call resets the env; later calls, and calls on a loaded trainer whose run had started,
   // continue the env from where it stands: the caller hands in the same env, or one restored to
-  // the state it had when the checkpoint was saved (VecEnv::WriteState/ReadState).
+  // the state it had when the checkpoint was saved (VectorEnv::WriteState/ReadState).
   // Throws std::logic_error (the caller's bug) if the env's sizes do not match the trainer's.
   void Learn(VectorEnv& env, int64_t total_timesteps, const PpoCallback& callback = {});
 
