@@ -6,20 +6,14 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
-#include <type_traits>
 
 #include "agents/nn/gradient_clipping.h"
+#include "agents/ppo/ppo_checkpoint.h"
 #include "common/binary_io.h"
 #include "common/errors.h"
 
 namespace airpilot::agents {
 namespace {
-
-constexpr char kMagic[9] = "AIRPPOCK";
-constexpr uint32_t kVersion = 1;
-
-// The Rng is a plain value (its header says so): its bytes are its state.
-static_assert(std::is_trivially_copyable_v<Rng>);
 
 PpoParams CheckedParams(const PpoParams& params, int num_envs) {
   const std::vector<ParamError> errors = params.Validate(num_envs);
@@ -41,244 +35,20 @@ ActorCriticShape ShapeOf(int observation_size, int action_size, const PpoParams&
   return shape;
 }
 
-// What must agree between a checkpoint and the trainer that loads it.
-struct Architecture {
-  int32_t observation_size = 0;
-  int32_t action_size = 0;
-  int32_t num_envs = 0;
-  int32_t hidden_size = 0;
-  int32_t hidden_layers = 0;
-  uint8_t shared_trunk = 0;
-  uint8_t normalize_observations = 0;
-  int64_t parameter_count = 0;
-
-  bool operator==(const Architecture&) const = default;
-
-  std::string ToString() const {
-    std::ostringstream s;
-    s << "obs " << observation_size << ", act " << action_size << ", " << num_envs << " envs, "
-      << hidden_layers << " x " << hidden_size << " tanh, "
-      << (shared_trunk ? "shared trunk" : "separate networks")
-      << (normalize_observations ? ", normalised observations" : "") << ", " << parameter_count
-      << " parameters";
-    return s.str();
-  }
-};
-
-Architecture ArchitectureOf(const ActorCriticLayout& layout, int num_envs,
-                            const PpoParams& params) {
-  Architecture a;
-  a.observation_size = layout.shape.observation_size;
-  a.action_size = layout.shape.action_size;
-  a.num_envs = num_envs;
-  a.hidden_size = layout.shape.hidden_size;
-  a.hidden_layers = layout.shape.hidden_layers;
-  a.shared_trunk = layout.shape.shared_trunk;
-  a.normalize_observations = params.normalize_observations;
-  a.parameter_count = layout.parameter_count;
-  return a;
+PpoLossCoefficients LossCoefficientsOf(const PpoParams& params) {
+  PpoLossCoefficients coefficients;
+  coefficients.clip_range = params.clip_range;
+  coefficients.ent_coef = params.ent_coef;
+  coefficients.vf_coef = params.vf_coef;
+  coefficients.normalize_advantage = params.normalize_advantage;
+  return coefficients;
 }
 
-void WriteArchitecture(BinaryWriter& w, const Architecture& a) {
-  w.Tag("ARCH");
-  w.Scalar(a.observation_size);
-  w.Scalar(a.action_size);
-  w.Scalar(a.num_envs);
-  w.Scalar(a.hidden_size);
-  w.Scalar(a.hidden_layers);
-  w.Scalar(a.shared_trunk);
-  w.Scalar(a.normalize_observations);
-  w.Scalar(a.parameter_count);
-}
-
-Architecture ReadArchitecture(BinaryReader& r) {
-  r.Tag("ARCH");
-  Architecture a;
-  a.observation_size = r.Scalar<int32_t>("architecture");
-  a.action_size = r.Scalar<int32_t>("architecture");
-  a.num_envs = r.Scalar<int32_t>("architecture");
-  a.hidden_size = r.Scalar<int32_t>("architecture");
-  a.hidden_layers = r.Scalar<int32_t>("architecture");
-  a.shared_trunk = r.Scalar<uint8_t>("architecture");
-  a.normalize_observations = r.Scalar<uint8_t>("architecture");
-  a.parameter_count = r.Scalar<int64_t>("architecture");
-  return a;
-}
-
-// Hyperparameters by name (walking Describe), so the format follows PpoParams without a
-// hand-kept field list.
-void WriteParams(BinaryWriter& w, const PpoParams& params) {
-  w.Tag("PARM");
-  PpoParams copy = params;
-  ParamList list;
-  copy.Describe(list);
-  w.Scalar<int32_t>(static_cast<int32_t>(list.params().size()));
-  for (const Param& p : list.params()) {
-    w.Scalar<uint8_t>(static_cast<uint8_t>(p.kind));
-    w.Scalar<uint16_t>(static_cast<uint16_t>(p.name.size()));
-    w.Bytes(p.name.data(), p.name.size());
-    switch (p.kind) {
-      case ParamKind::kDouble:
-        w.Scalar(*static_cast<const double*>(p.ptr));
-        break;
-      case ParamKind::kInt:
-        w.Scalar<int32_t>(*static_cast<const int*>(p.ptr));
-        break;
-      case ParamKind::kBool:
-        w.Scalar<uint8_t>(*static_cast<const bool*>(p.ptr));
-        break;
-      case ParamKind::kVec3:
-        for (double v : *static_cast<const Vec3Param*>(p.ptr)) w.Scalar(v);
-        break;
-      default:
-        throw std::logic_error("PpoParams has a field kind the checkpoint cannot store");
-    }
-  }
-}
-
-PpoParams ReadParams(BinaryReader& r) {
-  r.Tag("PARM");
-  PpoParams params;
-  ParamList list;
-  params.Describe(list);
-  const int32_t count = r.Scalar<int32_t>("hyperparameters");
-  if (count < 0 || count > 1000) throw std::runtime_error("checkpoint corrupt: hyperparameters");
-  for (int32_t k = 0; k < count; ++k) {
-    const auto kind = static_cast<ParamKind>(r.Scalar<uint8_t>("hyperparameters"));
-    std::string name(r.Scalar<uint16_t>("hyperparameters"), '\0');
-    r.Bytes(name.data(), name.size(), "hyperparameters");
-    const auto it = std::find_if(list.params().begin(), list.params().end(),
-                                 [&](const Param& p) { return p.name == name; });
-    if (it == list.params().end() || it->kind != kind) {
-      throw std::runtime_error("checkpoint holds an unknown hyperparameter \"" + name + "\"");
-    }
-    switch (kind) {
-      case ParamKind::kDouble:
-        *static_cast<double*>(it->ptr) = r.Scalar<double>("hyperparameters");
-        break;
-      case ParamKind::kInt:
-        *static_cast<int*>(it->ptr) = r.Scalar<int32_t>("hyperparameters");
-        break;
-      case ParamKind::kBool:
-        *static_cast<bool*>(it->ptr) = r.Scalar<uint8_t>("hyperparameters") != 0;
-        break;
-      case ParamKind::kVec3:
-        for (double& v : *static_cast<Vec3Param*>(it->ptr)) v = r.Scalar<double>("hyperparameters");
-        break;
-      default:
-        throw std::runtime_error("checkpoint corrupt: hyperparameter kind");
-    }
-  }
-  return params;
-}
-
-struct Header {
-  Architecture architecture;
-  PpoParams params;
-};
-
-Header ReadHeader(BinaryReader& r) {
-  char magic[8];
-  r.Bytes(magic, 8, "the file magic");
-  if (std::memcmp(magic, kMagic, 8) != 0) {
-    throw std::runtime_error("not a PPO checkpoint (bad magic)");
-  }
-  const uint32_t version = r.Scalar<uint32_t>("the format version");
-  if (version != kVersion) {
-    throw std::runtime_error("unsupported PPO checkpoint version " + std::to_string(version) +
-                             " (this build reads version " + std::to_string(kVersion) + ")");
-  }
-  Header h;
-  h.architecture = ReadArchitecture(r);
-  h.params = ReadParams(r);
-  return h;
-}
-
-void WriteRng(BinaryWriter& w, const Rng& rng) {
-  w.Scalar<uint32_t>(sizeof(Rng));
-  w.PlainBytes(rng);
-}
-
-void ReadRng(BinaryReader& r, Rng& rng) {
-  if (r.Scalar<uint32_t>("random state") != sizeof(Rng)) {
-    throw std::runtime_error("checkpoint random state has another size than this build's Rng");
-  }
-  r.Bytes(&rng, sizeof(Rng), "random state");
-}
-
-void WriteState(BinaryWriter& w, const PpoState& s) {
-  w.Tag("NETW");
-  w.Vector(s.parameters);
-  w.Tag("ADAM");
-  w.Scalar<int64_t>(s.adam.step);
-  w.Vector(s.adam.m);
-  w.Vector(s.adam.v);
-  w.Tag("NORM");
-  w.Vector(s.observation_rms.mean);
-  w.Vector(s.observation_rms.var);
-  w.Scalar(s.observation_rms.count);
-  w.Tag("RNGS");
-  WriteRng(w, s.rollout_rng);
-  WriteRng(w, s.shuffle_rng);
-  WriteRng(w, s.act_rng);
-  w.Tag("PROG");
-  w.Scalar<int64_t>(s.timesteps);
-  w.Scalar<int64_t>(s.iterations);
-  w.Scalar<int64_t>(s.episodes);
-  w.Scalar<uint8_t>(s.env_started);
-  const auto envs = static_cast<Eigen::Index>(s.running_episodes.size());
-  Eigen::VectorXd returns(envs);
-  Eigen::Matrix<int64_t, Eigen::Dynamic, 1> lengths(envs);
-  for (Eigen::Index i = 0; i < envs; ++i) {
-    returns(i) = s.running_episodes[i].episode_return;
-    lengths(i) = s.running_episodes[i].length;
-  }
-  w.Vector(returns);
-  w.Vector(lengths);
-  w.Vector(s.recent_returns);
-  w.Vector(s.recent_lengths);
-  w.Scalar<int64_t>(s.recent_count);
-  w.Tag("END!");
-}
-
-// Reads into `s`, whose vectors are already sized by the trainer's architecture.
-void ReadState(BinaryReader& r, PpoState& s) {
-  const Eigen::Index p = s.parameters.size();
-  const Eigen::Index obs = s.observation_rms.mean.size();
-  const auto envs = static_cast<Eigen::Index>(s.running_episodes.size());
-  r.Tag("NETW");
-  r.Vector(s.parameters, p, "network parameters");
-  r.Tag("ADAM");
-  s.adam.step = r.Scalar<int64_t>("Adam step");
-  r.Vector(s.adam.m, p, "Adam first moments");
-  r.Vector(s.adam.v, p, "Adam second moments");
-  r.Tag("NORM");
-  r.Vector(s.observation_rms.mean, obs, "observation mean");
-  r.Vector(s.observation_rms.var, obs, "observation variance");
-  s.observation_rms.count = r.Scalar<double>("observation count");
-  r.Tag("RNGS");
-  ReadRng(r, s.rollout_rng);
-  ReadRng(r, s.shuffle_rng);
-  ReadRng(r, s.act_rng);
-  r.Tag("PROG");
-  s.timesteps = r.Scalar<int64_t>("progress");
-  s.iterations = r.Scalar<int64_t>("progress");
-  s.episodes = r.Scalar<int64_t>("progress");
-  s.env_started = r.Scalar<uint8_t>("progress") != 0;
-  Eigen::VectorXd returns;
-  Eigen::Matrix<int64_t, Eigen::Dynamic, 1> lengths;
-  r.Vector(returns, envs, "episode returns");
-  r.Vector(lengths, envs, "episode lengths");
-  for (Eigen::Index i = 0; i < envs; ++i) s.running_episodes[i] = {returns(i), lengths(i)};
-  r.Vector(s.recent_returns, kEpisodeWindow, "recent episode returns");
-  r.Vector(s.recent_lengths, kEpisodeWindow, "recent episode lengths");
-  s.recent_count = r.Scalar<int64_t>("progress");
-  r.Tag("END!");
-  const std::string bad = NonFinitePart(s);
-  if (!bad.empty()) {
-    throw std::runtime_error("checkpoint holds non-finite " + bad +
-                             " (NaN or infinity): a diverged or damaged policy");
-  }
+nn::AdamParams AdamParamsOf(const PpoParams& params) {
+  nn::AdamParams adam;
+  adam.learning_rate = params.learning_rate;
+  adam.eps = params.adam_eps;
+  return adam;
 }
 
 }  // namespace
@@ -332,8 +102,9 @@ PpoTrainer::PpoTrainer(int observation_size, int action_size, int num_envs, cons
 }
 
 PpoTrainer PpoTrainer::FromCheckpoint(std::istream& in) {
+  using ppo_checkpoint::Architecture;
   BinaryReader r(in);
-  const Header h = ReadHeader(r);
+  const ppo_checkpoint::Header h = ppo_checkpoint::ReadHeader(r);
   const Architecture& a = h.architecture;
   PpoParams params = h.params;
   PpoTrainer trainer = [&] {
@@ -343,34 +114,33 @@ PpoTrainer PpoTrainer::FromCheckpoint(std::istream& in) {
       throw std::runtime_error(std::string("checkpoint holds unusable parameters: ") + e.what());
     }
   }();
-  if (ArchitectureOf(trainer.layout_, trainer.num_envs_, trainer.params_) != a) {
+  if (ppo_checkpoint::ArchitectureOf(trainer.layout_, trainer.num_envs_, trainer.params_) != a) {
     throw std::runtime_error("checkpoint corrupt: its architecture (" + a.ToString() +
                              ") disagrees with its hyperparameters");
   }
-  ReadState(r, trainer.state_);
+  ppo_checkpoint::ReadState(r, trainer.state_);
   return trainer;
 }
 
 void PpoTrainer::Save(std::ostream& out) const {
   BinaryWriter w(out);
-  w.Bytes(kMagic, 8);
-  w.Scalar<uint32_t>(kVersion);
-  WriteArchitecture(w, ArchitectureOf(layout_, num_envs_, params_));
-  WriteParams(w, params_);
-  WriteState(w, state_);
+  ppo_checkpoint::WriteHeader(w, ppo_checkpoint::ArchitectureOf(layout_, num_envs_, params_),
+                              params_);
+  ppo_checkpoint::WriteState(w, state_);
 }
 
 void PpoTrainer::Load(std::istream& in) {
   BinaryReader r(in);
-  const Header h = ReadHeader(r);
-  const Architecture mine = ArchitectureOf(layout_, num_envs_, params_);
+  const ppo_checkpoint::Header h = ppo_checkpoint::ReadHeader(r);
+  const ppo_checkpoint::Architecture mine =
+      ppo_checkpoint::ArchitectureOf(layout_, num_envs_, params_);
   if (h.architecture != mine) {
     throw std::runtime_error("checkpoint architecture (" + h.architecture.ToString() +
                              ") does not match this trainer (" + mine.ToString() + ")");
   }
   // Into a copy, so that a stream that fails half-way leaves this trainer as it was.
   PpoState loaded = state_;
-  ReadState(r, loaded);
+  ppo_checkpoint::ReadState(r, loaded);
   state_ = std::move(loaded);
 }
 
@@ -428,78 +198,99 @@ void PpoTrainer::Learn(VectorEnv& env, int64_t total_timesteps, const PpoCallbac
 void PpoTrainer::CollectRollout(VectorEnv& env) {
   CheckEnv(env);
   if (!state_.env_started) StartEnv(env);
+  const float log_norm = PrepareActionNoise();
+  for (int t = 0; t < params_.n_steps; ++t) {
+    const int row0 = t * num_envs_;
+    SampleActions(env, row0, log_norm);
+    env.Step(clipped_actions_);
+    state_.timesteps += num_envs_;
+    RecordStep(env, row0);
+    BootstrapTruncations(env, row0);
+  }
+  FinishRollout(env);
+}
+
+float PpoTrainer::PrepareActionNoise() {
+  const int a = layout_.shape.action_size;
+  const float* log_std = state_.parameters.data() + layout_.log_std_offset;
+  for (int j = 0; j < a; ++j) inverse_variance_(j) = GaussianInverseVariance(log_std[j]);
+  return GaussianLogNormalizer(log_std, a);
+}
+
+void PpoTrainer::SampleActions(const VectorEnv& env, int row0, float log_norm) {
   const int n = num_envs_;
   const int a = layout_.shape.action_size;
-  const float gamma = static_cast<float>(params_.gamma);
   const float* p = state_.parameters.data();
   const float* log_std = p + layout_.log_std_offset;
-  for (int j = 0; j < a; ++j) inverse_variance_(j) = GaussianInverseVariance(log_std[j]);
-  const float log_norm = GaussianLogNormalizer(log_std, a);
-
-  for (int t = 0; t < params_.n_steps; ++t) {
-    const int row0 = t * n;
-    auto observations = rollout_.observations.middleRows(row0, n);
-    PolicyInput(env.observations(), observations);
-    ActorCriticForward<float>(layout_, p, observations, rollout_ws_);
-    const auto means = ActionMeans(layout_, rollout_ws_, n);
-    const auto values = Values(layout_, rollout_ws_, n);
-    for (int i = 0; i < n; ++i) {
-      for (int j = 0; j < a; ++j) {
-        const float noise = static_cast<float>(state_.rollout_rng.Normal());
-        step_actions_(i, j) = means(i, j) + std::exp(log_std[j]) * noise;
-      }
-      rollout_.values(row0 + i) = values(i);
-      rollout_.log_probs(row0 + i) = DiagGaussianLogProb(
-          step_actions_.row(i).data(), means.row(i).data(), inverse_variance_.data(), log_norm, a);
+  auto observations = rollout_.observations.middleRows(row0, n);
+  PolicyInput(env.observations(), observations);
+  ActorCriticForward<float>(layout_, p, observations, rollout_ws_);
+  const auto means = ActionMeans(layout_, rollout_ws_, n);
+  const auto values = Values(layout_, rollout_ws_, n);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < a; ++j) {
+      const float noise = static_cast<float>(state_.rollout_rng.Normal());
+      step_actions_(i, j) = means(i, j) + std::exp(log_std[j]) * noise;
     }
-    rollout_.actions.middleRows(row0, n) = step_actions_;
-    clipped_actions_ = step_actions_;
-    ClipToActionBounds(env.spec(), clipped_actions_);
-
-    env.Step(clipped_actions_);
-    state_.timesteps += n;
-    // As VecNormalize: the statistics take in the new observations (reset ones where an
-    // episode ended) before they normalise anything, final observations included.
-    if (params_.normalize_observations) {
-      UpdateRunningMeanStd(env.observations(), state_.observation_rms);
-    }
-    const Eigen::VectorXf& rewards = env.rewards();
-    const std::vector<uint8_t>& terminated = env.terminated();
-    const std::vector<uint8_t>& truncated = env.truncated();
-    bootstrap_rows_.clear();
-    for (int i = 0; i < n; ++i) {
-      state_.running_episodes[i].Add(rewards(i));
-      const bool done = terminated[i] || truncated[i];
-      rollout_.dones[row0 + i] = done;
-      rollout_.rewards(row0 + i) = rewards(i);
-      if (done) {
-        const core::EpisodeTally episode = state_.running_episodes[i].TakeAndClear();
-        RecordEpisode(episode.episode_return, episode.length);
-      }
-      if (truncated[i] && !terminated[i]) bootstrap_rows_.push_back(i);
-    }
-    if (!bootstrap_rows_.empty()) {
-      const int k = static_cast<int>(bootstrap_rows_.size());
-      for (int r = 0; r < k; ++r) {
-        final_input_.row(r) = env.final_observations().row(bootstrap_rows_[r]);
-      }
-      auto finals = final_input_.topRows(k);
-      if (params_.normalize_observations) {
-        NormalizeObservations(state_.observation_rms, finals, finals);
-      }
-      ActorCriticForward<float>(layout_, p, finals, rollout_ws_);
-      const auto final_values = Values(layout_, rollout_ws_, k);
-      for (int r = 0; r < k; ++r) {
-        const int i = bootstrap_rows_[r];
-        rollout_.rewards(row0 + i) =
-            BootstrappedReward(rewards(i), false, true, final_values(r), gamma);
-      }
-    }
+    rollout_.values(row0 + i) = values(i);
+    rollout_.log_probs(row0 + i) = DiagGaussianLogProb(
+        step_actions_.row(i).data(), means.row(i).data(), inverse_variance_.data(), log_norm, a);
   }
+  rollout_.actions.middleRows(row0, n) = step_actions_;
+  clipped_actions_ = step_actions_;
+  ClipToActionBounds(env.spec(), clipped_actions_);
+}
+
+void PpoTrainer::RecordStep(const VectorEnv& env, int row0) {
+  // As VecNormalize: the statistics take in the new observations (reset ones where an
+  // episode ended) before they normalise anything, final observations included.
+  if (params_.normalize_observations) {
+    UpdateRunningMeanStd(env.observations(), state_.observation_rms);
+  }
+  const Eigen::VectorXf& rewards = env.rewards();
+  const std::vector<uint8_t>& terminated = env.terminated();
+  const std::vector<uint8_t>& truncated = env.truncated();
+  bootstrap_rows_.clear();
+  for (int i = 0; i < num_envs_; ++i) {
+    state_.running_episodes[i].Add(rewards(i));
+    const bool done = terminated[i] || truncated[i];
+    rollout_.dones[row0 + i] = done;
+    rollout_.rewards(row0 + i) = rewards(i);
+    if (done) {
+      const core::EpisodeTally episode = state_.running_episodes[i].TakeAndClear();
+      RecordEpisode(episode.episode_return, episode.length);
+    }
+    if (truncated[i] && !terminated[i]) bootstrap_rows_.push_back(i);
+  }
+}
+
+void PpoTrainer::BootstrapTruncations(const VectorEnv& env, int row0) {
+  if (bootstrap_rows_.empty()) return;
+  const float gamma = static_cast<float>(params_.gamma);
+  const Eigen::VectorXf& rewards = env.rewards();
+  const int k = static_cast<int>(bootstrap_rows_.size());
+  for (int r = 0; r < k; ++r) {
+    final_input_.row(r) = env.final_observations().row(bootstrap_rows_[r]);
+  }
+  auto finals = final_input_.topRows(k);
+  if (params_.normalize_observations) {
+    NormalizeObservations(state_.observation_rms, finals, finals);
+  }
+  ActorCriticForward<float>(layout_, state_.parameters.data(), finals, rollout_ws_);
+  const auto final_values = Values(layout_, rollout_ws_, k);
+  for (int r = 0; r < k; ++r) {
+    const int i = bootstrap_rows_[r];
+    rollout_.rewards(row0 + i) =
+        BootstrappedReward(rewards(i), false, true, final_values(r), gamma);
+  }
+}
+
+void PpoTrainer::FinishRollout(const VectorEnv& env) {
   PolicyInput(env.observations(), step_input_);
-  ActorCriticForward<float>(layout_, p, step_input_, rollout_ws_);
-  last_values_ = Values(layout_, rollout_ws_, n);
-  ComputeGae(last_values_, gamma, static_cast<float>(params_.gae_lambda), rollout_);
+  ActorCriticForward<float>(layout_, state_.parameters.data(), step_input_, rollout_ws_);
+  last_values_ = Values(layout_, rollout_ws_, num_envs_);
+  ComputeGae(last_values_, static_cast<float>(params_.gamma),
+             static_cast<float>(params_.gae_lambda), rollout_);
 }
 
 void PpoTrainer::SetParameters(const Eigen::VectorXf& parameters) {
@@ -511,60 +302,75 @@ void PpoTrainer::SetParameters(const Eigen::VectorXf& parameters) {
   state_.adam = nn::MakeAdamState(layout_.parameter_count);
 }
 
+// Sums over one update's minibatches, for its statistics.
+struct PpoTrainer::UpdateSums {
+  double policy_loss = 0.0, value_loss = 0.0, entropy_loss = 0.0, clip_fraction = 0.0;
+  double grad_norm = 0.0;
+  double last_epoch_kl = 0.0, last_loss = 0.0;
+  int64_t minibatches = 0, last_epoch_minibatches = 0;
+};
+
 PpoStats PpoTrainer::Update() {
   const int total = rollout_.size();
   const int batch = params_.batch_size;
-  PpoLossCoefficients coefficients;
-  coefficients.clip_range = params_.clip_range;
-  coefficients.ent_coef = params_.ent_coef;
-  coefficients.vf_coef = params_.vf_coef;
-  coefficients.normalize_advantage = params_.normalize_advantage;
-  nn::AdamParams adam;
-  adam.learning_rate = params_.learning_rate;
-  adam.eps = params_.adam_eps;
-
-  double policy_sum = 0.0, value_sum = 0.0, entropy_sum = 0.0, clip_sum = 0.0, norm_sum = 0.0;
-  double kl_sum = 0.0, last_loss = 0.0;
-  int64_t minibatches = 0, last_epoch_minibatches = 0;
+  const PpoLossCoefficients coefficients = LossCoefficientsOf(params_);
+  const nn::AdamParams adam = AdamParamsOf(params_);
+  UpdateSums sums;
   for (int epoch = 0; epoch < params_.n_epochs; ++epoch) {
-    // A fresh permutation of all samples each epoch (np.random.permutation in SB3), by
-    // Fisher-Yates on this trainer's own Rng.
-    for (int i = 0; i < total; ++i) permutation_[i] = i;
-    for (int i = total - 1; i > 0; --i) {
-      const int j = static_cast<int>(state_.shuffle_rng.Uniform() * (i + 1));
-      std::swap(permutation_[i], permutation_[j]);
-    }
-    kl_sum = 0.0;
-    last_epoch_minibatches = 0;
+    ShuffleSamples();
+    sums.last_epoch_kl = 0.0;
+    sums.last_epoch_minibatches = 0;
     for (int start = 0; start < total; start += batch) {
       const int m = std::min(batch, total - start);
-      for (int k = 0; k < m; ++k) {
-        const int src = permutation_[start + k];
-        minibatch_observations_.row(k) = rollout_.observations.row(src);
-        minibatch_actions_.row(k) = rollout_.actions.row(src);
-        minibatch_log_probs_(k) = rollout_.log_probs(src);
-        minibatch_advantages_(k) = rollout_.advantages(src);
-        minibatch_returns_(k) = rollout_.returns(src);
-      }
-      const PpoLossStats s = PpoLossAndGradient<float>(
-          layout_, state_.parameters.data(), minibatch_observations_.topRows(m),
-          minibatch_actions_.topRows(m), minibatch_log_probs_.head(m),
-          minibatch_advantages_.head(m), minibatch_returns_.head(m), coefficients, loss_ws_,
-          gradient_.data());
-      norm_sum += nn::ClipGradientNorm(gradient_, params_.max_grad_norm);
-      nn::AdamStep(adam, gradient_, state_.adam, state_.parameters);
-      policy_sum += s.policy_loss;
-      value_sum += s.value_loss;
-      entropy_sum += s.entropy_loss;
-      clip_sum += s.clip_fraction;
-      kl_sum += s.approx_kl;
-      last_loss = s.loss;
-      ++minibatches;
-      ++last_epoch_minibatches;
+      GatherMinibatch(start, m);
+      TrainMinibatch(m, coefficients, adam, sums);
     }
   }
   ++state_.iterations;
+  return StatsOf(sums);
+}
 
+void PpoTrainer::ShuffleSamples() {
+  // A fresh permutation of all samples each epoch (np.random.permutation in SB3), by
+  // Fisher-Yates on this trainer's own Rng.
+  const int total = rollout_.size();
+  for (int i = 0; i < total; ++i) permutation_[i] = i;
+  for (int i = total - 1; i > 0; --i) {
+    const int j = static_cast<int>(state_.shuffle_rng.Uniform() * (i + 1));
+    std::swap(permutation_[i], permutation_[j]);
+  }
+}
+
+void PpoTrainer::GatherMinibatch(int start, int m) {
+  for (int k = 0; k < m; ++k) {
+    const int src = permutation_[start + k];
+    minibatch_observations_.row(k) = rollout_.observations.row(src);
+    minibatch_actions_.row(k) = rollout_.actions.row(src);
+    minibatch_log_probs_(k) = rollout_.log_probs(src);
+    minibatch_advantages_(k) = rollout_.advantages(src);
+    minibatch_returns_(k) = rollout_.returns(src);
+  }
+}
+
+void PpoTrainer::TrainMinibatch(int m, const PpoLossCoefficients& coefficients,
+                                const nn::AdamParams& adam, UpdateSums& sums) {
+  const PpoLossStats s = PpoLossAndGradient<float>(
+      layout_, state_.parameters.data(), minibatch_observations_.topRows(m),
+      minibatch_actions_.topRows(m), minibatch_log_probs_.head(m), minibatch_advantages_.head(m),
+      minibatch_returns_.head(m), coefficients, loss_ws_, gradient_.data());
+  sums.grad_norm += nn::ClipGradientNorm(gradient_, params_.max_grad_norm);
+  nn::AdamStep(adam, gradient_, state_.adam, state_.parameters);
+  sums.policy_loss += s.policy_loss;
+  sums.value_loss += s.value_loss;
+  sums.entropy_loss += s.entropy_loss;
+  sums.clip_fraction += s.clip_fraction;
+  sums.last_epoch_kl += s.approx_kl;
+  sums.last_loss = s.loss;
+  ++sums.minibatches;
+  ++sums.last_epoch_minibatches;
+}
+
+PpoStats PpoTrainer::StatsOf(const UpdateSums& sums) const {
   PpoStats stats;
   stats.timesteps = state_.timesteps;
   stats.iterations = state_.iterations;
@@ -573,13 +379,13 @@ PpoStats PpoTrainer::Update() {
   const int64_t window = std::min<int64_t>(state_.recent_count, kEpisodeWindow);
   stats.mean_episode_length = window == 0 ? std::numeric_limits<double>::quiet_NaN()
                                           : state_.recent_lengths.head(window).mean();
-  stats.policy_loss = policy_sum / minibatches;
-  stats.value_loss = value_sum / minibatches;
-  stats.entropy_loss = entropy_sum / minibatches;
-  stats.clip_fraction = clip_sum / minibatches;
-  stats.grad_norm = norm_sum / minibatches;
-  stats.approx_kl = kl_sum / last_epoch_minibatches;
-  stats.loss = last_loss;
+  stats.policy_loss = sums.policy_loss / sums.minibatches;
+  stats.value_loss = sums.value_loss / sums.minibatches;
+  stats.entropy_loss = sums.entropy_loss / sums.minibatches;
+  stats.clip_fraction = sums.clip_fraction / sums.minibatches;
+  stats.grad_norm = sums.grad_norm / sums.minibatches;
+  stats.approx_kl = sums.last_epoch_kl / sums.last_epoch_minibatches;
+  stats.loss = sums.last_loss;
   stats.explained_variance = ExplainedVariance(rollout_);
   const auto log_std = state_.parameters.segment(layout_.log_std_offset, layout_.shape.action_size);
   stats.std = 0.0;
