@@ -93,7 +93,8 @@ airpilot_tests(results_test DEPS airpilot_results
       experiments/results/statistics_test.cc experiments/results/json_writer_test.cc
       experiments/results/table_writer_test.cc)
 airpilot_tests(sweep_test COUNT_ALLOCATIONS DEPS airpilot_sweep
-  SOURCES experiments/sweep/run_inputs_test.cc experiments/sweep/sweep_test.cc
+  SOURCES experiments/sweep/run_inputs_test.cc experiments/sweep/sweep_scheduler_test.cc
+      experiments/sweep/sweep_test.cc
       experiments/sweep/training_store_test.cc)
 airpilot_tests(cli_test DEPS airpilot_cli
   SOURCES experiments/cli/cli_common_test.cc experiments/cli/cli_test.cc

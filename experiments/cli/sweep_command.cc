@@ -2,11 +2,13 @@
 // local scheduler, or an sbatch job-array script (--emit-slurm) -> one HDF5 results file, a log
 // file beside it, progress on stderr.
 #include <fmt/format.h>
+#include <signal.h>
 #include <spdlog/sinks/basic_file_sink.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -16,6 +18,7 @@
 #include "common/atomic_file.h"
 #include "common/errors.h"
 #include "common/output_lock.h"
+#include "common/stop_token.h"
 #include "experiments/cli/cli_common.h"
 #include "experiments/results/json_writer.h"
 #include "experiments/sweep/sweep.h"
@@ -39,6 +42,38 @@ struct SweepCommandOptions {
   bool list = false;
   std::string log_level = "info";
   double commit_interval_s = 2.0;
+};
+
+// The token of the sweep this command runs, for the signal handler: signals are process-wide, so
+// the command (not the sweep library) holds the one piece of state they need.
+std::atomic<StopToken*> g_sweep_stop{nullptr};
+
+void OnStopSignal(int signal) {
+  if (StopToken* token = g_sweep_stop.load()) token->Request(signal);
+}
+
+// SIGINT / SIGTERM request a stop of `token` while alive; the old handlers come back after.
+class StopOnSignals {
+ public:
+  explicit StopOnSignals(StopToken& token) {
+    g_sweep_stop = &token;
+    struct sigaction action {};
+    action.sa_handler = OnStopSignal;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, &old_int_);
+    sigaction(SIGTERM, &action, &old_term_);
+  }
+  ~StopOnSignals() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+    g_sweep_stop = nullptr;
+  }
+  StopOnSignals(const StopOnSignals&) = delete;
+  StopOnSignals& operator=(const StopOnSignals&) = delete;
+
+ private:
+  struct sigaction old_int_ {};
+  struct sigaction old_term_ {};
 };
 
 std::string ShellQuote(const std::string& s) {
@@ -259,6 +294,11 @@ int RunSweepCommand(const SweepCommandOptions& o, const CLI::App& cmd) {
   for (const PlannedRun& r : plan.runs)
     selected += !options.shard || r.index % options.shard->second == options.shard->first;
   SweepProgress progress(stderr, isatty(STDERR_FILENO), selected, 0);
+  // Held through the last commit: a Ctrl-C that comes after the last run, while the results file
+  // is written, still ends the sweep cleanly (the commit completes) instead of killing it.
+  StopToken stop;
+  options.stop = &stop;
+  const StopOnSignals signals(stop);
   const SweepOutcome r = RunSweep(plan, options, progress, *log);
   if (o.common.json) {
     JsonWriter j;

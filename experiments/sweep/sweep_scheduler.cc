@@ -3,13 +3,11 @@
 #include <fmt/format.h>
 #include <poll.h>
 #include <sched.h>
-#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
-#include <csignal>
+#include <cstring>
 #include <deque>
 #include <filesystem>
 #include <fstream>
@@ -28,31 +26,6 @@ namespace airpilot {
 namespace {
 
 namespace fs = std::filesystem;
-
-// Set by SIGINT / SIGTERM; the loop polls it. The one piece of process-wide state, as signals are.
-std::atomic<int> g_stop_signal{0};
-
-void OnStopSignal(int signal) { g_stop_signal = signal; }
-
-class StopSignals {
- public:
-  StopSignals() {
-    g_stop_signal = 0;
-    struct sigaction action {};
-    action.sa_handler = OnStopSignal;
-    sigemptyset(&action.sa_mask);
-    sigaction(SIGINT, &action, &old_int_);
-    sigaction(SIGTERM, &action, &old_term_);
-  }
-  ~StopSignals() {
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
-  }
-
- private:
-  struct sigaction old_int_ {
-  }, old_term_{};
-};
 
 std::string TailOf(const std::string& path, size_t max_lines) {
   std::ifstream in(path);
@@ -123,7 +96,7 @@ class SweepExecution {
   // --resume: what earlier calls finished (complete in the file, or as part files) is not run
   // again; the rest is queued in plan order.
   void FindFinishedRuns();
-  // Runs the queue J children at a time until it is empty or a stop signal came, committing
+  // Runs the queue J children at a time until it is empty or a stop was requested, committing
   // finished runs as it goes.
   void RunChildren();
   // The last commit; the parts folder goes once every run is complete.
@@ -136,6 +109,7 @@ class SweepExecution {
   void SetAsideDamagedSnapshots();
   // Before the parts folder goes: its set-aside snapshots move to <out>.damaged/<key>/.
   void KeepDamagedSnapshots();
+  bool StopRequested() const { return o_.stop && o_.stop->requested(); }
   std::string StoreRoot() const { return (fs::path(parts_dir_) / "train").string(); }
   // BadInputError naming the file when a run in `root` read another version of a file
   // the planned runs read (by name: RunInput::name).
@@ -307,7 +281,7 @@ void SweepExecution::FinishRun(const PlannedRun& run, const RunFiles& files,
     fs::remove(files.toml, ec);
     fs::remove_all(files.work, ec);
     log_.info("run {} ({}, seed {}) complete", run.id, run.controller, run.seed);
-  } else if (g_stop_signal) {
+  } else if (StopRequested()) {
     log_.warn("run {} stopped by the interruption; it will run again with --resume", run.id);
   } else {
     const std::string written = result.ok() ? PartRunId(files.part) : "";
@@ -410,11 +384,14 @@ void SweepExecution::RunChildren() {
 
   bool stopping = false;
   while (held_ > 0 || (!queue_.empty() && !stopping)) {
-    if ((g_stop_signal || !outcome_.commit_error.empty()) && !stopping) {
+    if ((StopRequested() || !outcome_.commit_error.empty()) && !stopping) {
       stopping = true;
       progress_.Clear();
-      log_.warn("{}: stopping; completed runs are kept",
-                g_stop_signal ? strsignal(g_stop_signal) : "cannot write the results file");
+      const int signal = StopRequested() ? o_.stop->signal() : 0;
+      log_.warn("{}: stopping; completed runs are kept", signal ? strsignal(signal)
+                                                         : StopRequested()
+                                                             ? "stop requested"
+                                                             : "cannot write the results file");
       for (auto& worker : workers_) worker->Stop();
     }
     if (!stopping) {
@@ -445,7 +422,7 @@ void SweepExecution::RunChildren() {
     CommitWhenDue();
     progress_.Draw();
   }
-  outcome_.interrupted = g_stop_signal != 0 || !queue_.empty();
+  outcome_.interrupted = StopRequested() || !queue_.empty();
 }
 
 SweepOutcome SweepExecution::Finish() {
@@ -475,15 +452,12 @@ int UsableCores() {
 
 SweepOutcome RunSweep(const SweepPlan& plan, const SweepOptions& o, SweepProgress& progress,
                       spdlog::logger& log) {
-  // Held through the last commit: a Ctrl-C that comes after the last run, while the results file
-  // is written, still ends the sweep cleanly (the commit completes) instead of killing it.
-  StopSignals signals;
   SweepExecution sweep(plan, o, progress, log);
   sweep.CheckOutput();
   sweep.FindFinishedRuns();
   sweep.RunChildren();
   SweepOutcome outcome = sweep.Finish();
-  outcome.interrupted = outcome.interrupted || g_stop_signal != 0;
+  outcome.interrupted = outcome.interrupted || (o.stop && o.stop->requested());
   return outcome;
 }
 

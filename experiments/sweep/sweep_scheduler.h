@@ -2,7 +2,8 @@
 // time, sharing the cores between them (each gets cores / J VecEnv threads) -> each finished run
 // merged into the results file, which is only ever replaced whole (temporary name + rename), so
 // a kill at any moment leaves every run committed so far readable. Failed runs are recorded and
-// the rest go on; --resume skips runs already complete; SIGINT / SIGTERM stop cleanly.
+// the rest go on; --resume skips runs already complete; a stop token (the command sets it on SIGINT
+// / SIGTERM) stops it cleanly.
 #pragma once
 
 #include <spdlog/logger.h>
@@ -12,6 +13,7 @@
 #include <utility>
 
 #include "common/errors.h"
+#include "common/stop_token.h"
 #include "experiments/sweep/progress.h"
 #include "experiments/sweep/sweep.h"
 
@@ -28,6 +30,9 @@ struct SweepOptions {
   // The results file is rewritten (a copy of it plus the new runs) at most this often, and at
   // most every 20 x the cost of one rewrite, so that rewriting stays a small share of the time.
   double commit_interval_s = 2.0;
+  // Once requested, no run starts and the running ones are stopped (to run again with --resume);
+  // completed runs are committed. Null: only the runs' end ends the sweep. Must outlive the call.
+  const StopToken* stop = nullptr;
 };
 
 struct SweepOutcome {

@@ -1,0 +1,122 @@
+// The scheduler stops on its own stop token: no signal handler, no process-wide flag, so a second
+// sweep in the same process starts clean and the process's signal dispositions are left alone.
+#include "experiments/sweep/sweep_scheduler.h"
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spdlog/sinks/null_sink.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "common/stop_token.h"
+#include "tests/support/temp_dir.h"
+
+namespace airpilot {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Four runs without training, one episode each: short, and more than one to stop between.
+constexpr const char* kSweep = R"([evaluation]
+episodes = 1
+trajectories = 0
+
+[sweep]
+name = "stoppable"
+seeds = 4
+
+[sweep.axes]
+"run.controller" = ["px4-default"]
+)";
+
+class SweepSchedulerTest : public ::testing::Test {
+ protected:
+  SweepOutcome Sweep(const SweepPlan& plan, const StopToken* stop, bool resume) {
+    SweepOptions o;
+    o.out = out_;
+    o.resume = resume;
+    o.jobs = 1;
+    o.cores = 1;
+    o.commit_interval_s = 0;
+    o.airpilot_binary = std::string(AIRPILOT_BINARY_DIR) + "/bin/airpilot";
+    o.stop = stop;
+    SweepProgress progress(stderr, false, static_cast<int>(plan.runs.size()), 0);
+    spdlog::logger log("sweep", std::make_shared<spdlog::sinks::null_sink_mt>());
+    return RunSweep(plan, o, progress, log);
+  }
+
+  airpilot::testing::TempDir temp_{"sweep_scheduler_test"};
+  const std::string file_ = (temp_.path() / "stoppable.toml").string();
+  const std::string out_ = (temp_.path() / "r.h5").string();
+};
+
+struct sigaction Disposition(int signal) {
+  struct sigaction now {};
+  sigaction(signal, nullptr, &now);
+  return now;
+}
+
+TEST_F(SweepSchedulerTest, StopsOnItsTokenAndASecondCallStartsClean) {
+  std::ofstream(file_) << kSweep;
+  const SweepPlan plan = PlanSweep(file_, {});
+  ASSERT_EQ(plan.runs.size(), 4u);
+  const auto int_before = Disposition(SIGINT).sa_handler;
+  const auto term_before = Disposition(SIGTERM).sa_handler;
+
+  // A token requested before the call: no run starts, an empty results file, interrupted.
+  StopToken stopped;
+  stopped.Request();
+  SweepOutcome r = Sweep(plan, &stopped, false);
+  EXPECT_TRUE(r.interrupted);
+  EXPECT_EQ(r.complete, 0);
+  EXPECT_EQ(r.failed, 0);
+  EXPECT_TRUE(fs::exists(out_));
+
+  // Requested from another thread once the first run is committed (the file is replaced on each
+  // commit; commit_interval 0 commits as soon as a run ends): the sweep stops with that run kept.
+  StopToken mid;
+  fs::remove(out_);
+  fs::remove_all(PartsFolder(out_));
+  std::thread stopper([&] {
+    const fs::path parts = PartsFolder(out_);
+    // The parts folder goes at the end of a sweep that completes: stop before that, or give up.
+    while (!mid.requested()) {
+      std::error_code ec;
+      bool part_done = false;
+      for (const auto& e : fs::directory_iterator(parts, ec)) {
+        part_done = part_done || e.path().extension() == ".h5";
+      }
+      if (part_done || fs::exists(out_)) mid.Request(SIGINT);
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+  });
+  r = Sweep(plan, &mid, false);
+  stopper.join();
+  EXPECT_TRUE(r.interrupted);
+  EXPECT_LT(r.complete, 4);
+  EXPECT_EQ(r.failed, 0);
+  EXPECT_TRUE(fs::exists(PartsFolder(out_)));  // kept for --resume
+
+  // A fresh token: the stop of the calls before does not carry over; the rest runs.
+  StopToken fresh;
+  r = Sweep(plan, &fresh, true);
+  EXPECT_FALSE(r.interrupted);
+  EXPECT_EQ(r.complete, 4);
+  EXPECT_EQ(r.failed, 0);
+  EXPECT_FALSE(fs::exists(PartsFolder(out_)));
+  // And no token at all: nothing to stop it.
+  fs::remove(out_);
+  r = Sweep(plan, nullptr, false);
+  EXPECT_FALSE(r.interrupted);
+  EXPECT_EQ(r.complete, 4);
+
+  // The library installed no signal handler.
+  EXPECT_EQ(Disposition(SIGINT).sa_handler, int_before);
+  EXPECT_EQ(Disposition(SIGTERM).sa_handler, term_before);
+}
+
+}  // namespace
+}  // namespace airpilot
