@@ -97,10 +97,20 @@ add_custom_target(airpilot_git_commit
 add_dependencies(airpilot_results airpilot_git_commit)
 target_include_directories(airpilot_results PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_compile_definitions(airpilot_results PRIVATE AIRPILOT_VERSION="${PROJECT_VERSION}")
-# Where the shipped models live, for the command's defaults and the tests.
-target_compile_definitions(airpilot_config PRIVATE AIRPILOT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
-# Where `airpilot run` finds the Python package for train.learner = "sb3" (python/CMakeLists.txt).
-target_compile_definitions(airpilot_cli PRIVATE AIRPILOT_PYTHON_DIR="${PROJECT_BINARY_DIR}/python")
+# The data folder: relative model paths resolve (after the config's folder and the working
+# folder) against share/airpilot beside the binary, found at run time (experiments/config/
+# data_paths.h), so an install can move. In the build tree it holds links into the source tree;
+# `cmake --install` copies the same layout to PREFIX/share/airpilot.
+set(airpilot_data models experiments/configs analysis)
+foreach(dir ${airpilot_data})
+  get_filename_component(parent ${PROJECT_BINARY_DIR}/share/airpilot/${dir} DIRECTORY)
+  file(MAKE_DIRECTORY ${parent})
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${dir} ${PROJECT_BINARY_DIR}/share/airpilot/${dir} SYMBOLIC)
+endforeach()
+install(DIRECTORY models/ DESTINATION share/airpilot/models)
+install(DIRECTORY experiments/configs/ DESTINATION share/airpilot/experiments/configs)
+install(DIRECTORY analysis/ DESTINATION share/airpilot/analysis
+        PATTERN __pycache__ EXCLUDE)
 
 if(AIRPILOT_BUILD_PYTHON AND NOT AIRPILOT_SANITIZE)
   add_subdirectory(python)
@@ -108,6 +118,7 @@ endif()
 
 add_executable(airpilot experiments/cli/airpilot_main.cc)
 target_link_libraries(airpilot PRIVATE airpilot_cli)
+install(TARGETS airpilot RUNTIME DESTINATION bin)
 
 if(AIRPILOT_BUILD_TESTS)
   enable_testing()

@@ -22,6 +22,9 @@ struct Param {
   double lo = -1e300;  // inclusive range; for kVec3 it applies to every component
   double hi = 1e300;
   std::vector<std::string> choices;  // kChoice only
+  // A path (kString): receives the folder its relative value resolves against, that of the config
+  // file that set it ("" when none did); null for other keys.
+  std::string* folder = nullptr;
 };
 
 // Collects the fields of one section. Fields are added in the order they are printed.
@@ -40,6 +43,11 @@ class ParamList {
   }
   void Add(const std::string& name, std::string& v, const std::string& doc) {
     params_.push_back({name, ParamKind::kString, &v, "", doc, 0, 0, {}});
+  }
+  // A file path: `folder` receives the folder of the config file that set it (see Param::folder).
+  void AddPath(const std::string& name, std::string& v, std::string& folder,
+               const std::string& doc) {
+    params_.push_back({name, ParamKind::kString, &v, "", doc, 0, 0, {}, &folder});
   }
   void AddChoice(const std::string& name, std::string& v, std::vector<std::string> choices,
                  const std::string& doc) {

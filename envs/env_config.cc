@@ -6,7 +6,10 @@
 namespace airpilot {
 
 void ModelParams::Describe(ParamList& p) {
-  p.Add("path", path, "MJCF scene with the Clover (relative paths: from the project root)");
+  // The doc is written into every resolved config, which run ids hash: kept as it was (the
+  // project root is the installed data folder's layout; docs/configuration.md says the order).
+  p.AddPath("path", path, folder,
+            "MJCF scene with the Clover (relative paths: from the project root)");
   p.AddChoice("mass_set", mass_set, {"file", "clover-cad"},
               "file: the MJCF's mass and inertia (1.5 kg); clover-cad: 0.7 kg, CAD inertia");
   p.Add("rotor_drag", rotor_drag, "Gazebo rotor drag, linear in the in-plane airspeed");

@@ -15,3 +15,9 @@ set(package_files __init__.py _env.py _vec_env.py _sb3.py sb3_run.py)
 foreach(file ${package_files})
   configure_file(airpilot/${file} ${package_dir}/${file} COPYONLY)
 endforeach()
+# Installed where /usr/bin/python3 looks under a prefix (PREFIX/lib/python3/dist-packages, set
+# PYTHONPATH to it for another prefix than /usr); the module finds PREFIX/share/airpilot from there.
+install(TARGETS airpilot_python LIBRARY DESTINATION lib/python3/dist-packages/airpilot)
+foreach(file ${package_files})
+  install(FILES ${package_dir}/${file} DESTINATION lib/python3/dist-packages/airpilot)
+endforeach()

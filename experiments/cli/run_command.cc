@@ -29,14 +29,30 @@ namespace {
 // train.learner = "sb3": this process becomes `/usr/bin/python3 -m airpilot.sb3_run` (exec, so a
 // sweep's child, a Slurm task and a user's command line all get the same process, its progress
 // lines, log and exit status) with the resolved config written beside the work folder.
-int HandToSb3(const RunCommandOptions& o, const std::string& toml) {
+// The folder holding the airpilot Python package, found beside the command as CMake puts it:
+// PREFIX/lib/python3/dist-packages once installed, build/python in a build tree; "" when neither.
+std::string PythonPackageFolder(std::string* tried) {
   namespace fs = std::filesystem;
-  const std::string package = AIRPILOT_PYTHON_DIR;
-  if (!fs::exists(fs::path(package) / "airpilot" / "sb3_run.py")) {
+  std::error_code ec;
+  const fs::path bin = fs::read_symlink("/proc/self/exe", ec).parent_path();
+  for (const fs::path& dir :
+       {bin / ".." / "lib" / "python3" / "dist-packages", bin / ".." / "python"}) {
+    const fs::path folder = dir.lexically_normal();
+    *tried += (tried->empty() ? "" : ", ") + (folder / "airpilot").string();
+    if (fs::exists(folder / "airpilot" / "sb3_run.py", ec)) return folder.string();
+  }
+  return "";
+}
+
+int HandToSb3(const RunCommandOptions& o, const std::string& toml, const std::string& file) {
+  namespace fs = std::filesystem;
+  std::string tried;
+  const std::string package = PythonPackageFolder(&tried);
+  if (package.empty()) {
     throw BadInputError(
         "train.learner = \"sb3\" needs the airpilot Python package, "
-        "which this build lacks (" +
-        package + "/airpilot; build with -DAIRPILOT_BUILD_PYTHON=ON)");
+        "which this build lacks (tried " +
+        tried + "; build with -DAIRPILOT_BUILD_PYTHON=ON)");
   }
   const std::string work_dir = o.work_dir.empty() ? o.out + ".work" : o.work_dir;
   fs::create_directories(work_dir);
@@ -53,6 +69,12 @@ int HandToSb3(const RunCommandOptions& o, const std::string& toml) {
   std::vector<std::string> args = {"/usr/bin/python3", "-m",    "airpilot.sb3_run",
                                    config_path,        "--out", o.out};
   if (!o.work_dir.empty()) args.insert(args.end(), {"--work-dir", o.work_dir});
+  // The config is copied into the work folder: its paths still resolve from where it was.
+  std::error_code ec;
+  const std::string folder = !o.config_folder.empty()
+                                 ? o.config_folder
+                                 : fs::absolute(file, ec).parent_path().lexically_normal().string();
+  args.insert(args.end(), {"--config-folder", folder});
   if (!o.videos_dir.empty()) args.insert(args.end(), {"--videos-dir", o.videos_dir});
   if (!o.train_store.empty()) args.insert(args.end(), {"--train-store", o.train_store});
   if (o.threads > 0) args.insert(args.end(), {"--threads", std::to_string(o.threads)});
@@ -83,14 +105,14 @@ int RunOne(const RunCommandOptions& o) {
   const std::string& file = o.file.empty() ? o.common.config : o.file;
   auto models = o.models ? o.models : std::make_shared<ModelCache>();
   std::string toml;
-  RunConfig config = LoadRunConfig(file, o.common.sets, models, toml);
-  const std::string id = RunId(toml, ReadRunInputs(config.env.model.path));
+  RunConfig config = LoadRunConfig(file, o.common.sets, models, toml, o.config_folder);
+  const std::string id = RunId(toml, ReadRunInputs(config.env.model.path, config.env.model.folder));
   namespace fs = std::filesystem;
   OutputLock lock(o.out, "run");  // one writer per output: before the check that it is new
   CheckNewOutputFile(o.out);
   if (config.train.learner == "sb3" && FindController(config.run.controller).needs_policy) {
     lock.KeepAcrossExec();  // the learner holds it until it has written --out
-    return HandToSb3(o, toml);
+    return HandToSb3(o, toml, file);
   }
   RunOptions options;
   options.work_dir = o.work_dir.empty() ? o.out + ".work" : o.work_dir;

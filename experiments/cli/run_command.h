@@ -19,6 +19,9 @@ struct RunCommandOptions {
   std::string train_store;  // a training store shared with other runs ("" = none)
   int threads = 0;
   bool progress = false;
+  // Where relative paths in the config resolve, for a config written elsewhere (a sweep's run in
+  // its parts folder: the sweep file's folder); "" = the config file's own folder.
+  std::string config_folder;
   // Parsed models, kept across a worker's runs (models are immutable once loaded); a fresh cache
   // when null.
   std::shared_ptr<ModelCache> models;

@@ -25,6 +25,7 @@ namespace airpilot {
 namespace {
 
 struct WorkerOptions {
+  std::string config_folder;
   std::string videos_dir;
   std::string train_store;
   int threads = 0;
@@ -69,6 +70,7 @@ int RunJob(const WorkerOptions& w, const std::array<std::string, 4>& job,
   o.out = job[1];
   o.work_dir = job[2];
   o.videos_dir = w.videos_dir;
+  o.config_folder = w.config_folder;
   o.train_store = w.train_store;
   o.threads = w.threads;
   o.progress = true;
@@ -103,6 +105,8 @@ void RegisterWorkerCommand(CLI::App& app, int* exit_code) {
   CLI::App* cmd = app.add_subcommand("worker", "a sweep's child: runs from stdin, one at a time");
   cmd->group("");  // hidden: the sweep starts it
   cmd->add_option("--videos-dir", options->videos_dir, "folder for the runs' [render] videos");
+  cmd->add_option("--config-folder", options->config_folder,
+                  "where the runs' relative paths resolve (the sweep file's folder)");
   cmd->add_option("--train-store", options->train_store, "the runs' shared training store");
   cmd->add_option("--threads", options->threads, "VecEnv threads")->check(CLI::Range(1, 1024));
   cmd->callback([options, exit_code] {

@@ -67,8 +67,10 @@ struct FileIssue {
 // issues collected; one instance per load.
 class Loader {
  public:
-  Loader(std::vector<Section>& sections, std::string source_name)
-      : sections_(sections), source_name_(std::move(source_name)) {
+  Loader(std::vector<Section>& sections, std::string source_name, const std::string& relative_to)
+      : sections_(sections),
+        source_name_(std::move(source_name)),
+        top_folder_(relative_to.empty() ? FolderOfFile(source_name_) : relative_to) {
     for (Section& s : sections_) {
       if (!by_name_.emplace(s.name, &s).second) {
         throw std::logic_error("config: two sections named '" + s.name + "'");
@@ -151,6 +153,7 @@ class Loader {
       return;
     }
     SetOrigin(qualified, where);
+    if (param->folder) *param->folder = top_folder_;  // a --set is the top file's
   }
 
   // Cross-field checks only make sense on values that all passed their own checks; a rejected
@@ -247,6 +250,14 @@ class Loader {
     chain_.pop_back();
   }
 
+  // The folder a path named in `file` resolves against: "" when it is no file ("(defaults)", a
+  // name standing for stored text), so that only the working and data folders are tried.
+  static std::string FolderOfFile(const std::string& file) {
+    std::error_code ec;
+    if (file.empty() || !std::filesystem::is_regular_file(file, ec)) return "";
+    return std::filesystem::absolute(file, ec).parent_path().lexically_normal().string();
+  }
+
   // The same file under two spellings ("a.toml", "./sub/../a.toml", a link) is one file.
   static std::string Identity(const std::string& file) {
     std::error_code ec;
@@ -302,6 +313,10 @@ class Loader {
             AddFileIssue(e->region, full + e->key_suffix + ": " + e->message);
           } else {
             SetOrigin(full, Where(toml_key.source()));
+            if (param->folder) {
+              const auto& file = toml_key.source().path;
+              *param->folder = !file || *file == source_name_ ? top_folder_ : FolderOfFile(*file);
+            }
           }
           continue;
         }
@@ -352,6 +367,7 @@ class Loader {
   std::vector<Section>& sections_;
   std::string source_name_;
   std::map<std::string, Section*> by_name_;
+  std::string top_folder_;                // for paths set by the top file or a --set
   std::map<std::string, Origin> origin_;  // "section.key" -> where it was last set
   int origin_sequence_ = 0;
   std::set<std::string> failed_;  // the wheres of overrides that failed
@@ -369,8 +385,9 @@ class Loader {
 
 void LoadConfigText(std::string_view toml_text, const std::string& source_name,
                     const std::vector<std::string>& sets, std::vector<Section>& sections,
-                    const std::set<std::string>& skip_tables, const std::vector<Override>& flags) {
-  Loader loader(sections, source_name);
+                    const std::set<std::string>& skip_tables, const std::vector<Override>& flags,
+                    const std::string& relative_to) {
+  Loader loader(sections, source_name, relative_to);
   const ParamSnapshot before(sections);
   try {
     loader.LoadText(toml_text, source_name, skip_tables);
@@ -402,12 +419,12 @@ std::string ReadConfigFile(const std::string& path) {
 
 void LoadConfig(const std::string& path, const std::vector<std::string>& sets,
                 std::vector<Section>& sections, const std::set<std::string>& skip_tables,
-                const std::vector<Override>& flags) {
+                const std::vector<Override>& flags, const std::string& relative_to) {
   if (path.empty()) {
-    LoadConfigText("", "(defaults)", sets, sections, skip_tables, flags);
+    LoadConfigText("", "(defaults)", sets, sections, skip_tables, flags, relative_to);
     return;
   }
-  LoadConfigText(ReadConfigFile(path), path, sets, sections, skip_tables, flags);
+  LoadConfigText(ReadConfigFile(path), path, sets, sections, skip_tables, flags, relative_to);
 }
 
 }  // namespace airpilot::config

@@ -37,15 +37,19 @@ constexpr int kMaxBaseFiles = 16;
 // belong to another reader, e.g. [sweep]). The flags' overrides come last, after the sets. A
 // cross-key check that fails blames the input (file line,
 // --set or flag) that set one of the keys it compares last, "(default)" when none was set.
+// A path key (ParamList::AddPath) learns the folder its value resolves against: that of the file
+// that set it (a base's for a base), the top file's for a --set or a flag; relative_to, when given,
+// stands for the top file's folder (a sweep's run, written to its parts folder, resolves as the
+// sweep file does).
 void LoadConfig(const std::string& path, const std::vector<std::string>& sets,
                 std::vector<Section>& sections, const std::set<std::string>& skip_tables = {},
-                const std::vector<Override>& flags = {});
+                const std::vector<Override>& flags = {}, const std::string& relative_to = "");
 
 // As LoadConfig, from TOML text; source_name stands for the file in messages ("x.toml:3:1").
 void LoadConfigText(std::string_view toml_text, const std::string& source_name,
                     const std::vector<std::string>& sets, std::vector<Section>& sections,
                     const std::set<std::string>& skip_tables = {},
-                    const std::vector<Override>& flags = {});
+                    const std::vector<Override>& flags = {}, const std::string& relative_to = "");
 
 // The text of a config file; ConfigError naming the path if it cannot be read.
 std::string ReadConfigFile(const std::string& path);

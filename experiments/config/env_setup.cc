@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "experiments/config/config_loader.h"
+#include "experiments/config/data_paths.h"
 #include "experiments/config/run_checks.h"
 
 namespace airpilot {
@@ -22,10 +23,10 @@ config::Section MakeSection(const std::string& name, Params& params,
 
 }  // namespace
 
-std::string ResolveModelPath(const std::string& path) {
-  const std::filesystem::path p(path);
-  if (p.is_absolute()) return path;
-  return (std::filesystem::path(AIRPILOT_SOURCE_DIR) / p).string();
+std::string ResolveModelPath(const std::string& path, const std::string& config_folder) {
+  const DataPathSearch search = FindDataPath(path, config_folder);
+  if (search.found.empty()) throw ModelError(path + ": " + search.NotFound());
+  return search.found;
 }
 
 std::shared_ptr<const QuadrotorModel> ModelCache::Get(const std::string& path) {
@@ -45,7 +46,7 @@ std::vector<config::Section> EnvSections(EnvConfig& c, std::shared_ptr<ModelCach
   if (!cache) cache = std::make_shared<ModelCache>();
   // The rate checks need the physics rate, which lives in the model file the config names.
   auto ModelOf = [cache](const EnvConfig& config) {
-    return cache->Get(ResolveModelPath(config.model.path));
+    return cache->Get(ResolveModelPath(config.model.path, config.model.folder));
   };
   std::vector<config::Section> sections;
   // The model's timestep is the model file's: its errors are on model.path and name the file.
@@ -147,8 +148,9 @@ RunConfig ReadRunConfig(const std::string& config_path, const std::vector<std::s
 
 std::shared_ptr<const QuadrotorModel> LoadModel(const EnvConfig& config,
                                                 const std::shared_ptr<ModelCache>& cache) {
-  if (cache) return cache->Get(ResolveModelPath(config.model.path));
-  return std::make_shared<const QuadrotorModel>(ResolveModelPath(config.model.path));
+  if (cache) return cache->Get(ResolveModelPath(config.model.path, config.model.folder));
+  return std::make_shared<const QuadrotorModel>(
+      ResolveModelPath(config.model.path, config.model.folder));
 }
 
 }  // namespace airpilot

@@ -36,8 +36,10 @@ class ModelCache {
 std::vector<config::Section> EnvSections(EnvConfig& config,
                                          std::shared_ptr<ModelCache> cache = nullptr);
 
-// Relative model paths are resolved against the project root (the source tree).
-std::string ResolveModelPath(const std::string& path);
+// A model path as the config names it -> the file it names: a relative one from config_folder
+// (ModelParams::folder), the working folder, then the data folder (data_paths.h). ModelError
+// naming every place tried when none has it.
+std::string ResolveModelPath(const std::string& path, const std::string& config_folder);
 
 // Everything a run reads from its config: the env's sections plus the agents'.
 struct RunConfig {

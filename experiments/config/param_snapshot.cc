@@ -18,6 +18,11 @@ ParamSnapshot::ParamSnapshot(const std::vector<Section>& sections) {
         case ParamKind::kString:
         case ParamKind::kChoice:
           saved_.emplace_back(p, *static_cast<std::string*>(p.ptr));
+          if (p.folder) {  // a path's folder goes back with it
+            Param folder = p;
+            folder.ptr = p.folder;
+            saved_.emplace_back(folder, *p.folder);
+          }
           break;
         case ParamKind::kVec3:
           saved_.emplace_back(p, *static_cast<Vec3Param*>(p.ptr));

@@ -8,6 +8,7 @@
 
 #include "common/errors.h"
 #include "envs/drone_env.h"
+#include "experiments/config/data_paths.h"
 #include "experiments/run/flight.h"
 
 namespace airpilot {
@@ -53,17 +54,17 @@ std::vector<config::Section> MissionSections(MissionConfig& c, std::shared_ptr<M
 }
 
 std::string ResolveScenePath(const std::string& scene) {
+  // A flag's path: from the working folder, then the data folder (data_paths.h).
+  const DataPathSearch search = FindDataPath(scene, "");
   std::error_code ec;
-  if (std::filesystem::is_regular_file(scene, ec)) {
-    return std::filesystem::absolute(scene, ec).string();
+  if (!search.found.empty() && std::filesystem::is_regular_file(search.found, ec)) {
+    return search.found;
   }
-  const std::string from_root = ResolveModelPath(scene);
-  if (std::filesystem::is_regular_file(from_root, ec)) return from_root;
-  if (std::filesystem::exists(scene, ec)) {
-    throw BadInputError("--scene " + scene + " is not a regular file (a folder or a device)");
+  if (!search.found.empty()) {
+    throw BadInputError("--scene " + scene +
+                        " is not a regular file (a folder or a device): " + search.found);
   }
-  throw BadInputError("--scene " + scene + ": no such file (relative paths are tried " +
-                      "from the working directory, then from the project root)");
+  throw BadInputError("--scene " + scene + ": " + search.NotFound());
 }
 
 ScenePlan PlanInScene(const mjModel* model, const std::string& source,

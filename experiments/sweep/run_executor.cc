@@ -25,7 +25,7 @@ RunRecord ExecuteRun(RunConfig config, const std::string& config_toml, const Run
                      std::shared_ptr<ModelCache> models) {
   const auto start = std::chrono::steady_clock::now();
   // Hashed before the model is loaded: what the id says the run read.
-  const RunInputs inputs = ReadRunInputs(config.env.model.path);
+  const RunInputs inputs = ReadRunInputs(config.env.model.path, config.env.model.folder);
   if (!models) models = std::make_shared<ModelCache>();
   if (options.threads > 0) config.env.vec_env.threads = options.threads;
   const auto progress = [&](const char* phase, int64_t done, int64_t total) {
@@ -81,7 +81,8 @@ RunRecord EvaluateRun(const RunConfig& config, const std::string& config_toml,
     if (options.on_progress) options.on_progress({phase, done, total});
   };
   RunRecord record;
-  const RunInputs read = inputs ? RunInputs{} : ReadRunInputs(config.env.model.path);
+  const RunInputs read =
+      inputs ? RunInputs{} : ReadRunInputs(config.env.model.path, config.env.model.folder);
   if (!inputs) inputs = &read;
   record.id = RunId(config_toml, *inputs);
   record.inputs = inputs->Text();

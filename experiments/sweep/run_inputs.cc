@@ -45,8 +45,8 @@ std::vector<Element> ElementsOf(const std::string& xml) {
 
 class InputReader {
  public:
-  InputReader(const std::string& model_path)
-      : main_(ResolveModelPath(model_path)),
+  InputReader(const std::string& model_path, const std::string& config_folder)
+      : main_(ResolveModelPath(model_path, config_folder)),
         main_dir_(fs::path(main_).parent_path()),
         name_dir_(fs::path(model_path).parent_path()) {}
 
@@ -110,13 +110,17 @@ std::string RunInputs::Text() const {
   return text;
 }
 
-RunInputs ReadRunInputs(const std::string& model_path) {
-  return InputReader(model_path).Read(model_path);
+RunInputs ReadRunInputs(const std::string& model_path, const std::string& config_folder) {
+  return InputReader(model_path, config_folder).Read(model_path);
 }
 
-const RunInputs& RunInputsCache::Of(const std::string& model_path) {
-  auto it = inputs_.find(model_path);
-  if (it == inputs_.end()) it = inputs_.emplace(model_path, ReadRunInputs(model_path)).first;
+const RunInputs& RunInputsCache::Of(const std::string& model_path,
+                                    const std::string& config_folder) {
+  const std::pair<std::string, std::string> key{model_path, config_folder};
+  auto it = inputs_.find(key);
+  if (it == inputs_.end()) {
+    it = inputs_.emplace(key, ReadRunInputs(model_path, config_folder)).first;
+  }
   return it->second;
 }
 

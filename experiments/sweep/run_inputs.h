@@ -29,18 +29,18 @@ struct RunInputs {
   std::string Text() const;
 };
 
-// The inputs of a run whose model.path is `model_path` (relative: from the project root, as the
-// model loader takes it). config::ConfigError naming model.path and the file when a file cannot
-// be read.
-RunInputs ReadRunInputs(const std::string& model_path);
+// The inputs of a run whose model.path is `model_path`, resolved as the model loader resolves it
+// (ResolveModelPath: config_folder is ModelParams::folder). config::ConfigError naming model.path
+// and the file when a file cannot be read; ModelError when the model file is nowhere.
+RunInputs ReadRunInputs(const std::string& model_path, const std::string& config_folder = "");
 
 // One read per model path (a sweep's runs mostly share one).
 class RunInputsCache {
  public:
-  const RunInputs& Of(const std::string& model_path);
+  const RunInputs& Of(const std::string& model_path, const std::string& config_folder);
 
  private:
-  std::map<std::string, RunInputs> inputs_;
+  std::map<std::pair<std::string, std::string>, RunInputs> inputs_;
 };
 
 // The run id: 16 hex digits of FNV-1a 64 of the resolved config text followed by the inputs'

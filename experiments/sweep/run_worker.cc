@@ -32,14 +32,15 @@ std::string PartRunId(const std::string& part) {
 }
 
 RunWorker::RunWorker(const std::string& binary, int threads, const std::string& videos_dir,
-                     const std::string& train_store) {
+                     const std::string& train_store, const std::string& config_folder) {
   ProcessOptions o;
   o.in = ProcessOptions::Stream::kPipe;
   o.out = ProcessOptions::Stream::kPipe;
   o.err = ProcessOptions::Stream::kCapture;  // the worker's own errors; runs write their logs
   process_ = std::make_unique<Subprocess>(
       std::vector<std::string>{binary, "worker", "--threads", std::to_string(threads),
-                               "--videos-dir", videos_dir, "--train-store", train_store},
+                               "--videos-dir", videos_dir, "--train-store", train_store,
+                               "--config-folder", config_folder},
       o);
 }
 

@@ -329,10 +329,11 @@ void DeriveRunConfig(RunConfig& c) {
 }
 
 RunConfig LoadRunConfig(const std::string& path, const std::vector<std::string>& sets,
-                        std::shared_ptr<ModelCache> models, std::string& toml) {
+                        std::shared_ptr<ModelCache> models, std::string& toml,
+                        const std::string& relative_to) {
   RunConfig config;
   std::vector<config::Section> sections = RunSections(config, std::move(models));
-  config::LoadConfig(path, sets, sections, {"sweep"});
+  config::LoadConfig(path, sets, sections, {"sweep"}, {}, relative_to);
   DeriveRunConfig(config);
   toml = config::ToToml(sections);
   return config;
@@ -444,7 +445,7 @@ void ExpandProduct(const std::string& path, const std::vector<std::string>& sets
       run.seed = seed;
       run.controller = config.run.controller;
       run.config_toml = e.toml.Write(sections);
-      run.inputs = e.inputs.Of(config.env.model.path);
+      run.inputs = e.inputs.Of(config.env.model.path, config.env.model.folder);
       run.id = RunId(run.config_toml, run.inputs);
       if (!e.ids.insert(run.id).second) {
         throw ConfigError(path,

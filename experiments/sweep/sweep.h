@@ -94,8 +94,10 @@ void DeriveRunConfig(RunConfig& config);
 
 // A run's config as `airpilot run` loads it: the file (its [sweep] table ignored) and `sets`,
 // then DeriveRunConfig; `toml` receives the resolved config, whose hash is the run id.
+// relative_to: as config::LoadConfig's (a sweep's run resolves paths as its sweep file does).
 RunConfig LoadRunConfig(const std::string& path, const std::vector<std::string>& sets,
-                        std::shared_ptr<ModelCache> models, std::string& toml);
+                        std::shared_ptr<ModelCache> models, std::string& toml,
+                        const std::string& relative_to = "");
 
 // Loads a run's resolved config (from a sweep's plan or an HDF5 file); source names it in errors.
 RunConfig LoadResolvedRunConfig(const std::string& toml, const std::string& source,

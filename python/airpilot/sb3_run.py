@@ -33,6 +33,8 @@ def parse(argv):
     p.add_argument("file", help="run config (TOML), as `airpilot run` takes it")
     p.add_argument("--out", required=True, help="results file to write (HDF5)")
     p.add_argument("--work-dir", default="", help="kept for `airpilot run`'s arguments")
+    p.add_argument("--config-folder", default="",
+                   help="where the config's relative paths resolve (default: its own folder)")
     p.add_argument("--videos-dir", default="", help="folder for the [render] videos")
     p.add_argument("--threads", type=int, default=0, help="VecEnv (and torch) threads")
     p.add_argument("--train-store", default="", help="training store shared with other runs")
@@ -150,7 +152,7 @@ def json_number(x):
 def run(args):
     from . import _core, _sb3
     start = time.monotonic()
-    session = _core.Sb3Run(args.file, args.out, args.threads)
+    session = _core.Sb3Run(args.file, args.out, args.threads, args.config_folder)
     config = tomllib.loads(session.config_toml)
     emit = progress_printer(args.progress)
     model, env = train_or_load(session, args, config, emit)

@@ -22,9 +22,12 @@ namespace airpilot::python {
 
 namespace py = pybind11;
 
-Sb3Run::Sb3Run(const std::string& config_path, const std::string& out, int threads) : out_(out) {
-  config_ = LoadRunConfig(config_path, {}, Models(), toml_);
-  inputs_ = ReadRunInputs(config_.env.model.path);  // before the model is loaded
+Sb3Run::Sb3Run(const std::string& config_path, const std::string& out, int threads,
+               const std::string& config_folder)
+    : out_(out) {
+  config_ = LoadRunConfig(config_path, {}, Models(), toml_, config_folder);
+  inputs_ = ReadRunInputs(config_.env.model.path,
+                          config_.env.model.folder);  // before the model is loaded
   id_ = RunId(toml_, inputs_);
   if (config_.train.env != "clover") {
     throw BadInputError(
@@ -150,8 +153,8 @@ void Sb3Run::LoadCurves(const std::string& path) {
 
 void BindSb3Run(py::module_& m) {
   py::class_<Sb3Run>(m, "Sb3Run")
-      .def(py::init<const std::string&, const std::string&, int>(), py::arg("config"),
-           py::arg("out"), py::arg("threads"))
+      .def(py::init<const std::string&, const std::string&, int, const std::string&>(),
+           py::arg("config"), py::arg("out"), py::arg("threads"), py::arg("config_folder") = "")
       .def_property_readonly("config_toml", &Sb3Run::config_toml)
       .def_property_readonly("id", &Sb3Run::id)
       .def_property_readonly("training_key", &Sb3Run::training_key)

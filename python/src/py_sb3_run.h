@@ -19,7 +19,9 @@ namespace airpilot::python {
 class Sb3Run {
  public:
   // Refuses (ValueError) an `out` that exists and a config that is not a Clover run.
-  Sb3Run(const std::string& config_path, const std::string& out, int threads);
+  // config_folder: where the config's relative paths resolve ("" = the config file's folder).
+  Sb3Run(const std::string& config_path, const std::string& out, int threads,
+         const std::string& config_folder = "");
   ~Sb3Run();
 
   const std::string& config_toml() const { return toml_; }
