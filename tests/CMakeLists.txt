@@ -76,7 +76,8 @@ airpilot_tests(planning_test DEPS airpilot_planning
       agents/planning/planner_test.cc)
 airpilot_tests(config_test DEPS airpilot_config
   SOURCES experiments/config/config_loader_test.cc experiments/config/edit_distance_test.cc
-      experiments/config/env_setup_test.cc experiments/config/toml_parse_test.cc
+      experiments/config/data_paths_test.cc experiments/config/env_setup_test.cc
+      experiments/config/toml_parse_test.cc
       experiments/config/toml_writer_test.cc
       experiments/config/controllers_test.cc experiments/config/run_checks_test.cc)
 airpilot_tests(hdf5_test DEPS airpilot_hdf5

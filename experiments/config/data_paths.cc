@@ -1,6 +1,7 @@
 #include "experiments/config/data_paths.h"
 
 #include <dlfcn.h>
+#include <link.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -10,19 +11,20 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The file that holds this code: the shared object for the Python module, else the executable.
+// The file that holds this code: the shared object for the Python module (as it was loaded:
+// Python loads by absolute path), else the executable (the main program has no name of its own
+// in the link map; argv[0] may be relative to a folder the process has left).
 fs::path ThisBinary() {
   std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   Dl_info info{};
-  if (dladdr(reinterpret_cast<void*>(&DataFolder), &info) != 0 && info.dli_fname &&
-      *info.dli_fname) {
-    const fs::path object = info.dli_fname;  // the main program: as it was started (argv[0])
-    if (!exe.empty() && fs::equivalent(object, exe, ec)) return exe;
-    const fs::path canonical = fs::weakly_canonical(object, ec);
-    if (!ec) return canonical;
+  link_map* map = nullptr;
+  if (dladdr1(reinterpret_cast<void*>(&DataFolder), &info, reinterpret_cast<void**>(&map),
+              RTLD_DL_LINKMAP) != 0 &&
+      map && map->l_name && *map->l_name) {
+    const fs::path object = fs::weakly_canonical(map->l_name, ec);
+    if (!ec) return object;
   }
-  return exe;
+  return fs::read_symlink("/proc/self/exe", ec);
 }
 
 }  // namespace
