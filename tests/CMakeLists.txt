@@ -77,7 +77,8 @@ airpilot_tests(planning_test DEPS airpilot_planning
       agents/planning/planner_test.cc)
 airpilot_tests(config_test DEPS airpilot_config
   SOURCES experiments/config/config_loader_test.cc experiments/config/edit_distance_test.cc
-      experiments/config/env_setup_test.cc experiments/config/toml_parse_test.cc
+      experiments/config/data_paths_test.cc experiments/config/env_setup_test.cc
+      experiments/config/toml_parse_test.cc
       experiments/config/toml_writer_test.cc
       experiments/config/controllers_test.cc experiments/config/run_checks_test.cc)
 airpilot_tests(hdf5_test DEPS airpilot_hdf5
@@ -94,7 +95,8 @@ airpilot_tests(results_test DEPS airpilot_results
       experiments/results/statistics_test.cc experiments/results/json_writer_test.cc
       experiments/results/table_writer_test.cc)
 airpilot_tests(sweep_test COUNT_ALLOCATIONS DEPS airpilot_sweep
-  SOURCES experiments/sweep/run_inputs_test.cc experiments/sweep/sweep_test.cc
+  SOURCES experiments/sweep/run_inputs_test.cc experiments/sweep/sweep_scheduler_test.cc
+      experiments/sweep/sweep_test.cc
       experiments/sweep/training_store_test.cc)
 airpilot_tests(cli_test DEPS airpilot_cli
   SOURCES experiments/cli/cli_common_test.cc experiments/cli/cli_test.cc
