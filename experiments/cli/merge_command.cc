@@ -10,6 +10,7 @@
 #include "common/output_lock.h"
 #include "experiments/cli/cli_common.h"
 #include "experiments/hdf5/h5.h"
+#include "experiments/hdf5/h5_tree.h"
 #include "experiments/results/results_file.h"
 
 namespace airpilot {

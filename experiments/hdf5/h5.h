@@ -5,13 +5,14 @@
 // and growing data both work. Files are written in memory and reach the disk only whole, through
 // File::Commit: HDF5 itself never writes to disk, so a full disk cannot leave the library with a
 // half-written file (or crash it at exit), and the committed file carries a CRC-32 of all its
-// bytes after its end, which every open checks (docs/hdf5.md, "Integrity").
+// bytes after its end, which every open checks (docs/hdf5.md, "Integrity"; h5_seal.h). The
+// room's other files: h5_seal (the seal), h5_repair (the superblock checksum), h5_image (the
+// in-memory driver), h5_damage (locating damage), h5_tree (verifying and comparing trees).
 #pragma once
 
 #include <hdf5.h>
 
 #include <cstdint>
-#include <set>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -146,23 +147,5 @@ class File {
 
 // Whether path is an HDF5 file that opens cleanly (and its seal, if any, matches).
 bool IsReadableHdf5(const std::string& path);
-
-// Reads every attribute and dataset under `group` (decoding each chunk, so Fletcher-32 checks
-// every byte of data); throws CorruptFileError naming the first object that fails.
-void VerifyTree(const Group& group);
-
-// The first place where the trees under two groups differ, as its path below them ("/runs/X/
-// evaluation/returns", "/runs/X@seed", with "(in one only)" for a child or attribute that one
-// lacks); "" when they hold the same data: the same children, attributes and datasets, of the
-// same types and shapes, with the same values (bytes; NaNs of the same bits are equal).
-// Attributes named in skip_attributes are left out on the two groups themselves (not below).
-// Reads every byte of both (CorruptFileError naming the first object that fails).
-std::string FirstDifference(const Group& a, const Group& b,
-                            const std::set<std::string>& skip_attributes = {});
-
-// The seal File::Commit appends: absent (a file written by another program, or changed by one
-// since), matching, or broken (damaged bytes).
-enum class SealState { kNone, kMatches, kBroken };
-SealState CheckSeal(const std::string& path);
 
 }  // namespace airpilot::h5

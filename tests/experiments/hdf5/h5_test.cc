@@ -10,6 +10,8 @@
 #include <limits>
 
 #include "common/errors.h"
+#include "experiments/hdf5/h5_seal.h"
+#include "experiments/hdf5/h5_tree.h"
 #include "tests/support/temp_dir.h"
 
 namespace airpilot::h5 {
