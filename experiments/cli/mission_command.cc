@@ -22,6 +22,7 @@
 #include "experiments/run/policy_baselines.h"
 #include "experiments/run/training.h"
 #include "experiments/sweep/run_inputs.h"
+#include "experiments/sweep/stable_id.h"
 #include "experiments/sweep/sweep.h"
 
 namespace airpilot {

@@ -20,6 +20,7 @@
 #include "experiments/config/config_loader.h"
 #include "experiments/config/controllers.h"
 #include "experiments/config/toml_writer.h"
+#include "experiments/sweep/run_config.h"
 #include "experiments/sweep/run_executor.h"
 #include "experiments/sweep/sweep.h"
 

@@ -18,7 +18,9 @@
 #include "common/output_lock.h"
 #include "experiments/cli/cli_common.h"
 #include "experiments/results/json_writer.h"
+#include "experiments/sweep/shard.h"
 #include "experiments/sweep/sweep.h"
+#include "experiments/sweep/sweep_reader.h"
 #include "experiments/sweep/sweep_scheduler.h"
 
 namespace airpilot {

@@ -9,6 +9,8 @@
 #include "experiments/run/baselines.h"
 #include "experiments/run/policy_baselines.h"
 #include "experiments/run/training.h"
+#include "experiments/sweep/run_config.h"
+#include "experiments/sweep/stable_id.h"
 #include "experiments/sweep/sweep.h"
 #include "experiments/sweep/training_store.h"
 

@@ -10,6 +10,7 @@
 #include "common/errors.h"
 #include "experiments/config/config_error.h"
 #include "experiments/config/env_setup.h"
+#include "experiments/sweep/stable_id.h"
 #include "experiments/sweep/sweep.h"
 
 namespace airpilot {

@@ -88,38 +88,4 @@ std::string ExpandSweep(const SweepPlan& plan, const std::vector<std::string>& s
 // runs: config::ConfigError naming file:line:column (or the axis value) otherwise.
 SweepPlan PlanSweep(const std::string& path, const std::vector<std::string>& sets);
 
-// What every run derives from [run]: the seeds of the policy and envs, and the action mode of
-// the controller. Applied after loading, before the config is printed and hashed.
-void DeriveRunConfig(RunConfig& config);
-
-// A run's config as `airpilot run` loads it: the file (its [sweep] table ignored) and `sets`,
-// then DeriveRunConfig; `toml` receives the resolved config, whose hash is the run id.
-RunConfig LoadRunConfig(const std::string& path, const std::vector<std::string>& sets,
-                        std::shared_ptr<ModelCache> models, std::string& toml);
-
-// Loads a run's resolved config (from a sweep's plan or an HDF5 file); source names it in errors.
-RunConfig LoadResolvedRunConfig(const std::string& toml, const std::string& source,
-                                std::shared_ptr<ModelCache> models = nullptr);
-
-// 16 hex digits of FNV-1a 64 of text: the run and sweep ids.
-std::string StableId(const std::string& text);
-
-// FNV-1a 64 fed piece by piece: StableId of the concatenation, without holding it.
-class StableHash {
- public:
-  void Add(const std::string& text);
-  std::string Hex() const;
-
- private:
-  uint64_t h_ = 1469598103934665603ull;
-};
-
-// Whether text holds a byte below 0x20 or 0x7f: a newline, a tab, an escape... (what must not go
-// into a line of a script or a name).
-bool HasControlCharacter(std::string_view text);
-
-// "i/N" -> (i, N); BadInputError naming --shard and the text unless both are plain
-// decimal integers with 0 <= i < N <= 2147483647 (nothing wraps: 1/4294967298 is refused).
-std::pair<int, int> ParseShard(const std::string& text);
-
 }  // namespace airpilot

@@ -16,6 +16,7 @@
 #include "experiments/config/toml_writer.h"
 #include "experiments/run/checkpoint.h"
 #include "experiments/run/training.h"
+#include "experiments/sweep/stable_id.h"
 #include "experiments/sweep/sweep.h"
 
 namespace airpilot {

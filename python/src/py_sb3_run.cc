@@ -12,6 +12,7 @@
 #include "experiments/run/env_memory.h"
 #include "experiments/run/policy_baselines.h"
 #include "experiments/run/training.h"
+#include "experiments/sweep/run_config.h"
 #include "experiments/sweep/run_executor.h"
 #include "experiments/sweep/sweep.h"
 #include "experiments/sweep/training_store.h"

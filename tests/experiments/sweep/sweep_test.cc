@@ -13,6 +13,8 @@
 #include "experiments/config/config_error.h"
 #include "experiments/config/controllers.h"
 #include "experiments/config/param_format.h"
+#include "experiments/sweep/run_config.h"
+#include "experiments/sweep/shard.h"
 #include "tests/support/allocation_counter.h"
 #include "tests/support/temp_dir.h"
 

@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "common/atomic_file.h"
+#include "experiments/sweep/run_config.h"
 #include "experiments/sweep/run_executor.h"
 #include "experiments/sweep/sweep.h"
 #include "tests/support/temp_dir.h"
