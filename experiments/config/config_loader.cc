@@ -79,6 +79,11 @@ class Loader {
           throw std::logic_error("config: two keys named '" + p.name + "' in [" + s.name + "]");
         }
       }
+      for (const TomlParam& p : s.toml_params) {
+        if (!keys.insert(p.name).second) {
+          throw std::logic_error("config: two keys named '" + p.name + "' in [" + s.name + "]");
+        }
+      }
     }
   }
 
@@ -133,6 +138,11 @@ class Loader {
       return;
     }
     const Param* param = FindParam(*section, set.key);
+    if (!param && FindTomlParam(*section, set.key)) {
+      issues_.push_back({where, fmt::format("{}.{}: is set in the config file only, not with --set",
+                                            section->name, set.key)});
+      return;
+    }
     if (!param) {
       issues_.push_back(
           {where, fmt::format("unknown key '{}' in [{}]{}", set.key, section->name,
@@ -149,6 +159,12 @@ class Loader {
     if (auto e = ReadParam(*param, *value->get("v"))) {
       issues_.push_back({where, qualified + e->key_suffix + ": " + e->message});
       return;
+    }
+    if (section->check) {
+      if (const std::optional<std::string> bad = section->check(*param)) {
+        issues_.push_back({where, qualified + ": " + *bad});
+        return;
+      }
     }
     SetOrigin(qualified, where);
   }
@@ -266,9 +282,17 @@ class Loader {
     return nullptr;
   }
 
+  static const TomlParam* FindTomlParam(const Section& section, const std::string& key) {
+    for (const TomlParam& p : section.toml_params) {
+      if (p.name == key) return &p;
+    }
+    return nullptr;
+  }
+
   static std::vector<std::string> ParamNames(const Section& section) {
     std::vector<std::string> names;
     for (const Param& p : section.params.params()) names.push_back(p.name);
+    for (const TomlParam& p : section.toml_params) names.push_back(p.name);
     return names;
   }
 
@@ -300,6 +324,17 @@ class Loader {
         if (const Param* param = FindParam(*section, key)) {
           if (auto e = ReadParam(*param, node)) {
             AddFileIssue(e->region, full + e->key_suffix + ": " + e->message);
+          } else if (std::optional<std::string> bad =
+                         section->check ? section->check(*param) : std::nullopt) {
+            AddFileIssue(node.source(), full + ": " + *bad);
+          } else {
+            SetOrigin(full, Where(toml_key.source()));
+          }
+          continue;
+        }
+        if (const TomlParam* param = FindTomlParam(*section, key)) {
+          if (auto e = param->read(node)) {
+            AddFileIssue(e->region, full + e->key_suffix + ": " + e->message);
           } else {
             SetOrigin(full, Where(toml_key.source()));
           }
@@ -325,8 +360,13 @@ class Loader {
     const std::string full = path.empty() ? key : path + "." + key;
     const std::string prefix = path.empty() ? "" : path + ".";
     if (node.is_table()) {
+      // A key read by its owner may hold a table ([sweep.axes]): a table's name may mean it.
+      std::vector<std::string> tables = child_tables;
+      if (section) {
+        for (const TomlParam& p : section->toml_params) tables.push_back(p.name);
+      }
       return fmt::format("unknown table [{}]{}", full,
-                         Suggest(key, child_tables, TablesWhat(path), "[" + prefix, "]"));
+                         Suggest(key, tables, TablesWhat(path), "[" + prefix, "]"));
     }
     if (section) {
       return fmt::format("unknown key '{}' in [{}]{}", key, path,

@@ -3,12 +3,25 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "common/params.h"
+#include "experiments/config/param_reader.h"
 
 namespace airpilot::config {
+
+// A key whose value the typed kinds cannot describe (a sweep's axes: keys of the user's choosing
+// holding arrays of values of any type; its seeds: a count or a list): the loader hands the value's
+// node, with its source position, to `read` in each file that sets it (bases first), and reports
+// the error read returns at the node the error names. Files only: --set refuses such a key, and
+// ToToml leaves it out (its owner writes it).
+struct TomlParam {
+  std::string name;
+  std::string doc;
+  std::function<std::optional<ValueError>(const toml::node&)> read;
+};
 
 // One TOML table bound to the fields of one params struct. The ParamList holds pointers into
 // that struct, so the struct must outlive the Section.
@@ -16,6 +29,11 @@ struct Section {
   std::string name;  // TOML table, e.g. "cascade" or "ppo"; a dot would nest tables ("a.b")
   ParamList params;  // from the struct's Describe()
   std::function<std::vector<ParamError>()> validate;  // cross-field checks, may be empty
+  // A check of one value that no range or choice list expresses (a name that goes into file
+  // names): run on each value of a param of this section once its own checks pass; a message
+  // (after "section.key: ") blames the value where it is written. May be empty.
+  std::function<std::optional<std::string>(const Param&)> check = {};
+  std::vector<TomlParam> toml_params = {};  // keys read by their owner's reader
 };
 
 }  // namespace airpilot::config

@@ -136,7 +136,7 @@ SweepPlan ReadSweep(const std::string& path, const std::vector<std::string>& set
   plan.file = path;
   plan.name = fs::path(path).stem().string();
   const auto chain = BaseChain(path);
-  ReadSweepTables(chain, plan);
+  ReadSweepTables(path, chain, plan);
   // Counted before anything is expanded or even loaded: the size is the first thing a typo in an
   // axis or in the seeds gets wrong.
   plan.run_count = CountRuns(plan);

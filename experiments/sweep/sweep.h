@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "common/errors.h"
+#include "common/params.h"
 #include "experiments/config/env_setup.h"
 #include "experiments/sweep/run_inputs.h"
 
@@ -42,6 +43,8 @@ struct SlurmSettings {
   std::string mem = "4G";
   std::string account;
   int max_parallel = 0;  // the array's %limit, 0 for none
+
+  void Describe(ParamList& list);  // [sweep.slurm]'s keys
 };
 
 struct PlannedRun {

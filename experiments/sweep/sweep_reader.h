@@ -17,9 +17,12 @@ namespace airpilot {
 // reports bad bases: the chain stops at one).
 std::vector<std::pair<std::string, toml::table>> BaseChain(const std::string& path);
 
-// The [sweep] tables of the chain into plan's name, seeds, max_runs, slurm, axes and groups;
-// config::ConfigError naming file:line:column of the first bad key or value.
-void ReadSweepTables(const std::vector<std::pair<std::string, toml::table>>& chain,
+// The [sweep] tables of `path` and its bases (`chain`, BaseChain's) into plan's name, seeds,
+// max_runs, slurm, axes and groups, through the config schema (experiments/config: [sweep] and
+// [sweep.slurm] are sections; axes, groups and seeds TomlParams): config::ConfigError naming
+// file:line:column and the key of every bad key or value (an unknown key with "did you mean").
+void ReadSweepTables(const std::string& path,
+                     const std::vector<std::pair<std::string, toml::table>>& chain,
                      SweepPlan& plan);
 
 // Whether text holds a byte below 0x20 or 0x7f: a newline, a tab, an escape... (what must not go

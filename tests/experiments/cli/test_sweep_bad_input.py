@@ -135,5 +135,5 @@ def test_a_sweep_name_that_cannot_name_a_file_is_refused(airpilot, tmp_path):
         config.write_text(f'base = "{TINY}"\n\n[sweep]\nname = {name}\n')
         r = sweep(airpilot, config, "--out", tmp_path / "r.h5")
         assert r.returncode == 2, (name, r.stderr)
-        assert f"{config}:4:8: sweep.name must be a non-empty name" in r.stderr, r.stderr
+        assert f"{config}:4:8: sweep.name: must be a non-empty name" in r.stderr, r.stderr
     assert os.listdir(tmp_path) == ["s.toml"]

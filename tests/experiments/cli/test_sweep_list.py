@@ -70,13 +70,16 @@ def test_list_streams_the_runs_before_a_bad_one(airpilot, tmp_path):
 
 
 def test_a_bad_max_runs_exits_2_naming_the_place(airpilot, tmp_path):
-    for value in ("0", "-5", "2147483648", '"many"', "1.5"):
+    for value, why in [("0", "value 0 is out of range [1, 2147483647]"),
+                       ("-5", "value -5 is out of range [1, 2147483647]"),
+                       ("2147483648", "value 2147483648 is out of range [1, 2147483647]"),
+                       ('"many"', 'expected int (an integer), got string "many"'),
+                       ("1.5", "expected int (an integer), got float 1.5")]:
         path = tmp_path / "bad.toml"
         path.write_text(f"[sweep]\nmax_runs = {value}\n")
         r = sweep(airpilot, str(path), "--list")
         assert r.returncode == 2, value
-        assert f"{path}:2:12" in r.stderr, r.stderr
-        assert "sweep.max_runs must be an integer in [1, 2147483647]" in r.stderr
+        assert f"{path}:2:12: sweep.max_runs: {why}" in r.stderr, r.stderr
 
 
 def test_a_100000_value_axis_lists_every_run(airpilot, tmp_path):

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -486,6 +487,48 @@ TEST(ConfigLoaderTest, ABaseThatIsAFolderOrADeviceIsNoRegularFile) {
   }
   const std::string missing = WriteFile(dir / "m.toml", "base = \"none.toml\"\n");
   EXPECT_TRUE(Contains(LoadErrorOfFile(config, missing), "no such file"));
+}
+
+// A TomlParam's reader gets the node itself, once per file that sets it (bases first), and its
+// error is reported at the node it names; --set refuses such a key; an unknown key or table close
+// to it is suggested. A section's check refuses a value that passed its kind's checks, at the
+// value.
+TEST(ConfigLoaderTest, TomlParamsAndChecksAreReadAndReportedLikeParams) {
+  const airpilot::testing::TempDir dir("config_loader_test");
+  std::string label = "none";
+  std::vector<std::string> seen;
+  std::vector<Section> sections(1);
+  sections[0].name = "s";
+  sections[0].params.Add("label", label, "a label");
+  sections[0].check = [](const Param& p) -> std::optional<std::string> {
+    if (*static_cast<const std::string*>(p.ptr) == "bad") return std::string("may not be \"bad\"");
+    return std::nullopt;
+  };
+  sections[0].toml_params.push_back(
+      {"any", "any TOML", [&seen](const toml::node& node) -> std::optional<ValueError> {
+         if (node.is_boolean()) return ValueError{"[0]", "no booleans here", node.source()};
+         seen.push_back(DescribeNode(node));
+         return std::nullopt;
+       }});
+  WriteFile(dir / "base.toml", "[s]\nany = [1, 2]\n");
+  LoadConfig(
+      WriteFile(dir / "top.toml", "base = \"base.toml\"\n[s]\nany = \"x\"\nlabel = \"ok\"\n"), {},
+      sections);
+  EXPECT_EQ(seen, (std::vector<std::string>{"array of 2 elements", "string \"x\""}));
+  EXPECT_EQ(label, "ok");
+  try {
+    LoadConfigText("[s]\nany = true\nlabel = \"bad\"\nan = 1\n[s.anx]\n", "t.toml", {"s.any=1"},
+                   sections);
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "t.toml:2:7: s.any[0]: no booleans here\n"
+              "t.toml:3:9: s.label: may not be \"bad\"\n"
+              "t.toml:4:1: unknown key 'an' in [s]; did you mean 'any'?\n"
+              "t.toml:5:4: unknown table [s.anx]; did you mean [s.any]?\n"
+              "--set s.any=1: s.any: is set in the config file only, not with --set");
+  }
+  EXPECT_EQ(label, "ok");  // restored
 }
 
 }  // namespace

@@ -321,7 +321,7 @@ max_runs = 27
   // The limit itself is validated where it is written.
   const std::string zero = ErrorOf(Write("zero.toml", "[sweep]\nmax_runs = 0\n"));
   EXPECT_NE(zero.find("zero.toml:2:12"), std::string::npos) << zero;
-  EXPECT_NE(zero.find("sweep.max_runs must be an integer in [1, 2147483647]"), std::string::npos)
+  EXPECT_NE(zero.find("sweep.max_runs: value 0 is out of range [1, 2147483647]"), std::string::npos)
       << zero;
   EXPECT_NE(ErrorOf(Write("text.toml", "[sweep]\nmax_runs = \"many\"\n")).find("text.toml:2:12"),
             std::string::npos);
@@ -477,7 +477,7 @@ TEST_F(SweepTest, SweepNamesThatCannotNameAFileAreRefused) {
   for (const char* value : {R"("")", R"("a/b")", R"("a\nb")", R"("a\tb")", R"("a\u007fb")"}) {
     const std::string file = fmt::format("name{}.toml", k++);
     const std::string what = ErrorOf(Write(file, fmt::format("\n[sweep]\nname = {}\n", value)));
-    EXPECT_NE(what.find(file + ":3:8: sweep.name must be a non-empty name"), std::string::npos)
+    EXPECT_NE(what.find(file + ":3:8: sweep.name: must be a non-empty name"), std::string::npos)
         << value << ": " << what;
   }
   const SweepPlan odd = PlanSweep(Write("odd.toml", "[sweep]\nname = 'it\"s a \\ $(x)'\n"), {});
@@ -494,12 +494,63 @@ TEST_F(SweepTest, SlurmTextsWithControlCharactersAreRefused) {
     const std::string what =
         ErrorOf(Write(file, fmt::format("[sweep.slurm]\n{} = \"x\\nrm -rf y\"\n", key)));
     EXPECT_NE(what.find(fmt::format("{}:2:", file)), std::string::npos) << what;
-    EXPECT_NE(what.find(fmt::format("sweep.slurm.{} must not hold a newline", key)),
+    EXPECT_NE(what.find(fmt::format("sweep.slurm.{}: must not hold a newline", key)),
               std::string::npos)
         << what;
   }
   const SweepPlan fine = ReadSweep(Write("fine.toml", "[sweep.slurm]\ntime = \"00:05:00\"\n"), {});
   EXPECT_EQ(fine.slurm.time, "00:05:00");
+}
+
+// [sweep] and [sweep.slurm] are read through the config schema: each key's type and range, an
+// unknown key or table with "did you mean" (a typo of a table the sweep reads itself included),
+// every problem at its file:line:column, all of them in one message.
+TEST_F(SweepTest, SweepKeysAreCheckedByTheSchema) {
+  const std::string typo = ErrorOf(Write("t.toml", "[sweep]\nseds = 3\n"));
+  EXPECT_NE(typo.find("t.toml:2:1: unknown key 'seds' in [sweep]; did you mean 'seeds'?"),
+            std::string::npos)
+      << typo;
+  const std::string table =
+      ErrorOf(Write("a.toml", "[sweep.axis]\n\"reward.variant\" = [\"paper\"]\n"));
+  EXPECT_NE(table.find("a.toml:1:8: unknown table [sweep.axis]; did you mean [sweep.axes]?"),
+            std::string::npos)
+      << table;
+  const std::string slurm = ErrorOf(Write("s.toml", "[sweep.slurm]\ncpu_per_task = 4\n"));
+  EXPECT_NE(slurm.find("s.toml:2:1: unknown key 'cpu_per_task' in [sweep.slurm]; did you mean "
+                       "'cpus_per_task'?"),
+            std::string::npos)
+      << slurm;
+  const std::string both = ErrorOf(
+      Write("b.toml", "[sweep]\nname = 3\nseeds = \"x\"\n[sweep.slurm]\ncpus_per_task = 1.5\n"));
+  EXPECT_NE(both.find("b.toml:2:8: sweep.name: expected string, got integer 3"), std::string::npos)
+      << both;
+  EXPECT_NE(both.find("b.toml:3:9: sweep.seeds: must be a count"), std::string::npos) << both;
+  EXPECT_NE(both.find("b.toml:5:17: sweep.slurm.cpus_per_task: expected int (an integer), got "
+                      "float 1.5"),
+            std::string::npos)
+      << both;
+  const std::string axis =
+      ErrorOf(Write("x.toml", "[sweep.axes]\n\"reward.variant\" = \"paper\"\n"));
+  EXPECT_NE(axis.find("x.toml:2:20: sweep.axes: axis 'reward.variant' must be a non-empty array "
+                      "of values, got string \"paper\""),
+            std::string::npos)
+      << axis;
+  const std::string group = ErrorOf(Write("g.toml", "[sweep.groups]\na = 1\n"));
+  EXPECT_NE(group.find("g.toml:2:5: sweep.groups.a: must be a table of axes [sweep.groups.a]"),
+            std::string::npos)
+      << group;
+  const std::string big = ErrorOf(Write("m.toml", "[sweep.slurm]\nmax_parallel = 1000001\n"));
+  EXPECT_NE(big.find("m.toml:2:16: sweep.slurm.max_parallel: value 1000001 is out of range "
+                     "[0, 1000000]"),
+            std::string::npos)
+      << big;
+  // What the schema reads lands in the plan, a base's keys overridden by the file's.
+  Write("slurm_base.toml", "[sweep.slurm]\ncpus_per_task = 8\nmem = \"16G\"\n[sweep]\nseeds = 3\n");
+  const SweepPlan plan = ReadSweep(
+      Write("slurm.toml", "base = \"slurm_base.toml\"\n[sweep.slurm]\nmem = \"32G\"\n"), {});
+  EXPECT_EQ(plan.slurm.cpus_per_task, 8);
+  EXPECT_EQ(plan.slurm.mem, "32G");
+  EXPECT_EQ(plan.seeds, (std::vector<int>{0, 1, 2}));
 }
 
 TEST_F(SweepTest, ShardArguments) {
