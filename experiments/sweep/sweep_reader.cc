@@ -21,7 +21,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using config::ConfigError;
-using config::ConfigIssue;
 
 std::string Where(const toml::source_region& s) {
   return fmt::format("{}:{}:{}", s.path ? *s.path : "?", s.begin.line, s.begin.column);
