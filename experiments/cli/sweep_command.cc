@@ -21,7 +21,9 @@
 #include "common/stop_token.h"
 #include "experiments/cli/cli_common.h"
 #include "experiments/results/json_writer.h"
+#include "experiments/sweep/shard.h"
 #include "experiments/sweep/sweep.h"
+#include "experiments/sweep/sweep_reader.h"
 #include "experiments/sweep/sweep_scheduler.h"
 
 namespace airpilot {
