@@ -6,6 +6,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
 #include <cstdint>
 #include <cstring>
 #include <istream>
@@ -18,6 +20,32 @@
 
 namespace airpilot {
 
+// What Field dispatches on.
+namespace binary_io {
+
+template <typename T>
+struct IsStdArray : std::false_type {};
+template <typename T, size_t N>
+struct IsStdArray<std::array<T, N>> : std::true_type {};
+template <typename T>
+struct IsQuaternion : std::false_type {};
+template <typename S, int O>
+struct IsQuaternion<Eigen::Quaternion<S, O>> : std::true_type {};
+template <typename T>
+concept FixedEigenMatrix =
+    std::is_base_of_v<Eigen::PlainObjectBase<T>, T> && T::SizeAtCompileTime != Eigen::Dynamic;
+// A visitor that takes any members, to detect a field list.
+struct AnyMembers {
+  template <typename... M>
+  void operator()(M&...) const {}
+};
+template <typename T>
+concept HasFieldList = requires(T& v) {
+  T::Fields(v, AnyMembers{});
+};
+
+}  // namespace binary_io
+
 class BinaryWriter {
  public:
   explicit BinaryWriter(std::ostream& out) : out_(out) {}
@@ -25,6 +53,7 @@ class BinaryWriter {
   void Bytes(const void* data, size_t n) {
     out_.write(static_cast<const char*>(data), static_cast<std::streamsize>(n));
     if (!out_) throw std::runtime_error("checkpoint: writing to the stream failed");
+    written_ += static_cast<int64_t>(n);
   }
   template <typename T>
   void Scalar(T v) {
@@ -87,8 +116,50 @@ class BinaryWriter {
     Bytes(copy, sizeof(T));
   }
 
+  // One value, member by member, so that no padding is written: arithmetic values (bool as one
+  // byte), enums, fixed-size Eigen matrices and quaternions (their coefficients), C and std
+  // arrays of these, types with a field list (a static `Fields(self, visit)` that calls
+  // visit(member, ...) on every member, in the struct itself, one place per struct) and types
+  // with their own Write(BinaryWriter&). A field-list type is followed by the byte count of its
+  // members, which BinaryReader::Field checks, so that a reader built with another field list
+  // fails instead of misreading.
+  template <typename T>
+  void Field(const T& v) {
+    if constexpr (binary_io::HasFieldList<T>) {
+      const int64_t start = written_;
+      FieldBody(v);
+      Scalar<int64_t>(written_ - start);
+    } else {
+      FieldBody(v);
+    }
+  }
+
  private:
+  template <typename T>
+  void FieldBody(const T& v) {
+    if constexpr (std::is_same_v<T, bool>) {
+      Scalar<uint8_t>(v ? 1 : 0);
+    } else if constexpr (std::is_arithmetic_v<T>) {
+      Scalar(v);
+    } else if constexpr (std::is_enum_v<T>) {
+      Scalar(static_cast<std::underlying_type_t<T>>(v));
+    } else if constexpr (std::is_array_v<T> || binary_io::IsStdArray<T>::value) {
+      for (const auto& e : v) FieldBody(e);
+    } else if constexpr (binary_io::FixedEigenMatrix<T>) {
+      for (Eigen::Index i = 0; i < v.size(); ++i) FieldBody(v.coeff(i));
+    } else if constexpr (binary_io::IsQuaternion<T>::value) {
+      FieldBody(v.coeffs());
+    } else if constexpr (binary_io::HasFieldList<T>) {
+      T::Fields(v, [this](const auto&... member) { (FieldBody(member), ...); });
+    } else if constexpr (requires { v.Write(*this); }) {
+      v.Write(*this);
+    } else {
+      static_assert(sizeof(T) == 0, "Field: give this type a Fields list or Write / Read");
+    }
+  }
+
   std::ostream& out_;
+  int64_t written_ = 0;
 };
 
 class BinaryReader {
@@ -101,6 +172,7 @@ class BinaryReader {
       throw std::runtime_error(std::string("checkpoint truncated or unreadable while reading ") +
                                what);
     }
+    read_ += static_cast<int64_t>(n);
   }
   template <typename T>
   T Scalar(const char* what) {
@@ -152,6 +224,24 @@ class BinaryReader {
     }
     Bytes(&v, sizeof(T), what);
   }
+  // The value BinaryWriter::Field wrote; a field-list type whose byte count differs from what
+  // this build's list read was written by another build and is refused.
+  template <typename T>
+  void Field(T& v, const char* what) {
+    if constexpr (binary_io::HasFieldList<T>) {
+      const int64_t start = read_;
+      FieldBody(v, what);
+      const int64_t got = read_ - start;
+      const int64_t n = Scalar<int64_t>(what);
+      if (n != got) {
+        throw std::runtime_error(std::string("checkpoint does not match this build: ") + what +
+                                 " has " + std::to_string(n) + " bytes, this build reads " +
+                                 std::to_string(got));
+      }
+    } else {
+      FieldBody(v, what);
+    }
+  }
   void ByteVector(std::vector<uint8_t>& v, size_t expected, const char* what) {
     const int64_t n = Scalar<int64_t>(what);
     if (n != static_cast<int64_t>(expected)) {
@@ -164,7 +254,31 @@ class BinaryReader {
   }
 
  private:
+  template <typename T>
+  void FieldBody(T& v, const char* what) {
+    if constexpr (std::is_same_v<T, bool>) {
+      v = Scalar<uint8_t>(what) != 0;
+    } else if constexpr (std::is_arithmetic_v<T>) {
+      v = Scalar<T>(what);
+    } else if constexpr (std::is_enum_v<T>) {
+      v = static_cast<T>(Scalar<std::underlying_type_t<T>>(what));
+    } else if constexpr (std::is_array_v<T> || binary_io::IsStdArray<T>::value) {
+      for (auto& e : v) FieldBody(e, what);
+    } else if constexpr (binary_io::FixedEigenMatrix<T>) {
+      for (Eigen::Index i = 0; i < v.size(); ++i) FieldBody(v.coeffRef(i), what);
+    } else if constexpr (binary_io::IsQuaternion<T>::value) {
+      FieldBody(v.coeffs(), what);
+    } else if constexpr (binary_io::HasFieldList<T>) {
+      T::Fields(v, [this, what](auto&... member) { (FieldBody(member, what), ...); });
+    } else if constexpr (requires { v.Read(*this); }) {
+      v.Read(*this);
+    } else {
+      static_assert(sizeof(T) == 0, "Field: give this type a Fields list or Write / Read");
+    }
+  }
+
   std::istream& in_;
+  int64_t read_ = 0;
 };
 
 }  // namespace airpilot

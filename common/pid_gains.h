@@ -8,6 +8,12 @@ struct PidGains {
   double kp = 0.0;  // 1/s
   double ki = 0.0;  // 1/s^2
   double kd = 0.0;  // dimensionless
+
+  // Every member, for checkpoints (common/binary_io.h Field): list each member added.
+  template <typename Self, typename Visit>
+  static void Fields(Self& s, Visit&& visit) {
+    visit(s.kp, s.ki, s.kd);
+  }
 };
 
 // The box of gains the env's gains mode maps [-1, 1] onto (TaskParams::gain_bounds).

@@ -33,6 +33,12 @@ struct StepInfo {
   LegMetrics leg;               // valid when flags & kLegDone
   double episode_return = 0.0;  // so far (the whole episode's when it ended)
   int episode_length = 0;       // agent steps so far
+
+  // Every member, for checkpoints (common/binary_io.h Field): list each member added.
+  template <typename Self, typename Visit>
+  static void Fields(Self& s, Visit&& visit) {
+    visit(s.flags, s.leg, s.episode_return, s.episode_length);
+  }
 };
 
 // Everything of the task that changes while it runs: copied to save and restore.
@@ -47,6 +53,14 @@ struct AirPilotTaskState {
   int leg_index = 0;
   int episode_index = 0;
   double total_energy_j = 0.0;
+
+  // Every member: the task's part of an env's checkpoint (envs/env_state_io.cc, through
+  // common/binary_io.h Field); list each member added.
+  template <typename Self, typename Visit>
+  static void Fields(Self& s, Visit&& visit) {
+    visit(s.rng, s.leg, s.error_integral, s.pe_integral, s.gains, s.episode, s.leg_index,
+          s.episode_index, s.total_energy_j);
+  }
 };
 
 // The range each action component is applied in without clipping, for the env's spec (and so

@@ -43,6 +43,15 @@ struct DroneState {
   Eigen::Vector3d velocity_setpoint = Eigen::Vector3d::Zero();  // m/s, ENU
   Eigen::Vector3d position_setpoint = Eigen::Vector3d::Zero();  // m, ENU (position setpoints)
   bool diverged = false;
+
+  // Every member: the drone's part of an env's checkpoint (envs/env_state_io.cc, through
+  // common/binary_io.h Field); list each member added.
+  template <typename Self, typename Visit>
+  static void Fields(Self& s, Visit&& visit) {
+    visit(s.cascade, s.motors, s.wind, s.sensors, s.motor_noise, s.scales, s.measurement,
+          s.wind_rng, s.sensor_rng, s.motor_rng, s.wind_velocity, s.velocity_setpoint,
+          s.position_setpoint, s.diverged);
+  }
 };
 
 // What the physics steps of one agent step leave for a task to judge.

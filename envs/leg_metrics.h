@@ -30,6 +30,14 @@ struct LegMetrics {
   bool crashed = false;
   bool diverged = false;    // the physics went non-finite (or ran away) on this leg
   int invalid_actions = 0;  // agent steps whose action had a non-finite component (replaced)
+
+  // Every member, for checkpoints (common/binary_io.h Field): list each member added.
+  template <typename Self, typename Visit>
+  static void Fields(Self& s, Visit&& visit) {
+    visit(s.leg_index, s.start, s.target, s.distance_m, s.settled, s.settling_time_s,
+          s.effective_speed_mps, s.nav_error_m, s.final_error_m, s.overshoot_m, s.passed_target,
+          s.energy_j, s.max_tilt_deg, s.duration_s, s.crashed, s.diverged, s.invalid_actions);
+  }
 };
 
 class LegTracker {

@@ -50,6 +50,14 @@ struct PpoStats {
   double explained_variance = 0.0;  // of the rollout's values for its returns
   double std = 0.0;                 // mean exp(log_std) after the update
   double grad_norm = 0.0;           // mean gradient norm before clipping
+
+  // Every member, for checkpoints (common/binary_io.h Field): list each member added.
+  template <typename Self, typename Visit>
+  static void Fields(Self& s, Visit&& visit) {
+    visit(s.timesteps, s.iterations, s.episodes, s.mean_episode_return, s.mean_episode_length,
+          s.policy_loss, s.value_loss, s.entropy_loss, s.entropy, s.loss, s.approx_kl,
+          s.clip_fraction, s.explained_variance, s.std, s.grad_norm);
+  }
 };
 
 // Return false to stop Learn after this update.

@@ -59,6 +59,13 @@ class AccelerationToThrust {
   double thrust_min() const { return thr_min_; }
   double thrust_max() const { return thr_max_; }
 
+  // Every member, for checkpoints (common/binary_io.h Field): list each member added.
+  template <typename Self, typename Visit>
+  static void Fields(Self& s, Visit&& visit) {
+    visit(s.tilt_max_, s.cos_tilt_max_, s.thr_min_, s.thr_max_, s.thr_xy_margin_, s.decouple_,
+          s.hover_thrust_);
+  }
+
  private:
   double tilt_max_;  // rad
   double cos_tilt_max_;

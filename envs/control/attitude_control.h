@@ -25,6 +25,12 @@ class AttitudeControl {
   Eigen::Vector3d Update(const Eigen::Quaterniond& attitude, const Eigen::Quaterniond& attitude_sp,
                          double yawspeed_ff = 0.0) const;
 
+  // Every member, for checkpoints (common/binary_io.h Field): list each member added.
+  template <typename Self, typename Visit>
+  static void Fields(Self& s, Visit&& visit) {
+    visit(s.gain_p_, s.rate_limit_, s.yaw_weight_);
+  }
+
  private:
   // The attitude error qe (canonical) by PX4's world-frame construction.
   Eigen::Quaterniond ErrorWorldFrame(const Eigen::Quaterniond& q,

@@ -51,6 +51,15 @@ struct CascadeOutputs {
   bool position_loop_ran = false;
   bool attitude_loop_ran = false;
   bool rate_loop_ran = false;
+
+  // Every member, for checkpoints (common/binary_io.h Field): list each member added.
+  template <typename Self, typename Visit>
+  static void Fields(Self& s, Visit&& visit) {
+    visit(s.velocity_setpoint, s.acceleration_setpoint, s.thrust_setpoint, s.attitude_setpoint,
+          s.rate_setpoint, s.torque_setpoint, s.motors, s.motors_saturated, s.yaw_setpoint,
+          s.hover_thrust, s.saturation_positive, s.saturation_negative, s.position_loop_ran,
+          s.attitude_loop_ran, s.rate_loop_ran);
+  }
 };
 
 class Cascade {
@@ -97,6 +106,16 @@ class Cascade {
   const AttitudeControl& attitude_control() const { return attitude_; }
   const RateControl& rate_control() const { return rate_; }
   const ControlAllocation& control_allocation() const { return allocation_; }
+
+  // Every member, for checkpoints (common/binary_io.h Field): list each member added.
+  template <typename Self, typename Visit>
+  static void Fields(Self& s, Visit&& visit) {
+    visit(s.physics_rate_hz_, s.rate_div_, s.att_div_, s.pos_div_, s.step_, s.rate_countdown_,
+          s.att_countdown_, s.pos_countdown_, s.rate_dt_, s.position_sp_, s.velocity_sp_, s.yaw_sp_,
+          s.yaw_sin_, s.yaw_cos_, s.velocity_mode_, s.hold_position_pending_, s.hold_yaw_pending_,
+          s.position_, s.velocity_, s.accel_to_thrust_, s.attitude_, s.rate_, s.allocation_,
+          s.collective_thrust_, s.outputs_);
+  }
 
  private:
   // The stages of Update: holds, loop phases and the position loop; the attitude loop; the

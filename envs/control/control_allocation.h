@@ -62,6 +62,13 @@ class ControlAllocation {
   const Eigen::Matrix4d& mix() const { return mix_; }
   const Eigen::Vector4d& scale() const { return scale_; }
 
+  // Every member, for checkpoints (common/binary_io.h Field): list each member added.
+  template <typename Self, typename Visit>
+  static void Fields(Self& s, Visit&& visit) {
+    visit(s.effectiveness_, s.mix_, s.scale_, s.motors_, s.allocated_, s.saturation_positive_,
+          s.saturation_negative_, s.torque_achieved_, s.thrust_achieved_);
+  }
+
  private:
   // Clips to [0, 1] and records what was achieved and which torque directions saturated.
   const Eigen::Vector4d& Finish(const Eigen::Vector4d& c, const Eigen::Vector4d& u);

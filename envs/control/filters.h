@@ -29,6 +29,12 @@ class AlphaFilter {
   }
   const T& state() const { return state_; }
 
+  // Every member, for checkpoints (common/binary_io.h Field): list each member added.
+  template <typename Self, typename Visit>
+  static void Fields(Self& s, Visit&& visit) {
+    visit(s.time_constant_, s.state_);
+  }
+
  private:
   double time_constant_ = 0.0;  // s
   T state_;

@@ -16,6 +16,13 @@ struct RotorParams {
   double max_rot_velocity = 1100.0;    // rad/s
   double command_scale = 1000.0;       // rad/s per unit command
   double command_offset = 100.0;       // rad/s at u = 0 (armed idle)
+
+  // Every member, for checkpoints (common/binary_io.h Field): list each member added.
+  template <typename Self, typename Visit>
+  static void Fields(Self& s, Visit&& visit) {
+    visit(s.motor_constant, s.moment_constant, s.time_constant_up, s.time_constant_down,
+          s.max_rot_velocity, s.command_scale, s.command_offset);
+  }
 };
 
 class MotorModel {
@@ -48,6 +55,12 @@ class MotorModel {
 
   void set_params(const RotorParams& params);
   const RotorParams& params() const { return params_; }
+
+  // Every member, for checkpoints (common/binary_io.h Field): list each member added.
+  template <typename Self, typename Visit>
+  static void Fields(Self& s, Visit&& visit) {
+    visit(s.params_, s.rot_velocity_, s.cached_dt_, s.alpha_up_, s.alpha_down_);
+  }
 
  private:
   RotorParams params_;

@@ -31,6 +31,13 @@ class PositionControl {
                          const Eigen::Vector3d& position, const Eigen::Vector3d& velocity,
                          double dt);
 
+  // Every member, for checkpoints (common/binary_io.h Field): list each member added.
+  template <typename Self, typename Visit>
+  static void Fields(Self& s, Visit&& visit) {
+    visit(s.gain_p_, s.vel_max_xy_, s.vel_max_up_, s.vel_max_dn_, s.acc_max_xy_, s.last_vel_sp_xy_,
+          s.has_last_);
+  }
+
  private:
   Eigen::Vector3d gain_p_;
   double vel_max_xy_;

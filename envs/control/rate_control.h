@@ -35,6 +35,14 @@ class RateControl {
   const Eigen::Vector3d& integral() const { return integral_; }
   const Eigen::Vector3d& angular_acceleration() const { return angular_accel_; }  // rad/s^2
 
+  // Every member, for checkpoints (common/binary_io.h Field): list each member added.
+  template <typename Self, typename Visit>
+  static void Fields(Self& s, Visit&& visit) {
+    visit(s.gain_p_, s.gain_i_, s.gain_d_, s.gain_ff_, s.int_lim_, s.integral_, s.last_rate_,
+          s.has_last_rate_, s.accel_filter_, s.angular_accel_, s.yaw_torque_filter_,
+          s.saturation_positive_, s.saturation_negative_);
+  }
+
  private:
   Eigen::Vector3d gain_p_;
   Eigen::Vector3d gain_i_;

@@ -41,6 +41,13 @@ class VelocityControl {
   const Eigen::Vector3d& integral() const { return integral_; }                    // m/s^2
   const Eigen::Vector3d& velocity_derivative() const { return vel_dot_.state(); }  // m/s^2
 
+  // Every member, for checkpoints (common/binary_io.h Field): list each member added.
+  template <typename Self, typename Visit>
+  static void Fields(Self& s, Visit&& visit) {
+    visit(s.gain_p_, s.gain_i_, s.gain_d_, s.integral_, s.vel_dot_, s.last_velocity_,
+          s.has_last_velocity_, s.last_acc_sp_z_, s.has_run_);
+  }
+
  private:
   Eigen::Vector3d gain_p_;
   Eigen::Vector3d gain_i_;

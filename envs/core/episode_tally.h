@@ -22,6 +22,12 @@ struct EpisodeTally {
     *this = {};
     return done;
   }
+
+  // Every member, for checkpoints (common/binary_io.h Field): list each member added.
+  template <typename Self, typename Visit>
+  static void Fields(Self& s, Visit&& visit) {
+    visit(s.episode_return, s.length);
+  }
 };
 
 }  // namespace airpilot::core

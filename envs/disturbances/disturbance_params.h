@@ -23,6 +23,12 @@ struct NoiseStds {
   double velocity = 0.0;  // m/s, per ENU axis
   double attitude = 0.0;  // rad, per body axis of the small error rotation
   double rate = 0.0;      // rad/s, per body FLU axis
+
+  // Every member, for checkpoints (common/binary_io.h Field): list each member added.
+  template <typename Self, typename Visit>
+  static void Fields(Self& s, Visit&& visit) {
+    visit(s.position, s.velocity, s.attitude, s.rate);
+  }
 };
 
 // The presets that noise_level names. Vicon: a motion-capture system (sub-millimetre position,

@@ -16,6 +16,12 @@ struct PhysicalScales {
   // One factor for every rotor's thrust coefficient (CA_ROTOR_CT and the model's gear):
   // per-rotor mismatch is a different experiment, and motor_noise covers rotor-to-rotor scatter.
   double motor_constant = 1.0;
+
+  // Every member, for checkpoints (common/binary_io.h Field): list each member added.
+  template <typename Self, typename Visit>
+  static void Fields(Self& s, Visit&& visit) {
+    visit(s.mass, s.inertia, s.motor_constant);
+  }
 };
 
 // Each factor ~ U[1 - w, 1 + w]. Always draws three uniforms (mass, inertia, motor constant, in

@@ -74,6 +74,12 @@ class DrydenTurbulence {
   double wind_speed_20ft() const { return w20_; }
   const Eigen::Vector3d& gust() const { return gust_; }  // the last Update's output
 
+  // Every member, for checkpoints (common/binary_io.h Field): list each member added.
+  template <typename Self, typename Visit>
+  static void Fields(Self& s, Visit&& visit) {
+    visit(s.w20_, s.u_, s.v_, s.w_, s.gust_);
+  }
+
  private:
   double w20_ = 0.0;  // m/s
   // Normalised filter states, a = V / L, n unit white noise. u' = -a u + sqrt(2 a) n has unit

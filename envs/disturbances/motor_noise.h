@@ -22,6 +22,12 @@ class MotorNoise {
 
   double relative_std() const { return relative_std_; }
 
+  // Every member, for checkpoints (common/binary_io.h Field): list each member added.
+  template <typename Self, typename Visit>
+  static void Fields(Self& s, Visit&& visit) {
+    visit(s.relative_std_);
+  }
+
  private:
   Eigen::Vector4d Noisy(const Eigen::Vector4d& thrust, Rng& rng) const;
   double relative_std_ = 0.0;

@@ -18,6 +18,12 @@ struct Measurement {
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();            // m/s, ENU
   Eigen::Quaterniond attitude = Eigen::Quaterniond::Identity();  // body FLU -> world ENU
   Eigen::Vector3d body_rates = Eigen::Vector3d::Zero();          // rad/s, body FLU
+
+  // Every member, for checkpoints (common/binary_io.h Field): list each member added.
+  template <typename Self, typename Visit>
+  static void Fields(Self& s, Visit&& visit) {
+    visit(s.position, s.velocity, s.attitude, s.body_rates);
+  }
 };
 
 class SensorModel {

@@ -30,6 +30,12 @@ class WindModel {
   bool gusts_enabled() const { return gusts_enabled_; }
   const DrydenTurbulence& turbulence() const { return dryden_; }
 
+  // Every member, for checkpoints (common/binary_io.h Field): list each member added.
+  template <typename Self, typename Visit>
+  static void Fields(Self& s, Visit&& visit) {
+    visit(s.mean_, s.gust_, s.wind_, s.gusts_enabled_, s.fixed_altitude_m_, s.dryden_);
+  }
+
  private:
   Eigen::Vector3d mean_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d gust_ = Eigen::Vector3d::Zero();

@@ -28,6 +28,14 @@ struct EvaluationSummary {
   double diverged_rate = 0.0;        // share of legs whose physics diverged
   double invalid_action_rate = 0.0;  // share of legs with a non-finite action
   double mean_return = 0.0;          // per episode, the config's reward
+
+  // Every member, for checkpoints (common/binary_io.h Field): list each member added.
+  template <typename Self, typename Visit>
+  static void Fields(Self& s, Visit&& visit) {
+    visit(s.legs, s.success_rate, s.nav_error_m, s.effective_speed_mps, s.settling_time_s,
+          s.overshoot_m, s.energy_j, s.max_tilt_deg, s.crash_rate, s.diverged_rate,
+          s.invalid_action_rate, s.mean_return);
+  }
 };
 
 struct EvaluationResult {

@@ -19,6 +19,12 @@ struct EpisodeRecord {
   int env = 0;
   double episode_return = 0.0;
   int length = 0;
+
+  // Every member, for checkpoints (common/binary_io.h Field): list each member added.
+  template <typename Self, typename Visit>
+  static void Fields(Self& s, Visit&& visit) {
+    visit(s.timestep, s.env, s.episode_return, s.length);
+  }
 };
 
 struct LegRecord {
@@ -26,11 +32,23 @@ struct LegRecord {
   int env = 0;
   LegMetrics leg;
   double mean_kp = 0.0, mean_ki = 0.0, mean_kd = 0.0;  // gains flown, averaged over the leg
+
+  // Every member, for checkpoints (common/binary_io.h Field): list each member added.
+  template <typename Self, typename Visit>
+  static void Fields(Self& s, Visit&& visit) {
+    visit(s.timestep, s.env, s.leg, s.mean_kp, s.mean_ki, s.mean_kd);
+  }
 };
 
 struct EvalRecord {
   int64_t timestep = 0;
   EvaluationSummary summary;
+
+  // Every member, for checkpoints (common/binary_io.h Field): list each member added.
+  template <typename Self, typename Visit>
+  static void Fields(Self& s, Visit&& visit) {
+    visit(s.timestep, s.summary);
+  }
 };
 
 struct TrainingCurves {
