@@ -67,8 +67,8 @@ void LegTracker::Write(BinaryWriter& out) const {
   out.Scalar(settle_steps_);
   out.Scalar(tolerance_);
   out.Scalar(dt_);
-  out.Pod(metrics_);
-  out.Pod(direction_);
+  out.Field(metrics_);
+  out.Field(direction_);
   out.Scalar(steps_);
   out.Scalar(in_tolerance_streak_);
   out.Scalar(last_distance_);
@@ -82,8 +82,8 @@ void LegTracker::Read(BinaryReader& in) {
   settle_steps_ = in.Scalar<int>("leg settle_steps");
   tolerance_ = in.Scalar<double>("leg tolerance");
   dt_ = in.Scalar<double>("leg dt");
-  in.Pod(metrics_, "leg metrics");
-  in.Pod(direction_, "leg direction");
+  in.Field(metrics_, "leg metrics");
+  in.Field(direction_, "leg direction");
   steps_ = in.Scalar<int>("leg steps");
   in_tolerance_streak_ = in.Scalar<int>("leg streak");
   last_distance_ = in.Scalar<double>("leg distance");

@@ -57,9 +57,9 @@ Measurement SensorModel::Update(const Measurement& truth, Rng& rng) {
 void SensorModel::Write(BinaryWriter& out) const {
   out.Tag("SENS");
   out.Scalar<int64_t>(static_cast<int64_t>(buffer_.size()));
-  for (const Measurement& m : buffer_) out.Pod(m);
+  for (const Measurement& m : buffer_) out.Field(m);
   out.Scalar(head_);
-  out.Pod(noise_);
+  out.Field(noise_);
   out.Scalar<uint8_t>(perfect_);
 }
 
@@ -69,9 +69,9 @@ void SensorModel::Read(BinaryReader& in) {
   if (n < 1 || n > (1 << 20)) throw std::runtime_error("checkpoint corrupt: sensor buffer size");
   // Within the capacity sized at Configure, as at an episode's reset: no allocation.
   buffer_.resize(static_cast<size_t>(n));
-  for (Measurement& m : buffer_) in.Pod(m, "sensor measurement");
+  for (Measurement& m : buffer_) in.Field(m, "sensor measurement");
   head_ = in.Scalar<int>("sensor head");
-  in.Pod(noise_, "sensor noise");
+  in.Field(noise_, "sensor noise");
   perfect_ = in.Scalar<uint8_t>("sensor perfect") != 0;
 }
 

@@ -110,7 +110,7 @@ void PendulumEnv::WriteState(std::ostream& stream) const {
   out.Scalar(state_.theta);
   out.Scalar(state_.theta_dot);
   out.Scalar<int32_t>(state_.elapsed_steps);
-  out.Pod(state_.rng);
+  out.Field(state_.rng);
 }
 
 void PendulumEnv::ReadState(std::istream& stream) {
@@ -121,7 +121,7 @@ void PendulumEnv::ReadState(std::istream& stream) {
   s.theta = in.Scalar<double>("pendulum theta");
   s.theta_dot = in.Scalar<double>("pendulum theta_dot");
   s.elapsed_steps = in.Scalar<int32_t>("pendulum elapsed steps");
-  in.Pod(s.rng, "pendulum rng");
+  in.Field(s.rng, "pendulum rng");
   state_ = s;
 }
 

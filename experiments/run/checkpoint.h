@@ -16,7 +16,9 @@ namespace airpilot {
 inline constexpr char kCheckpointMagic[] = "AIRPILOT-CHECKPOINT";
 // 2: the pendulum's env state is the generic VecEnv's (envs/core), not its own format.
 // 3: a CRC-32 of the whole file follows the end marker.
-inline constexpr int kCheckpointVersion = 3;
+// 4: the env states and the training curves are written member by member (no padding bytes),
+//    the drone's state apart from the task's, each followed by its byte count.
+inline constexpr int kCheckpointVersion = 4;
 
 // Writes `path` atomically: body(stream) writes everything after the header.
 void WriteCheckpointFile(const std::string& path, const std::string& config_toml,

@@ -60,7 +60,7 @@ void CurvesRecorder::WriteState(std::ostream& stream) const {
   out.Tag("CVEN");
   out.Scalar(timesteps_);
   for (size_t i = 0; i < gain_sums_.size(); ++i) {
-    out.Pod(gain_sums_[i]);
+    out.Field(gain_sums_[i]);
     out.Scalar(leg_steps_[i]);
   }
 }
@@ -70,7 +70,7 @@ void CurvesRecorder::ReadState(std::istream& stream) {
   in.Tag("CVEN");
   timesteps_ = in.Scalar<int64_t>("adapter timesteps");
   for (size_t i = 0; i < gain_sums_.size(); ++i) {
-    in.Pod(gain_sums_[i], "adapter gains");
+    in.Field(gain_sums_[i], "adapter gains");
     leg_steps_[i] = in.Scalar<int>("adapter leg steps");
   }
 }

@@ -8,7 +8,7 @@ namespace {
 template <class T>
 void WriteRecords(BinaryWriter& out, const std::vector<T>& records) {
   out.Scalar<int64_t>(static_cast<int64_t>(records.size()));
-  for (const T& r : records) out.Pod(r);
+  for (const T& r : records) out.Field(r);
 }
 
 template <class T>
@@ -17,7 +17,7 @@ void ReadRecords(BinaryReader& in, std::vector<T>& records, const char* what) {
   if (n < 0 || n > (int64_t{1} << 32))
     throw std::runtime_error("checkpoint corrupt: " + std::string(what));
   records.resize(static_cast<size_t>(n));
-  for (T& r : records) in.Pod(r, what);
+  for (T& r : records) in.Field(r, what);
 }
 
 }  // namespace

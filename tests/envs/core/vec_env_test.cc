@@ -45,13 +45,13 @@ class WalkEnv {
   void WriteState(std::ostream& stream) const {
     BinaryWriter out(stream);
     out.Scalar(x_);
-    out.Pod(rng_);
+    out.Field(rng_);
     out.Pod(info_);
   }
   void ReadState(std::istream& stream) {
     BinaryReader in(stream);
     x_ = in.Scalar<double>("x");
-    in.Pod(rng_, "rng");
+    in.Field(rng_, "rng");
     in.Pod(info_, "info");
   }
   double x() const { return x_; }
