@@ -1,8 +1,9 @@
-// BinaryWriter / BinaryReader, shared by the checkpoints of agents and envs: scalars, vectors and
-// tagged sections <-> a std::ostream /
+// BinaryWriter / BinaryReader, shared by the checkpoints of agents and envs: scalars, vectors,
+// tagged sections and structs member by member (their field lists) <-> a std::ostream /
 // std::istream in the host's byte order (checkpoints are for the machine family that wrote
-// them). Every read checks that the stream delivered the bytes, so a truncated checkpoint fails
-// with a std::runtime_error that names what was being read instead of loading garbage.
+// them). No padding byte is ever written, so equal states give equal files. Every read checks that
+// the stream delivered the bytes, so a truncated checkpoint fails with a std::runtime_error that
+// names what was being read instead of loading garbage.
 #pragma once
 
 #include <Eigen/Core>
@@ -11,7 +12,6 @@
 #include <cstdint>
 #include <cstring>
 #include <istream>
-#include <new>
 #include <ostream>
 #include <stdexcept>
 #include <string>
@@ -75,47 +75,28 @@ class BinaryWriter {
     Scalar<int64_t>(static_cast<int64_t>(v.size()));
     if (!v.empty()) Bytes(v.data(), sizeof(double) * v.size());
   }
-  // A plain value as its bytes, with its size so that a reader built with another layout fails
-  // instead of misreading. Eigen's fixed-size types are not "trivially copyable" to the language
-  // (they define copy constructors) but are plain arrays; what must never be written this way is
-  // anything owning memory (vectors, strings, functions), which a trivial destructor rules out.
+  // A value whose every byte is a value byte (integers, and arrays or padding-free structs of
+  // them: std::has_unique_object_representations), as its bytes with its size so that a reader
+  // built with another layout fails. Anything with padding, floating point or Eigen members goes
+  // through Field, member by member, so that no padding byte ever reaches a file.
   template <typename T>
   void Pod(const T& v) {
-    static_assert(std::is_trivially_destructible_v<T> && !std::is_pointer_v<T>);
+    static_assert(std::has_unique_object_representations_v<T> && !std::is_pointer_v<T>,
+                  "Pod writes padding-free integer data only: write this type with Field");
     Scalar<int64_t>(static_cast<int64_t>(sizeof(T)));
-    PlainBytes(v);
+    Bytes(&v, sizeof(T));
   }
-  // A plain value's bytes with its padding zeroed: the padding between and after its members holds
-  // whatever the memory held before (or what a copy brought along), so writing it raw would make
-  // two equal values give different files. The members' bytes are written as they are, so the
-  // layout (and every file written before) is unchanged.
+  // A trivially copyable value's bytes with its padding zeroed (the compiler knows where it is),
+  // for formats that store such a value whole. New state goes through Field.
   template <typename T>
   void PlainBytes(const T& v) {
-    static_assert(std::is_trivially_destructible_v<T> && !std::is_pointer_v<T>);
+    static_assert(std::is_trivially_copyable_v<T> && !std::is_pointer_v<T>,
+                  "PlainBytes clears the padding of trivially copyable types only: use Field");
     alignas(T) unsigned char copy[sizeof(T)];
-    if constexpr (std::is_trivially_copyable_v<T>) {
-      std::memcpy(copy, static_cast<const void*>(&v), sizeof(T));
-      __builtin_clear_padding(reinterpret_cast<T*>(copy));
-    } else {
-      // The compiler clears the padding of trivially copyable types only, and Eigen's fixed sizes
-      // have their own copy constructors: copy the value into memory of all zeros and of all
-      // ones; the bytes the copy did not write differ between the two and are padding. What the
-      // copy carries along is not cleared: padding between scalar members the compiler copies as
-      // one block, and inside trivially copyable members. Those bytes come from where the value
-      // was built, so equal runs of one build (the same allocations) still write equal bytes,
-      // but a value built in other memory may not; writing such types field by field would.
-      alignas(T) unsigned char ones[sizeof(T)];
-      std::memset(copy, 0x00, sizeof(T));
-      std::memset(ones, 0xFF, sizeof(T));
-      new (copy) T(v);
-      new (ones) T(v);
-      for (size_t i = 0; i < sizeof(T); ++i) {
-        if (copy[i] != ones[i]) copy[i] = 0;
-      }
-    }
+    std::memcpy(copy, static_cast<const void*>(&v), sizeof(T));
+    __builtin_clear_padding(reinterpret_cast<T*>(copy));
     Bytes(copy, sizeof(T));
   }
-
   // One value, member by member, so that no padding is written: arithmetic values (bool as one
   // byte), enums, fixed-size Eigen matrices and quaternions (their coefficients), C and std
   // arrays of these, types with a field list (a static `Fields(self, visit)` that calls
@@ -215,7 +196,8 @@ class BinaryReader {
   }
   template <typename T>
   void Pod(T& v, const char* what) {
-    static_assert(std::is_trivially_destructible_v<T> && !std::is_pointer_v<T>);
+    static_assert(std::has_unique_object_representations_v<T> && !std::is_pointer_v<T>,
+                  "Pod reads padding-free integer data only: read this type with Field");
     const int64_t n = Scalar<int64_t>(what);
     if (n != static_cast<int64_t>(sizeof(T))) {
       throw std::runtime_error(std::string("checkpoint does not match this build: ") + what +
