@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -125,6 +127,11 @@ TEST(TrainCliTest, ResumeAfterAKillEndsWhereAnUninterruptedRunEnds) {
   const std::string eval = "eval --controller airpilot --episodes 3 --json --checkpoint ";
   EXPECT_EQ(WithoutWallTime(Sh(Bin() + eval + whole + "/final.ckpt").output),
             WithoutWallTime(Sh(Bin() + eval + killed + "/final.ckpt").output));
+  // And the same final checkpoint, byte for byte: the policy, the env states, the curves.
+  const std::string final_bytes = Bytes(whole + "/final.ckpt");
+  ASSERT_FALSE(final_bytes.empty());
+  EXPECT_TRUE(final_bytes == Bytes(killed + "/final.ckpt"))
+      << "the resumed run's final.ckpt differs from the uninterrupted run's";
 }
 
 TEST(TrainCliTest, BadHyperparametersAreBadInput) {
@@ -164,6 +171,25 @@ TEST(TrainCliTest, TruncatedOrForeignCheckpointsAreBadInput) {
   r = Sh(Bin() + "eval --controller airpilot --checkpoint " + out +
          "/final.ckpt --config /dev/null --set task.observation=rich --episodes 1");
   EXPECT_EQ(r.exit_code, 2) << r.output;
+  // A checkpoint of the format before the env states were written member by member (version
+  // 3): refused by its version, with a message that says so, by eval and by --resume.
+  std::string old_format = bytes;
+  const int32_t old_version = 3;
+  std::memcpy(old_format.data() + sizeof("AIRPILOT-CHECKPOINT"), &old_version, sizeof(int32_t));
+  const std::string old_path = out + "/old.ckpt";
+  std::ofstream(old_path, std::ios::binary) << old_format;
+  r = Sh(Bin() + "eval --controller airpilot --checkpoint " + old_path + " --episodes 1");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("old.ckpt: checkpoint version 3, expected 4: written by another"),
+            std::string::npos)
+      << r.output;
+  const std::string old_run = Fresh("old_run");
+  fs::create_directories(old_run);
+  fs::copy_file(old_path, old_run + "/checkpoint.ckpt");
+  r = Sh(Bin() + "train --resume --out " + old_run);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("checkpoint version 3, expected 4"), std::string::npos) << r.output;
+  EXPECT_EQ(Bytes(old_run + "/checkpoint.ckpt"), old_format);
   // A truncated checkpoint is not resumed from, and stays as it was.
   fs::copy_file(cut, out + "/checkpoint.ckpt", fs::copy_options::overwrite_existing);
   r = Sh(Bin() + "train --resume --out " + out);
@@ -196,13 +222,10 @@ TEST(TrainCliTest, SameSeedSamePolicy) {
 namespace {
 
 // Two identical trainings write identical checkpoint files, byte for byte: no padding or other
-// leftover memory reaches them. The pendulum's only: the Clover's env state still holds structs
-// with Eigen members (the cascade, the sensor model) written whole, whose padding a copy carries
-// from wherever the value was built, so two Clover trainings can differ in a few padding bytes
-// (under AddressSanitizer's allocator on every run); writing those field by field is issue 24's.
-TEST(TrainCliTest, IdenticalPendulumTrainingsWriteIdenticalCheckpointBytes) {
+// leftover memory reaches them (every env state is written member by member, through
+// BinaryWriter::Field).
+void ExpectIdenticalTrainingsWriteIdenticalBytes(const std::string& args) {
   const std::string a = Fresh("bytes_a"), b = Fresh("bytes_b");
-  const std::string args = " --env pendulum" + kSmall + " --set vec_env.num_envs=2 --threads 2";
   ASSERT_EQ(Sh(Bin() + "train" + args + " --out " + a).exit_code, 0);
   ASSERT_EQ(Sh(Bin() + "train" + args + " --out " + b).exit_code, 0);
   for (const char* file : {"/final.ckpt", "/checkpoint.ckpt"}) {
@@ -210,6 +233,22 @@ TEST(TrainCliTest, IdenticalPendulumTrainingsWriteIdenticalCheckpointBytes) {
     ASSERT_FALSE(bytes.empty()) << file;
     EXPECT_TRUE(bytes == Bytes(b + file)) << file << " differs between the two runs";
   }
+}
+
+TEST(TrainCliTest, IdenticalPendulumTrainingsWriteIdenticalCheckpointBytes) {
+  ExpectIdenticalTrainingsWriteIdenticalBytes(" --env pendulum" + kSmall +
+                                              " --set vec_env.num_envs=2 --threads 2");
+}
+
+// The drone with every disturbance that has state (gusts, sensor noise and latency, motor
+// noise, randomisation): the cascade, the rotors, the wind, the sensor buffer, the legs.
+TEST(TrainCliTest, IdenticalDroneTrainingsWriteIdenticalCheckpointBytes) {
+  ExpectIdenticalTrainingsWriteIdenticalBytes(
+      kSmall +
+      " --set vec_env.num_envs=2 --threads 2 --set disturbances.wind_mode=random"
+      " --set disturbances.gusts=dryden --set disturbances.noise_level=onboard"
+      " --set disturbances.latency_s=0.01 --set disturbances.motor_noise_std=0.02"
+      " --set disturbances.randomize_mass=0.1");
 }
 
 }  // namespace
