@@ -4,7 +4,8 @@ include(GoogleTest)
 
 # The tests' shared headers, staged like a library's (they include only what their binary links).
 airpilot_library(airpilot_test_support
-  HEADERS support/airpilot_command.h support/allocation_counter.h support/temp_dir.h
+  HEADERS support/airpilot_command.h support/allocation_counter.h support/field_list_check.h
+      support/temp_dir.h
       envs/mujoco_test_support.h
       envs/render/render_test_support.h agents/planning/planning_test_support.h
       experiments/config/test_params.h)

@@ -1,19 +1,16 @@
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <sstream>
 #include <string>
-#include <tuple>
-#include <typeinfo>
-#include <vector>
 
-#include "common/binary_io.h"
 #include "envs/drone_vec_env.h"
 #include "tests/envs/mujoco_test_support.h"
+#include "tests/support/field_list_check.h"
 
 namespace airpilot {
 namespace {
 
+using testing::ExpectFieldListCoversItsType;
 using testing::MujocoTest;
 using testing::SharedScene;
 using testing::TestConfig;
@@ -151,36 +148,8 @@ TEST_F(EnvStateIoTest, EqualStatesWriteEqualBytesAndReadBackWritesThemAgain) {
   EXPECT_TRUE(again.str() == bytes[0]) << "a state read back writes other bytes";
 }
 
-size_t RoundUp(size_t n, size_t alignment) { return (n + alignment - 1) / alignment * alignment; }
-
-// A field list names every member of its type: laid out in the order of their offsets, each
-// member starts where the one before ends, rounded up to its alignment, and the last one ends
-// where sizeof(T) rounds up to, so no member is left out of the list (one that fits whole into
-// padding before the next member could hide; every other would leave a gap). Nested lists are
-// checked the same way; members with their own Write / Read are taken whole.
-template <typename T>
-void ExpectFieldListCoversItsType(const T& value, const std::string& name) {
-  if constexpr (binary_io::HasFieldList<T>) {
-    std::vector<std::tuple<size_t, size_t, size_t>> members;  // offset, size, alignment
-    const auto* base = reinterpret_cast<const unsigned char*>(&value);
-    T::Fields(value, [&](const auto&... m) {
-      (members.emplace_back(reinterpret_cast<const unsigned char*>(&m) - base, sizeof(m),
-                            alignof(std::remove_cvref_t<decltype(m)>)),
-       ...);
-      (ExpectFieldListCoversItsType(m, name + " > " + typeid(m).name()), ...);
-    });
-    std::sort(members.begin(), members.end());
-    size_t end = 0;
-    for (const auto& [offset, size, alignment] : members) {
-      EXPECT_EQ(offset, RoundUp(end, alignment))
-          << name << ": the bytes " << end << " to " << offset << " are in no listed member";
-      end = offset + size;
-    }
-    EXPECT_EQ(RoundUp(end, alignof(T)), sizeof(T))
-        << name << ": the bytes from " << end << " are in no listed member";
-  }
-}
-
+// Every member of the drone's and the task's state is in its type's field list
+// (tests/support/field_list_check.h), down to the control laws and the sensor samples.
 TEST_F(EnvStateIoTest, EveryStateMemberIsInItsTypesFieldList) {
   DroneVecEnv vec(SharedScene(), Disturbed());
   vec.Reset();

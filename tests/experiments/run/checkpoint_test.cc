@@ -19,6 +19,8 @@
 #include "experiments/config/env_setup.h"
 #include "experiments/config/toml_writer.h"
 #include "experiments/run/training.h"
+#include "experiments/run/training_curves.h"
+#include "tests/support/field_list_check.h"
 #include "tests/support/temp_dir.h"
 
 namespace airpilot {
@@ -166,6 +168,15 @@ TEST(CheckpointTest, NonFinitePartNamesThePart) {
   s = trainer.state();
   s.observation_rms.count = std::nan("");
   EXPECT_EQ(agents::NonFinitePart(s), "observation statistics");
+}
+
+// Every member of the training curves' records is in its type's field list, so a checkpoint
+// holds all of them (and no padding).
+TEST(CheckpointTest, EveryCurveRecordMemberIsInItsTypesFieldList) {
+  testing::ExpectFieldListCoversItsType(EpisodeRecord{}, "EpisodeRecord");
+  testing::ExpectFieldListCoversItsType(LegRecord{}, "LegRecord");
+  testing::ExpectFieldListCoversItsType(EvalRecord{}, "EvalRecord");
+  testing::ExpectFieldListCoversItsType(agents::PpoStats{}, "PpoStats");
 }
 
 }  // namespace
