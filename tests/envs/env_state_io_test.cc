@@ -1,13 +1,16 @@
 #include <gtest/gtest.h>
 
 #include <sstream>
+#include <string>
 
 #include "envs/drone_vec_env.h"
 #include "tests/envs/mujoco_test_support.h"
+#include "tests/support/field_list_check.h"
 
 namespace airpilot {
 namespace {
 
+using testing::ExpectFieldListCoversItsType;
 using testing::MujocoTest;
 using testing::SharedScene;
 using testing::TestConfig;
@@ -116,6 +119,44 @@ TEST_F(EnvStateIoTest, ReadStateThenStepEqualsStepWithoutTheSave) {
       ASSERT_EQ(restored[r]->observations(), a.observations());
     }
   }
+}
+
+// Two VecEnvs built alike and flown alike write the same bytes, and a state read back writes
+// exactly the bytes it was read from (every member is written and read back, none skipped).
+TEST_F(EnvStateIoTest, EqualStatesWriteEqualBytesAndReadBackWritesThemAgain) {
+  const EnvConfig c = Disturbed();
+  std::string bytes[2];
+  for (std::string& b : bytes) {
+    auto vec = std::make_unique<DroneVecEnv>(SharedScene(), c);  // on the heap, as training's
+    vec->Reset();
+    Rng actions(3);
+    Fly(*vec, actions, 60);
+    std::stringstream state;
+    vec->WriteState(state);
+    b = state.str();
+  }
+  ASSERT_FALSE(bytes[0].empty());
+  EXPECT_TRUE(bytes[0] == bytes[1]) << "two equal states wrote different bytes";
+  EnvConfig other = c;
+  other.vec_env.seed = 77;
+  DroneVecEnv b(SharedScene(), other);
+  b.Reset();
+  std::stringstream in(bytes[0]);
+  b.ReadState(in);
+  std::stringstream again;
+  b.WriteState(again);
+  EXPECT_TRUE(again.str() == bytes[0]) << "a state read back writes other bytes";
+}
+
+// Every member of the drone's and the task's state is in its type's field list
+// (tests/support/field_list_check.h), down to the control laws and the sensor samples.
+TEST_F(EnvStateIoTest, EveryStateMemberIsInItsTypesFieldList) {
+  DroneVecEnv vec(SharedScene(), Disturbed());
+  vec.Reset();
+  const DroneEnv& env = vec.env(0);
+  ExpectFieldListCoversItsType(env.drone_state(), "DroneState");
+  ExpectFieldListCoversItsType(env.task_state(), "AirPilotTaskState");
+  ExpectFieldListCoversItsType(env.info(), "StepInfo");
 }
 
 TEST_F(EnvStateIoTest, TruncatedOrForeignStateIsRefused) {
