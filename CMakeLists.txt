@@ -70,8 +70,9 @@ endfunction()
 
 # The layers, bottom up: common; envs/core (the env interface); control, disturbances, nn,
 # ppo, baselines, planning (Eigen only); envs, pendulum (+ MuJoCo); render (+ OSMesa);
-# experiments' rooms (+ files, CLI).
+# experiments' rooms (+ files, CLI); mavlink (the codec and links: the standard library and POSIX).
 add_subdirectory(common)
+add_subdirectory(mavlink)
 add_subdirectory(envs/core)
 add_subdirectory(envs/control)
 add_subdirectory(envs/disturbances)

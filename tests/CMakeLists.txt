@@ -7,7 +7,7 @@ airpilot_library(airpilot_test_support
   HEADERS support/airpilot_command.h support/allocation_counter.h support/temp_dir.h
       envs/mujoco_test_support.h
       envs/render/render_test_support.h agents/planning/planning_test_support.h
-      experiments/config/test_params.h)
+      experiments/config/test_params.h mavlink/mavlink_test_support.h)
 # Counts heap allocations for the "a stepping env allocates nothing" tests.
 add_library(airpilot_allocation_counter STATIC support/allocation_counter.cc)
 target_link_libraries(airpilot_allocation_counter PUBLIC airpilot_test_support)
@@ -99,6 +99,17 @@ airpilot_tests(cli_test DEPS airpilot_cli
   SOURCES experiments/cli/cli_common_test.cc experiments/cli/cli_test.cc
       experiments/cli/flag_overrides_test.cc
       experiments/cli/plan_command_test.cc experiments/cli/train_cli_test.cc)
+
+airpilot_tests(mavlink_test DEPS airpilot_mavlink
+  SOURCES mavlink/codec_test.cc mavlink/link_test.cc mavlink/parser_test.cc)
+
+# The codec against node-mavlink (npm, pinned in tests/mavlink/node/package-lock.json and
+# installed there by scripts/setup.sh): the Node script drives mavlink_codec_tool.
+add_executable(mavlink_codec_tool mavlink/mavlink_codec_tool.cc)
+target_link_libraries(mavlink_codec_tool PRIVATE airpilot_mavlink airpilot_test_support)
+add_test(NAME mavlink_node
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/mavlink/node/run.sh $<TARGET_FILE:mavlink_codec_tool>)
+set_tests_properties(mavlink_node PROPERTIES TIMEOUT 300)
 
 # The Python side (Debian's python3, not a virtualenv's): the analysis scripts, the HDF5 schema
 # from h5py and pandas, sweeps under kills, the Slurm array (which starts a local Slurm and

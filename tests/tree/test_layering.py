@@ -9,7 +9,7 @@ import pathlib
 import re
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-SOURCE_FOLDERS = ("common", "envs", "agents", "experiments", "python")
+SOURCE_FOLDERS = ("common", "envs", "agents", "experiments", "python", "mavlink")
 
 # Folder -> the project folders its files may include (besides itself). Longest prefix wins.
 ALLOWED = {
@@ -24,6 +24,9 @@ ALLOWED = {
     "agents/ppo": ["common", "agents/nn", "envs/core"],
     "agents/baselines": ["common", "envs/core"],
     "agents/planning": ["common"],
+    # The MAVLink codec and links: the standard library and POSIX only (DESIGN.md's MAVLink
+    # room; the fly bridge and the sitl vehicle will add common, envs and the controllers).
+    "mavlink": [],
 }
 BELOW_EXPERIMENTS = ["common", "envs", "agents"]
 EXPERIMENT_ROOMS = ["config", "hdf5", "run", "results", "sweep", "cli"]  # bottom up
@@ -77,7 +80,8 @@ def rule_for(folder, table):
 def sources():
     for top in SOURCE_FOLDERS + ("tests",):
         for path in sorted((ROOT / top).rglob("*")):
-            if path.suffix in (".h", ".cc") and "data" not in path.parts:
+            if path.suffix in (".h", ".cc") and "data" not in path.parts \
+                    and "node_modules" not in path.parts:
                 yield path
 
 
