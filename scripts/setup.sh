@@ -19,12 +19,26 @@ missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+# Node.js and npm, for the MAVLink codec's check against node-mavlink (tests/mavlink/node):
+# Debian's packages, unless a node and an npm are there already (NodeSource's nodejs brings its
+# own npm, which Debian's npm package would conflict with).
+command -v node >/dev/null || missing+=(nodejs)
+command -v npm >/dev/null || missing+=(npm)
 if ((${#missing[@]})); then
   echo "setup: installing ${missing[*]}"
   sudo=""
   if [ "$(id -u)" != 0 ]; then sudo="sudo"; fi
   $sudo apt-get update -q
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
+
+# node-mavlink at the version package-lock.json pins, into that folder (never globally); again
+# only when the lock is newer than what was installed.
+node_dir=tests/mavlink/node
+if [[ ! -f $node_dir/node_modules/.package-lock.json ||
+      $node_dir/package-lock.json -nt $node_dir/node_modules/.package-lock.json ]]; then
+  echo "setup: npm ci in $node_dir"
+  (cd "$node_dir" && npm ci --no-audit --no-fund --loglevel=error)
 fi
 
 jobs=$(nproc)
