@@ -90,7 +90,8 @@ bool UdpLink::Send(std::span<const uint8_t> frame) {
 
 void UdpLink::ReadDatagrams() {
   std::array<uint8_t, 65536> buf;
-  for (;;) {
+  // At most a batch per call, so that a flood cannot keep Receive from returning.
+  for (int i = 0; i < 256; ++i) {
     sockaddr_in from{};
     socklen_t from_len = sizeof(from);
     const ssize_t n =

@@ -128,6 +128,20 @@ TEST(MavlinkParser, SkipsUnknownIdsWholeAndCountsThem) {
   EXPECT_EQ(parser.stats().garbage_bytes, 0u);
 }
 
+TEST(MavlinkParser, AnUnknownFrameInAStreamIsSkippedOnceTheNextFrameStarts) {
+  std::vector<uint8_t> unknown = RawV2(4, 0, 331, 91, {0xFD, 0x10, 0x00, 0x01});
+  Parser parser;
+  parser.Push(unknown);
+  EXPECT_TRUE(Drain(&parser).empty());  // where it ends is not known yet
+  EXPECT_EQ(parser.stats().dropped(), 0u);
+  parser.Push(Bytes(Encode(SomeHeartbeat(4), 0, 1, 1)));
+  const auto packets = Drain(&parser);
+  ASSERT_EQ(packets.size(), 1u);
+  EXPECT_EQ(Decode<Heartbeat>(packets[0])->custom_mode, 4u);
+  EXPECT_EQ(parser.stats().drop(DropReason::kUnknownId), 1u);
+  EXPECT_EQ(parser.stats().dropped(), 1u);
+}
+
 TEST(MavlinkParser, CountsEachDropByItsReason) {
   std::vector<uint8_t> bytes;
   Frame bad = Encode(SomeHeartbeat(1), 0, 1, 1);
