@@ -101,7 +101,8 @@ airpilot_tests(cli_test DEPS airpilot_cli
       experiments/cli/plan_command_test.cc experiments/cli/train_cli_test.cc)
 
 airpilot_tests(mavlink_test DEPS airpilot_mavlink
-  SOURCES mavlink/codec_test.cc mavlink/link_test.cc mavlink/parser_test.cc)
+  SOURCES mavlink/codec_test.cc mavlink/link_test.cc mavlink/parser_test.cc
+      mavlink/px4_endpoint_test.cc)
 
 # The codec against node-mavlink (npm, pinned in tests/mavlink/node/package-lock.json and
 # installed there by scripts/setup.sh): the Node script drives mavlink_codec_tool.

@@ -1,0 +1,260 @@
+#include "mavlink/px4_endpoint.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <vector>
+
+#include "mavlink/parser.h"
+
+namespace airpilot::mavlink {
+namespace {
+
+std::vector<Packet> Packets(const std::vector<Frame>& frames) {
+  Parser parser;
+  std::vector<Packet> out;
+  for (const Frame& f : frames) {
+    parser.Push(f.span());
+    Packet p;
+    while (parser.Next(&p)) out.push_back(p);
+  }
+  EXPECT_EQ(parser.stats().dropped(), 0u);
+  return out;
+}
+
+Packet AsPacket(const Frame& f) { return Packets({f}).at(0); }
+
+// A ground station / companion as MAVROS and MAVSDK drive PX4 (reference §8).
+class Px4EndpointTest : public ::testing::Test {
+ protected:
+  Px4EndpointTest() : vehicle_(Px4Endpoint::Params{}) {}
+
+  // Sends a COMMAND_LONG at time t_ and returns the ACK's result.
+  int Command(uint16_t command, float p1 = 0, float p2 = 0, float p3 = 0, uint8_t target = 1) {
+    CommandLong c;
+    c.target_system = target;
+    c.target_component = 1;
+    c.command = command;
+    c.param1 = p1;
+    c.param2 = p2;
+    c.param3 = p3;
+    return Ack(gcs_(c), command);
+  }
+  int Ack(const Frame& f, uint16_t command) {
+    std::vector<Frame> out;
+    vehicle_.Handle(AsPacket(f), t_, &out);
+    int result = -1;
+    for (const Packet& p : Packets(out)) {
+      if (auto ack = Decode<CommandAck>(p)) {
+        EXPECT_EQ(ack->command, command);
+        EXPECT_EQ(ack->target_system, 255);  // back to the sender
+        EXPECT_EQ(ack->target_component, 190);
+        EXPECT_EQ(result, -1) << "two ACKs";
+        result = ack->result;
+      }
+    }
+    return result;
+  }
+  void Setpoint(float vx, float vy, float vz, uint8_t frame = mav::kFrameLocalNed) {
+    SetPositionTargetLocalNed s;
+    s.target_system = 1;
+    s.target_component = 1;
+    s.coordinate_frame = frame;
+    s.type_mask = mav::kMaskVelocityYaw;
+    s.vx = vx;
+    s.vy = vy;
+    s.vz = vz;
+    std::vector<Frame> out;
+    vehicle_.Handle(AsPacket(gcs_(s)), t_, &out);
+    last_out_ = out;
+  }
+  // Advances to t, ticking at 1 kHz (streaming setpoints at 20 Hz when asked); returns the
+  // telemetry sent, by message id.
+  std::map<uint32_t, std::vector<Packet>> RunUntil(double t, bool stream) {
+    std::map<uint32_t, std::vector<Packet>> sent;
+    for (; t_ < t - 1e-9; t_ += 0.001) {
+      const long ms = std::lround(t_ * 1000);
+      if (stream && ms % 50 == 0) Setpoint(1, 0, -0.5f);
+      std::vector<Frame> out;
+      vehicle_.Tick(t_, state_, &out);
+      for (const Packet& p : Packets(out)) sent[p.msgid].push_back(p);
+    }
+    return sent;
+  }
+  Heartbeat LastHeartbeat(const std::map<uint32_t, std::vector<Packet>>& sent) {
+    return *Decode<Heartbeat>(sent.at(Heartbeat::kId).back());
+  }
+
+  Px4Endpoint vehicle_;
+  Encoder gcs_{255, 190};
+  VehicleTelemetry state_;
+  double t_ = 0;
+  std::vector<Frame> last_out_;
+};
+
+TEST_F(Px4EndpointTest, SendsAPx4QuadrotorHeartbeatAndTheOnboardLinksRates) {
+  const auto sent = RunUntil(1.0, false);
+  ASSERT_EQ(sent.at(Heartbeat::kId).size(), 1u);
+  const Packet& p = sent.at(Heartbeat::kId)[0];
+  EXPECT_EQ(p.sysid, 1);
+  EXPECT_EQ(p.compid, 1);
+  const Heartbeat hb = *Decode<Heartbeat>(p);
+  EXPECT_EQ(hb.type, mav::kTypeQuadrotor);
+  EXPECT_EQ(hb.autopilot, mav::kAutopilotPx4);
+  EXPECT_EQ(hb.custom_mode, 50593792u);  // AUTO.LOITER: PX4's Hold, where it boots here
+  EXPECT_EQ(hb.base_mode, 29);           // custom | stabilize | guided | auto, disarmed
+  EXPECT_EQ(hb.system_status, mav::kStateStandby);
+  EXPECT_EQ(hb.mavlink_version, 3);
+  // PX4's onboard link (MAIN): ATTITUDE 100 Hz, LOCAL_POSITION_NED 30 Hz, ...
+  EXPECT_EQ(sent.at(Attitude::kId).size(), 100u);
+  EXPECT_EQ(sent.at(AttitudeQuaternion::kId).size(), 50u);
+  EXPECT_EQ(sent.at(LocalPositionNed::kId).size(), 30u);
+  EXPECT_EQ(sent.at(SysStatus::kId).size(), 5u);
+  EXPECT_EQ(sent.at(ExtendedSysState::kId).size(), 5u);
+  EXPECT_EQ(sent.at(Timesync::kId).size(), 10u);
+  EXPECT_EQ(sent.count(PositionTargetLocalNed::kId), 0u);  // no offboard setpoint yet
+}
+
+TEST_F(Px4EndpointTest, SetMessageIntervalChangesAStreamAndRefusesHeartbeatAndUnknownIds) {
+  EXPECT_EQ(Command(mav::kCmdSetMessageInterval, LocalPositionNed::kId, 20000),
+            mav::kResultAccepted);
+  EXPECT_EQ(Command(mav::kCmdSetMessageInterval, Attitude::kId, -1), mav::kResultAccepted);
+  EXPECT_EQ(Command(mav::kCmdSetMessageInterval, Heartbeat::kId, 100000), mav::kResultFailed);
+  EXPECT_EQ(Command(mav::kCmdSetMessageInterval, 331, 100000), mav::kResultFailed);
+  const auto sent = RunUntil(1.0, false);
+  EXPECT_EQ(sent.at(LocalPositionNed::kId).size(), 50u);
+  EXPECT_EQ(sent.count(Attitude::kId), 0u);
+  EXPECT_EQ(Command(mav::kCmdSetMessageInterval, Attitude::kId, 0), mav::kResultAccepted);
+  EXPECT_DOUBLE_EQ(vehicle_.StreamInterval(Attitude::kId), 0.01);  // back to the default
+}
+
+TEST_F(Px4EndpointTest, OffboardNeedsAFreshStreamWhenArmedAndArmingNeedsItInOffboard) {
+  // Disarmed, any mode may be chosen; arming into OFFBOARD without a stream is refused.
+  EXPECT_EQ(Command(mav::kCmdDoSetMode, 1, mav::kPx4MainOffboard), mav::kResultAccepted);
+  EXPECT_EQ(Command(mav::kCmdComponentArmDisarm, 1), mav::kResultTemporarilyRejected);
+  EXPECT_FALSE(vehicle_.armed());
+  // Armed in Hold, OFFBOARD without a stream is TEMPORARILY_REJECTED.
+  EXPECT_EQ(Command(mav::kCmdDoSetMode, 1, mav::kPx4MainAuto, mav::kPx4AutoLoiter),
+            mav::kResultAccepted);
+  EXPECT_EQ(Command(mav::kCmdComponentArmDisarm, 1), mav::kResultAccepted);
+  EXPECT_EQ(Command(mav::kCmdDoSetMode, 129, mav::kPx4MainOffboard),
+            mav::kResultTemporarilyRejected);
+  EXPECT_EQ(vehicle_.mode(), kModeHold);
+  // Without CUSTOM_MODE_ENABLED the request is not understood here.
+  EXPECT_EQ(Command(mav::kCmdDoSetMode, 0, mav::kPx4MainOffboard), mav::kResultUnsupported);
+}
+
+TEST_F(Px4EndpointTest, TheMavrosOrderEntersOffboardAndTheSetpointReachesTheVehicle) {
+  RunUntil(1.5, true);  // stream first
+  SetMode m;
+  m.target_system = 1;
+  m.base_mode = 1;
+  m.custom_mode = mav::Px4CustomMode(mav::kPx4MainOffboard);
+  EXPECT_EQ(Ack(gcs_(m), mav::kCmdDoSetMode), mav::kResultAccepted);  // acked as DO_SET_MODE
+  EXPECT_EQ(Command(mav::kCmdComponentArmDisarm, 1), mav::kResultAccepted);
+  const auto sent = RunUntil(2.5, true);
+  const Heartbeat hb = LastHeartbeat(sent);
+  EXPECT_EQ(hb.custom_mode, 393216u);
+  EXPECT_EQ(hb.base_mode, 145);  // armed, OFFBOARD
+  EXPECT_EQ(hb.system_status, mav::kStateActive);
+  const auto sp = vehicle_.setpoint();
+  ASSERT_TRUE(sp);
+  EXPECT_EQ(sp->velocity[0], 1.0f);
+  EXPECT_EQ(sp->velocity[2], -0.5f);
+  EXPECT_TRUE(std::isnan(sp->position[0]));  // ignored by the mask: NaN, as PX4 publishes
+  // POSITION_TARGET_LOCAL_NED reports it with the ignore bits of its NaN fields.
+  const auto target = *Decode<PositionTargetLocalNed>(sent.at(PositionTargetLocalNed::kId).back());
+  EXPECT_EQ(target.type_mask, mav::kMaskVelocityYaw);
+  EXPECT_EQ(target.vx, 1.0f);
+}
+
+TEST_F(Px4EndpointTest, LosingTheStreamHoldsThenReturnsAndTheStreamComingBackRestoresOffboard) {
+  RunUntil(1.5, true);
+  ASSERT_EQ(Command(mav::kCmdDoSetMode, 1, mav::kPx4MainOffboard), mav::kResultAccepted);
+  ASSERT_EQ(Command(mav::kCmdComponentArmDisarm, 1), mav::kResultAccepted);
+  state_.landed = false;
+  RunUntil(3.0, true);
+  const double last = 2.95;  // the last setpoint of the stream
+  // Within COM_OF_LOSS_T (1 s) nothing happens.
+  RunUntil(last + 0.99, false);
+  EXPECT_EQ(vehicle_.mode(), kModeOffboard);
+  EXPECT_FALSE(vehicle_.in_failsafe());
+  auto sent = RunUntil(last + 1.1, false);
+  EXPECT_TRUE(vehicle_.in_failsafe());
+  EXPECT_EQ(vehicle_.mode(), kModeHold);  // COM_FAIL_ACT_T in Hold first
+  EXPECT_FALSE(vehicle_.setpoint());
+  EXPECT_EQ(vehicle_.intended_mode(), kModeOffboard);
+  sent = RunUntil(last + 1.0 + 5.1, false);
+  EXPECT_EQ(vehicle_.mode(), kModeRtl);  // COM_OBL_RC_ACT 0 (Position) cannot run without RC
+  EXPECT_EQ(LastHeartbeat(sent).system_status, mav::kStateCritical);
+  RunUntil(t_ + 0.1, true);
+  EXPECT_EQ(vehicle_.mode(), kModeOffboard);
+  EXPECT_FALSE(vehicle_.in_failsafe());
+}
+
+TEST_F(Px4EndpointTest, CommandsForAnotherSystemFailAndUnknownOnesAreUnsupported) {
+  EXPECT_EQ(Command(mav::kCmdComponentArmDisarm, 1, 0, 0, 2), mav::kResultFailed);
+  EXPECT_FALSE(vehicle_.armed());
+  EXPECT_EQ(Command(31000), mav::kResultUnsupported);
+  EXPECT_EQ(Command(mav::kCmdComponentArmDisarm, 3), mav::kResultUnsupported);
+  EXPECT_EQ(Command(mav::kCmdRequestMessage, ExtendedSysState::kId), mav::kResultAccepted);
+  EXPECT_EQ(Command(mav::kCmdRequestMessage, 331), mav::kResultDenied);
+}
+
+TEST_F(Px4EndpointTest, AnUnsupportedFrameIsNoProofOfLifeAndBodyVelocityTurnsWithTheHeading) {
+  for (int i = 0; i < 30; ++i) {
+    Setpoint(1, 0, 0, 7);  // LOCAL_OFFSET_NED: rejected with a STATUSTEXT
+    t_ += 0.05;
+  }
+  ASSERT_EQ(Packets(last_out_).size(), 1u);
+  EXPECT_EQ(Packets(last_out_)[0].msgid, StatusText::kId);
+  EXPECT_EQ(Command(mav::kCmdComponentArmDisarm, 1), mav::kResultAccepted);
+  EXPECT_EQ(Command(mav::kCmdDoSetMode, 129, mav::kPx4MainOffboard),
+            mav::kResultTemporarilyRejected);
+  // Heading east (yaw +90 deg in NED): body forward is east.
+  const float h = std::numbers::sqrt2_v<float> / 2;
+  state_.q = {h, 0, 0, h};
+  std::vector<Frame> ignored;
+  vehicle_.Tick(t_, state_, &ignored);
+  Setpoint(1, 0, 0, mav::kFrameBodyNed);
+  EXPECT_EQ(Command(mav::kCmdDoSetMode, 129, mav::kPx4MainOffboard), mav::kResultAccepted);
+  const auto sp = vehicle_.setpoint();
+  ASSERT_TRUE(sp);
+  EXPECT_NEAR(sp->velocity[0], 0, 1e-6);
+  EXPECT_NEAR(sp->velocity[1], 1, 1e-6);
+}
+
+TEST_F(Px4EndpointTest, DisarmInTheAirNeedsForceAndAnIdleArmingTimesOut) {
+  ASSERT_EQ(Command(mav::kCmdComponentArmDisarm, 1), mav::kResultAccepted);
+  state_.landed = false;
+  RunUntil(1.0, false);
+  EXPECT_EQ(Command(mav::kCmdComponentArmDisarm, 0), mav::kResultTemporarilyRejected);
+  EXPECT_EQ(Command(mav::kCmdComponentArmDisarm, 0, 21196), mav::kResultAccepted);
+  EXPECT_FALSE(vehicle_.armed());
+  // Armed on the ground and never taking off: disarmed after COM_DISARM_PRFLT (10 s).
+  state_.landed = true;
+  RunUntil(2.0, false);
+  ASSERT_EQ(Command(mav::kCmdComponentArmDisarm, 1), mav::kResultAccepted);
+  RunUntil(11.9, false);
+  EXPECT_TRUE(vehicle_.armed());
+  RunUntil(12.1, false);
+  EXPECT_FALSE(vehicle_.armed());
+}
+
+TEST_F(Px4EndpointTest, AnswersATimesyncRequestWithItsClock) {
+  t_ = 2.5;
+  Timesync req;
+  req.ts1 = 123456789;
+  std::vector<Frame> out;
+  vehicle_.Handle(AsPacket(gcs_(req)), t_, &out);
+  const auto packets = Packets(out);
+  ASSERT_EQ(packets.size(), 1u);
+  const Timesync reply = *Decode<Timesync>(packets[0]);
+  EXPECT_EQ(reply.tc1, 2500000000);
+  EXPECT_EQ(reply.ts1, 123456789);
+}
+
+}  // namespace
+}  // namespace airpilot::mavlink
