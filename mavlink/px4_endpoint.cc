@@ -209,8 +209,14 @@ void Px4Endpoint::HandleSetpoint(const SetPositionTargetLocalNed& s, double t,
   auto any = [](const std::array<float, 3>& v) {
     return std::any_of(v.begin(), v.end(), [](float x) { return !std::isnan(x); });
   };
-  if ((m & kForceSet) && any(sp.acceleration)) return;  // "force not supported"
-  if (!any(sp.position) && !any(sp.velocity) && !any(sp.acceleration)) return;  // "invalid"
+  if ((m & kForceSet) && any(sp.acceleration)) {
+    StatusText(4, "SET_POSITION_TARGET_LOCAL_NED force not supported", out);
+    return;
+  }
+  if (!any(sp.position) && !any(sp.velocity) && !any(sp.acceleration)) {
+    StatusText(4, "SET_POSITION_TARGET_LOCAL_NED invalid", out);
+    return;
+  }
   if (s.coordinate_frame == mav::kFrameBodyNed) {
     // Velocity turned by the heading only; acceleration by the whole attitude; no position.
     const float psi = Yaw(state_.q), c = std::cos(psi), n = std::sin(psi);

@@ -210,6 +210,15 @@ TEST_F(Px4EndpointTest, AnUnsupportedFrameIsNoProofOfLifeAndBodyVelocityTurnsWit
   }
   ASSERT_EQ(Packets(last_out_).size(), 1u);
   EXPECT_EQ(Packets(last_out_)[0].msgid, StatusText::kId);
+  {  // yaw only: invalid, no proof of life either
+    SetPositionTargetLocalNed s;
+    s.target_system = 1;
+    s.type_mask = 0x0FFF & ~1024;
+    std::vector<Frame> out;
+    vehicle_.Handle(AsPacket(gcs_(s)), t_, &out);
+    ASSERT_EQ(Packets(out).size(), 1u);
+    EXPECT_EQ(Packets(out)[0].msgid, StatusText::kId);
+  }
   EXPECT_EQ(Command(mav::kCmdComponentArmDisarm, 1), mav::kResultAccepted);
   EXPECT_EQ(Command(mav::kCmdDoSetMode, 129, mav::kPx4MainOffboard),
             mav::kResultTemporarilyRejected);
