@@ -19,11 +19,13 @@ missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
-# Node.js and npm, for the MAVLink codec's check against node-mavlink (tests/mavlink/node):
-# Debian's packages, unless a node and an npm are there already (NodeSource's nodejs brings its
-# own npm, which Debian's npm package would conflict with).
-command -v node >/dev/null || missing+=(nodejs)
-command -v npm >/dev/null || missing+=(npm)
+# Node.js and npm, for the MAVLink codec's check against node-mavlink (tests/mavlink/node; not
+# for --main, which builds no tests): Debian's packages, unless a node and an npm are there
+# already (NodeSource's nodejs brings its own npm, which Debian's npm package would conflict with).
+if [[ "${1:-}" != "--main" ]]; then
+  command -v node >/dev/null || missing+=(nodejs)
+  command -v npm >/dev/null || missing+=(npm)
+fi
 if ((${#missing[@]})); then
   echo "setup: installing ${missing[*]}"
   sudo=""
@@ -33,12 +35,14 @@ if ((${#missing[@]})); then
 fi
 
 # node-mavlink at the version package-lock.json pins, into that folder (never globally); again
-# only when the lock is newer than what was installed.
+# only when the lock is newer than what was installed. Without the registry (offline) the rest
+# of the set-up goes on, and ctest's mavlink_node fails, naming this script.
 node_dir=tests/mavlink/node
-if [[ ! -f $node_dir/node_modules/.package-lock.json ||
+if [[ "${1:-}" != "--main" ]] && [[ ! -f $node_dir/node_modules/.package-lock.json ||
       $node_dir/package-lock.json -nt $node_dir/node_modules/.package-lock.json ]]; then
   echo "setup: npm ci in $node_dir"
-  (cd "$node_dir" && npm ci --no-audit --no-fund --loglevel=error)
+  (cd "$node_dir" && npm ci --no-audit --no-fund --loglevel=error) ||
+    echo "setup: npm ci failed in $node_dir (no registry?): ctest mavlink_node will fail until it runs" >&2
 fi
 
 jobs=$(nproc)
