@@ -109,8 +109,13 @@ airpilot_tests(mavlink_test DEPS airpilot_mavlink
 add_executable(mavlink_codec_tool mavlink/mavlink_codec_tool.cc)
 target_link_libraries(mavlink_codec_tool PRIVATE airpilot_mavlink airpilot_test_support)
 add_test(NAME mavlink_node
-         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/mavlink/node/run.sh $<TARGET_FILE:mavlink_codec_tool>)
-set_tests_properties(mavlink_node PROPERTIES TIMEOUT 300)
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/mavlink/node/run.sh check_codec.js
+                 $<TARGET_FILE:mavlink_codec_tool>)
+# A node-mavlink ground station against the PX4 endpoint, in real time over loopback.
+add_test(NAME mavlink_node_endpoint
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/mavlink/node/run.sh check_endpoint.js
+                 $<TARGET_FILE:mavlink_codec_tool>)
+set_tests_properties(mavlink_node mavlink_node_endpoint PROPERTIES TIMEOUT 300)
 
 # The Python side (Debian's python3, not a virtualenv's): the analysis scripts, the HDF5 schema
 # from h5py and pandas, sweeps under kills, the Slurm array (which starts a local Slurm and

@@ -10,14 +10,23 @@
 //                                     request (tc1 = 0) with tc1 = 1 and its ts1, and on a
 //                                     STATUSTEXT "end" prints the link's counts as "name=value ..."
 //                                     and exits
+//   mavlink_codec_tool vehicle        Px4Endpoint on udpin://127.0.0.1:0 in real time, ticking
+//                                     at 250 Hz, a vehicle standing still in the air: prints
+//                                     "port N", then "failsafe after S" (vehicle time from the
+//                                     last setpoint) when it enters the failsafe; STATUSTEXT
+//                                     "end" ends it (check_endpoint.js drives it)
 // Exit 0, or 1 with a message on stderr.
+#include <algorithm>
+#include <chrono>
 #include <cstring>
 #include <iostream>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "mavlink/codec.h"
 #include "mavlink/parser.h"
+#include "mavlink/px4_endpoint.h"
 #include "mavlink/udp_link.h"
 #include "tests/mavlink/mavlink_test_support.h"
 
@@ -109,6 +118,50 @@ int Listen() {
   }
 }
 
+int Vehicle() {
+  UdpLink link(ParseLinkUrl("udpin://127.0.0.1:0"));
+  std::cout << "port " << link.local_port() << std::endl;
+  Px4Endpoint vehicle{Px4Endpoint::Params{}};
+  VehicleTelemetry still;
+  still.landed = false;
+  still.position_ned = {0, 0, -1};
+  const auto t0 = std::chrono::steady_clock::now();
+  auto now = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  double next_tick = 0, last_setpoint = 0, idle_since = 0;
+  bool was_failsafe = false;
+  std::vector<Frame> out;
+  Packet p;
+  for (;;) {
+    const auto wait = std::chrono::milliseconds(
+        std::max<int64_t>(0, static_cast<int64_t>((next_tick - now()) * 1000)));
+    if (link.Receive(&p, wait)) {
+      idle_since = now();
+      if (auto s = mavlink::Decode<StatusText>(p);
+          s && std::string(s->text.data(), strnlen(s->text.data(), s->text.size())) == "end") {
+        return 0;
+      }
+      if (p.msgid == SetPositionTargetLocalNed::kId) last_setpoint = now();
+      vehicle.Handle(p, now(), &out);
+    }
+    if (now() >= next_tick) {
+      vehicle.Tick(now(), still, &out);
+      next_tick += 0.004;
+      if (vehicle.in_failsafe() && !was_failsafe) {
+        std::cout << "failsafe after " << now() - last_setpoint << std::endl;
+      }
+      was_failsafe = vehicle.in_failsafe();
+    }
+    for (const Frame& f : out) link.Send(f.span());
+    out.clear();
+    if (now() - idle_since > 60) {
+      std::cerr << "mavlink_codec_tool vehicle: nothing for 60 s\n";
+      return 1;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace airpilot::mavlink
 
@@ -124,10 +177,11 @@ int main(int argc, char** argv) {
     }
     if (mode == "decode") return Decode();
     if (mode == "listen") return Listen();
+    if (mode == "vehicle") return Vehicle();
   } catch (const std::exception& e) {
     std::cerr << "mavlink_codec_tool: " << e.what() << "\n";
     return 1;
   }
-  std::cerr << "usage: mavlink_codec_tool table | emit SEED N | decode | listen\n";
+  std::cerr << "usage: mavlink_codec_tool table | emit SEED N | decode | listen | vehicle\n";
   return 1;
 }

@@ -1,0 +1,163 @@
+// A ground station written with node-mavlink, as MAVROS drives PX4, against our PX4 endpoint
+// (Px4Endpoint, run in real time by `mavlink_codec_tool vehicle` over loopback UDP; the vehicle
+// stands still, as the MuJoCo drone is not coupled yet):
+//   it sees a PX4 quadrotor; OFFBOARD without a stream is TEMPORARILY_REJECTED once armed;
+//   after a second of 20 Hz setpoints OFFBOARD is accepted and the HEARTBEAT shows it;
+//   SET_MESSAGE_INTERVAL sets LOCAL_POSITION_NED to 50 Hz; the stream stopped, the failsafe comes
+//   within COM_OF_LOSS_T (1 s) + 0.2 s of the last setpoint (wall clock: the issue's bound); the
+//   stream back, OFFBOARD returns.
+// Usage: node check_endpoint.js PATH/TO/mavlink_codec_tool. Exit 0, or 1 naming what failed.
+'use strict';
+
+const fs = require('fs');
+const path = require('path');
+const dgram = require('dgram');
+const { spawn } = require('child_process');
+const { PassThrough } = require('stream');
+
+if (!fs.existsSync(path.join(__dirname, 'node_modules', 'node-mavlink'))) {
+  console.error(`check_endpoint: node-mavlink is not installed in ${path.join(__dirname, 'node_modules')}: ` +
+                'run `bash scripts/setup.sh` (it runs `npm ci` there)');
+  process.exit(1);
+}
+const { MavLinkPacketSplitter, MavLinkPacketParser, MavLinkProtocolV2, minimal, common } =
+    require('node-mavlink');
+
+const tool = process.argv[2];
+const OFFBOARD = 6 << 16;
+const HOLD = (4 << 16) | (3 << 24);
+
+function fail(msg) {
+  console.error('check_endpoint: FAIL ' + msg);
+  process.exit(1);
+}
+
+async function main() {
+  setTimeout(() => fail('no end after 60 s'), 60000).unref();
+  const child = spawn(tool, ['vehicle'], { stdio: ['ignore', 'pipe', 'inherit'] });
+  let stdout = '';
+  child.stdout.on('data', (d) => { stdout += d; });
+  const exited = new Promise((resolve) => child.on('exit', resolve));
+  while (!/port \d+\n/.test(stdout)) await sleep(10);
+  const port = Number(/port (\d+)/.exec(stdout)[1]);
+
+  const sock = dgram.createSocket('udp4');
+  const input = new PassThrough();
+  const seen = [];  // { t, name, data }
+  const waiters = [];
+  input.pipe(new MavLinkPacketSplitter()).pipe(new MavLinkPacketParser()).on('data', (p) => {
+    const cls = { ...minimal.REGISTRY, ...common.REGISTRY }[p.header.msgid];
+    if (!cls) return;
+    const e = { t: Date.now(), name: cls.MSG_NAME, data: p.protocol.data(p.payload, cls), sysid: p.header.sysid };
+    seen.push(e);
+    for (const w of waiters.slice()) w(e);
+  });
+  sock.on('message', (m) => input.write(m));
+  await new Promise((r) => sock.bind(0, '127.0.0.1', r));
+  const proto = new MavLinkProtocolV2(255, 190);
+  let seq = 0;
+  const send = (msg) => new Promise((r, j) =>
+    sock.send(proto.serialize(msg, seq++ & 0xff), port, '127.0.0.1', (e) => (e ? j(e) : r())));
+  // The first message for which pred holds, waiting at most ms.
+  const next = (pred, ms, what) => new Promise((resolve) => {
+    const w = (e) => {
+      if (!pred(e)) return;
+      waiters.splice(waiters.indexOf(w), 1);
+      clearTimeout(timer);
+      resolve(e);
+    };
+    const timer = setTimeout(() => fail(`no ${what} within ${ms} ms`), ms);
+    waiters.push(w);
+  });
+  const command = async (cmd, params, what) => {
+    const c = new common.CommandLong();
+    c.targetSystem = 1;
+    c.targetComponent = 1;
+    c.command = cmd;
+    params.forEach((v, i) => { c[`_param${i + 1}`] = v; });
+    const ack = next((e) => e.name === 'COMMAND_ACK' && e.data.command === cmd, 3000, `ACK of ${what}`);
+    await send(c);
+    return (await ack).data.result;
+  };
+  const heartbeat = (pred, ms, what) =>
+    next((e) => e.name === 'HEARTBEAT' && pred(e.data), ms, what);
+
+  // A GCS heartbeat first: the vehicle latches onto us.
+  const gcs = new minimal.Heartbeat();
+  gcs.type = minimal.MavType.GCS;
+  gcs.autopilot = minimal.MavAutopilot.INVALID;
+  gcs.mavlinkVersion = 3;
+  const hb = heartbeat(() => true, 3000, 'HEARTBEAT');
+  await send(gcs);
+  const first = (await hb).data;
+  if (first.type !== minimal.MavType.QUADROTOR || first.autopilot !== minimal.MavAutopilot.PX4) {
+    fail(`not a PX4 quadrotor: type ${first.type}, autopilot ${first.autopilot}`);
+  }
+
+  const ARM = common.MavCmd.COMPONENT_ARM_DISARM;
+  const SET_MODE = common.MavCmd.DO_SET_MODE;
+  const { ACCEPTED, TEMPORARILY_REJECTED } = common.MavResult;
+  if ((await command(ARM, [1], 'arm')) !== ACCEPTED) fail('arming in Hold refused');
+  let r = await command(SET_MODE, [129, 6], 'OFFBOARD without a stream');
+  if (r !== TEMPORARILY_REJECTED) fail(`OFFBOARD without a stream: result ${r}, not TEMPORARILY_REJECTED`);
+
+  // Stream 20 Hz velocity setpoints (MAVSDK's mask: velocity + yaw) for more than a second.
+  let streaming = true;
+  const sp = new common.SetPositionTargetLocalNed();
+  sp.targetSystem = 1;
+  sp.targetComponent = 1;
+  sp.coordinateFrame = common.MavFrame.LOCAL_NED;
+  sp.typeMask = 2503;
+  sp.vx = 1;
+  let lastSent = 0;
+  const timer = setInterval(() => {
+    if (!streaming) return;
+    lastSent = Date.now();
+    send(sp);
+  }, 50);
+  await sleep(1200);
+  r = await command(SET_MODE, [129, 6], 'OFFBOARD with a stream');
+  if (r !== ACCEPTED) fail(`OFFBOARD with a stream: result ${r}`);
+  await heartbeat((d) => d.customMode === OFFBOARD && d.baseMode === 145, 2500, 'OFFBOARD heartbeat');
+
+  r = await command(common.MavCmd.SET_MESSAGE_INTERVAL, [common.LocalPositionNed.MSG_ID, 20000],
+                    'SET_MESSAGE_INTERVAL');
+  if (r !== ACCEPTED) fail(`SET_MESSAGE_INTERVAL: result ${r}`);
+  const from = Date.now();
+  await sleep(1000);
+  const rate = seen.filter((e) => e.name === 'LOCAL_POSITION_NED' && e.t >= from).length;
+  if (rate < 35 || rate > 65) fail(`LOCAL_POSITION_NED at ${rate} Hz, 50 asked`);
+
+  // Stop the stream: the failsafe within COM_OF_LOSS_T + 0.2 s of the last setpoint.
+  const failsafe = next((e) => e.name === 'STATUSTEXT' && e.data.text.startsWith('Failsafe'),
+                        5000, 'failsafe STATUSTEXT');
+  streaming = false;
+  const fsAt = (await failsafe).t;
+  const after = (fsAt - lastSent) / 1000;
+  if (after < 0.95 || after > 1.2) fail(`failsafe ${after.toFixed(3)} s after the last setpoint`);
+  await heartbeat((d) => d.customMode === HOLD && d.systemStatus === minimal.MavState.CRITICAL,
+                  2500, 'Hold heartbeat in failsafe');
+  // The stream back: OFFBOARD again.
+  streaming = true;
+  await heartbeat((d) => d.customMode === OFFBOARD && d.systemStatus === minimal.MavState.ACTIVE,
+                  2500, 'OFFBOARD heartbeat after the stream came back');
+  clearInterval(timer);
+  if ((await command(ARM, [0, 21196], 'forced disarm')) !== ACCEPTED) fail('forced disarm refused');
+
+  const end = new common.StatusText();
+  end.text = 'end';
+  await send(end);
+  const code = await exited;
+  sock.close();
+  if (code !== 0) fail(`mavlink_codec_tool vehicle exited ${code}`);
+  const gap = /failsafe after ([\d.]+)/.exec(stdout);
+  console.log(`check_endpoint: OK (failsafe ${after.toFixed(3)} s after the last setpoint sent; ` +
+              `vehicle time from the last setpoint ${gap ? Number(gap[1]).toFixed(3) : '?'} s; ` +
+              `LOCAL_POSITION_NED at ${rate} Hz)`);
+}
+
+function sleep(ms) {
+  return new Promise((r) => setTimeout(r, ms));
+}
+
+main().catch((e) => fail(e.stack || String(e)));
