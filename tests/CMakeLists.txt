@@ -103,6 +103,8 @@ airpilot_tests(cli_test DEPS airpilot_cli
 airpilot_tests(mavlink_test DEPS airpilot_mavlink
   SOURCES mavlink/codec_test.cc mavlink/link_test.cc mavlink/parser_test.cc
       mavlink/px4_endpoint_test.cc)
+airpilot_tests(sitl_test DEPS airpilot_sitl
+  SOURCES mavlink/sitl/sitl_vehicle_test.cc)
 
 # The codec against node-mavlink (npm, pinned in tests/mavlink/node/package-lock.json and
 # installed there by scripts/setup.sh): the Node script drives mavlink_codec_tool.

@@ -27,6 +27,7 @@ ALLOWED = {
     # The MAVLink codec and links: the standard library and POSIX only (DESIGN.md's MAVLink
     # room; the fly bridge and the sitl vehicle will add common, envs and the controllers).
     "mavlink": [],
+    "mavlink/sitl": ["common", "envs/core", "envs/control", "envs/disturbances", "envs", "mavlink"],
 }
 BELOW_EXPERIMENTS = ["common", "envs", "agents"]
 EXPERIMENT_ROOMS = ["config", "hdf5", "run", "results", "sweep", "cli"]  # bottom up

@@ -1,0 +1,93 @@
+#include "mavlink/sitl/sitl_vehicle.h"
+
+#include <cmath>
+
+#include "envs/frames.h"
+
+namespace airpilot::mavlink {
+namespace {
+
+double YawEnu(const Eigen::Quaterniond& q_enu_flu) {
+  const Eigen::Vector3d forward = q_enu_flu * Eigen::Vector3d::UnitX();
+  return std::atan2(forward.y(), forward.x());
+}
+
+Eigen::Vector3d Ned(const std::array<float, 3>& v) { return {v[0], v[1], v[2]}; }
+
+bool AllFinite(const std::array<float, 3>& v) {
+  return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
+}
+
+}  // namespace
+
+SitlVehicle::SitlVehicle(std::unique_ptr<Drone> drone, const Px4Endpoint::Params& params,
+                         const Eigen::Vector3d& home)
+    : drone_(std::move(drone)), endpoint_(params), home_(home), hold_(drone_->position()) {
+  hold_yaw_ = YawEnu(drone_->attitude());
+  flown_ = endpoint_.mode();
+  drone_->SetPositionSetpoint(hold_, hold_yaw_);
+}
+
+VehicleTelemetry SitlVehicle::Telemetry() const {
+  const disturbances::Measurement& m = drone_->measurement();
+  VehicleTelemetry t;
+  const Eigen::Vector3d p = frames::EnuToNed(m.position - home_);
+  const Eigen::Vector3d v = frames::EnuToNed(m.velocity);
+  const Eigen::Quaterniond q = frames::EnuFluToNedFrd(m.attitude);
+  const Eigen::Vector3d w = frames::FluToFrd(m.body_rates);
+  t.position_ned = {static_cast<float>(p.x()), static_cast<float>(p.y()),
+                    static_cast<float>(p.z())};
+  t.velocity_ned = {static_cast<float>(v.x()), static_cast<float>(v.y()),
+                    static_cast<float>(v.z())};
+  t.q = {static_cast<float>(q.w()), static_cast<float>(q.x()), static_cast<float>(q.y()),
+         static_cast<float>(q.z())};
+  t.rates_frd = {static_cast<float>(w.x()), static_cast<float>(w.y()), static_cast<float>(w.z())};
+  t.landed = m.position.z() - home_.z() < kLandedHeight && m.velocity.norm() < 0.2;
+  return t;
+}
+
+void SitlVehicle::FlyMode() {
+  const Px4Mode mode = endpoint_.mode();
+  const bool armed = endpoint_.armed();
+  if (!(mode == flown_) || armed != flown_armed_) {  // a new mode holds where it begins
+    hold_ = drone_->position();
+    hold_yaw_ = YawEnu(drone_->attitude());
+    flown_ = mode;
+    flown_armed_ = armed;
+  }
+  const auto sp = endpoint_.setpoint();
+  if (armed && sp) {  // OFFBOARD
+    const double yaw = std::isfinite(sp->yaw) ? frames::NedYawToEnu(sp->yaw) : hold_yaw_;
+    if (AllFinite(sp->position)) {
+      drone_->SetPositionSetpoint(home_ + frames::NedToEnu(Ned(sp->position)), yaw);
+    } else {
+      Eigen::Vector3d v = Ned(sp->velocity);
+      for (int i = 0; i < 3; ++i) {
+        if (!std::isfinite(v[i])) v[i] = 0;
+      }
+      drone_->SetVelocitySetpoint(frames::NedToEnu(v), yaw);
+    }
+    return;
+  }
+  const Eigen::Vector3d here = drone_->position();
+  const bool landed = here.z() - home_.z() < kLandedHeight;
+  if (armed && mode == kModeTakeoff) {
+    drone_->SetPositionSetpoint({hold_.x(), hold_.y(), home_.z() + kTakeoffAltitude}, hold_yaw_);
+  } else if (armed && mode == kModeRtl && (here.head<2>() - home_.head<2>()).norm() > 0.5) {
+    drone_->SetPositionSetpoint({home_.x(), home_.y(), hold_.z()}, hold_yaw_);
+  } else if (armed && (mode == kModeLand || mode == kModeRtl) && !landed) {
+    drone_->SetVelocitySetpoint({0, 0, -kLandSpeed}, hold_yaw_);
+    hold_ = {here.x(), here.y(), home_.z()};  // where it will stand once landed
+  } else {
+    drone_->SetPositionSetpoint(hold_, hold_yaw_);
+  }
+}
+
+DroneStepResult SitlVehicle::Step(std::vector<Frame>* out) {
+  FlyMode();
+  const DroneStepResult r = drone_->Step();
+  endpoint_.Tick(time(), Telemetry(), out);
+  return r;
+}
+
+}  // namespace airpilot::mavlink

@@ -1,0 +1,122 @@
+// The drone flown over MAVLink: commands and setpoints in, LOCAL_POSITION_NED out.
+#include "mavlink/sitl/sitl_vehicle.h"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "mavlink/parser.h"
+#include "tests/envs/mujoco_test_support.h"
+
+namespace airpilot::mavlink {
+namespace {
+
+class SitlVehicleTest : public airpilot::testing::MujocoTest {
+ protected:
+  void SetUp() override {
+    MujocoTest::SetUp();
+    const EnvConfig c = airpilot::testing::TestConfig();
+    auto drone = std::make_unique<Drone>(airpilot::testing::SharedScene(), c.model, c.cascade,
+                                         c.disturbances, c.task.agent_rate_hz);
+    drone->Seed(1);
+    Rng rng;
+    drone->Reset(home_, rng);
+    vehicle_ = std::make_unique<SitlVehicle>(std::move(drone), Px4Endpoint::Params{}, home_);
+  }
+
+  std::vector<Packet> Send(const Frame& f) {
+    Parser parser;
+    parser.Push(f.span());
+    Packet p;
+    EXPECT_TRUE(parser.Next(&p));
+    std::vector<Frame> out;
+    vehicle_->Handle(p, &out);
+    return Parse(out);
+  }
+  static std::vector<Packet> Parse(const std::vector<Frame>& frames) {
+    Parser parser;
+    std::vector<Packet> packets;
+    for (const Frame& f : frames) {
+      parser.Push(f.span());
+      Packet p;
+      while (parser.Next(&p)) packets.push_back(p);
+    }
+    return packets;
+  }
+  int Command(uint16_t command, float p1 = 0, float p2 = 0) {
+    CommandLong c;
+    c.target_system = 1;
+    c.target_component = 1;
+    c.command = command;
+    c.param1 = p1;
+    c.param2 = p2;
+    for (const Packet& p : Send(gcs_(c))) {
+      if (auto ack = Decode<CommandAck>(p)) return ack->result;
+    }
+    return -1;
+  }
+  // Flies for `seconds`, streaming a north velocity setpoint each step when asked; returns the
+  // last LOCAL_POSITION_NED.
+  LocalPositionNed Fly(double seconds, bool stream) {
+    LocalPositionNed last;
+    const double end = vehicle_->time() + seconds;
+    while (vehicle_->time() < end - 1e-9) {
+      if (stream) {
+        SetPositionTargetLocalNed s;
+        s.target_system = 1;
+        s.target_component = 1;
+        s.type_mask = mav::kMaskVelocityYaw;
+        s.vx = 1;
+        s.yaw = 0;  // facing north
+        Send(gcs_(s));
+      }
+      std::vector<Frame> out;
+      const DroneStepResult r = vehicle_->Step(&out);
+      EXPECT_FALSE(r.diverged);
+      for (const Packet& p : Parse(out)) {
+        if (auto l = Decode<LocalPositionNed>(p)) last = *l;
+      }
+    }
+    return last;
+  }
+
+  // On the floor: the collision box's half height (models/clover4/clover4.xml).
+  const Eigen::Vector3d home_{0, 0, 0.0625};
+  Encoder gcs_{255, 190};
+  std::unique_ptr<SitlVehicle> vehicle_;
+};
+
+TEST_F(SitlVehicleTest, TakesOffFliesOffboardNorthHoldsOnStreamLossAndLands) {
+  ASSERT_EQ(Command(mav::kCmdComponentArmDisarm, 1), mav::kResultAccepted);
+  ASSERT_EQ(Command(mav::kCmdNavTakeoff), mav::kResultAccepted);
+  LocalPositionNed l = Fly(6, false);
+  EXPECT_NEAR(l.z, -SitlVehicle::kTakeoffAltitude, 0.15);  // NED: up is negative
+  EXPECT_NEAR(l.x, 0, 0.1);
+
+  Fly(1.2, true);  // a stream before OFFBOARD
+  ASSERT_EQ(Command(mav::kCmdDoSetMode, 129, mav::kPx4MainOffboard), mav::kResultAccepted);
+  const float x0 = Fly(0.04, true).x;
+  l = Fly(3, true);
+  EXPECT_GT(l.x - x0, 2.0);  // north at about 1 m/s
+  EXPECT_NEAR(l.vx, 1.0, 0.2);
+  EXPECT_NEAR(l.y, 0, 0.2);
+  EXPECT_NEAR(vehicle_->drone().velocity().y(), 1.0, 0.2);  // ENU: north is +y
+
+  // The stream stops: after COM_OF_LOSS_T the failsafe holds where it is.
+  l = Fly(2.5, false);
+  EXPECT_TRUE(vehicle_->endpoint().in_failsafe());
+  EXPECT_EQ(vehicle_->endpoint().mode(), kModeHold);
+  const float stopped_x = l.x;
+  l = Fly(3, false);  // it brakes, comes back to where the hold began and stays
+  EXPECT_NEAR(l.vx, 0, 0.15);
+  EXPECT_NEAR(l.x, stopped_x, 1.5);
+
+  ASSERT_EQ(Command(mav::kCmdNavLand), mav::kResultAccepted);
+  l = Fly(6, false);
+  EXPECT_NEAR(l.z, 0, SitlVehicle::kLandedHeight);
+  Fly(2.5, false);
+  EXPECT_FALSE(vehicle_->endpoint().armed());  // COM_DISARM_LAND after the landing
+}
+
+}  // namespace
+}  // namespace airpilot::mavlink
