@@ -117,7 +117,11 @@ add_test(NAME mavlink_node
 add_test(NAME mavlink_node_endpoint
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/mavlink/node/run.sh check_endpoint.js
                  $<TARGET_FILE:mavlink_codec_tool>)
-set_tests_properties(mavlink_node mavlink_node_endpoint PROPERTIES TIMEOUT 300)
+# The same ground station against `airpilot sitl`, the drone flying.
+add_test(NAME mavlink_node_sitl
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/mavlink/node/run.sh check_endpoint.js
+                 $<TARGET_FILE:airpilot>)
+set_tests_properties(mavlink_node mavlink_node_endpoint mavlink_node_sitl PROPERTIES TIMEOUT 300)
 
 # The Python side (Debian's python3, not a virtualenv's): the analysis scripts, the HDF5 schema
 # from h5py and pandas, sweeps under kills, the Slurm array (which starts a local Slurm and

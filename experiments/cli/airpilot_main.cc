@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   airpilot::RegisterReportCommand(app, &exit_code);
   airpilot::RegisterMetricsCommand(app, &exit_code);
   airpilot::RegisterRenderCommand(app, &exit_code);
+  airpilot::RegisterSitlCommand(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -57,5 +57,6 @@ void RegisterMergeCommand(CLI::App& app, int* exit_code);
 void RegisterReportCommand(CLI::App& app, int* exit_code);
 void RegisterMetricsCommand(CLI::App& app, int* exit_code);
 void RegisterRenderCommand(CLI::App& app, int* exit_code);
+void RegisterSitlCommand(CLI::App& app, int* exit_code);
 
 }  // namespace airpilot

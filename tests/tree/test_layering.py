@@ -34,6 +34,8 @@ EXPERIMENT_ROOMS = ["config", "hdf5", "run", "results", "sweep", "cli"]  # botto
 for i, room in enumerate(EXPERIMENT_ROOMS):
     ALLOWED[f"experiments/{room}"] = BELOW_EXPERIMENTS + [
         f"experiments/{r}" for r in EXPERIMENT_ROOMS[:i]]
+# The command line's links and the sitl vehicle (airpilot sitl, fly).
+ALLOWED["experiments/cli"] += ["mavlink"]
 ALLOWED["python"] = BELOW_EXPERIMENTS + ["experiments"]
 # The HDF5 layer knows nothing of the project but its dependency-free pieces (the atomic write).
 ALLOWED["experiments/hdf5"] = ["common"]

@@ -1,12 +1,13 @@
 // A ground station written with node-mavlink, as MAVROS drives PX4, against our PX4 endpoint
-// (Px4Endpoint, run in real time by `mavlink_codec_tool vehicle` over loopback UDP; the vehicle
-// stands still, as the MuJoCo drone is not coupled yet):
+// over loopback UDP in real time: `mavlink_codec_tool vehicle` (Px4Endpoint alone, the vehicle
+// standing still) or `airpilot sitl` (the drone flying; it must move north in LOCAL_POSITION_NED):
 //   it sees a PX4 quadrotor; OFFBOARD without a stream is TEMPORARILY_REJECTED once armed;
 //   after a second of 20 Hz setpoints OFFBOARD is accepted and the HEARTBEAT shows it;
 //   SET_MESSAGE_INTERVAL sets LOCAL_POSITION_NED to 50 Hz; the stream stopped, the failsafe comes
 //   within COM_OF_LOSS_T (1 s) + 0.2 s of the last setpoint (wall clock: the issue's bound); the
 //   stream back, OFFBOARD returns.
-// Usage: node check_endpoint.js PATH/TO/mavlink_codec_tool. Exit 0, or 1 naming what failed.
+// Usage: node check_endpoint.js PATH/TO/mavlink_codec_tool | PATH/TO/airpilot. Exit 0, or 1
+// naming what failed.
 'use strict';
 
 const fs = require('fs');
@@ -24,6 +25,10 @@ const { MavLinkPacketSplitter, MavLinkPacketParser, MavLinkProtocolV2, minimal, 
     require('node-mavlink');
 
 const tool = process.argv[2];
+if (!tool || !fs.existsSync(tool)) {
+  console.error('usage: node check_endpoint.js PATH/TO/mavlink_codec_tool | PATH/TO/airpilot');
+  process.exit(1);
+}
 const OFFBOARD = 6 << 16;
 const HOLD = (4 << 16) | (3 << 24);
 
@@ -34,12 +39,23 @@ function fail(msg) {
 
 async function main() {
   setTimeout(() => fail('no end after 60 s'), 60000).unref();
-  const child = spawn(tool, ['vehicle'], { stdio: ['ignore', 'pipe', 'inherit'] });
+  // `airpilot` itself: `airpilot sitl`, the drone flying (its streams tick at the agent rate,
+  // 100 Hz here); else mavlink_codec_tool's vehicle, standing still.
+  const sitl = path.basename(tool) === 'airpilot';
+  const args = sitl ? ['sitl', '--link', 'udpin://127.0.0.1:0', '--set', 'task.agent_rate_hz=100']
+                    : ['vehicle'];
+  const child = spawn(tool, args, { stdio: ['ignore', 'pipe', 'pipe'] });
   let stdout = '';
+  let stderr = '';
   child.stdout.on('data', (d) => { stdout += d; });
+  child.stderr.on('data', (d) => { stderr += d; process.stderr.write(d); });
   const exited = new Promise((resolve) => child.on('exit', resolve));
-  while (!/port \d+\n/.test(stdout)) await sleep(10);
-  const port = Number(/port (\d+)/.exec(stdout)[1]);
+  const portLine = sitl ? /udpin:\/\/127\.0\.0\.1:(\d+)/ : /port (\d+)\n/;
+  while (!portLine.test(sitl ? stderr : stdout)) {
+    if (child.exitCode !== null) fail(`${tool} ${args.join(' ')} exited ${child.exitCode}`);
+    await sleep(10);
+  }
+  const port = Number(portLine.exec(sitl ? stderr : stdout)[1]);
 
   const sock = dgram.createSocket('udp4');
   const input = new PassThrough();
@@ -108,7 +124,8 @@ async function main() {
   sp.targetComponent = 1;
   sp.coordinateFrame = common.MavFrame.LOCAL_NED;
   sp.typeMask = 2503;
-  sp.vx = 1;
+  sp.vx = 1;  // north, climbing
+  sp.vz = -0.5;
   let lastSent = 0;
   const timer = setInterval(() => {
     if (!streaming) return;
@@ -125,8 +142,11 @@ async function main() {
   if (r !== ACCEPTED) fail(`SET_MESSAGE_INTERVAL: result ${r}`);
   const from = Date.now();
   await sleep(1000);
-  const rate = seen.filter((e) => e.name === 'LOCAL_POSITION_NED' && e.t >= from).length;
+  const positions = seen.filter((e) => e.name === 'LOCAL_POSITION_NED' && e.t >= from);
+  const rate = positions.length;
   if (rate < 35 || rate > 65) fail(`LOCAL_POSITION_NED at ${rate} Hz, 50 asked`);
+  const moved = positions[rate - 1].data.x - positions[0].data.x;
+  if (sitl && !(moved > 0.5)) fail(`the drone moved ${moved} m north in a second at 1 m/s`);
 
   // Stop the stream: the failsafe within COM_OF_LOSS_T + 0.2 s of the last setpoint.
   const failsafe = next((e) => e.name === 'STATUSTEXT' && e.data.text.startsWith('Failsafe'),
@@ -144,16 +164,21 @@ async function main() {
   clearInterval(timer);
   if ((await command(ARM, [0, 21196], 'forced disarm')) !== ACCEPTED) fail('forced disarm refused');
 
-  const end = new common.StatusText();
-  end.text = 'end';
-  await send(end);
+  if (sitl) {
+    child.kill('SIGTERM');  // sitl runs until a signal, then exits 0 with its summary
+  } else {
+    const end = new common.StatusText();
+    end.text = 'end';
+    await send(end);
+  }
   const code = await exited;
   sock.close();
-  if (code !== 0) fail(`mavlink_codec_tool vehicle exited ${code}`);
+  if (code !== 0) fail(`${tool} ${args.join(' ')} exited ${code}`);
   const gap = /failsafe after ([\d.]+)/.exec(stdout);
-  console.log(`check_endpoint: OK (failsafe ${after.toFixed(3)} s after the last setpoint sent; ` +
-              `vehicle time from the last setpoint ${gap ? Number(gap[1]).toFixed(3) : '?'} s; ` +
-              `LOCAL_POSITION_NED at ${rate} Hz)`);
+  console.log(`check_endpoint${sitl ? ' (airpilot sitl)' : ''}: OK (failsafe ${after.toFixed(3)} s ` +
+              'after the last setpoint sent' +
+              (gap ? `; vehicle time from the last setpoint ${Number(gap[1]).toFixed(3)} s` : '') +
+              `; LOCAL_POSITION_NED at ${rate} Hz` + (sitl ? `; ${moved.toFixed(2)} m north in 1 s)` : ')'));
 }
 
 function sleep(ms) {
