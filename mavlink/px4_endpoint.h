@@ -82,6 +82,12 @@ class Px4Endpoint {
   std::optional<OffboardSetpoint> setpoint() const;
   // A stream's interval [s]; 0 = off.
   double StreamInterval(uint32_t msgid) const;
+  uint8_t sysid() const { return params_.sysid; }
+  // Sends m from this vehicle (its ids and sequence): for extensions built around it.
+  template <class M>
+  void Reply(const M& m, std::vector<Frame>* out) {
+    out->push_back(encoder_(m));
+  }
 
  private:
   struct Stream {

@@ -2,8 +2,8 @@
 // under task.start -> SitlVehicle (PX4 v1.14's MAVLink behaviour, mavlink/) on one link ->
 // in real time (--speed F: F x) or --lockstep (one agent period per setpoint received) until
 // --duration or SIGINT / SIGTERM -> a summary (--json: one object).
-// First version (issue 25 §3, docs/mavlink.md): one link; no --gcs link yet, no reset command,
-// and the streams tick at the agent rate.
+// First version (issue 25 §3, docs/mavlink.md): one link, no --gcs link yet; the streams tick at
+// the agent rate. COMMAND_LONG 31010 (MAV_CMD_USER_1) resets the drone (SitlVehicle).
 #include <fmt/format.h>
 #include <signal.h>
 
@@ -115,7 +115,8 @@ int RunSitl(const SitlOptions& o) {
   Rng rng(static_cast<uint64_t>(config.vec_env.seed));
   const Eigen::Vector3d home(config.task.start[0], config.task.start[1], RestHeight(*model));
   drone->Reset(home, rng);
-  mavlink::SitlVehicle vehicle(std::move(drone), mavlink::Px4Endpoint::Params{}, home);
+  mavlink::SitlVehicle vehicle(std::move(drone), mavlink::Px4Endpoint::Params{}, home,
+                               static_cast<uint64_t>(config.vec_env.seed));
 
   std::string where = url.text;
   if (auto* udp = dynamic_cast<mavlink::UdpLink*>(link.get());

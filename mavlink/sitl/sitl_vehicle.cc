@@ -1,5 +1,6 @@
 #include "mavlink/sitl/sitl_vehicle.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "envs/frames.h"
@@ -21,11 +22,39 @@ bool AllFinite(const std::array<float, 3>& v) {
 }  // namespace
 
 SitlVehicle::SitlVehicle(std::unique_ptr<Drone> drone, const Px4Endpoint::Params& params,
-                         const Eigen::Vector3d& home)
-    : drone_(std::move(drone)), endpoint_(params), home_(home), hold_(drone_->position()) {
+                         const Eigen::Vector3d& home, uint64_t seed)
+    : drone_(std::move(drone)),
+      endpoint_(params),
+      home_(home),
+      hold_(drone_->position()),
+      rng_(seed, 7) {
   hold_yaw_ = YawEnu(drone_->attitude());
   flown_ = endpoint_.mode();
   drone_->SetPositionSetpoint(hold_, hold_yaw_);
+}
+
+void SitlVehicle::Handle(const Packet& p, std::vector<Frame>* out) {
+  const auto c = Decode<CommandLong>(p);
+  if (!c || c->command != kCmdResetEpisode || c->target_system != endpoint_.sysid()) {
+    endpoint_.Handle(p, time(), out);
+    return;
+  }
+  Eigen::Vector3d ned(c->param1, c->param2, c->param3);
+  for (int i = 0; i < 3; ++i) {
+    if (!std::isfinite(ned[i])) ned[i] = 0;
+  }
+  Eigen::Vector3d at = home_ + frames::NedToEnu(ned);
+  at.z() = std::max(at.z(), home_.z());  // never below the floor
+  drone_->Reset(at, rng_);
+  hold_ = at;
+  hold_yaw_ = YawEnu(drone_->attitude());
+  drone_->SetPositionSetpoint(hold_, hold_yaw_);
+  CommandAck ack;
+  ack.command = kCmdResetEpisode;
+  ack.result = mav::kResultAccepted;
+  ack.target_system = p.sysid;
+  ack.target_component = p.compid;
+  endpoint_.Reply(ack, out);
 }
 
 VehicleTelemetry SitlVehicle::Telemetry() const {

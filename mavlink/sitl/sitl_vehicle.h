@@ -29,9 +29,14 @@ class SitlVehicle {
   // `drone` is reset and hovering at `home` (ENU: the ground under it, or the gym's start in the
   // air); home is the local frame's origin, as PX4's EKF origin is.
   SitlVehicle(std::unique_ptr<Drone> drone, const Px4Endpoint::Params& params,
-              const Eigen::Vector3d& home);
+              const Eigen::Vector3d& home, uint64_t seed = 0);
 
-  void Handle(const Packet& p, std::vector<Frame>* out) { endpoint_.Handle(p, time(), out); }
+  // The gym's extension, what PX4 SITL cannot do: COMMAND_LONG kCmdResetEpisode puts the drone
+  // back, at rest and hovering, at (param1, param2, param3) m NED from home (NaN: home's; a
+  // position on the floor stands there), keeping its arming and mode; ACCEPTED. Every other
+  // packet goes to the endpoint.
+  static constexpr uint16_t kCmdResetEpisode = 31010;  // MAV_CMD_USER_1
+  void Handle(const Packet& p, std::vector<Frame>* out);
   // One agent period of the drone, then the endpoint's tick (failsafe, streams).
   DroneStepResult Step(std::vector<Frame>* out);
 
@@ -50,6 +55,7 @@ class SitlVehicle {
   double hold_yaw_ = 0;   // ENU
   Px4Mode flown_;         // the mode the hold belongs to
   bool flown_armed_ = false;
+  Rng rng_;  // the drone's per-episode randomisation at a reset
 };
 
 }  // namespace airpilot::mavlink

@@ -118,5 +118,34 @@ TEST_F(SitlVehicleTest, TakesOffFliesOffboardNorthHoldsOnStreamLossAndLands) {
   EXPECT_FALSE(vehicle_->endpoint().armed());  // COM_DISARM_LAND after the landing
 }
 
+TEST_F(SitlVehicleTest, TheResetCommandPutsTheDroneWhereItIsToldAndKeepsItsMode) {
+  ASSERT_EQ(Command(mav::kCmdComponentArmDisarm, 1), mav::kResultAccepted);
+  ASSERT_EQ(Command(mav::kCmdNavTakeoff), mav::kResultAccepted);
+  Fly(2, false);
+  // 3 m north, 4 m east, 2 m up (NED z -2) from home.
+  CommandLong reset;
+  reset.target_system = 1;
+  reset.target_component = 1;
+  reset.command = SitlVehicle::kCmdResetEpisode;
+  reset.param1 = 3;
+  reset.param2 = 4;
+  reset.param3 = -2;
+  int result = -1;
+  for (const Packet& p : Send(gcs_(reset))) {
+    if (auto ack = Decode<CommandAck>(p)) result = ack->result;
+  }
+  EXPECT_EQ(result, mav::kResultAccepted);
+  EXPECT_NEAR(vehicle_->drone().position().x(), 4, 1e-9);  // ENU: east
+  EXPECT_NEAR(vehicle_->drone().position().y(), 3, 1e-9);  // north
+  EXPECT_NEAR(vehicle_->drone().position().z(), home_.z() + 2, 1e-9);
+  EXPECT_TRUE(vehicle_->endpoint().armed());
+  EXPECT_EQ(vehicle_->endpoint().mode(), kModeTakeoff);
+  // Takeoff climbs on to 2.5 m above home from there; north and east stay.
+  const LocalPositionNed l = Fly(4, false);
+  EXPECT_NEAR(l.x, 3, 0.1);
+  EXPECT_NEAR(l.y, 4, 0.1);
+  EXPECT_NEAR(l.z, -SitlVehicle::kTakeoffAltitude, 0.15);
+}
+
 }  // namespace
 }  // namespace airpilot::mavlink
