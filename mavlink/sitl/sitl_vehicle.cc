@@ -45,6 +45,7 @@ void SitlVehicle::Handle(const Packet& p, std::vector<Frame>* out) {
   }
   Eigen::Vector3d at = home_ + frames::NedToEnu(ned);
   at.z() = std::max(at.z(), home_.z());  // never below the floor
+  time_offset_ += drone_->time();
   drone_->Reset(at, rng_);
   hold_ = at;
   hold_yaw_ = YawEnu(drone_->attitude());

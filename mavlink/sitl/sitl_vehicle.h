@@ -40,7 +40,9 @@ class SitlVehicle {
   // One agent period of the drone, then the endpoint's tick (failsafe, streams).
   DroneStepResult Step(std::vector<Frame>* out);
 
-  double time() const { return drone_->time(); }
+  // The vehicle's clock [s since boot]: the drone's time, which a reset sets back to 0, plus the
+  // time flown before the resets (PX4's time_boot_ms never goes back).
+  double time() const { return time_offset_ + drone_->time(); }
   const Px4Endpoint& endpoint() const { return endpoint_; }
   const Drone& drone() const { return *drone_; }
   VehicleTelemetry Telemetry() const;  // the measured state in PX4's frames, from home
@@ -56,6 +58,7 @@ class SitlVehicle {
   Px4Mode flown_;         // the mode the hold belongs to
   bool flown_armed_ = false;
   Rng rng_;  // the drone's per-episode randomisation at a reset
+  double time_offset_ = 0;
 };
 
 }  // namespace airpilot::mavlink

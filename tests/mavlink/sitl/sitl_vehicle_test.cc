@@ -130,18 +130,21 @@ TEST_F(SitlVehicleTest, TheResetCommandPutsTheDroneWhereItIsToldAndKeepsItsMode)
   reset.param1 = 3;
   reset.param2 = 4;
   reset.param3 = -2;
+  const double before = vehicle_->time();
   int result = -1;
   for (const Packet& p : Send(gcs_(reset))) {
     if (auto ack = Decode<CommandAck>(p)) result = ack->result;
   }
   EXPECT_EQ(result, mav::kResultAccepted);
+  EXPECT_EQ(vehicle_->time(), before);  // the vehicle's clock goes on (the drone's restarts)
   EXPECT_NEAR(vehicle_->drone().position().x(), 4, 1e-9);  // ENU: east
   EXPECT_NEAR(vehicle_->drone().position().y(), 3, 1e-9);  // north
   EXPECT_NEAR(vehicle_->drone().position().z(), home_.z() + 2, 1e-9);
   EXPECT_TRUE(vehicle_->endpoint().armed());
   EXPECT_EQ(vehicle_->endpoint().mode(), kModeTakeoff);
-  // Takeoff climbs on to 2.5 m above home from there; north and east stay.
+  // Takeoff climbs on to 2.5 m above home from there; north and east stay; the streams go on.
   const LocalPositionNed l = Fly(4, false);
+  EXPECT_GT(l.time_boot_ms, static_cast<uint32_t>(before * 1000) + 3900);
   EXPECT_NEAR(l.x, 3, 0.1);
   EXPECT_NEAR(l.y, 4, 0.1);
   EXPECT_NEAR(l.z, -SitlVehicle::kTakeoffAltitude, 0.15);
