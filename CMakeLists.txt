@@ -70,8 +70,9 @@ endfunction()
 
 # The layers, bottom up: common; envs/core (the env interface); control, disturbances, nn,
 # ppo, baselines, planning (Eigen only); envs, pendulum (+ MuJoCo); render (+ OSMesa);
-# experiments' rooms (+ files, CLI).
+# experiments' rooms (+ files, CLI); mavlink (the codec and links: the standard library and POSIX).
 add_subdirectory(common)
+add_subdirectory(mavlink)
 add_subdirectory(envs/core)
 add_subdirectory(envs/control)
 add_subdirectory(envs/disturbances)
@@ -82,6 +83,7 @@ add_subdirectory(agents/planning)
 add_subdirectory(envs)
 add_subdirectory(envs/pendulum)
 add_subdirectory(envs/render)
+add_subdirectory(mavlink/sitl)
 add_subdirectory(experiments/config)
 add_subdirectory(experiments/hdf5)
 add_subdirectory(experiments/run)
