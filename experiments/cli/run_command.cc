@@ -50,6 +50,13 @@ int HandToSb3(const RunCommandOptions& o, const std::string& toml) {
   const char* inherited = std::getenv("PYTHONPATH");
   const std::string path = package + (inherited && *inherited ? ":" + std::string(inherited) : "");
   setenv("PYTHONPATH", path.c_str(), 1);
+  // One thread for the learner's torch, OpenMP and BLAS (sb3_run.py sets torch's own counts;
+  // --threads is the VecEnv's): SB3's small networks gain nothing from more, and idle OpenMP
+  // workers spin on the core a sweep gave another run. Set before python3 starts, since
+  // OpenMP and OpenBLAS read them once, when numpy or torch loads them.
+  for (const char* name : {"OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"}) {
+    setenv(name, "1", 1);
+  }
   std::vector<std::string> args = {"/usr/bin/python3", "-m",    "airpilot.sb3_run",
                                    config_path,        "--out", o.out};
   if (!o.work_dir.empty()) args.insert(args.end(), {"--work-dir", o.work_dir});

@@ -11,6 +11,11 @@ DIR/<training key>/sb3/<timesteps>.*; a run whose budget has a snapshot there tr
 cannot resume bitwise, so a run without its snapshot trains from the start (snapshotting as it
 goes): a sweep lists the largest budget first. The snapshot at T is the policy a run with budget T
 trains, as PPO's learning does not depend on its total budget (constant rate and clip range).
+
+Threads: --threads (or vec_env.threads) are the VecEnv's; torch runs one intra-op and one inter-op
+thread, and `airpilot run` starts this module with OMP_NUM_THREADS, OPENBLAS_NUM_THREADS and
+MKL_NUM_THREADS = 1: the networks are too small to split, and idle OpenMP workers spin (with 2
+torch threads a run took about 7 x the CPU time of one: docs/performance.md, issue 28).
 """
 
 import argparse
@@ -34,7 +39,7 @@ def parse(argv):
     p.add_argument("--out", required=True, help="results file to write (HDF5)")
     p.add_argument("--work-dir", default="", help="kept for `airpilot run`'s arguments")
     p.add_argument("--videos-dir", default="", help="folder for the [render] videos")
-    p.add_argument("--threads", type=int, default=0, help="VecEnv (and torch) threads")
+    p.add_argument("--threads", type=int, default=0, help="VecEnv threads (torch runs one)")
     p.add_argument("--train-store", default="", help="training store shared with other runs")
     p.add_argument("--progress", action="store_true", help="print progress lines on stdout")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
@@ -90,15 +95,13 @@ class Snapshots:
             os.replace(tmp, path)
         self.session.save_curves(self.path(steps, ".curves"))
 
-    def load(self, steps, threads):
+    def load(self, steps):
         from stable_baselines3.common.vec_env import VecNormalize
         from . import _sb3
         env = self.env
         if hasattr(env, "obs_rms"):
             env = VecNormalize.load(self.path(steps, ".norm.pkl"), env.venv)
             env.training = False
-        import torch
-        torch.set_num_threads(max(1, int(threads)))
         model = _sb3.RecordingPPO.load(self.path(steps, ".zip"), env=env, device="cpu")
         self.session.load_curves(self.path(steps, ".curves"))
         return model, env
@@ -108,7 +111,6 @@ def train_or_load(session, args, config, emit):
     from . import _sb3
     from ._vec_env import AirPilotVecEnv
     ppo, train = config["ppo"], config["train"]
-    threads = args.threads or config["vec_env"]["threads"]
     env = _sb3.wrap_env(AirPilotVecEnv(session.vec_env(), "clover"), ppo)
     total, eval_every = int(train["timesteps"]), int(train["eval_interval"])
     ckpt_every = int(train["checkpoint_interval"])
@@ -117,10 +119,10 @@ def train_or_load(session, args, config, emit):
     snapshots = Snapshots(folder, session, env)
     with store_lock(folder):
         if snapshots.has(total):
-            model, env = snapshots.load(total, threads)
+            model, env = snapshots.load(total)
             emit("train", total, total)
             return model, env
-        model = _sb3.make_ppo(env, ppo, threads)
+        model = _sb3.make_ppo(env, ppo)
         policy = _sb3.deterministic_policy(model, env)
         last = [0]
 
@@ -147,9 +149,19 @@ def json_number(x):
     return x if math.isfinite(x) else None
 
 
+def limit_torch_threads():
+    """One intra-op and one inter-op thread, set before torch does any parallel work (the
+    inter-op count can be set only then, and once)."""
+    import torch
+    torch.set_num_threads(1)
+    if torch.get_num_interop_threads() != 1:
+        torch.set_num_interop_threads(1)
+
+
 def run(args):
     from . import _core, _sb3
     start = time.monotonic()
+    limit_torch_threads()
     session = _core.Sb3Run(args.file, args.out, args.threads)
     config = tomllib.loads(session.config_toml)
     emit = progress_printer(args.progress)

@@ -217,6 +217,48 @@ def test_sb3_runs_share_a_training_store_and_equal_runs_trained_alone(tmp_path):
     assert len(half["updates"]) == 2 and half["updates"] == first["updates"][:2]
 
 
+# Imported by the learner's python3 when first on its PYTHONPATH: at exit it writes the thread
+# settings the learner ran with.
+THREADS_PROBE = """
+import atexit, json, os, sys
+
+def report():
+    seen = {n: os.environ.get(n) for n in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS",
+                                           "MKL_NUM_THREADS")}
+    torch = sys.modules.get("torch")
+    if torch is not None:
+        seen.update(intra_op=torch.get_num_threads(), inter_op=torch.get_num_interop_threads())
+    with open(os.environ["THREADS_PROBE_OUT"], "w") as f:
+        json.dump(seen, f)
+
+atexit.register(report)
+"""
+
+
+def test_the_learner_runs_torch_openmp_and_blas_on_one_thread(tmp_path):
+    """`airpilot run --threads 2` of an SB3 run, from a shell that asks for 4 OpenMP and BLAS
+    threads: the VecEnv gets its 2, but the learner starts with OMP_NUM_THREADS,
+    OPENBLAS_NUM_THREADS and MKL_NUM_THREADS = 1 and trains with one intra-op and one inter-op
+    torch thread (with 2, its idle OpenMP worker spun on a second core: docs/performance.md)."""
+    if not os.path.isdir(os.path.join(PYDEPS, "stable_baselines3")):
+        pytest.skip(NO_PYDEPS)
+    probe = tmp_path / "probe"
+    probe.mkdir()
+    (probe / "sitecustomize.py").write_text(THREADS_PROBE)
+    path = tmp_path / "sb3.toml"
+    path.write_text(SWEEP.split("[sweep]")[0].replace("[train]", '[train]\nlearner = "sb3"'))
+    env = environment()
+    env["PYTHONPATH"] = f"{probe}:{PYDEPS}"
+    env.update(OMP_NUM_THREADS="4", OPENBLAS_NUM_THREADS="4", MKL_NUM_THREADS="4",
+               THREADS_PROBE_OUT=str(tmp_path / "threads.json"))
+    r = subprocess.run([AIRPILOT, "run", str(path), "--out", str(tmp_path / "run.h5"),
+                        "--threads", "2"], env=env, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    seen = json.loads((tmp_path / "threads.json").read_text())
+    assert seen == {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1",
+                    "intra_op": 1, "inter_op": 1}
+
+
 def test_a_diverging_sb3_run_reports_no_navigation_error_rather_than_a_number(tmp_path):
     """A Clover of 1e-9 kg diverges in its first step: the SB3 run completes, its --json has
     nav_error_m null (JSON has no NaN) and its file diverged_rate 1, never an error of 0."""
