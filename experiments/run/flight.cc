@@ -33,19 +33,25 @@ FlightResult FlyEpisode(DroneEnv& env, agents::Controller& controller, bool stop
   FlightResult result;
   for (;;) {
     const StepResult r = StepWithController(env, controller, obs, action);
-    ++result.steps;
     if (on_step) on_step(env);
-    const StepInfo& info = env.info();
-    result.flags |= info.flags;
-    if (info.flags & kLegDone) result.legs.push_back(info.leg);
-    result.episode_return = info.episode_return;
-    if (r.terminated || r.truncated || (stop_at_first_leg && !result.legs.empty())) {
-      result.terminated = r.terminated;
-      result.truncated = r.truncated;
-      break;
-    }
+    if (FileStep(env, r, stop_at_first_leg, result)) break;
   }
   return result;
+}
+
+bool FileStep(const DroneEnv& env, const StepResult& r, bool stop_at_first_leg,
+              FlightResult& flight) {
+  ++flight.steps;
+  const StepInfo& info = env.info();
+  flight.flags |= info.flags;
+  if (info.flags & kLegDone) flight.legs.push_back(info.leg);
+  flight.episode_return = info.episode_return;
+  if (r.terminated || r.truncated || (stop_at_first_leg && !flight.legs.empty())) {
+    flight.terminated = r.terminated;
+    flight.truncated = r.truncated;
+    return true;
+  }
+  return false;
 }
 
 }  // namespace airpilot

@@ -30,5 +30,10 @@ StepResult StepWithController(DroneEnv& env, agents::Controller& controller,
                               std::vector<float>& obs, float* action);
 FlightResult FlyEpisode(DroneEnv& env, agents::Controller& controller,
                         bool stop_at_first_leg = false, const StepObserver& on_step = {});
+// Files one agent step of `env` (its result r) into `flight`: the step count, flags, a finished
+// leg, the return. True when the episode is over: terminated, truncated, or, with
+// stop_at_first_leg, its first leg done. FlyEpisode's end rule, for loops that step envs together.
+bool FileStep(const DroneEnv& env, const StepResult& r, bool stop_at_first_leg,
+              FlightResult& flight);
 
 }  // namespace airpilot
