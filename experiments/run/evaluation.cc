@@ -1,6 +1,8 @@
 #include "experiments/run/evaluation.h"
 
+#include <algorithm>
 #include <limits>
+#include <vector>
 
 #include "experiments/run/flight.h"
 
@@ -18,23 +20,95 @@ Eigen::Vector3d EvaluationTarget(const TaskParams& task, uint64_t seed, int k) {
   return t;
 }
 
+namespace {
+
+// Episodes flown together by EvaluateTogether: at most this many envs (and their MuJoCo data)
+// alive at once.
+constexpr int kEpisodesTogether = 64;
+
+// Episode k's env: one leg to `target` or the k-th evaluation target, seeded seed + k.
+std::unique_ptr<DroneEnv> EpisodeEnv(const std::shared_ptr<const QuadrotorModel>& model,
+                                     EnvConfig config, uint64_t seed, int k,
+                                     const std::optional<Eigen::Vector3d>& target) {
+  config.task.random_targets = false;
+  const Eigen::Vector3d t = target ? *target : EvaluationTarget(config.task, seed, k);
+  for (int i = 0; i < 3; ++i) config.task.first_target[i] = t[i];
+  return std::make_unique<DroneEnv>(model, config, seed + static_cast<uint64_t>(k));
+}
+
+void File(const FlightResult& flight, EvaluationResult& result) {
+  if (!flight.legs.empty()) result.legs.push_back(flight.legs.front());
+  result.returns.push_back(flight.episode_return);
+}
+
+}  // namespace
+
 EvaluationResult Evaluate(
     std::shared_ptr<const QuadrotorModel> model, EnvConfig config,
     const std::function<std::unique_ptr<agents::Controller>()>& make_controller, int episodes,
     uint64_t seed, const std::optional<Eigen::Vector3d>& target,
     const std::function<void(int, const DroneEnv&)>& on_step) {
-  config.task.random_targets = false;
   EvaluationResult result;
   for (int k = 0; k < episodes; ++k) {
-    const Eigen::Vector3d t = target ? *target : EvaluationTarget(config.task, seed, k);
-    for (int i = 0; i < 3; ++i) config.task.first_target[i] = t[i];
-    DroneEnv env(model, config, seed + static_cast<uint64_t>(k));
+    const std::unique_ptr<DroneEnv> episode = EpisodeEnv(model, config, seed, k, target);
+    DroneEnv& env = *episode;
     std::unique_ptr<agents::Controller> controller = make_controller();
     StepObserver observe;
     if (on_step) observe = [&, k](const DroneEnv& e) { on_step(k, e); };
-    const FlightResult flight = FlyEpisode(env, *controller, /*stop_at_first_leg=*/true, observe);
-    if (!flight.legs.empty()) result.legs.push_back(flight.legs.front());
-    result.returns.push_back(flight.episode_return);
+    File(FlyEpisode(env, *controller, /*stop_at_first_leg=*/true, observe), result);
+  }
+  result.summary = Summarise(result.legs, result.returns);
+  return result;
+}
+
+EvaluationResult EvaluateTogether(std::shared_ptr<const QuadrotorModel> model, EnvConfig config,
+                                  const BatchPolicyFunction& policy, int episodes, uint64_t seed,
+                                  const std::optional<Eigen::Vector3d>& target,
+                                  const std::function<void(int, const DroneEnv&)>& on_step) {
+  constexpr int kAction = DroneEnv::action_size();
+  EvaluationResult result;
+  for (int first = 0; first < episodes; first += kEpisodesTogether) {
+    const int n = std::min(kEpisodesTogether, episodes - first);
+    std::vector<std::unique_ptr<DroneEnv>> envs;
+    for (int i = 0; i < n; ++i) envs.push_back(EpisodeEnv(model, config, seed, first + i, target));
+    const int obs_size = envs.front()->observation_size();
+    std::vector<float> obs(static_cast<size_t>(n) * obs_size);
+    for (int i = 0; i < n; ++i) envs[i]->Reset(&obs[static_cast<size_t>(i) * obs_size]);
+    std::vector<FlightResult> flights(n);
+    std::vector<int> flying(n);  // the episodes (of this group) not yet over, in order
+    for (int i = 0; i < n; ++i) flying[i] = i;
+    std::vector<float> rows(obs.size()), actions(static_cast<size_t>(n) * kAction);
+    while (!flying.empty()) {
+      const int m = static_cast<int>(flying.size());
+      for (int j = 0; j < m; ++j) {
+        std::copy_n(&obs[static_cast<size_t>(flying[j]) * obs_size], obs_size,
+                    &rows[static_cast<size_t>(j) * obs_size]);
+      }
+      policy(rows.data(), m, actions.data());
+      for (int j0 = 0; j0 < m; j0 += DroneEnv::kStepsTogether) {
+        const int count = std::min<int>(DroneEnv::kStepsTogether, m - j0);
+        DroneEnv* group[DroneEnv::kStepsTogether];
+        const float* group_actions[DroneEnv::kStepsTogether];
+        float* group_obs[DroneEnv::kStepsTogether];
+        StepResult results[DroneEnv::kStepsTogether];
+        for (int j = 0; j < count; ++j) {
+          const int i = flying[j0 + j];
+          group[j] = envs[i].get();
+          group_actions[j] = &actions[static_cast<size_t>(j0 + j) * kAction];
+          group_obs[j] = &obs[static_cast<size_t>(i) * obs_size];
+        }
+        DroneEnv::StepTogether(group, group_actions, group_obs, results, count);
+        for (int j = 0; j < count; ++j) {
+          const int i = flying[j0 + j];
+          if (on_step) on_step(first + i, *envs[i]);
+          if (FileStep(*envs[i], results[j], /*stop_at_first_leg=*/true, flights[i])) {
+            flying[j0 + j] = -1;  // over: dropped below, after this step
+          }
+        }
+      }
+      flying.erase(std::remove(flying.begin(), flying.end(), -1), flying.end());
+    }
+    for (const FlightResult& flight : flights) File(flight, result);
   }
   result.summary = Summarise(result.legs, result.returns);
   return result;

@@ -11,6 +11,7 @@
 
 #include "agents/baselines/controller.h"
 #include "envs/drone_env.h"
+#include "experiments/run/policy_controller.h"
 
 namespace airpilot {
 
@@ -49,6 +50,16 @@ EvaluationResult Evaluate(
     const std::function<std::unique_ptr<agents::Controller>()>& make_controller, int episodes,
     uint64_t seed, const std::optional<Eigen::Vector3d>& target = std::nullopt,
     const std::function<void(int, const DroneEnv&)>& on_step = {});
+
+// Evaluate's episodes flown by a policy (a PolicyController of it), all together: at every agent
+// step one call of `policy` for the episodes still flying (in episode order), whose envs then
+// step together (DroneEnv::StepTogether). Each episode is the one Evaluate flies (env, seed,
+// target, end), with the same numbers as long as the policy gives each row what it gives that
+// row alone (RowByRow guarantees it). on_step(k, env) calls of different episodes interleave.
+EvaluationResult EvaluateTogether(std::shared_ptr<const QuadrotorModel> model, EnvConfig config,
+                                  const BatchPolicyFunction& policy, int episodes, uint64_t seed,
+                                  const std::optional<Eigen::Vector3d>& target = std::nullopt,
+                                  const std::function<void(int, const DroneEnv&)>& on_step = {});
 
 EvaluationSummary Summarise(const std::vector<LegMetrics>& legs,
                             const std::vector<double>& returns);

@@ -52,15 +52,26 @@ std::string SnapshotFile(const std::string& dir, int64_t timesteps) {
 
 EvaluationResult EvaluatePolicy(const PolicyFunction& policy, const RunConfig& config,
                                 std::shared_ptr<const QuadrotorModel> model) {
+  // Row by row: each episode's numbers as flown alone (a batched forward of our network may
+  // round differently; docs/performance.md, issue 28).
+  const bool swing = config.train.env == "pendulum";
+  return EvaluatePolicy(
+      RowByRow(policy, swing ? pendulum::kObservationSize : config.env.task.ObservationSize(),
+               swing ? pendulum::kActionSize : TaskParams::kActionSize),
+      config, std::move(model));
+}
+
+EvaluationResult EvaluatePolicy(const BatchPolicyFunction& policy, const RunConfig& config,
+                                std::shared_ptr<const QuadrotorModel> model) {
   if (config.train.env == "pendulum") {
     EvaluationResult r;
-    r.summary.mean_return = PendulumMeanReturn(policy, config);
+    r.summary.mean_return = PendulumMeanReturn(
+        [&policy](const float* observation, float* action) { policy(observation, 1, action); },
+        config);
     return r;
   }
-  const std::string name =
-      config.env.task.ActionModeKind() == ActionMode::kVelocity ? "pure-drl" : "airpilot";
-  return Evaluate(model, config.env, MakePolicyBaseline(name, policy, config, model),
-                  config.train.eval_episodes, static_cast<uint64_t>(config.train.eval_seed));
+  return EvaluateTogether(std::move(model), config.env, policy, config.train.eval_episodes,
+                          static_cast<uint64_t>(config.train.eval_seed));
 }
 
 LoadedPolicy LoadPolicy(const std::string& path) {

@@ -52,7 +52,11 @@ LoadedPolicy LoadPolicy(const std::string& checkpoint_path);
 // The deterministic policy on the evaluation episodes of `config.train` (clover targets, or
 // pendulum episodes for mean_return): the periodic and final evaluations of a training run, for
 // our PPO and for SB3's (a Python policy through the bindings) alike.
+// The clover's episodes fly together (EvaluateTogether): a one-row policy is called row by row,
+// a batch policy once per agent step for the episodes still flying.
 EvaluationResult EvaluatePolicy(const PolicyFunction& policy, const RunConfig& config,
+                                std::shared_ptr<const QuadrotorModel> model);
+EvaluationResult EvaluatePolicy(const BatchPolicyFunction& policy, const RunConfig& config,
                                 std::shared_ptr<const QuadrotorModel> model);
 
 }  // namespace airpilot
