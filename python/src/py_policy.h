@@ -18,5 +18,9 @@ namespace airpilot::python {
 std::shared_ptr<pybind11::object> HeldUnderGil(pybind11::object object);
 
 PolicyFunction PythonPolicy(pybind11::object policy, int observation_size, int action_size);
+// The same for a callable that takes any number of rows (observations (rows, n) -> rows x 3
+// values, row i's action from row i alone: SB3's predict): one call for episodes flown together.
+BatchPolicyFunction PythonBatchPolicy(pybind11::object policy, int observation_size,
+                                      int action_size);
 
 }  // namespace airpilot::python

@@ -84,8 +84,9 @@ py::dict SummaryDict(const EvaluationSummary& s) { return FieldsDict(SummaryFiel
 }  // namespace
 
 py::dict Sb3Run::Evaluate(py::object policy, int64_t timestep) {
-  const PolicyFunction fn =
-      PythonPolicy(std::move(policy), config_.env.task.ObservationSize(), TaskParams::kActionSize);
+  // One SB3 forward per agent step for all the episodes still flying, not one per episode.
+  const BatchPolicyFunction fn = PythonBatchPolicy(
+      std::move(policy), config_.env.task.ObservationSize(), TaskParams::kActionSize);
   EvaluationSummary summary;
   {
     py::gil_scoped_release release;

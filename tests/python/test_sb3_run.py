@@ -259,6 +259,28 @@ def test_the_learner_runs_torch_openmp_and_blas_on_one_thread(tmp_path):
                     "intra_op": 1, "inter_op": 1}
 
 
+def test_the_periodic_evaluation_asks_the_policy_once_per_step_for_the_episodes_flying(tmp_path):
+    # SB3's evaluation episodes fly together: one policy call (one torch forward) per agent step
+    # for all the episodes still flying, not one per episode and step.
+    import numpy as np
+    from airpilot import _core
+    path = tmp_path / "sb3.toml"
+    path.write_text('[task]\nepisode_steps = 100\n[train]\nlearner = "sb3"\ntimesteps = 64\n'
+                    'eval_episodes = 4\n')
+    session = _core.Sb3Run(str(path), str(tmp_path / "run.h5"), 1)
+    rows = []
+
+    def policy(observations):
+        rows.append(observations.shape[0])
+        return np.zeros((observations.shape[0], 3), np.float32)
+
+    session.evaluate(policy, 64)
+    assert rows[0] == 4 and len(rows) <= 100
+    assert rows == sorted(rows, reverse=True)  # episodes leave the group, none comes back
+    with pytest.raises(ValueError, match="returned 3 values for 4 observations; expected 12"):
+        session.evaluate(lambda observations: np.zeros(3, np.float32), 64)
+
+
 def test_a_diverging_sb3_run_reports_no_navigation_error_rather_than_a_number(tmp_path):
     """A Clover of 1e-9 kg diverges in its first step: the SB3 run completes, its --json has
     nav_error_m null (JSON has no NaN) and its file diverged_rate 1, never an error of 0."""
