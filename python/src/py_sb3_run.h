@@ -29,8 +29,9 @@ class Sb3Run {
   // One SB3 update: a dict of PpoStats' fields (docs/metrics.md, updates); missing ones are NaN.
   // The episodes and their mean return over the last 100 come from the recorded episodes.
   void AddUpdate(const pybind11::dict& stats);
-  // The deterministic policy on config.train's evaluation episodes, filed at `timestep`; returns
-  // the summary (effective_speed_mps, success_rate, mean_return).
+  // The deterministic policy on config.train's evaluation episodes, flown together (policy:
+  // observations (rows, n) -> rows x 3 actions, one call per agent step), filed at `timestep`;
+  // returns the summary (effective_speed_mps, success_rate, mean_return).
   pybind11::dict Evaluate(pybind11::object policy, int64_t timestep);
   // The run's evaluation flown by `policy`, written to `out` with the training curves; calls
   // on_progress(phase, done, total) as `airpilot run --progress` prints it. Returns the summary.
