@@ -86,17 +86,6 @@ class BinaryWriter {
     Scalar<int64_t>(static_cast<int64_t>(sizeof(T)));
     Bytes(&v, sizeof(T));
   }
-  // A trivially copyable value's bytes with its padding zeroed (the compiler knows where it is),
-  // for formats that store such a value whole. New state goes through Field.
-  template <typename T>
-  void PlainBytes(const T& v) {
-    static_assert(std::is_trivially_copyable_v<T> && !std::is_pointer_v<T>,
-                  "PlainBytes clears the padding of trivially copyable types only: use Field");
-    alignas(T) unsigned char copy[sizeof(T)];
-    std::memcpy(copy, static_cast<const void*>(&v), sizeof(T));
-    __builtin_clear_padding(reinterpret_cast<T*>(copy));
-    Bytes(copy, sizeof(T));
-  }
   // One value, member by member, so that no padding is written: arithmetic values (bool as one
   // byte), enums, fixed-size Eigen matrices and quaternions (their coefficients), C and std
   // arrays of these, types with a field list (a static `Fields(self, visit)` that calls

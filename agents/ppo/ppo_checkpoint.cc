@@ -11,10 +11,7 @@ namespace airpilot::agents::ppo_checkpoint {
 namespace {
 
 constexpr char kMagic[9] = "AIRPPOCK";
-constexpr uint32_t kVersion = 1;
-
-// The Rng is a plain value (its header says so): its bytes are its state.
-static_assert(std::is_trivially_copyable_v<Rng>);
+constexpr uint32_t kVersion = 2;  // 2: the random state member by member (BinaryWriter::Field)
 
 void WriteArchitecture(BinaryWriter& w, const Architecture& a) {
   w.Tag("ARCH");
@@ -109,17 +106,9 @@ PpoParams ReadParams(BinaryReader& r) {
   return params;
 }
 
-void WriteRng(BinaryWriter& w, const Rng& rng) {
-  w.Scalar<uint32_t>(sizeof(Rng));
-  w.PlainBytes(rng);
-}
+void WriteRng(BinaryWriter& w, const Rng& rng) { w.Field(rng); }
 
-void ReadRng(BinaryReader& r, Rng& rng) {
-  if (r.Scalar<uint32_t>("random state") != sizeof(Rng)) {
-    throw std::runtime_error("checkpoint random state has another size than this build's Rng");
-  }
-  r.Bytes(&rng, sizeof(Rng), "random state");
-}
+void ReadRng(BinaryReader& r, Rng& rng) { r.Field(rng, "random state"); }
 
 }  // namespace
 

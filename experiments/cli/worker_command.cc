@@ -1,7 +1,8 @@
 // `airpilot worker`: a sweep's child that runs several runs in turn, so that a sweep of short runs
 // pays a process start (dynamic loading, the first model parse) once per worker instead of once
-// per run. stdin: one job per run, four NUL-terminated paths (the run's config, results file,
-// checkpoint folder and log; no path holds a NUL, so no quoting is needed). Each job is
+// per run. stdin: one job per run, five NUL-terminated paths (the run's config, results file,
+// checkpoint folder, log, and the folder its model.path resolves from: that of the sweep file or
+// base that set it; no path holds a NUL, so no quoting is needed). Each job is
 // `airpilot run FILE --out OUT --progress` with its stderr in LOG, between the lines
 // "worker started" and "worker finished CODE" (its exit code) on stdout. The worker exits at the
 // end of stdin, and after a run that rendered (a process keeps the GL backend it first used); a
@@ -25,7 +26,6 @@ namespace airpilot {
 namespace {
 
 struct WorkerOptions {
-  std::string config_folder;
   std::string videos_dir;
   std::string train_store;
   int threads = 0;
@@ -54,14 +54,14 @@ class StderrTo {
   int saved_ = -1;
 };
 
-// One job: file, out, work dir, log -> the run's exit code.
-int RunJob(const WorkerOptions& w, const std::array<std::string, 4>& job,
+// One job: file, out, work dir, log, config folder -> the run's exit code.
+int RunJob(const WorkerOptions& w, const std::array<std::string, 5>& job,
            const std::shared_ptr<ModelCache>& models) {
   for (const std::string& field : job) {
     if (field.empty()) {
       fmt::print(stderr,
-                 "airpilot worker: a job needs four non-empty paths (config, out, work "
-                 "dir, log)\n");
+                 "airpilot worker: a job needs five non-empty paths (config, out, work "
+                 "dir, log, config folder)\n");
       return kExitBadInput;
     }
   }
@@ -70,7 +70,7 @@ int RunJob(const WorkerOptions& w, const std::array<std::string, 4>& job,
   o.out = job[1];
   o.work_dir = job[2];
   o.videos_dir = w.videos_dir;
-  o.config_folder = w.config_folder;
+  o.config_folder = job[4];
   o.train_store = w.train_store;
   o.threads = w.threads;
   o.progress = true;
@@ -85,7 +85,7 @@ int RunWorker(const WorkerOptions& w) {
   if (getppid() == 1) return kExitFailure;
   const auto models = std::make_shared<ModelCache>();  // each model parsed once per worker
   for (;;) {
-    std::array<std::string, 4> job;
+    std::array<std::string, 5> job;
     for (std::string& field : job) std::getline(std::cin, field, '\0');
     if (!std::cin) break;  // the end of the input (a partial job is no job)
     fmt::print("worker started\n");
@@ -105,8 +105,6 @@ void RegisterWorkerCommand(CLI::App& app, int* exit_code) {
   CLI::App* cmd = app.add_subcommand("worker", "a sweep's child: runs from stdin, one at a time");
   cmd->group("");  // hidden: the sweep starts it
   cmd->add_option("--videos-dir", options->videos_dir, "folder for the runs' [render] videos");
-  cmd->add_option("--config-folder", options->config_folder,
-                  "where the runs' relative paths resolve (the sweep file's folder)");
   cmd->add_option("--train-store", options->train_store, "the runs' shared training store");
   cmd->add_option("--threads", options->threads, "VecEnv threads")->check(CLI::Range(1, 1024));
   cmd->callback([options, exit_code] {

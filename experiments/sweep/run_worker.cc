@@ -32,15 +32,14 @@ std::string PartRunId(const std::string& part) {
 }
 
 RunWorker::RunWorker(const std::string& binary, int threads, const std::string& videos_dir,
-                     const std::string& train_store, const std::string& config_folder) {
+                     const std::string& train_store) {
   ProcessOptions o;
   o.in = ProcessOptions::Stream::kPipe;
   o.out = ProcessOptions::Stream::kPipe;
   o.err = ProcessOptions::Stream::kCapture;  // the worker's own errors; runs write their logs
   process_ = std::make_unique<Subprocess>(
       std::vector<std::string>{binary, "worker", "--threads", std::to_string(threads),
-                               "--videos-dir", videos_dir, "--train-store", train_store,
-                               "--config-folder", config_folder},
+                               "--videos-dir", videos_dir, "--train-store", train_store},
       o);
 }
 
@@ -48,10 +47,13 @@ bool RunWorker::Queue(const PlannedRun& run, const std::string& parts_dir) {
   if (ended_ || jobs_.size() >= kDepth) return false;
   Job job{&run, RunFiles(parts_dir, run.id), false, std::nullopt};
   std::ofstream(job.files.toml) << run.config_toml;
-  // Four NUL-terminated paths: `airpilot worker`'s job format (worker_command.cc).
+  // Five NUL-terminated paths: `airpilot worker`'s job format (worker_command.cc). A default
+  // model path (no file set it) resolves from the working folder first, as it did when planned.
+  const std::string folder =
+      run.config_folder.empty() ? std::filesystem::current_path().string() : run.config_folder;
   std::string text;
-  for (const std::string* field :
-       {&job.files.toml, &job.files.part, &job.files.work, &job.files.log}) {
+  for (const std::string* field : std::initializer_list<const std::string*>{
+           &job.files.toml, &job.files.part, &job.files.work, &job.files.log, &folder}) {
     text += *field;
     text += '\0';
   }

@@ -44,9 +44,8 @@ class RunWorker {
   static constexpr size_t kDepth = 2;
 
   // Starts the worker; throws std::runtime_error when it cannot be started.
-  // config_folder: where the runs' relative paths resolve (the sweep file's folder).
   RunWorker(const std::string& binary, int threads, const std::string& videos_dir,
-            const std::string& train_store, const std::string& config_folder);
+            const std::string& train_store);
 
   // Hands the worker a run after those it holds (fewer than kDepth, and alive); false if the
   // worker has gone.

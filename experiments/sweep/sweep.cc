@@ -112,6 +112,7 @@ void ExpandProduct(const std::string& path, const std::vector<std::string>& sets
       run.controller = config.run.controller;
       run.config_toml = e.toml.Write(sections);
       run.inputs = e.inputs.Of(config.env.model.path, config.env.model.folder);
+      run.config_folder = config.env.model.folder;
       run.id = RunId(run.config_toml, run.inputs);
       if (!e.ids.insert(run.id).second) {
         throw ConfigError(path,

@@ -55,6 +55,10 @@ struct PlannedRun {
   std::map<std::string, std::string> axes;  // key -> value, "run.seed" included when swept
   std::string config_toml;                  // fully resolved
   RunInputs inputs;                         // the model files it reads, hashed into the id
+  // Where its model.path resolves (ModelParams::folder: the folder of the file that set it, a
+  // base's own for a base), handed to the run with its job, since its config_toml is read back
+  // from the parts folder and no longer knows which file set what.
+  std::string config_folder;
 };
 
 struct SweepPlan {

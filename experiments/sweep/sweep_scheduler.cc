@@ -400,9 +400,8 @@ void SweepExecution::RunChildren() {
       }
       while (!queue_.empty() && static_cast<int>(workers_.size()) < jobs) {
         // The runs' shared training store lives with the parts: it goes when they go.
-        workers_.push_back(std::make_unique<RunWorker>(
-            binary_, threads_, o_.out + ".videos", (fs::path(parts_dir_) / "train").string(),
-            fs::absolute(plan_.file).parent_path().lexically_normal().string()));
+        workers_.push_back(std::make_unique<RunWorker>(binary_, threads_, o_.out + ".videos",
+                                                       (fs::path(parts_dir_) / "train").string()));
         log_.debug("worker {} started", workers_.back()->pid());
         Feed(*workers_.back());
       }

@@ -20,12 +20,13 @@ def write_config(path, controller, seed, extra=""):
 
 def job(tmp_path, name, config):
     return {"file": config, "out": str(tmp_path / f"{name}.h5"),
-            "work_dir": str(tmp_path / f"{name}.work"), "log": str(tmp_path / f"{name}.log")}
+            "work_dir": str(tmp_path / f"{name}.work"), "log": str(tmp_path / f"{name}.log"),
+            "folder": str(tmp_path)}
 
 
 def line(j):
-    """The worker's job format: four NUL-terminated paths."""
-    return "".join(j[k] + "\0" for k in ("file", "out", "work_dir", "log"))
+    """The worker's job format: five NUL-terminated paths."""
+    return "".join(j[k] + "\0" for k in ("file", "out", "work_dir", "log", "folder"))
 
 
 def run_worker(airpilot, lines, tmp_path):
@@ -58,10 +59,10 @@ def test_a_failing_run_and_a_bad_job_do_not_end_the_worker(airpilot, tmp_path):
     bad_config = job(tmp_path, "bad", write_config(tmp_path / "bad.toml", "px4-default", 1,
                                                    "[ppo]\nlearning_rate = -1\n"))
     good = job(tmp_path, "good", write_config(tmp_path / "good.toml", "px4-default", 2))
-    r = run_worker(airpilot, ["x\0\0\0\0", line(bad_config), line(good), "partial\0"], tmp_path)
+    r = run_worker(airpilot, ["x\0\0\0\0\0", line(bad_config), line(good), "partial\0"], tmp_path)
     assert r.returncode == 0, r.stderr
     assert finished_codes(r.stdout) == [2, 2, 0]  # the partial job at the end is no job
-    assert "a job needs four non-empty paths" in r.stderr
+    assert "a job needs five non-empty paths" in r.stderr
     # The run's own error went to its log, not to the worker's stderr.
     assert "ppo.learning_rate" in open(bad_config["log"]).read()
     assert "ppo.learning_rate" not in r.stderr
