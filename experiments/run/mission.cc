@@ -84,13 +84,14 @@ void RecordStep(const DroneEnv& env, const std::vector<Eigen::Vector3d>& path, u
 
 // The waypoint to fly to after this step: the next one on arrival at the current one (reach), or
 // the one the 1 Hz clock has come to (timed).
-size_t NextWaypoint(const MissionParams& params, const std::vector<Eigen::Vector3d>& waypoints,
-                    size_t current, const Eigen::Vector3d& position, double time_s) {
+size_t NextWaypoint(SetpointMode mode, double acceptance_radius,
+                    const std::vector<Eigen::Vector3d>& waypoints, size_t current,
+                    const Eigen::Vector3d& position, double time_s) {
   const size_t last = waypoints.size() - 1;
-  if (params.setpoints != "reach") {
+  if (mode == SetpointMode::kTimed) {
     return std::min(last, 1 + static_cast<size_t>(time_s * planning::kSetpointRateHz));
   }
-  if (current < last && (position - waypoints[current]).norm() <= params.acceptance_radius) {
+  if (current < last && (position - waypoints[current]).norm() <= acceptance_radius) {
     return current + 1;
   }
   return current;
@@ -185,7 +186,8 @@ MissionResult FlyMission(std::shared_ptr<const QuadrotorModel> model, EnvConfig 
   r.trajectory.planned_path = plan.path;
   r.trajectory.samples.push_back(SampleOf(env));
   PathError path_error;
-  size_t current = 1;  // the waypoint flown to; 0 is the start
+  size_t current = 1;                                // the waypoint flown to; 0 is the start
+  const SetpointMode mode = params.setpoint_mode();  // the choice read once, not per step
   for (;;) {
     const StepResult step = StepWithController(env, controller, obs, action);
     const StepInfo& info = env.info();
@@ -198,7 +200,8 @@ MissionResult FlyMission(std::shared_ptr<const QuadrotorModel> model, EnvConfig 
       break;
     }
     if (step.terminated || step.truncated) break;
-    const size_t next = NextWaypoint(params, waypoints, current, env.position(), env.time());
+    const size_t next = NextWaypoint(mode, params.acceptance_radius, waypoints, current,
+                                     env.position(), env.time());
     if (next != current) {
       r.setpoints_sent += static_cast<int>(next - current);
       current = next;

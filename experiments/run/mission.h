@@ -26,6 +26,8 @@ namespace airpilot {
 // The [mission] table: where the mission (and `airpilot plan`) goes, the flight's seed and how
 // setpoints are sent. Start, goal and seed are here, not only on the command line, so that a
 // mission's stored config reruns it; the planner checks that both lie in the scene's room.
+enum class SetpointMode { kReach, kTimed };
+
 struct MissionParams {
   Vec3Param start = {0.5, 0.5, 1.0};  // m, ENU
   Vec3Param goal = {9.5, 9.5, 1.5};   // m, ENU
@@ -33,6 +35,9 @@ struct MissionParams {
   // reach: the next waypoint once the drone is within acceptance_radius of the current one;
   // timed: waypoint k at k s (the paper's 1 Hz), whether or not the drone has kept up.
   std::string setpoints = "reach";
+  SetpointMode setpoint_mode() const {
+    return setpoints == "timed" ? SetpointMode::kTimed : SetpointMode::kReach;
+  }
   double acceptance_radius = 0.15;  // m
   double time_limit = 240;          // s of simulated flight before the mission is given up
 
