@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "envs/task_agent_io.h"
+
 namespace airpilot {
 
 AirPilotTask::AirPilotTask(const TaskParams& task, const RewardParams& reward)
@@ -50,46 +52,14 @@ Eigen::Vector3d AirPilotTask::DrawTarget(const Eigen::Vector3d& from) {
 }
 
 void AirPilotTask::ApplyAction(const float* action, Drone& drone, uint32_t& flags) {
-  const disturbances::Measurement& meas = drone.measurement();
-  double a[3];
-  for (int i = 0; i < 3; ++i) {
-    a[i] = action[i];
-    if (!std::isfinite(a[i])) {
-      flags |= kActionInvalid;
-      // A non-finite gain means mid-range; a non-finite setpoint means "hold where we are".
-      a[i] = action_mode_ == ActionMode::kPosition ? meas.position[i] : 0.0;
-    }
-  }
-  if (action_mode_ == ActionMode::kPosition) {
-    Eigen::Vector3d p;
-    for (int i = 0; i < 3; ++i) {
-      p[i] = std::clamp(a[i], task_.arena_min[i], task_.arena_max[i]);
-      if (p[i] != a[i]) flags |= kActionClipped;
-    }
-    drone.SetPositionSetpoint(p, task_.yaw);
-    return;
-  }
-  if (action_mode_ == ActionMode::kVelocityMps) {
-    drone.SetVelocitySetpoint(Eigen::Vector3d(a[0], a[1], a[2]), task_.yaw);
-    return;
-  }
-  for (int i = 0; i < 3; ++i) {
-    const double squashed = SquashAction(a[i], use_tanh_);
-    if (!use_tanh_ && squashed != a[i]) flags |= kActionClipped;
-    a[i] = squashed;
-  }
-  Eigen::Vector3d v;
-  if (action_mode_ == ActionMode::kGains) {
-    state_.gains = {ScaleToRange(a[0], task_.kp_min, task_.kp_max),
-                    ScaleToRange(a[1], task_.ki_min, task_.ki_max),
-                    ScaleToRange(a[2], task_.kd_min, task_.kd_max)};
-    const Eigen::Vector3d error = target() - meas.position;
-    v = GainLawVelocity(state_.gains, error, -meas.velocity, state_.error_integral,
-                        task_.velocity_limit, velocity_norm_);
+  const TaskModes modes{observation_set_, action_mode_, use_tanh_, velocity_norm_};
+  const TaskSetpoint sp = TaskActionSetpoint(task_, modes, action, drone.measurement(), target(),
+                                             state_.error_integral, state_.gains, flags);
+  if (sp.position) {
+    drone.SetPositionSetpoint(sp.value, sp.yaw);
   } else {
-    v = Eigen::Vector3d(a[0], a[1], a[2]) * task_.velocity_limit;
+    drone.SetVelocitySetpoint(sp.value, sp.yaw);
   }
-  drone.SetVelocitySetpoint(v, task_.yaw);
 }
 
 void SetActionBounds(const TaskParams& task, core::EnvSpec& spec) {
@@ -221,39 +191,14 @@ void AirPilotTask::SetTarget(const Eigen::Vector3d& target, const Drone& drone,
 }
 
 void AirPilotTask::UpdateErrorIntegral(const Eigen::Vector3d& measured_position) {
-  const Eigen::Vector3d error = target() - measured_position;
-  state_.error_integral += error * agent_dt_;
-  state_.pe_integral += error.norm() * agent_dt_;
-  const double limit = task_.integral_limit;
-  if (limit <= 0.0) return;  // unlimited: the integrals wind up as the paper's Eq. 5 does
-  const double norm = state_.error_integral.norm();
-  if (norm > limit) state_.error_integral *= limit / norm;
-  state_.pe_integral = std::min(state_.pe_integral, limit);
+  IntegrateTaskError(target(), measured_position, agent_dt_, task_.integral_limit,
+                     state_.error_integral, state_.pe_integral);
 }
 
 void AirPilotTask::WriteObservation(const disturbances::Measurement& meas,
                                     float* observation) const {
-  const Eigen::Vector3d error = target() - meas.position;
-  const double pe = error.norm();
-  const int n = observation_size();
-  if (observation_set_ == ObservationSet::kPaper) {
-    // d|e|/dt = e . de/dt / |e| with de/dt = -v for a fixed target: no finite difference noise.
-    const double pe_rate = pe > 1e-9 ? -error.dot(meas.velocity) / pe : 0.0;
-    observation[0] = static_cast<float>(pe);
-    observation[1] = static_cast<float>(pe_rate);
-    observation[2] = static_cast<float>(state_.pe_integral);
-  } else {
-    const Eigen::Vector3d body_z = meas.attitude.normalized() * Eigen::Vector3d::UnitZ();
-    for (int i = 0; i < 3; ++i) {
-      observation[i] = static_cast<float>(error[i]);
-      observation[3 + i] = static_cast<float>(-meas.velocity[i]);
-      observation[6 + i] = static_cast<float>(state_.error_integral[i]);
-      observation[9 + i] = static_cast<float>(body_z[i]);
-    }
-  }
-  for (int i = 0; i < n; ++i) {
-    if (!std::isfinite(observation[i])) observation[i] = 0.0f;
-  }
+  WriteTaskObservation(observation_set_, target(), meas, state_.error_integral,
+                       state_.pe_integral, observation);
 }
 
 }  // namespace airpilot
