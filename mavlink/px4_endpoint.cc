@@ -336,6 +336,12 @@ void Px4Endpoint::Tick(double t, const VehicleTelemetry& state, std::vector<Fram
   }
 }
 
+void Px4Endpoint::SendNow(uint32_t msgid, double t, const VehicleTelemetry& state,
+                          std::vector<Frame>* out) {
+  state_ = state;
+  Emit(msgid, t, out);
+}
+
 void Px4Endpoint::Emit(uint32_t msgid, double t, std::vector<Frame>* out) {
   const auto boot_ms = static_cast<uint32_t>(std::llround(t * 1e3));
   switch (msgid) {

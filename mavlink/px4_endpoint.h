@@ -83,6 +83,9 @@ class Px4Endpoint {
   // A stream's interval [s]; 0 = off.
   double StreamInterval(uint32_t msgid) const;
   uint8_t sysid() const { return params_.sysid; }
+  // Sends the message msgid (a stream's: LOCAL_POSITION_NED, ATTITUDE, ...) at once with
+  // `state`, outside its stream's schedule: for a vehicle whose state jumped (the gym's reset).
+  void SendNow(uint32_t msgid, double t, const VehicleTelemetry& state, std::vector<Frame>* out);
   // Sends m from this vehicle (its ids and sequence): for extensions built around it.
   template <class M>
   void Reply(const M& m, std::vector<Frame>* out) {

@@ -124,8 +124,10 @@ int RunSitl(const SitlOptions& o) {
     where = fmt::format("udpin://{}:{}", url.host, udp->local_port());
   }
   // The line a client waits for (stderr, so that --json's stdout stays one object).
-  fmt::print(stderr, "sitl: a PX4 quadrotor (sysid 1) on {}{}\n", where,
-             o.lockstep ? ", lockstep" : fmt::format(", {} x real time", o.speed));
+  // Home (the local frame's origin) in the arena's ENU: `airpilot fly --origin` takes it.
+  fmt::print(stderr, "sitl: a PX4 quadrotor (sysid 1) on {}{}, home {},{},{} (ENU m)\n", where,
+             o.lockstep ? ", lockstep" : fmt::format(", {} x real time", o.speed), home.x(),
+             home.y(), home.z());
   std::fflush(stderr);
 
   StopSignals signals;
@@ -148,6 +150,10 @@ int RunSitl(const SitlOptions& o) {
       if (!link->Receive(&p, std::chrono::milliseconds(100))) continue;
       ++received;
       vehicle.Handle(p, &out);
+      // Time stands still between setpoints, so the 1 Hz HEARTBEAT would never reach a client
+      // that waits for one before it streams (MAVSDK, `airpilot fly`): each HEARTBEAT received
+      // is answered with one.
+      if (p.msgid == mavlink::Heartbeat::kId) vehicle.SendNow(mavlink::Heartbeat::kId, &out);
       flush();
       if (p.msgid == mavlink::SetPositionTargetLocalNed::kId) {
         vehicle.Step(&out);

@@ -56,6 +56,15 @@ void SitlVehicle::Handle(const Packet& p, std::vector<Frame>* out) {
   ack.target_system = p.sysid;
   ack.target_component = p.compid;
   endpoint_.Reply(ack, out);
+  // The new state at once, before any step: a client (`airpilot fly --sitl-reset`) starts its
+  // leg from it, as the env's first observation is that of its reset.
+  for (uint32_t id : {LocalPositionNed::kId, Attitude::kId, AttitudeQuaternion::kId}) {
+    SendNow(id, out);
+  }
+}
+
+void SitlVehicle::SendNow(uint32_t msgid, std::vector<Frame>* out) {
+  endpoint_.SendNow(msgid, time(), Telemetry(), out);
 }
 
 VehicleTelemetry SitlVehicle::Telemetry() const {

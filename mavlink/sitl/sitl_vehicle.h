@@ -33,10 +33,13 @@ class SitlVehicle {
 
   // The gym's extension, what PX4 SITL cannot do: COMMAND_LONG kCmdResetEpisode puts the drone
   // back, at rest and hovering, at (param1, param2, param3) m NED from home (NaN: home's; a
-  // position on the floor stands there), keeping its arming and mode; ACCEPTED. Every other
+  // position on the floor stands there), keeping its arming and mode; ACCEPTED, followed at once
+  // by LOCAL_POSITION_NED, ATTITUDE and ATTITUDE_QUATERNION of the new state. Every other
   // packet goes to the endpoint.
   static constexpr uint16_t kCmdResetEpisode = 31010;  // MAV_CMD_USER_1
   void Handle(const Packet& p, std::vector<Frame>* out);
+  // The message msgid (HEARTBEAT or a stream's) at once, from the current state.
+  void SendNow(uint32_t msgid, std::vector<Frame>* out);
   // One agent period of the drone, then the endpoint's tick (failsafe, streams).
   DroneStepResult Step(std::vector<Frame>* out);
 
