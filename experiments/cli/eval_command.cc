@@ -8,6 +8,7 @@
 
 #include "common/errors.h"
 #include "experiments/cli/cli_common.h"
+#include "experiments/cli/controller_setup.h"
 #include "experiments/cli/flag_overrides.h"
 #include "experiments/config/config_loader.h"
 #include "experiments/config/controllers.h"
@@ -33,20 +34,6 @@ struct EvalOptions {
 
 int RunEval(const EvalOptions& o, const CLI::App& cmd) {
   FlagOverrides flags(cmd);
-  // The controller is the run's: the stored or printed config then describes this evaluation.
-  flags.AddDerived("--controller " + o.controller, "run.controller=" + o.controller);
-  RunConfig config;
-  std::vector<config::Section> sections = RunSections(config);
-  LoadedPolicy loaded;
-  const ControllerInfo& controller = FindController(o.controller);
-  if (controller.needs_policy) {
-    if (o.checkpoint.empty()) {
-      throw BadInputError("--controller " + o.controller + " needs --checkpoint FILE");
-    }
-    loaded = LoadPolicy(o.checkpoint);
-  } else {
-    flags.AddDerived("--controller " + o.controller, "task.action_mode=" + controller.action_mode);
-  }
   flags.Add("--episodes", {"evaluation.episodes"});
   flags.Add("--seed", {"evaluation.seed"});
   if (flags.Add("--target", {"evaluation.target"})) {
@@ -54,22 +41,15 @@ int RunEval(const EvalOptions& o, const CLI::App& cmd) {
   }
   const bool wind = flags.Add("--wind", {"disturbances.wind_speed_max"});
   if (wind) flags.AddDerived(flags.Named("--wind"), "disturbances.wind_mode=random_heading");
-  if (o.common.config.empty() && !loaded.config_toml.empty()) {
-    // The policy's own training config, so that observations and actions mean what they meant.
-    config::LoadConfigText(loaded.config_toml, o.checkpoint, o.common.sets, sections, {},
-                           flags.list());
-  } else {
-    config::LoadConfig(o.common.config, o.common.sets, sections, {}, flags.list());
-  }
-  std::shared_ptr<const QuadrotorModel> model = LoadModel(config.env);
+  RunConfig config;
+  const ControllerSetup setup = SetUpController(o.common, o.controller, o.checkpoint, flags, config);
+  const std::shared_ptr<const QuadrotorModel>& model = setup.model;
   const EvaluationParams& e = config.evaluation;
   std::optional<Eigen::Vector3d> target;
   if (e.targets == "fixed") target = Eigen::Vector3d(e.target[0], e.target[1], e.target[2]);
   const double wind_mps = wind ? config.env.disturbances.wind_speed_max : 0.0;
   const uint64_t seed = static_cast<uint64_t>(e.seed);
-  const ControllerFactory factory =
-      loaded.policy ? MakePolicyBaseline(o.controller, loaded.policy, config, model)
-                    : MakeBaseline(o.controller, model, config.env, config.baselines);
+  const ControllerFactory& factory = setup.factory;
   const EvaluationReport report = RunEvaluationReport(o.controller, factory, config.env, model,
                                                       e.episodes, seed, wind_mps, target);
   const EvaluationResult& r = report.result;
