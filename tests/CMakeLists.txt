@@ -109,6 +109,8 @@ airpilot_tests(mavlink_test DEPS airpilot_mavlink
       mavlink/px4_endpoint_test.cc)
 airpilot_tests(sitl_test DEPS airpilot_sitl
   SOURCES mavlink/sitl/sitl_vehicle_test.cc)
+airpilot_tests(fly_test DEPS airpilot_fly
+  SOURCES mavlink/fly/fly_control_test.cc)
 
 # The codec against node-mavlink (npm, pinned in tests/mavlink/node/package-lock.json and
 # installed there by scripts/setup.sh): the Node script drives mavlink_codec_tool.

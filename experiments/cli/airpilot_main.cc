@@ -5,6 +5,7 @@
 
 #include "envs/mujoco_errors.h"
 #include "experiments/cli/cli_common.h"
+#include "experiments/cli/fly_command.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"airpilot: a C++ gym for learned drone control (the AirPilot paper on MuJoCo)"};
@@ -28,6 +29,7 @@ int main(int argc, char** argv) {
   airpilot::RegisterMetricsCommand(app, &exit_code);
   airpilot::RegisterRenderCommand(app, &exit_code);
   airpilot::RegisterSitlCommand(app, &exit_code);
+  airpilot::RegisterFlyCommand(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

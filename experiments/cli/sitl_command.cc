@@ -16,6 +16,7 @@
 
 #include "common/errors.h"
 #include "experiments/cli/cli_common.h"
+#include "experiments/cli/stop_signals.h"
 #include "experiments/config/env_setup.h"
 #include "experiments/results/json_writer.h"
 #include "mavlink/link.h"
@@ -31,29 +32,6 @@ struct SitlOptions {
   double speed = 1.0;
   bool lockstep = false;
   double duration = 0;  // simulated seconds; 0: until a signal
-};
-
-std::atomic<int> g_sitl_stop{0};
-void OnSitlStop(int signal) { g_sitl_stop = signal; }
-
-class StopSignals {
- public:
-  StopSignals() {
-    g_sitl_stop = 0;
-    struct sigaction action {};
-    action.sa_handler = OnSitlStop;
-    sigemptyset(&action.sa_mask);
-    sigaction(SIGINT, &action, &old_int_);
-    sigaction(SIGTERM, &action, &old_term_);
-  }
-  ~StopSignals() {
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
-  }
-
- private:
-  struct sigaction old_int_ {
-  }, old_term_{};
 };
 
 // How high the drone's body frame stands when it rests on the floor: the lowest point of its
@@ -145,7 +123,7 @@ int RunSitl(const SitlOptions& o) {
   vehicle.Step(&out);  // t = 0: the first heartbeat and streams
   ++steps;
   flush();
-  while (g_sitl_stop == 0 && (o.duration <= 0 || vehicle.time() < o.duration - 1e-9)) {
+  while (StopSignals::flag() == 0 && (o.duration <= 0 || vehicle.time() < o.duration - 1e-9)) {
     if (o.lockstep) {
       if (!link->Receive(&p, std::chrono::milliseconds(100))) continue;
       ++received;
@@ -172,9 +150,9 @@ int RunSitl(const SitlOptions& o) {
       ++received;
       vehicle.Handle(p, &out);
       flush();
-      if (g_sitl_stop != 0) break;
+      if (StopSignals::flag() != 0) break;
     }
-    if (g_sitl_stop != 0) break;
+    if (StopSignals::flag() != 0) break;
     vehicle.Step(&out);
     ++steps;
     flush();
