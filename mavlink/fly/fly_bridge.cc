@@ -359,11 +359,12 @@ FlyReport FlyBridge::Run() {
       streaming_ = false;
       const Eigen::Vector3d ned =
           frames::EnuToNed(Eigen::Vector3d(params_.task.start.data()) - params_.origin);
-      const uint64_t p0 = position_count_, a0 = attitude_count_;
       RequireAccepted(kCmdResetEpisode,
                       {static_cast<float>(ned.x()), static_cast<float>(ned.y()),
                        static_cast<float>(ned.z()), 0, 0, 0, 0},
                       "the episode reset (COMMAND_LONG 31010, airpilot sitl only)");
+      // What came before the ACK is of the state before the reset; its own follows the ACK.
+      const uint64_t p0 = position_count_, a0 = attitude_count_;
       WaitUntil([&] { return position_count_ > p0 && attitude_count_ > a0; },
                 params_.telemetry_timeout_s, "no telemetry after the episode reset", true);
       streaming_ = true;

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <functional>
@@ -41,7 +42,7 @@ struct FlyParams {
   double command_timeout_s = 0.5;         // per try, waiting for COMMAND_ACK
   int command_tries = 4;                  // TEMPORARILY_REJECTED and timeouts are retried
   double zero_velocity_s = 0.5;           // after a stop, before the hold is asked for
-  double keep_alive_s = 0.25;  // a setpoint resent when the controller has sent none this long
+  double keep_alive_s = 0.4;  // a setpoint resent when the controller sent none this long (> 2 Hz)
 };
 
 // How the flight went; exit code 0 only when completed.

@@ -14,13 +14,19 @@
 //                                     at 250 Hz, a vehicle standing still in the air: prints
 //                                     "port N", then "failsafe after S" (vehicle time from the
 //                                     last setpoint) when it enters the failsafe; STATUSTEXT
-//                                     "end" ends it (check_endpoint.js drives it)
+//                                     "end" ends it (check_endpoint.js drives it). Faults for
+//                                     `airpilot fly`'s tests (tests/mavlink/fly/):
+//                                       refuse-offboard: DO_SET_MODE OFFBOARD gets DENIED
+//                                       heartbeats-for=S: no HEARTBEAT after S s
+//                                       telemetry-for=S: no LOCAL_POSITION_NED, ATTITUDE or
+//                                         ATTITUDE_QUATERNION after S s
 // Exit 0, or 1 with a message on stderr.
 #include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <iostream>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -118,7 +124,30 @@ int Listen() {
   }
 }
 
-int Vehicle() {
+int Vehicle(int argc, char** argv) {
+  bool refuse_offboard = false;
+  double heartbeats_for = 1e300, telemetry_for = 1e300;
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "refuse-offboard") {
+      refuse_offboard = true;
+    } else if (a.rfind("heartbeats-for=", 0) == 0) {
+      heartbeats_for = std::stod(a.substr(15));
+    } else if (a.rfind("telemetry-for=", 0) == 0) {
+      telemetry_for = std::stod(a.substr(14));
+    } else {
+      throw std::runtime_error("vehicle: unknown fault '" + a + "'");
+    }
+  }
+  // Whether a frame of ours goes out under the faults.
+  auto passes = [&](const Frame& f, double t) {
+    const uint32_t id = f.bytes[7] | f.bytes[8] << 8 | f.bytes[9] << 16;
+    if (id == Heartbeat::kId) return t < heartbeats_for;
+    if (id == LocalPositionNed::kId || id == Attitude::kId || id == AttitudeQuaternion::kId) {
+      return t < telemetry_for;
+    }
+    return true;
+  };
   UdpLink link(ParseLinkUrl("udpin://127.0.0.1:0"));
   std::cout << "port " << link.local_port() << std::endl;
   Px4Endpoint vehicle{Px4Endpoint::Params{}};
@@ -143,7 +172,18 @@ int Vehicle() {
         return 0;
       }
       if (p.msgid == SetPositionTargetLocalNed::kId) last_setpoint = now();
-      vehicle.Handle(p, now(), &out);
+      const auto c = mavlink::Decode<CommandLong>(p);
+      if (refuse_offboard && c && c->command == mav::kCmdDoSetMode &&
+          c->param2 == mav::kPx4MainOffboard) {
+        CommandAck ack;
+        ack.command = c->command;
+        ack.result = mav::kResultDenied;
+        ack.target_system = p.sysid;
+        ack.target_component = p.compid;
+        vehicle.Reply(ack, &out);
+      } else {
+        vehicle.Handle(p, now(), &out);
+      }
     }
     if (now() >= next_tick) {
       vehicle.Tick(now(), still, &out);
@@ -153,7 +193,9 @@ int Vehicle() {
       }
       was_failsafe = vehicle.in_failsafe();
     }
-    for (const Frame& f : out) link.Send(f.span());
+    for (const Frame& f : out) {
+      if (passes(f, now())) link.Send(f.span());
+    }
     out.clear();
     if (now() - idle_since > 60) {
       std::cerr << "mavlink_codec_tool vehicle: nothing for 60 s\n";
@@ -177,11 +219,11 @@ int main(int argc, char** argv) {
     }
     if (mode == "decode") return Decode();
     if (mode == "listen") return Listen();
-    if (mode == "vehicle") return Vehicle();
+    if (mode == "vehicle") return Vehicle(argc, argv);
   } catch (const std::exception& e) {
     std::cerr << "mavlink_codec_tool: " << e.what() << "\n";
     return 1;
   }
-  std::cerr << "usage: mavlink_codec_tool table | emit SEED N | decode | listen | vehicle\n";
+  std::cerr << "usage: mavlink_codec_tool table | emit SEED N | decode | listen | vehicle [FAULT...]\n";
   return 1;
 }

@@ -1,0 +1,224 @@
+"""`airpilot fly` (experiments/cli/fly_command.cc, mavlink/fly/): bad input is refused (exit 2)
+before anything is sent; against `airpilot sitl --lockstep` over loopback UDP it flies the leg
+`airpilot eval` flies, with the same metrics; against a PX4 endpoint with faults
+(mavlink_codec_tool vehicle, tests/mavlink/mavlink_codec_tool.cc) it stops and holds when
+OFFBOARD is refused, the heartbeat stops, the telemetry stalls, the vehicle is outside the arena
+or a signal comes (exit 1, naming why). Real processes, bounded waits."""
+import json
+import math
+import os
+import signal
+import socket
+import subprocess
+
+import pytest
+
+TIMEOUT = 60
+
+
+def run(*args, **kwargs):
+    return subprocess.run([str(a) for a in args], capture_output=True, text=True, timeout=TIMEOUT,
+                          stdin=subprocess.DEVNULL, **kwargs)
+
+
+@pytest.fixture(scope="module")
+def codec_tool(airpilot):
+    path = os.path.join(os.path.dirname(airpilot), "mavlink_codec_tool")
+    if not os.access(path, os.X_OK):
+        pytest.fail(f"no {path}: build the mavlink_codec_tool target")
+    return path
+
+
+class Listener:
+    """A UDP socket on 127.0.0.1 that `fly --link udp://...` sends to: it sees what was sent."""
+
+    def __enter__(self):
+        self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        self.sock.bind(("127.0.0.1", 0))
+        self.url = f"udp://127.0.0.1:{self.sock.getsockname()[1]}"
+        return self
+
+    def received(self):
+        self.sock.settimeout(0.2)
+        try:
+            return self.sock.recvfrom(4096)[0]
+        except socket.timeout:
+            return None
+
+    def __exit__(self, *exc):
+        self.sock.close()
+
+
+def test_fly_refuses_bad_links_naming_them(airpilot):
+    for url, why in [("tcp://127.0.0.1:5760", "unknown scheme 'tcp'"),
+                     ("serial:///dev/airpilot-no-such-tty:57600", "cannot open")]:
+        r = run(airpilot, "fly", "--link", url, "--controller", "paper-pid", "--target",
+                "5,5,1.5")
+        assert r.returncode == 2, (url, r.stderr)
+        assert url in r.stderr and why in r.stderr and "--link" in r.stderr, r.stderr
+        assert r.stdout == ""
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+        s.bind(("127.0.0.1", 0))
+        url = f"udpin://127.0.0.1:{s.getsockname()[1]}"
+        r = run(airpilot, "fly", "--link", url, "--controller", "paper-pid", "--target", "5,5,1.5")
+    assert r.returncode == 2 and url in r.stderr and "cannot listen" in r.stderr, r.stderr
+
+
+def test_fly_refuses_a_target_outside_the_arena_before_sending(airpilot):
+    with Listener() as vehicle:
+        r = run(airpilot, "fly", "--link", vehicle.url, "--controller", "paper-pid", "--target",
+                "50,5,1.5")
+        assert r.returncode == 2, r.stderr
+        assert "--target" in r.stderr and "arena" in r.stderr, r.stderr
+        assert vehicle.received() is None
+        r = run(airpilot, "fly", "--link", vehicle.url, "--controller", "paper-pid", "--target",
+                "5,5,1.5", "--rate", "10")
+        assert r.returncode == 2 and "--rate 10" in r.stderr, r.stderr
+        r = run(airpilot, "fly", "--link", vehicle.url, "--controller", "airpilot", "--target",
+                "5,5,1.5")
+        assert r.returncode == 2 and "--checkpoint" in r.stderr, r.stderr
+        assert vehicle.received() is None
+
+
+def test_fly_refuses_a_policy_of_another_task_before_sending(airpilot, tmp_path):
+    out = tmp_path / "train"
+    t = run(airpilot, "train", "--timesteps", "1024", "--set", "ppo.n_steps=1024", "--set",
+            "train.eval_episodes=1", "--set", "task.episode_steps=50", "--set",
+            "task.observation=rich", "--out", out)
+    assert t.returncode == 0, t.stderr
+    with Listener() as vehicle:
+        r = run(airpilot, "fly", "--link", vehicle.url, "--controller", "airpilot",
+                "--checkpoint", out / "final.ckpt", "--set", "task.observation=paper",
+                "--target", "5,5,1.5")
+        assert r.returncode == 2, r.stderr
+        assert "another env or task" in r.stderr, r.stderr
+        assert vehicle.received() is None
+
+
+def start(args, ready):
+    """A process whose stderr line containing `ready` (returned) says it is up."""
+    p = subprocess.Popen([str(a) for a in args], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                         stdin=subprocess.DEVNULL, text=True)
+    for _ in range(50):
+        line = (p.stderr if "sitl" in ready else p.stdout).readline()
+        if ready in line:
+            return p, line
+    p.kill()
+    raise AssertionError(f"{args[0]} did not say '{ready}'")
+
+
+def stop(p):
+    if p.poll() is None:
+        p.send_signal(signal.SIGINT)
+        try:
+            p.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            p.kill()
+            p.wait()
+
+
+LEG_KEYS = ["distance_m", "settling_time_s", "effective_speed_mps", "nav_error_m",
+            "final_error_m", "overshoot_m", "duration_s"]
+
+
+def test_fly_against_lockstep_sitl_flies_the_leg_eval_flies(airpilot):
+    sitl, line = start([airpilot, "sitl", "--link", "udpin://127.0.0.1:0", "--lockstep"],
+                       "sitl: a PX4 quadrotor")
+    try:
+        port = int(line.split("udpin://127.0.0.1:")[1].split(",")[0])
+        home = line.split(", home ")[1].split(" ")[0]
+        r = run(airpilot, "fly", "--link", f"udp://127.0.0.1:{port}", "--controller",
+                "paper-pid", "--target", "5,5,1.5", "--arm", "--sitl-reset", "--origin", home,
+                "--telemetry-timeout", "10", "--json")
+    finally:
+        stop(sitl)
+    assert r.returncode == 0, r.stderr
+    flown = json.loads(r.stdout)
+    e = run(airpilot, "eval", "--controller", "paper-pid", "--target", "5,5,1.5", "--episodes",
+            "1", "--json")
+    assert e.returncode == 0, e.stderr
+    evaluated = json.loads(e.stdout)
+    assert flown["completed"] is True and flown["stopped"] == ""
+    assert flown["mode"] in ("OFFBOARD", "AUTO.LOITER")
+    leg, ref = flown["per_leg"][0], evaluated["per_leg"][0]
+    assert leg["settled"] is True and ref["settled"] is True
+    assert leg["settling_time_s"] == pytest.approx(ref["settling_time_s"], abs=1e-9)
+    for key in LEG_KEYS:
+        assert leg[key] == pytest.approx(ref[key], rel=2e-3, abs=2e-3), (key, leg[key], ref[key])
+    # The summary under eval's names.
+    for key in ["success_rate", "nav_error_m", "effective_speed_mps", "settling_time_s"]:
+        assert flown[key] == pytest.approx(evaluated[key], rel=2e-3, abs=2e-3), key
+    assert flown["energy_j"] is None  # not measured over MAVLink
+    stats = flown["link_stats"]
+    assert stats["crc_errors"] == 0 and stats["dropped"] == 0
+    assert stats["control_steps"] == round(ref["duration_s"] * 25)
+    assert stats["latency_ms_max"] >= stats["latency_ms_median"] >= 0
+
+
+def fly_at(airpilot, codec_tool, faults, *args):
+    vehicle, line = start([codec_tool, "vehicle", *faults], "port ")
+    try:
+        port = int(line.split()[1])
+        return run(airpilot, "fly", "--link", f"udp://127.0.0.1:{port}", "--controller",
+                   "paper-pid", "--target", "5,5,1.5", "--json", *args)
+    finally:
+        vehicle.kill()
+        vehicle.wait()
+
+
+def test_fly_stops_when_the_vehicle_refuses_offboard(airpilot, codec_tool):
+    r = fly_at(airpilot, codec_tool, ["refuse-offboard"], "--arm")
+    assert r.returncode == 1, r.stderr
+    report = json.loads(r.stdout)
+    assert report["completed"] is False
+    assert report["stopped"].startswith("DO_SET_MODE OFFBOARD refused: COMMAND_ACK DENIED")
+    assert report["per_leg"] == []
+    assert "DO_SET_MODE AUTO.LOITER: ACCEPTED" in r.stderr  # then it asked for the hold
+
+
+def test_fly_stops_when_the_heartbeat_stops(airpilot, codec_tool):
+    r = fly_at(airpilot, codec_tool, ["heartbeats-for=2.5"], "--arm", "--link-timeout", "1")
+    assert r.returncode == 1, r.stderr
+    assert "no HEARTBEAT from the vehicle for 1" in json.loads(r.stdout)["stopped"], r.stdout
+
+
+def test_fly_stops_and_holds_when_the_telemetry_stalls(airpilot, codec_tool):
+    r = fly_at(airpilot, codec_tool, ["telemetry-for=3.5"], "--arm")
+    assert r.returncode == 1, r.stderr
+    report = json.loads(r.stdout)
+    assert report["stopped"].startswith("telemetry stalled: no "), report["stopped"]
+    assert len(report["per_leg"]) == 1 and report["per_leg"][0]["settled"] is False
+    assert report["link_stats"]["control_steps"] > 0  # the controller had flown
+    assert "DO_SET_MODE AUTO.LOITER: ACCEPTED" in r.stderr
+
+
+def test_fly_refuses_a_vehicle_outside_the_arena(airpilot, codec_tool):
+    r = fly_at(airpilot, codec_tool, [], "--arm", "--origin", "100,0,0")
+    assert r.returncode == 1, r.stderr
+    report = json.loads(r.stdout)
+    assert "outside the arena" in report["stopped"] and "(100.000, 0.000, 1.000)" in report[
+        "stopped"]
+    assert report["link_stats"]["commands_sent"] == 2  # the two intervals, no mode asked for
+
+
+def test_fly_asks_for_the_hold_on_sigint(airpilot, codec_tool):
+    vehicle, line = start([codec_tool, "vehicle"], "port ")
+    try:
+        port = int(line.split()[1])
+        fly = subprocess.Popen(
+            [airpilot, "fly", "--link", f"udp://127.0.0.1:{port}", "--controller", "paper-pid",
+             "--target", "5,5,1.5", "--land"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+            stdin=subprocess.DEVNULL, text=True)
+        err = ""
+        for _ in range(50):  # without --arm it waits for a pilot
+            err += fly.stderr.readline()
+            if "waiting for a pilot to arm" in err:
+                break
+        fly.send_signal(signal.SIGINT)
+        out, rest = fly.communicate(timeout=TIMEOUT)
+        err += rest
+    finally:
+        vehicle.kill()
+        vehicle.wait()
+    assert fly.returncode == 1, err
+    assert "interrupted (SIGINT)" in err and "DO_SET_MODE AUTO.LAND: ACCEPTED" in err, err
