@@ -197,8 +197,8 @@ void AirPilotTask::UpdateErrorIntegral(const Eigen::Vector3d& measured_position)
 
 void AirPilotTask::WriteObservation(const disturbances::Measurement& meas,
                                     float* observation) const {
-  WriteTaskObservation(observation_set_, target(), meas, state_.error_integral,
-                       state_.pe_integral, observation);
+  WriteTaskObservation(observation_set_, target(), meas, state_.error_integral, state_.pe_integral,
+                       observation);
 }
 
 }  // namespace airpilot

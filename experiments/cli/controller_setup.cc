@@ -26,8 +26,7 @@ ControllerSetup SetUpController(const CommonOptions& common, const std::string& 
   }
   if (common.config.empty() && !loaded.config_toml.empty()) {
     // The policy's own training config, so that observations and actions mean what they meant.
-    config::LoadConfigText(loaded.config_toml, checkpoint, common.sets, sections, {},
-                           flags.list());
+    config::LoadConfigText(loaded.config_toml, checkpoint, common.sets, sections, {}, flags.list());
   } else {
     config::LoadConfig(common.config, common.sets, sections, {}, flags.list());
   }

@@ -42,7 +42,8 @@ int RunEval(const EvalOptions& o, const CLI::App& cmd) {
   const bool wind = flags.Add("--wind", {"disturbances.wind_speed_max"});
   if (wind) flags.AddDerived(flags.Named("--wind"), "disturbances.wind_mode=random_heading");
   RunConfig config;
-  const ControllerSetup setup = SetUpController(o.common, o.controller, o.checkpoint, flags, config);
+  const ControllerSetup setup =
+      SetUpController(o.common, o.controller, o.checkpoint, flags, config);
   const std::shared_ptr<const QuadrotorModel>& model = setup.model;
   const EvaluationParams& e = config.evaluation;
   std::optional<Eigen::Vector3d> target;

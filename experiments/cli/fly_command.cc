@@ -60,7 +60,8 @@ int RunFly(const FlyOptions& o, const CLI::App& cmd) {
   }
   flags.AddDerived(flags.Named("--target"), "evaluation.targets=fixed");
   RunConfig config;
-  const ControllerSetup setup = SetUpController(o.common, o.controller, o.checkpoint, flags, config);
+  const ControllerSetup setup =
+      SetUpController(o.common, o.controller, o.checkpoint, flags, config);
   const TaskParams& task = config.env.task;
   if (o.rate < task.agent_rate_hz) {
     throw BadInputError(fmt::format("--rate {}: below the agent rate (task.agent_rate_hz = {})",

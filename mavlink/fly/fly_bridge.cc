@@ -155,9 +155,9 @@ void FlyBridge::Poll(double wait_s) {
   if (t >= heartbeat_sent_at_ + 1.0) SendHeartbeat();  // 1 Hz, so that a udpin vehicle hears us
   if (streaming_ && t >= setpoint_at_ + stream_period_) SendSetpoint();
   if (watch_stop_ && stop_.load() != 0) {
-    throw Stop{std::string("interrupted (") + (stop_.load() == SIGTERM ? "SIGTERM" : "SIGINT") +
-                   ")",
-               false};
+    throw Stop{
+        std::string("interrupted (") + (stop_.load() == SIGTERM ? "SIGTERM" : "SIGINT") + ")",
+        false};
   }
   if (watch_link_ && t - heartbeat_at_ > params_.link_timeout_s) {
     throw Stop{"no HEARTBEAT from the vehicle for " + std::to_string(params_.link_timeout_s) +
@@ -216,8 +216,7 @@ uint8_t FlyBridge::Command(uint16_t command, const std::array<float, 7>& params,
     return result;
   }
   pending_command_.reset();
-  throw Stop{what + ": no COMMAND_ACK after " + std::to_string(params_.command_tries) +
-                 " tries",
+  throw Stop{what + ": no COMMAND_ACK after " + std::to_string(params_.command_tries) + " tries",
              true};
 }
 
@@ -285,9 +284,9 @@ void FlyBridge::FlyLeg() {
                  true};
     }
     if (TiltDeg(meas) > params_.task.crash_tilt) {
-      throw Stop{"the vehicle tilted past task.crash_tilt (" + std::to_string(TiltDeg(meas)) +
-                     " deg)",
-                 true};
+      throw Stop{
+          "the vehicle tilted past task.crash_tilt (" + std::to_string(TiltDeg(meas)) + " deg)",
+          true};
     }
     if (settled || control_.steps() >= params_.task.episode_steps) return;
   }

@@ -31,13 +31,13 @@ struct FlyParams {
   TaskParams task;                                   // the env's: arena, agent rate, modes, legs
   Eigen::Vector3d target = Eigen::Vector3d::Zero();  // m, ENU in the arena
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();  // the local frame's origin in the arena
-  double stream_hz = 50.0;             // setpoints outside the controller, telemetry asked for
-  bool arm = false;                    // arm it; else wait for a pilot to arm
-  bool land = false;                   // end in AUTO.LAND instead of AUTO.LOITER
-  bool sitl_reset = false;             // the gym's extension: the drone put at task.start first
-  double link_timeout_s = 3.0;         // no HEARTBEAT for this long: the link is lost
-  double telemetry_timeout_s = 0.5;    // no LOCAL_POSITION_NED / ATTITUDE for this long: stop
-  double arm_timeout_s = 60.0;         // waiting for a pilot to arm
+  double stream_hz = 50.0;                // setpoints outside the controller, telemetry asked for
+  bool arm = false;                       // arm it; else wait for a pilot to arm
+  bool land = false;                      // end in AUTO.LAND instead of AUTO.LOITER
+  bool sitl_reset = false;                // the gym's extension: the drone put at task.start first
+  double link_timeout_s = 3.0;            // no HEARTBEAT for this long: the link is lost
+  double telemetry_timeout_s = 0.5;       // no LOCAL_POSITION_NED / ATTITUDE for this long: stop
+  double arm_timeout_s = 60.0;            // waiting for a pilot to arm
   double stream_before_offboard_s = 1.2;  // PX4 wants more than a second of setpoints
   double command_timeout_s = 0.5;         // per try, waiting for COMMAND_ACK
   int command_tries = 4;                  // TEMPORARILY_REJECTED and timeouts are retried
@@ -47,8 +47,8 @@ struct FlyParams {
 
 // How the flight went; exit code 0 only when completed.
 struct FlyReport {
-  bool completed = false;   // the leg flown to its end and the vehicle holding (or landing)
-  std::string stopped;      // why not, naming the cause (a refused command and its result)
+  bool completed = false;        // the leg flown to its end and the vehicle holding (or landing)
+  std::string stopped;           // why not, naming the cause (a refused command and its result)
   std::vector<LegMetrics> legs;  // the leg, also when cut short
   int sysid = 0;                 // the vehicle's
   std::string mode;              // its last reported mode

@@ -14,10 +14,9 @@ disturbances::Measurement MeasurementOf(const LocalPositionNed& l, const Attitud
   m.position = origin + frames::NedToEnu(Eigen::Vector3d(l.x, l.y, l.z));
   m.velocity = frames::NedToEnu(Eigen::Vector3d(l.vx, l.vy, l.vz));
   // 3-2-1: yaw about down, pitch about the new right, roll about forward.
-  const Eigen::Quaterniond q_ned_frd =
-      Eigen::AngleAxisd(a.yaw, Eigen::Vector3d::UnitZ()) *
-      Eigen::AngleAxisd(a.pitch, Eigen::Vector3d::UnitY()) *
-      Eigen::AngleAxisd(a.roll, Eigen::Vector3d::UnitX());
+  const Eigen::Quaterniond q_ned_frd = Eigen::AngleAxisd(a.yaw, Eigen::Vector3d::UnitZ()) *
+                                       Eigen::AngleAxisd(a.pitch, Eigen::Vector3d::UnitY()) *
+                                       Eigen::AngleAxisd(a.roll, Eigen::Vector3d::UnitX());
   m.attitude = frames::NedFrdToEnuFlu(q_ned_frd);
   m.body_rates = frames::FrdToFlu(Eigen::Vector3d(a.rollspeed, a.pitchspeed, a.yawspeed));
   return m;

@@ -224,6 +224,7 @@ int main(int argc, char** argv) {
     std::cerr << "mavlink_codec_tool: " << e.what() << "\n";
     return 1;
   }
-  std::cerr << "usage: mavlink_codec_tool table | emit SEED N | decode | listen | vehicle [FAULT...]\n";
+  std::cerr
+      << "usage: mavlink_codec_tool table | emit SEED N | decode | listen | vehicle [FAULT...]\n";
   return 1;
 }

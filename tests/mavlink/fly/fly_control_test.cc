@@ -155,8 +155,7 @@ TEST_P(FlyControlTest, BuildsTheEnvsObservationAndSetpointForTheSameState) {
 
 INSTANTIATE_TEST_SUITE_P(Modes, FlyControlTest,
                          ::testing::Values(Case{"paper", "gains"}, Case{"rich", "gains"},
-                                           Case{"rich", "velocity"},
-                                           Case{"paper", "velocity_mps"},
+                                           Case{"rich", "velocity"}, Case{"paper", "velocity_mps"},
                                            Case{"rich", "position"}));
 
 TEST(FlyFramesTest, TelemetryFromTheOriginInTheArena) {
