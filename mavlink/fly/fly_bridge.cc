@@ -25,6 +25,12 @@ std::string Point(const Eigen::Vector3d& p) {
   return buf;
 }
 
+std::string Num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%g", v);
+  return buf;
+}
+
 std::string ModeName(uint32_t custom_mode) {
   Px4Mode m;
   m.main = static_cast<uint8_t>((custom_mode >> 16) & 0xFF);
@@ -160,7 +166,7 @@ void FlyBridge::Poll(double wait_s) {
         false};
   }
   if (watch_link_ && t - heartbeat_at_ > params_.link_timeout_s) {
-    throw Stop{"no HEARTBEAT from the vehicle for " + std::to_string(params_.link_timeout_s) +
+    throw Stop{"no HEARTBEAT from the vehicle for " + Num(params_.link_timeout_s) +
                    " s: the link is lost",
                true};
   }
@@ -169,7 +175,7 @@ void FlyBridge::Poll(double wait_s) {
     if (age > params_.telemetry_timeout_s) {
       throw Stop{std::string("telemetry stalled: no ") +
                      (position_at_ <= attitude_at_ ? "LOCAL_POSITION_NED" : "ATTITUDE") +
-                     " for more than " + std::to_string(params_.telemetry_timeout_s) + " s",
+                     " for more than " + Num(params_.telemetry_timeout_s) + " s",
                  true};
     }
   }
@@ -265,8 +271,8 @@ void FlyBridge::FlyLeg() {
     uint32_t flags = 0;
     const TaskSetpoint sp = control_.Act(controller_, action, flags);
     if ((flags & kActionInvalid) != 0 || !sp.value.allFinite()) {
-      throw Stop{"the controller gave a non-finite action (" + std::to_string(action[0]) + ", " +
-                     std::to_string(action[1]) + ", " + std::to_string(action[2]) + ")",
+      throw Stop{"the controller gave a non-finite action (" + Num(action[0]) + ", " +
+                     Num(action[1]) + ", " + Num(action[2]) + ")",
                  true};
     }
     setpoint_ = SetpointMessage(sp, params_.origin, 0, sysid_, compid_);
@@ -285,7 +291,7 @@ void FlyBridge::FlyLeg() {
     }
     if (TiltDeg(meas) > params_.task.crash_tilt) {
       throw Stop{
-          "the vehicle tilted past task.crash_tilt (" + std::to_string(TiltDeg(meas)) + " deg)",
+          "the vehicle tilted past task.crash_tilt (" + Num(TiltDeg(meas)) + " deg)",
           true};
     }
     if (settled || control_.steps() >= params_.task.episode_steps) return;
@@ -297,7 +303,7 @@ FlyReport FlyBridge::Run() {
     log_("waiting for a PX4 HEARTBEAT on " + link_.url().text);
     WaitUntil([&] { return have_vehicle_; }, params_.link_timeout_s,
               "no HEARTBEAT from a PX4 autopilot on " + link_.url().text + " within " +
-                  std::to_string(params_.link_timeout_s) + " s",
+                  Num(params_.link_timeout_s) + " s",
               false);
     report_.sysid = sysid_;
     watch_link_ = true;
@@ -310,7 +316,7 @@ FlyReport FlyBridge::Run() {
                     "SET_MESSAGE_INTERVAL ATTITUDE");
     WaitUntil([&] { return position_ && attitude_; }, params_.link_timeout_s,
               "no LOCAL_POSITION_NED and ATTITUDE from the vehicle within " +
-                  std::to_string(params_.link_timeout_s) + " s (no position estimate?)",
+                  Num(params_.link_timeout_s) + " s (no position estimate?)",
               false);
     watch_telemetry_ = true;
     const Eigen::Vector3d at = MeasurementOf(*position_, *attitude_, params_.origin).position;
@@ -348,7 +354,7 @@ FlyReport FlyBridge::Run() {
         },
         params_.arm ? params_.link_timeout_s : params_.arm_timeout_s,
         params_.arm ? "no HEARTBEAT showing OFFBOARD and armed after both were accepted"
-                    : "not armed in OFFBOARD within " + std::to_string(params_.arm_timeout_s) +
+                    : "not armed in OFFBOARD within " + Num(params_.arm_timeout_s) +
                           " s (arm it, or pass --arm)",
         true);
     watch_mode_ = true;

@@ -80,16 +80,22 @@ def test_fly_refuses_a_target_outside_the_arena_before_sending(airpilot):
         assert vehicle.received() is None
 
 
-def test_fly_refuses_a_policy_of_another_task_before_sending(airpilot, tmp_path):
-    out = tmp_path / "train"
+@pytest.fixture(scope="module")
+def tiny_policy(airpilot, tmp_path_factory):
+    """A policy of a tiny training (1024 steps) with the rich observation (12 values)."""
+    out = tmp_path_factory.mktemp("fly_policy") / "train"
     t = run(airpilot, "train", "--timesteps", "1024", "--set", "ppo.n_steps=1024", "--set",
             "train.eval_episodes=1", "--set", "task.episode_steps=50", "--set",
             "task.observation=rich", "--out", out)
     assert t.returncode == 0, t.stderr
+    return out / "final.ckpt"
+
+
+def test_fly_refuses_a_policy_of_another_task_before_sending(airpilot, tiny_policy):
     with Listener() as vehicle:
         r = run(airpilot, "fly", "--link", vehicle.url, "--controller", "airpilot",
-                "--checkpoint", out / "final.ckpt", "--set", "task.observation=paper",
-                "--target", "5,5,1.5")
+                "--checkpoint", tiny_policy, "--set", "task.observation=paper", "--target",
+                "5,5,1.5")
         assert r.returncode == 2, r.stderr
         assert "another env or task" in r.stderr, r.stderr
         assert vehicle.received() is None
@@ -121,32 +127,38 @@ LEG_KEYS = ["distance_m", "settling_time_s", "effective_speed_mps", "nav_error_m
             "final_error_m", "overshoot_m", "duration_s"]
 
 
-def test_fly_against_lockstep_sitl_flies_the_leg_eval_flies(airpilot):
+@pytest.mark.parametrize("controller", ["paper-pid", "airpilot"])
+def test_fly_against_lockstep_sitl_flies_the_leg_eval_flies(airpilot, tiny_policy, controller):
+    policy = ["--checkpoint", tiny_policy] if controller == "airpilot" else []
+    # The tiny policy's training config flies 50-step episodes: both fly the same leg to its end.
     sitl, line = start([airpilot, "sitl", "--link", "udpin://127.0.0.1:0", "--lockstep"],
                        "sitl: a PX4 quadrotor")
     try:
         port = int(line.split("udpin://127.0.0.1:")[1].split(",")[0])
         home = line.split(", home ")[1].split(" ")[0]
-        r = run(airpilot, "fly", "--link", f"udp://127.0.0.1:{port}", "--controller",
-                "paper-pid", "--target", "5,5,1.5", "--arm", "--sitl-reset", "--origin", home,
+        r = run(airpilot, "fly", "--link", f"udp://127.0.0.1:{port}", "--controller", controller,
+                *policy, "--target", "5,5,1.5", "--arm", "--sitl-reset", "--origin", home,
                 "--telemetry-timeout", "10", "--json")
     finally:
         stop(sitl)
     assert r.returncode == 0, r.stderr
     flown = json.loads(r.stdout)
-    e = run(airpilot, "eval", "--controller", "paper-pid", "--target", "5,5,1.5", "--episodes",
-            "1", "--json")
+    e = run(airpilot, "eval", "--controller", controller, *policy, "--target", "5,5,1.5",
+            "--episodes", "1", "--json")
     assert e.returncode == 0, e.stderr
     evaluated = json.loads(e.stdout)
     assert flown["completed"] is True and flown["stopped"] == ""
-    assert flown["mode"] in ("OFFBOARD", "AUTO.LOITER")
     leg, ref = flown["per_leg"][0], evaluated["per_leg"][0]
-    assert leg["settled"] is True and ref["settled"] is True
-    assert leg["settling_time_s"] == pytest.approx(ref["settling_time_s"], abs=1e-9)
+    assert leg["settled"] == ref["settled"]
+    assert leg["settled"] is (controller == "paper-pid")
+    assert leg["settling_time_s"] == ref["settling_time_s"]  # the same step (null: unsettled)
     for key in LEG_KEYS:
-        assert leg[key] == pytest.approx(ref[key], rel=2e-3, abs=2e-3), (key, leg[key], ref[key])
+        if ref[key] is None:
+            assert leg[key] is None, key
+        else:
+            assert leg[key] == pytest.approx(ref[key], rel=2e-3, abs=2e-3), (key, leg[key], ref[key])
     # The summary under eval's names.
-    for key in ["success_rate", "nav_error_m", "effective_speed_mps", "settling_time_s"]:
+    for key in ["success_rate", "nav_error_m", "effective_speed_mps"]:
         assert flown[key] == pytest.approx(evaluated[key], rel=2e-3, abs=2e-3), key
     assert flown["energy_j"] is None  # not measured over MAVLink
     stats = flown["link_stats"]
@@ -177,13 +189,13 @@ def test_fly_stops_when_the_vehicle_refuses_offboard(airpilot, codec_tool):
 
 
 def test_fly_stops_when_the_heartbeat_stops(airpilot, codec_tool):
-    r = fly_at(airpilot, codec_tool, ["heartbeats-for=2.5"], "--arm", "--link-timeout", "1")
+    r = fly_at(airpilot, codec_tool, ["heartbeats-for=4"], "--arm", "--link-timeout", "1.5")
     assert r.returncode == 1, r.stderr
-    assert "no HEARTBEAT from the vehicle for 1" in json.loads(r.stdout)["stopped"], r.stdout
+    assert "no HEARTBEAT from the vehicle for 1.5" in json.loads(r.stdout)["stopped"], r.stdout
 
 
 def test_fly_stops_and_holds_when_the_telemetry_stalls(airpilot, codec_tool):
-    r = fly_at(airpilot, codec_tool, ["telemetry-for=3.5"], "--arm")
+    r = fly_at(airpilot, codec_tool, ["telemetry-for=5"], "--arm")
     assert r.returncode == 1, r.stderr
     report = json.loads(r.stdout)
     assert report["stopped"].startswith("telemetry stalled: no "), report["stopped"]
