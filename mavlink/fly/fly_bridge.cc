@@ -166,9 +166,9 @@ void FlyBridge::Poll(double wait_s) {
         false};
   }
   if (watch_link_ && t - heartbeat_at_ > params_.link_timeout_s) {
-    throw Stop{"no HEARTBEAT from the vehicle for " + Num(params_.link_timeout_s) +
-                   " s: the link is lost",
-               true};
+    throw Stop{
+        "no HEARTBEAT from the vehicle for " + Num(params_.link_timeout_s) + " s: the link is lost",
+        true};
   }
   if (watch_telemetry_) {
     const double age = t - std::min(position_at_, attitude_at_);
@@ -237,8 +237,9 @@ void FlyBridge::RequireAccepted(uint16_t command, const std::array<float, 7>& pa
 
 void FlyBridge::Hold(bool zero_velocity) {
   hold_tried_ = true;
-  watch_mode_ = watch_telemetry_ = false;
-  watch_stop_ = false;
+  // Only the command's own bounded tries from here: the hold is asked for even on a link that
+  // lost its heartbeat.
+  watch_mode_ = watch_telemetry_ = watch_link_ = watch_stop_ = false;
   TaskSetpoint zero;
   zero.yaw = params_.task.yaw;
   setpoint_ = SetpointMessage(zero, params_.origin, 0, sysid_, compid_);
@@ -290,9 +291,7 @@ void FlyBridge::FlyLeg() {
                  true};
     }
     if (TiltDeg(meas) > params_.task.crash_tilt) {
-      throw Stop{
-          "the vehicle tilted past task.crash_tilt (" + Num(TiltDeg(meas)) + " deg)",
-          true};
+      throw Stop{"the vehicle tilted past task.crash_tilt (" + Num(TiltDeg(meas)) + " deg)", true};
     }
     if (settled || control_.steps() >= params_.task.episode_steps) return;
   }
@@ -314,6 +313,14 @@ FlyReport FlyBridge::Run() {
     RequireAccepted(mav::kCmdSetMessageInterval,
                     {static_cast<float>(Attitude::kId), interval_us, 0, 0, 0, 0, 0},
                     "SET_MESSAGE_INTERVAL ATTITUDE");
+    // Zero velocity streamed from here on: PX4 wants more than a second of it before OFFBOARD
+    // (and a lockstep vehicle steps, and so reports, only on setpoints).
+    TaskSetpoint zero;
+    zero.yaw = params_.task.yaw;
+    setpoint_ = SetpointMessage(zero, params_.origin, 0, sysid_, compid_);
+    streaming_ = true;
+    SendSetpoint();
+    const double offboard_at = Now() + params_.stream_before_offboard_s;
     WaitUntil([&] { return position_ && attitude_; }, params_.link_timeout_s,
               "no LOCAL_POSITION_NED and ATTITUDE from the vehicle within " +
                   Num(params_.link_timeout_s) + " s (no position estimate?)",
@@ -325,14 +332,7 @@ FlyReport FlyBridge::Run() {
                      ": nothing was flown (is --origin right?)",
                  false};
     }
-    // Zero velocity streamed before OFFBOARD, as PX4 requires.
-    TaskSetpoint zero;
-    zero.yaw = params_.task.yaw;
-    setpoint_ = SetpointMessage(zero, params_.origin, 0, sysid_, compid_);
-    streaming_ = true;
-    SendSetpoint();
-    const double until = Now() + params_.stream_before_offboard_s;
-    while (Now() < until) Poll(until - Now());
+    while (Now() < offboard_at) Poll(offboard_at - Now());
     offboard_asked_ = true;
     RequireAccepted(mav::kCmdDoSetMode,
                     {static_cast<float>(mav::kModeFlagCustomModeEnabled |
