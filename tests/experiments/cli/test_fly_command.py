@@ -150,7 +150,7 @@ def test_fly_against_lockstep_sitl_flies_the_leg_eval_flies(airpilot, tiny_polic
     assert flown["completed"] is True and flown["stopped"] == ""
     leg, ref = flown["per_leg"][0], evaluated["per_leg"][0]
     assert leg["settled"] == ref["settled"]
-    assert leg["settled"] is (controller == "paper-pid")
+    assert bool(leg["settled"]) is (controller == "paper-pid")
     assert leg["settling_time_s"] == ref["settling_time_s"]  # the same step (null: unsettled)
     for key in LEG_KEYS:
         if ref[key] is None:
@@ -199,7 +199,7 @@ def test_fly_stops_and_holds_when_the_telemetry_stalls(airpilot, codec_tool):
     assert r.returncode == 1, r.stderr
     report = json.loads(r.stdout)
     assert report["stopped"].startswith("telemetry stalled: no "), report["stopped"]
-    assert len(report["per_leg"]) == 1 and report["per_leg"][0]["settled"] is False
+    assert len(report["per_leg"]) == 1 and not report["per_leg"][0]["settled"]
     assert report["link_stats"]["control_steps"] > 0  # the controller had flown
     assert "DO_SET_MODE AUTO.LOITER: ACCEPTED" in r.stderr
 
