@@ -28,6 +28,9 @@ ALLOWED = {
     # room; the fly bridge and the sitl vehicle will add common, envs and the controllers).
     "mavlink": [],
     "mavlink/sitl": ["common", "envs/core", "envs/control", "envs/disturbances", "envs", "mavlink"],
+    # The fly bridge: the env's observation code and the controllers' interface.
+    "mavlink/fly": ["common", "envs/core", "envs/control", "envs/disturbances", "envs",
+                    "agents/baselines", "mavlink"],
 }
 BELOW_EXPERIMENTS = ["common", "envs", "agents"]
 EXPERIMENT_ROOMS = ["config", "hdf5", "run", "results", "sweep", "cli"]  # bottom up
