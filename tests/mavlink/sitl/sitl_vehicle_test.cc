@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <optional>
 #include <vector>
 
 #include "mavlink/parser.h"
@@ -132,10 +133,24 @@ TEST_F(SitlVehicleTest, TheResetCommandPutsTheDroneWhereItIsToldAndKeepsItsMode)
   reset.param3 = -2;
   const double before = vehicle_->time();
   int result = -1;
+  std::optional<LocalPositionNed> at;
+  bool attitude = false;
   for (const Packet& p : Send(gcs_(reset))) {
     if (auto ack = Decode<CommandAck>(p)) result = ack->result;
+    if (auto l = Decode<LocalPositionNed>(p)) {
+      EXPECT_NE(result, -1) << "the new state follows the ACK";
+      at = l;
+    }
+    attitude |= p.msgid == Attitude::kId;
   }
   EXPECT_EQ(result, mav::kResultAccepted);
+  // The new state at once, without a step: a client starts from it.
+  ASSERT_TRUE(at.has_value());
+  EXPECT_NEAR(at->x, 3, 1e-6);
+  EXPECT_NEAR(at->y, 4, 1e-6);
+  EXPECT_NEAR(at->z, -2, 1e-6);
+  EXPECT_EQ(at->vx, 0);
+  EXPECT_TRUE(attitude);
   EXPECT_EQ(vehicle_->time(), before);  // the vehicle's clock goes on (the drone's restarts)
   EXPECT_NEAR(vehicle_->drone().position().x(), 4, 1e-9);  // ENU: east
   EXPECT_NEAR(vehicle_->drone().position().y(), 3, 1e-9);  // north
