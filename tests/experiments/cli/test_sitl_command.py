@@ -90,3 +90,27 @@ def test_sitl_lockstep_advances_one_agent_period_per_setpoint(airpilot):
     summary = json.loads(out)
     assert summary["steps"] == 10 and abs(summary["sim_time_s"] - 0.4) < 1e-9
     assert summary["packets_received"] == 9 and summary["packets_dropped"] == 0
+
+
+# HEARTBEAT (the reference's packet: 1/1, a PX4 quadrotor in OFFBOARD).
+HEARTBEAT = bytes.fromhex("fd09000000010100000000000600020c810403d291")
+
+
+def test_sitl_lockstep_answers_a_heartbeat_at_once_and_names_its_home(airpilot):
+    p = subprocess.Popen([airpilot, "sitl", "--link", "udpin://127.0.0.1:0", "--lockstep"],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, stdin=subprocess.DEVNULL,
+                         text=True)
+    try:
+        line = p.stderr.readline()
+        port = int(line.rsplit(":", 1)[1].split(",")[0])
+        home = [float(v) for v in line.split(", home ")[1].split(" ")[0].split(",")]
+        assert home[:2] == [0.0, 0.0] and 0 < home[2] < 0.5, line  # under task.start, on the floor
+        with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+            s.settimeout(10)
+            s.sendto(HEARTBEAT, ("127.0.0.1", port))
+            reply = s.recvfrom(4096)[0]  # no setpoint sent: time stands still, yet it answers
+            assert reply[0] == 0xFD and reply[7:10] == b"\x00\x00\x00", reply.hex()
+    finally:
+        p.send_signal(2)
+        out, _ = p.communicate(timeout=30)
+    assert p.returncode == 0 and "; 1 packets in (0 dropped)" in out, out
