@@ -306,7 +306,8 @@ FlyReport FlyBridge::Run() {
               false);
     report_.sysid = sysid_;
     watch_link_ = true;
-    const float interval_us = static_cast<float>(1e6 / params_.stream_hz);
+    // At least 50 Hz: two samples per agent period at the gym's 25 Hz.
+    const float interval_us = static_cast<float>(1e6 / std::max(params_.stream_hz, 50.0));
     RequireAccepted(mav::kCmdSetMessageInterval,
                     {static_cast<float>(LocalPositionNed::kId), interval_us, 0, 0, 0, 0, 0},
                     "SET_MESSAGE_INTERVAL LOCAL_POSITION_NED");
