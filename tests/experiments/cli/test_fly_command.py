@@ -85,7 +85,7 @@ def tiny_policy(airpilot, tmp_path_factory):
     """A policy of a tiny training (1024 steps) with the rich observation (12 values)."""
     out = tmp_path_factory.mktemp("fly_policy") / "train"
     t = run(airpilot, "train", "--timesteps", "1024", "--set", "ppo.n_steps=1024", "--set",
-            "train.eval_episodes=1", "--set", "task.episode_steps=50", "--set",
+            "train.eval_episodes=1", "--set", "task.episode_steps=100", "--set",
             "task.observation=rich", "--out", out)
     assert t.returncode == 0, t.stderr
     return out / "final.ckpt"
@@ -130,7 +130,7 @@ LEG_KEYS = ["distance_m", "settling_time_s", "effective_speed_mps", "nav_error_m
 @pytest.mark.parametrize("controller", ["paper-pid", "airpilot"])
 def test_fly_against_lockstep_sitl_flies_the_leg_eval_flies(airpilot, tiny_policy, controller):
     policy = ["--checkpoint", tiny_policy] if controller == "airpilot" else []
-    # The tiny policy's training config flies 50-step episodes: both fly the same leg to its end.
+    # The tiny policy's training config flies 100-step episodes: both fly the same leg to its end.
     sitl, line = start([airpilot, "sitl", "--link", "udpin://127.0.0.1:0", "--lockstep"],
                        "sitl: a PX4 quadrotor")
     try:
