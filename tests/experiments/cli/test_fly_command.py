@@ -123,10 +123,6 @@ def stop(p):
             p.wait()
 
 
-LEG_KEYS = ["distance_m", "settling_time_s", "effective_speed_mps", "nav_error_m",
-            "final_error_m", "overshoot_m", "duration_s"]
-
-
 @pytest.mark.parametrize("controller", ["paper-pid", "airpilot"])
 def test_fly_against_lockstep_sitl_flies_the_leg_eval_flies(airpilot, tiny_policy, controller):
     policy = ["--checkpoint", tiny_policy] if controller == "airpilot" else []
@@ -152,14 +148,20 @@ def test_fly_against_lockstep_sitl_flies_the_leg_eval_flies(airpilot, tiny_polic
     assert leg["settled"] == ref["settled"]
     assert bool(leg["settled"]) is (controller == "paper-pid")
     assert leg["settling_time_s"] == ref["settling_time_s"]  # the same step (null: unsettled)
-    for key in LEG_KEYS:
-        if ref[key] is None:
-            assert leg[key] is None, key
-        else:
-            assert leg[key] == pytest.approx(ref[key], rel=2e-3, abs=2e-3), (key, leg[key], ref[key])
+    assert leg["duration_s"] == ref["duration_s"]
+    # The start is the reset's, the settle step the same: to the last bit.
+    for key in ["distance_m", "effective_speed_mps"]:
+        assert leg[key] == pytest.approx(ref[key], rel=1e-12), key
+    # Position metrics: eval reads the true position, fly the measured one, taken 2 ms (one
+    # physics step) earlier: they differ by about 2 ms x the speed (docs/mavlink.md).
+    for key in ["nav_error_m", "final_error_m", "overshoot_m"]:
+        assert leg[key] == pytest.approx(ref[key], abs=3e-3), (key, leg[key], ref[key])
+    # The tilt from ATTITUDE at the agent rate, the env's over every physics step.
+    assert leg["max_tilt_deg"] == pytest.approx(ref["max_tilt_deg"], abs=0.1)
     # The summary under eval's names.
-    for key in ["success_rate", "nav_error_m", "effective_speed_mps"]:
-        assert flown[key] == pytest.approx(evaluated[key], rel=2e-3, abs=2e-3), key
+    for key in ["success_rate", "effective_speed_mps", "settling_time_s"]:
+        assert flown[key] == evaluated[key], key
+    assert flown["nav_error_m"] == pytest.approx(evaluated["nav_error_m"], abs=3e-3)
     assert flown["energy_j"] is None  # not measured over MAVLink
     stats = flown["link_stats"]
     assert stats["crc_errors"] == 0 and stats["dropped"] == 0
