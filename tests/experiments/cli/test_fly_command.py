@@ -5,11 +5,13 @@ before anything is sent; against `airpilot sitl --lockstep` over loopback UDP it
 OFFBOARD is refused, the heartbeat stops, the telemetry stalls, the vehicle is outside the arena
 or a signal comes (exit 1, naming why). Real processes, bounded waits."""
 import json
-import math
 import os
+import select
 import signal
 import socket
 import subprocess
+import threading
+import tty
 
 import pytest
 
@@ -167,6 +169,57 @@ def test_fly_against_lockstep_sitl_flies_the_leg_eval_flies(airpilot, tiny_polic
     assert stats["crc_errors"] == 0 and stats["dropped"] == 0
     assert stats["control_steps"] == round(ref["duration_s"] * 25)
     assert stats["latency_ms_max"] >= stats["latency_ms_median"] >= 0
+
+
+class PtyPair:
+    """Two ptys whose masters a thread joins: the slaves are the two ends of a serial cable."""
+
+    def __enter__(self):
+        self.masters, slaves = zip(os.openpty(), os.openpty())
+        self.slaves = slaves
+        for fd in slaves:
+            tty.setraw(fd)
+        self.names = [os.ttyname(fd) for fd in slaves]
+        self.done = threading.Event()
+        self.thread = threading.Thread(target=self.relay, daemon=True)
+        self.thread.start()
+        return self
+
+    def relay(self):
+        a, b = self.masters
+        while not self.done.is_set():
+            ready, _, _ = select.select([a, b], [], [], 0.05)
+            for fd in ready:
+                try:
+                    os.write(b if fd == a else a, os.read(fd, 4096))
+                except OSError:
+                    pass
+
+    def __exit__(self, *exc):
+        self.done.set()
+        self.thread.join()
+        for fd in (*self.masters, *self.slaves):
+            os.close(fd)
+
+
+def test_fly_against_lockstep_sitl_over_a_serial_pty_pair(airpilot):
+    with PtyPair() as pty:
+        sitl, line = start([airpilot, "sitl", "--link", f"serial://{pty.names[0]}:921600",
+                            "--lockstep"], "sitl: a PX4 quadrotor")
+        try:
+            home = line.split(", home ")[1].split(" ")[0]
+            r = run(airpilot, "fly", "--link", f"serial://{pty.names[1]}:921600", "--controller",
+                    "fixed-pid", "--target", "5,5,1.5", "--arm", "--sitl-reset", "--origin",
+                    home, "--telemetry-timeout", "10", "--json")
+        finally:
+            stop(sitl)
+    assert r.returncode == 0, r.stderr
+    leg = json.loads(r.stdout)["per_leg"][0]
+    e = run(airpilot, "eval", "--controller", "fixed-pid", "--target", "5,5,1.5", "--episodes",
+            "1", "--json")
+    ref = json.loads(e.stdout)["per_leg"][0]
+    assert leg["settled"] and leg["settling_time_s"] == ref["settling_time_s"]
+    assert leg["effective_speed_mps"] == pytest.approx(ref["effective_speed_mps"], rel=1e-12)
 
 
 def fly_at(airpilot, codec_tool, faults, *args):
