@@ -222,6 +222,27 @@ def test_fly_against_lockstep_sitl_over_a_serial_pty_pair(airpilot):
     assert leg["effective_speed_mps"] == pytest.approx(ref["effective_speed_mps"], rel=1e-12)
 
 
+def test_fly_stops_and_holds_when_the_drone_leaves_the_arena(airpilot):
+    # paper-pid overshoots (5, 5, 1.5) by 2.3 m along the diagonal: past an arena edge at 6.5 m.
+    sitl, line = start([airpilot, "sitl", "--link", "udpin://127.0.0.1:0", "--lockstep"],
+                       "sitl: a PX4 quadrotor")
+    try:
+        port = int(line.split("udpin://127.0.0.1:")[1].split(",")[0])
+        home = line.split(", home ")[1].split(" ")[0]
+        r = run(airpilot, "fly", "--link", f"udp://127.0.0.1:{port}", "--controller",
+                "paper-pid", "--target", "5,5,1.5", "--arm", "--sitl-reset", "--origin", home,
+                "--telemetry-timeout", "10", "--set", "task.arena_max=[6.5, 6.5, 6]", "--json")
+    finally:
+        stop(sitl)
+        out = sitl.stdout.read()
+    assert r.returncode == 1, r.stderr
+    report = json.loads(r.stdout)
+    assert report["stopped"].startswith("the vehicle left the arena (task.arena_min/max) at (6.")
+    assert not report["per_leg"][0]["settled"] and report["link_stats"]["control_steps"] > 25
+    assert "DO_SET_MODE AUTO.LOITER: ACCEPTED" in r.stderr
+    assert "armed AUTO.LOITER" in out  # sitl's summary: the vehicle holds
+
+
 def fly_at(airpilot, codec_tool, faults, *args):
     vehicle, line = start([codec_tool, "vehicle", *faults], "port ")
     try:
