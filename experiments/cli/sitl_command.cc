@@ -16,6 +16,7 @@
 
 #include "common/errors.h"
 #include "experiments/cli/cli_common.h"
+#include "experiments/cli/stop_signals.h"
 #include "experiments/config/env_setup.h"
 #include "experiments/results/json_writer.h"
 #include "mavlink/link.h"
@@ -31,29 +32,6 @@ struct SitlOptions {
   double speed = 1.0;
   bool lockstep = false;
   double duration = 0;  // simulated seconds; 0: until a signal
-};
-
-std::atomic<int> g_sitl_stop{0};
-void OnSitlStop(int signal) { g_sitl_stop = signal; }
-
-class StopSignals {
- public:
-  StopSignals() {
-    g_sitl_stop = 0;
-    struct sigaction action {};
-    action.sa_handler = OnSitlStop;
-    sigemptyset(&action.sa_mask);
-    sigaction(SIGINT, &action, &old_int_);
-    sigaction(SIGTERM, &action, &old_term_);
-  }
-  ~StopSignals() {
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
-  }
-
- private:
-  struct sigaction old_int_ {
-  }, old_term_{};
 };
 
 // How high the drone's body frame stands when it rests on the floor: the lowest point of its
@@ -124,8 +102,10 @@ int RunSitl(const SitlOptions& o) {
     where = fmt::format("udpin://{}:{}", url.host, udp->local_port());
   }
   // The line a client waits for (stderr, so that --json's stdout stays one object).
-  fmt::print(stderr, "sitl: a PX4 quadrotor (sysid 1) on {}{}\n", where,
-             o.lockstep ? ", lockstep" : fmt::format(", {} x real time", o.speed));
+  // Home (the local frame's origin) in the arena's ENU: `airpilot fly --origin` takes it.
+  fmt::print(stderr, "sitl: a PX4 quadrotor (sysid 1) on {}{}, home {},{},{} (ENU m)\n", where,
+             o.lockstep ? ", lockstep" : fmt::format(", {} x real time", o.speed), home.x(),
+             home.y(), home.z());
   std::fflush(stderr);
 
   StopSignals signals;
@@ -143,11 +123,15 @@ int RunSitl(const SitlOptions& o) {
   vehicle.Step(&out);  // t = 0: the first heartbeat and streams
   ++steps;
   flush();
-  while (g_sitl_stop == 0 && (o.duration <= 0 || vehicle.time() < o.duration - 1e-9)) {
+  while (StopSignals::flag() == 0 && (o.duration <= 0 || vehicle.time() < o.duration - 1e-9)) {
     if (o.lockstep) {
       if (!link->Receive(&p, std::chrono::milliseconds(100))) continue;
       ++received;
       vehicle.Handle(p, &out);
+      // Time stands still between setpoints, so the 1 Hz HEARTBEAT would never reach a client
+      // that waits for one before it streams (MAVSDK, `airpilot fly`): each HEARTBEAT received
+      // is answered with one.
+      if (p.msgid == mavlink::Heartbeat::kId) vehicle.SendNow(mavlink::Heartbeat::kId, &out);
       flush();
       if (p.msgid == mavlink::SetPositionTargetLocalNed::kId) {
         vehicle.Step(&out);
@@ -166,9 +150,9 @@ int RunSitl(const SitlOptions& o) {
       ++received;
       vehicle.Handle(p, &out);
       flush();
-      if (g_sitl_stop != 0) break;
+      if (StopSignals::flag() != 0) break;
     }
-    if (g_sitl_stop != 0) break;
+    if (StopSignals::flag() != 0) break;
     vehicle.Step(&out);
     ++steps;
     flush();
