@@ -92,12 +92,12 @@ int RunFly(const FlyOptions& o, const CLI::App& cmd) {
   p.telemetry_timeout_s = o.telemetry_timeout;
   p.link_timeout_s = o.link_timeout;
   p.arm_timeout_s = o.arm_timeout;
-  StopSignals signals;
-  mavlink::FlyBridge bridge(p, *link, *controller, StopSignals::flag(),
-                            [](const std::string& line) {
-                              fmt::print(stderr, "fly: {}\n", line);
-                              std::fflush(stderr);
-                            });
+  StopToken stop;
+  const StopOnSignals signals(stop);
+  mavlink::FlyBridge bridge(p, *link, *controller, stop, [](const std::string& line) {
+    fmt::print(stderr, "fly: {}\n", line);
+    std::fflush(stderr);
+  });
   const mavlink::FlyReport r = bridge.Run();
 
   EvaluationSummary summary = Summarise(r.legs, {});

@@ -108,7 +108,8 @@ int RunSitl(const SitlOptions& o) {
              home.y(), home.z());
   std::fflush(stderr);
 
-  StopSignals signals;
+  StopToken stop;
+  const StopOnSignals signals(stop);
   std::vector<mavlink::Frame> out;
   auto flush = [&] {
     for (const mavlink::Frame& f : out) link->Send(f.span());
@@ -123,7 +124,7 @@ int RunSitl(const SitlOptions& o) {
   vehicle.Step(&out);  // t = 0: the first heartbeat and streams
   ++steps;
   flush();
-  while (StopSignals::flag() == 0 && (o.duration <= 0 || vehicle.time() < o.duration - 1e-9)) {
+  while (!stop.requested() && (o.duration <= 0 || vehicle.time() < o.duration - 1e-9)) {
     if (o.lockstep) {
       if (!link->Receive(&p, std::chrono::milliseconds(100))) continue;
       ++received;
@@ -150,9 +151,9 @@ int RunSitl(const SitlOptions& o) {
       ++received;
       vehicle.Handle(p, &out);
       flush();
-      if (StopSignals::flag() != 0) break;
+      if (stop.requested()) break;
     }
-    if (StopSignals::flag() != 0) break;
+    if (stop.requested()) break;
     vehicle.Step(&out);
     ++steps;
     flush();

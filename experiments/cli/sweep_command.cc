@@ -20,6 +20,7 @@
 #include "common/output_lock.h"
 #include "common/stop_token.h"
 #include "experiments/cli/cli_common.h"
+#include "experiments/cli/stop_signals.h"
 #include "experiments/results/json_writer.h"
 #include "experiments/sweep/shard.h"
 #include "experiments/sweep/sweep.h"
@@ -44,38 +45,6 @@ struct SweepCommandOptions {
   bool list = false;
   std::string log_level = "info";
   double commit_interval_s = 2.0;
-};
-
-// The token of the sweep this command runs, for the signal handler: signals are process-wide, so
-// the command (not the sweep library) holds the one piece of state they need.
-std::atomic<StopToken*> g_sweep_stop{nullptr};
-
-void OnStopSignal(int signal) {
-  if (StopToken* token = g_sweep_stop.load()) token->Request(signal);
-}
-
-// SIGINT / SIGTERM request a stop of `token` while alive; the old handlers come back after.
-class StopOnSignals {
- public:
-  explicit StopOnSignals(StopToken& token) {
-    g_sweep_stop = &token;
-    struct sigaction action {};
-    action.sa_handler = OnStopSignal;
-    sigemptyset(&action.sa_mask);
-    sigaction(SIGINT, &action, &old_int_);
-    sigaction(SIGTERM, &action, &old_term_);
-  }
-  ~StopOnSignals() {
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
-    g_sweep_stop = nullptr;
-  }
-  StopOnSignals(const StopOnSignals&) = delete;
-  StopOnSignals& operator=(const StopOnSignals&) = delete;
-
- private:
-  struct sigaction old_int_ {};
-  struct sigaction old_term_ {};
 };
 
 std::string ShellQuote(const std::string& s) {

@@ -62,7 +62,7 @@ std::string MavResultName(uint8_t result) {
 }
 
 FlyBridge::FlyBridge(const FlyParams& params, Link& link, agents::Controller& controller,
-                     const std::atomic<int>& stop, std::function<void(const std::string&)> log)
+                     const StopToken& stop, std::function<void(const std::string&)> log)
     : params_(params),
       link_(link),
       controller_(controller),
@@ -160,9 +160,9 @@ void FlyBridge::Poll(double wait_s) {
   const double t = Now();
   if (t >= heartbeat_sent_at_ + 1.0) SendHeartbeat();  // 1 Hz, so that a udpin vehicle hears us
   if (streaming_ && t >= setpoint_at_ + stream_period_) SendSetpoint();
-  if (watch_stop_ && stop_.load() != 0) {
+  if (watch_stop_ && stop_.requested()) {
     throw Stop{
-        std::string("interrupted (") + (stop_.load() == SIGTERM ? "SIGTERM" : "SIGINT") + ")",
+        std::string("interrupted (") + (stop_.signal() == SIGTERM ? "SIGTERM" : "SIGINT") + ")",
         false};
   }
   if (watch_link_ && t - heartbeat_at_ > params_.link_timeout_s) {

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "agents/baselines/controller.h"
+#include "common/stop_token.h"
 #include "envs/leg_metrics.h"
 #include "envs/task_params.h"
 #include "mavlink/fly/fly_control.h"
@@ -62,7 +63,7 @@ class FlyBridge {
   // `stop` is read between packets: non-zero (a signal number) ends the flight with the hold.
   // `log` gets one line per step of the protocol and each STATUSTEXT (for stderr).
   FlyBridge(const FlyParams& params, Link& link, agents::Controller& controller,
-            const std::atomic<int>& stop, std::function<void(const std::string&)> log);
+            const StopToken& stop, std::function<void(const std::string&)> log);
   FlyReport Run();
 
  private:
@@ -86,7 +87,7 @@ class FlyBridge {
   FlyParams params_;
   Link& link_;
   agents::Controller& controller_;
-  const std::atomic<int>& stop_;
+  const StopToken& stop_;
   std::function<void(const std::string&)> log_;
   Encoder encoder_;
   FlyControl control_;
