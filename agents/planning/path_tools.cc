@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "agents/planning/planner_params.h"
 #include "common/errors.h"
 
 namespace airpilot::planning {
@@ -95,6 +96,18 @@ double DistanceToPolyline(const Polyline& path, const Eigen::Vector3d& p) {
     best = std::min(best, (p - (path[i - 1] + t * ab)).norm());
   }
   return best;
+}
+
+size_t NextWaypoint(SetpointMode mode, double acceptance_radius, const Polyline& waypoints,
+                    size_t current, const Eigen::Vector3d& position, double time_s) {
+  const size_t last = waypoints.size() - 1;
+  if (mode == SetpointMode::kTimed) {
+    return std::min(last, 1 + static_cast<size_t>(time_s * kSetpointRateHz));
+  }
+  if (current < last && (position - waypoints[current]).norm() <= acceptance_radius) {
+    return current + 1;
+  }
+  return current;
 }
 
 }  // namespace airpilot::planning

@@ -32,4 +32,15 @@ double PolylineLength(const Polyline& path);
 // Distance from p to the nearest point of the polyline (a single point for one vertex).
 double DistanceToPolyline(const Polyline& path, const Eigen::Vector3d& p);
 
+// How a mission sends its waypoints: reach, the next one once the drone is within the acceptance
+// radius of the current one; timed, waypoint k at k s (the paper's 1 Hz, kSetpointRateHz).
+enum class SetpointMode { kReach, kTimed };
+
+// The waypoint to fly to after an agent step that ended at `position`, `time_s` into the flight,
+// flying to waypoints[current] (0 is the start): the next one on arrival at the current one
+// (reach), or the one the clock has come to (timed); never past the last. What `airpilot
+// mission` (in the env) and `airpilot fly --mission` (on a vehicle's telemetry) both call.
+size_t NextWaypoint(SetpointMode mode, double acceptance_radius, const Polyline& waypoints,
+                    size_t current, const Eigen::Vector3d& position, double time_s);
+
 }  // namespace airpilot::planning

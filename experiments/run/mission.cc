@@ -33,20 +33,6 @@ void CheckMissionInputs(const std::vector<Eigen::Vector3d>& waypoints,
   }
 }
 
-// The env's task as the mission flies it: from the plan's start toward its first waypoint, in the
-// scene's room as the arena, with no random targets (the mission sends each next waypoint itself)
-// and an episode as long as time_limit (but long enough to settle once).
-void AimTaskAlongPlan(const std::vector<Eigen::Vector3d>& waypoints, const SceneObstacles& scene,
-                      double time_limit, TaskParams& task) {
-  CopyTo(waypoints.front(), task.start);
-  CopyTo(waypoints[1], task.first_target);
-  CopyTo(scene.room.min, task.arena_min);
-  CopyTo(scene.room.max, task.arena_max);
-  task.random_targets = false;
-  task.episode_steps =
-      std::max(task.settle_steps + 1, static_cast<int>(std::ceil(time_limit * task.agent_rate_hz)));
-}
-
 // The distance from the drone to the planned path, summed over agent steps for the mean.
 struct PathError {
   double sum = 0.0;
@@ -82,21 +68,6 @@ void RecordStep(const DroneEnv& env, const std::vector<Eigen::Vector3d>& path, u
   r.diverged = r.diverged || (flags & kDiverged);
 }
 
-// The waypoint to fly to after this step: the next one on arrival at the current one (reach), or
-// the one the 1 Hz clock has come to (timed).
-size_t NextWaypoint(SetpointMode mode, double acceptance_radius,
-                    const std::vector<Eigen::Vector3d>& waypoints, size_t current,
-                    const Eigen::Vector3d& position, double time_s) {
-  const size_t last = waypoints.size() - 1;
-  if (mode == SetpointMode::kTimed) {
-    return std::min(last, 1 + static_cast<size_t>(time_s * planning::kSetpointRateHz));
-  }
-  if (current < last && (position - waypoints[current]).norm() <= acceptance_radius) {
-    return current + 1;
-  }
-  return current;
-}
-
 // The flight's totals once it has ended; a diverged flight has no path errors or flown length
 // (NaN), since its last state is no flight.
 void FinishMissionResult(double flight_s, const PathError& path_error, MissionResult& r) {
@@ -109,6 +80,17 @@ void FinishMissionResult(double flight_s, const PathError& path_error, MissionRe
 }
 
 }  // namespace
+
+void AimTaskAlongPlan(const std::vector<Eigen::Vector3d>& waypoints, const SceneObstacles& scene,
+                      double time_limit, TaskParams& task) {
+  CopyTo(waypoints.front(), task.start);
+  CopyTo(waypoints[1], task.first_target);
+  CopyTo(scene.room.min, task.arena_min);
+  CopyTo(scene.room.max, task.arena_max);
+  task.random_targets = false;
+  task.episode_steps =
+      std::max(task.settle_steps + 1, static_cast<int>(std::ceil(time_limit * task.agent_rate_hz)));
+}
 
 void MissionParams::Describe(ParamList& p) {
   p.Add("start", start, "m", -1e3, 1e3,
@@ -200,8 +182,8 @@ MissionResult FlyMission(std::shared_ptr<const QuadrotorModel> model, EnvConfig 
       break;
     }
     if (step.terminated || step.truncated) break;
-    const size_t next = NextWaypoint(mode, params.acceptance_radius, waypoints, current,
-                                     env.position(), env.time());
+    const size_t next = planning::NextWaypoint(mode, params.acceptance_radius, waypoints, current,
+                                               env.position(), env.time());
     if (next != current) {
       r.setpoints_sent += static_cast<int>(next - current);
       current = next;

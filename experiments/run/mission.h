@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "agents/baselines/controller.h"
+#include "agents/planning/path_tools.h"
 #include "agents/planning/planner.h"
 #include "common/errors.h"
 #include "common/params.h"
@@ -23,11 +24,11 @@
 
 namespace airpilot {
 
+using planning::SetpointMode;  // agents/planning/path_tools.h
+
 // The [mission] table: where the mission (and `airpilot plan`) goes, the flight's seed and how
 // setpoints are sent. Start, goal and seed are here, not only on the command line, so that a
 // mission's stored config reruns it; the planner checks that both lie in the scene's room.
-enum class SetpointMode { kReach, kTimed };
-
 struct MissionParams {
   Vec3Param start = {0.5, 0.5, 1.0};  // m, ENU
   Vec3Param goal = {9.5, 9.5, 1.5};   // m, ENU
@@ -72,6 +73,13 @@ struct ScenePlan {
 ScenePlan PlanInScene(const mjModel* model, const std::string& source,
                       const planning::PlannerParams& params, const Eigen::Vector3d& start,
                       const Eigen::Vector3d& goal);
+
+// The env's task as a mission flies it: from the plan's start toward its first waypoint, in the
+// scene's room as the arena, with no random targets (the mission sends each next waypoint itself)
+// and an episode as long as time_limit (but long enough to settle once). What `airpilot mission`
+// and `airpilot fly --mission` both fly.
+void AimTaskAlongPlan(const std::vector<Eigen::Vector3d>& waypoints, const SceneObstacles& scene,
+                      double time_limit, TaskParams& task);
 
 struct MissionResult {
   Trajectory trajectory;      // one sample per agent step (the first after reset), planned_path set
