@@ -3,6 +3,7 @@
 #include "common/errors.h"
 #include "experiments/config/config_loader.h"
 #include "experiments/config/controllers.h"
+#include "experiments/config/toml_writer.h"
 #include "experiments/run/policy_baselines.h"
 #include "experiments/run/training.h"
 
@@ -11,9 +12,14 @@ namespace airpilot {
 ControllerSetup SetUpController(const CommonOptions& common, const std::string& controller,
                                 const std::string& checkpoint, FlagOverrides& flags,
                                 RunConfig& config) {
+  return SetUpController(common, controller, checkpoint, flags, config, RunSections(config));
+}
+
+ControllerSetup SetUpController(const CommonOptions& common, const std::string& controller,
+                                const std::string& checkpoint, FlagOverrides& flags,
+                                RunConfig& config, std::vector<config::Section> sections) {
   // The controller is the run's: the stored or printed config then describes this flight.
   flags.AddDerived("--controller " + controller, "run.controller=" + controller);
-  std::vector<config::Section> sections = RunSections(config);
   LoadedPolicy loaded;
   const ControllerInfo& info = FindController(controller);
   if (info.needs_policy) {
@@ -31,6 +37,7 @@ ControllerSetup SetUpController(const CommonOptions& common, const std::string& 
     config::LoadConfig(common.config, common.sets, sections, {}, flags.list());
   }
   ControllerSetup setup;
+  setup.config_toml = config::ToToml(sections);
   setup.model = LoadModel(config.env);
   setup.factory = loaded.policy
                       ? MakePolicyBaseline(controller, loaded.policy, config, setup.model)

@@ -6,6 +6,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "experiments/cli/cli_common.h"
 #include "experiments/cli/flag_overrides.h"
@@ -17,6 +18,7 @@ namespace airpilot {
 struct ControllerSetup {
   std::shared_ptr<const QuadrotorModel> model;
   ControllerFactory factory;
+  std::string config_toml;  // the resolved config, every section (what a results file stores)
 };
 
 // `flags` holds the command's own overrides already; the controller's are added here. Loads
@@ -25,5 +27,10 @@ struct ControllerSetup {
 ControllerSetup SetUpController(const CommonOptions& common, const std::string& controller,
                                 const std::string& checkpoint, FlagOverrides& flags,
                                 RunConfig& config);
+// The same with the caller's sections, bound to `config` and whatever else they describe (a
+// mission's RunSections plus [planner] and [mission]: MissionSections).
+ControllerSetup SetUpController(const CommonOptions& common, const std::string& controller,
+                                const std::string& checkpoint, FlagOverrides& flags,
+                                RunConfig& config, std::vector<config::Section> sections);
 
 }  // namespace airpilot

@@ -16,6 +16,8 @@
 #include "experiments/config/param_format.h"
 #include "experiments/config/toml_writer.h"
 #include "experiments/results/json_writer.h"
+#include "experiments/results/metrics_report.h"
+#include "experiments/results/record_fields.h"
 #include "experiments/results/results_file.h"
 #include "experiments/run/baselines.h"
 #include "experiments/run/mission.h"
@@ -54,6 +56,10 @@ void WriteMissionFile(const std::string& out, const std::string& config_toml,
   record.seed = config.mission.seed;
   record.config_toml = config_toml;
   record.wall_s = wall_s;
+  // Its waypoint legs as a run's evaluation legs, so that `airpilot report` reads a mission (and
+  // compares it with `airpilot fly --mission`'s flight of it).
+  record.evaluation.legs = r.legs;
+  record.evaluation.summary = Summarise(r.legs, {});
   record.trajectories = {r.trajectory};
   record.trajectory_legs = {0};
   const ResultsHeader header =
@@ -159,7 +165,13 @@ void PrintMissionJson(const std::string& scene_path, const MissionOptions& o,
       .Value("waypoints", static_cast<int>(plan.plan.waypoints.size()))
       .Value("setpoints_sent", r.setpoints_sent)
       .Value("samples", static_cast<int>(r.trajectory.samples.size()))
-      .EndObject();
+      .BeginArray("per_leg");
+  for (const LegMetrics& leg : r.legs) {
+    j.BeginObject();
+    WriteFields(j, LegFields(), leg);
+    j.EndObject();
+  }
+  j.EndArray().EndObject();
   fmt::print("{}\n", j.str());
 }
 

@@ -182,14 +182,22 @@ MissionResult FlyMission(std::shared_ptr<const QuadrotorModel> model, EnvConfig 
       break;
     }
     if (step.terminated || step.truncated) break;
+    // On the measured position, as the controller sees it (and as `airpilot fly --mission`
+    // must, on a vehicle's estimate).
     const size_t next = planning::NextWaypoint(mode, params.acceptance_radius, waypoints, current,
-                                               env.position(), env.time());
+                                               env.drone_state().measurement.position, env.time());
     if (next != current) {
+      r.legs.push_back(env.task_state().leg.MetricsSoFar(false));  // cut short by the next one
       r.setpoints_sent += static_cast<int>(next - current);
       current = next;
       env.SetTarget(waypoints[current], obs.data());
     }
   }
+  // The last leg: as the env reported it when it ended (settled, crashed, out of time), else as
+  // it stands.
+  const StepInfo& info = env.info();
+  r.legs.push_back((info.flags & kLegDone) ? info.leg
+                                           : env.task_state().leg.MetricsSoFar(r.crashed));
   FinishMissionResult(env.time(), path_error, r);
   return r;
 }

@@ -16,6 +16,7 @@
 #include "common/errors.h"
 #include "common/params.h"
 #include "envs/env_config.h"
+#include "envs/leg_metrics.h"
 #include "envs/quadrotor_model.h"
 #include "envs/trajectory.h"
 #include "experiments/config/env_setup.h"
@@ -97,6 +98,9 @@ struct MissionResult {
   double mean_path_error_m = 0.0;  // distance from the drone to the planned polyline
   double max_path_error_m = 0.0;
   double flown_m = 0.0;  // length of the flown trajectory
+  // One leg per waypoint flown to (the env's leg metrics), each cut short when the next waypoint
+  // was sent; the last as the flight ended.
+  std::vector<LegMetrics> legs;
 };
 
 // Flies `plan` in the scene of `model` (which must be the scene the plan was made in). The env

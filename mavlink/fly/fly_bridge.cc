@@ -259,16 +259,44 @@ void FlyBridge::Hold(bool zero_velocity) {
   streaming_ = false;
 }
 
+void FlyBridge::RecordSample(const disturbances::Measurement& meas) {
+  TrajectorySample x;
+  x.time_s = (position_->time_boot_ms - leg_start_ms_) * 1e-3;
+  x.position = meas.position;
+  x.velocity = meas.velocity;
+  x.attitude = meas.attitude;
+  x.target = control_.target();
+  const PidGains& g = control_.gains();
+  x.gains = Eigen::Vector3d(g.kp, g.ki, g.kd);
+  x.motors.setConstant(std::nan(""));
+  x.wind.setConstant(std::nan(""));
+  report_.trajectory.samples.push_back(x);
+  report_.setpoints.push_back(Eigen::Vector4d::Constant(std::nan("")));
+}
+
 void FlyBridge::FlyLeg() {
   const double period_ms = 1e3 / params_.task.agent_rate_hz;
   const double slack_ms = std::min(5.0, period_ms / 4);
+  const std::vector<Eigen::Vector3d>& waypoints = params_.waypoints;
+  const bool mission = !waypoints.empty();
+  size_t current = 1;  // the waypoint flown to (a mission's); 0 is the start
   disturbances::Measurement meas = MeasurementOf(*position_, *attitude_, params_.origin);
+  if (!control_.InsideArena(meas.position)) {
+    throw Stop{"the vehicle is outside the arena (task.arena_min/max) at " + Point(meas.position) +
+                   " as the flight begins: nothing was flown (is --origin right?)",
+               true};
+  }
   control_.Begin(meas);
   leg_begun_ = true;
-  log_("leg from " + Point(meas.position) + " to " + Point(params_.target));
+  leg_start_ms_ = position_->time_boot_ms;
+  RecordSample(meas);
+  log_((mission ? "mission of " + std::to_string(waypoints.size() - 1) + " waypoints from "
+                : "leg from ") +
+       Point(meas.position) + " to " +
+       Point(mission ? Eigen::Vector3d(waypoints.back()) : params_.target));
   stream_period_ = params_.keep_alive_s;
   float action[TaskParams::kActionSize];
-  for (;;) {
+  for (int steps = 1;; ++steps) {
     uint32_t flags = 0;
     const TaskSetpoint sp = control_.Act(controller_, action, flags);
     if ((flags & kActionInvalid) != 0 || !sp.value.allFinite()) {
@@ -279,6 +307,8 @@ void FlyBridge::FlyLeg() {
     setpoint_ = SetpointMessage(sp, params_.origin, 0, sysid_, compid_);
     SendSetpoint();
     report_.latency_s.push_back(Now() - position_at_);
+    report_.position_setpoints = sp.position;
+    report_.setpoints.back() << sp.value, sp.yaw;
     // The next agent period, on the vehicle's clock: both messages at least one period on.
     const double next_ms = position_->time_boot_ms + period_ms - slack_ms;
     WaitUntil(
@@ -286,6 +316,7 @@ void FlyBridge::FlyLeg() {
         1e9, "", true);
     meas = MeasurementOf(*position_, *attitude_, params_.origin);
     const bool settled = control_.Update(meas);
+    RecordSample(meas);
     if (!control_.InsideArena(meas.position)) {
       throw Stop{"the vehicle left the arena (task.arena_min/max) at " + Point(meas.position),
                  true};
@@ -293,7 +324,28 @@ void FlyBridge::FlyLeg() {
     if (TiltDeg(meas) > params_.task.crash_tilt) {
       throw Stop{"the vehicle tilted past task.crash_tilt (" + Num(TiltDeg(meas)) + " deg)", true};
     }
-    if (settled || control_.steps() >= params_.task.episode_steps) return;
+    const double time_s = report_.trajectory.samples.back().time_s;
+    if (settled && (!mission || current == waypoints.size() - 1)) {
+      report_.reached_goal = mission;
+      // As FlyMission: the leg's start plus its settling time.
+      const LegMetrics leg = control_.Metrics();
+      report_.time_s = time_s - leg.duration_s + leg.settling_time_s;
+      return;
+    }
+    // The episode's length (a mission's: its time limit), over all its legs.
+    if (steps >= params_.task.episode_steps) {
+      report_.time_s = time_s;
+      return;
+    }
+    if (!mission) continue;
+    const size_t next = planning::NextWaypoint(params_.setpoint_mode, params_.acceptance_radius,
+                                               waypoints, current, meas.position, time_s);
+    if (next != current) {
+      report_.legs.push_back(control_.Metrics());
+      report_.waypoints_sent += static_cast<int>(next - current);
+      current = next;
+      control_.SetTarget(waypoints[current]);
+    }
   }
 }
 
@@ -328,7 +380,8 @@ FlyReport FlyBridge::Run() {
               false);
     watch_telemetry_ = true;
     const Eigen::Vector3d at = MeasurementOf(*position_, *attitude_, params_.origin).position;
-    if (!control_.InsideArena(at)) {
+    // With --sitl-reset the drone is put at task.start first (checked as the leg begins).
+    if (!params_.sitl_reset && !control_.InsideArena(at)) {
       throw Stop{"the vehicle is outside the arena (task.arena_min/max) at " + Point(at) +
                      ": nothing was flown (is --origin right?)",
                  false};

@@ -20,9 +20,11 @@
 #include <vector>
 
 #include "agents/baselines/controller.h"
+#include "agents/planning/path_tools.h"
 #include "common/stop_token.h"
 #include "envs/leg_metrics.h"
 #include "envs/task_params.h"
+#include "envs/trajectory.h"
 #include "mavlink/fly/fly_control.h"
 #include "mavlink/link.h"
 
@@ -31,6 +33,11 @@ namespace airpilot::mavlink {
 struct FlyParams {
   TaskParams task;                                   // the env's: arena, agent rate, modes, legs
   Eigen::Vector3d target = Eigen::Vector3d::Zero();  // m, ENU in the arena
+  // A mission's waypoints (ENU in the arena, the start first; `target` is waypoints[1]), flown
+  // leg by leg as `airpilot mission` flies them (planning::NextWaypoint); empty: one leg.
+  std::vector<Eigen::Vector3d> waypoints;
+  planning::SetpointMode setpoint_mode = planning::SetpointMode::kReach;
+  double acceptance_radius = 0.15;                   // m (reach)
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();  // the local frame's origin in the arena
   double stream_hz = 50.0;                // setpoints outside the controller, telemetry asked for
   bool arm = false;                       // arm it; else wait for a pilot to arm
@@ -50,9 +57,21 @@ struct FlyParams {
 struct FlyReport {
   bool completed = false;        // the leg flown to its end and the vehicle holding (or landing)
   std::string stopped;           // why not, naming the cause (a refused command and its result)
-  std::vector<LegMetrics> legs;  // the leg, also when cut short
-  int sysid = 0;                 // the vehicle's
-  std::string mode;              // its last reported mode
+  std::vector<LegMetrics> legs;  // each leg (a mission's: one per waypoint), also when cut short
+  // The flight from telemetry: one sample per agent period, the first at the first leg's start
+  // (time from the vehicle's time_boot_ms; motors and wind are not measured: NaN).
+  Trajectory trajectory;
+  // Per sample, the setpoint sent on it (ENU: velocity m/s, or position m with
+  // position_setpoints; then the yaw in rad); NaN for the last sample, on which none was sent.
+  std::vector<Eigen::Vector4d> setpoints;
+  bool position_setpoints = false;
+  // A mission: settled at its last waypoint; the time until it entered the goal's tolerance for
+  // good (else the flight's time), the waypoints after the start sent as the target.
+  bool reached_goal = false;
+  double time_s = 0.0;
+  int waypoints_sent = 0;
+  int sysid = 0;     // the vehicle's
+  std::string mode;  // its last reported mode
   uint64_t heartbeats = 0, telemetry = 0, setpoints_sent = 0, commands_sent = 0;
   std::vector<double> latency_s;  // per control step: LOCAL_POSITION_NED received -> setpoint sent
   double wall_s = 0.0;
@@ -83,6 +102,7 @@ class FlyBridge {
                  bool hold);
   void Hold(bool zero_velocity);
   void FlyLeg();
+  void RecordSample(const disturbances::Measurement& meas);
 
   FlyParams params_;
   Link& link_;
@@ -112,6 +132,7 @@ class FlyBridge {
   double stream_period_ = 0.02;
   double setpoint_at_ = -1e9, heartbeat_sent_at_ = -1e9;
   bool watch_link_ = false, watch_telemetry_ = false, watch_mode_ = false, watch_stop_ = true;
+  uint32_t leg_start_ms_ = 0;  // the vehicle's time_boot_ms at the first leg's start
   bool offboard_asked_ = false, leg_begun_ = false, hold_tried_ = false;
 };
 

@@ -66,7 +66,8 @@ void FlyControl::Begin(const disturbances::Measurement& meas) {
   error_integral_.setZero();
   pe_integral_ = 0.0;
   gains_ = {};
-  leg_.Begin(0, meas.position, target_);
+  leg_index_ = 0;
+  leg_.Begin(leg_index_, meas.position, target_);
   WriteTaskObservation(modes_.observation, target_, meas_, error_integral_, pe_integral_,
                        observation_.data());
 }
@@ -91,6 +92,15 @@ bool FlyControl::Update(const disturbances::Measurement& meas) {
   WriteTaskObservation(modes_.observation, target_, meas_, error_integral_, pe_integral_,
                        observation_.data());
   return settled;
+}
+
+void FlyControl::SetTarget(const Eigen::Vector3d& target) {
+  target_ = target;
+  leg_.Begin(++leg_index_, meas_.position, target_);
+  error_integral_.setZero();
+  pe_integral_ = 0.0;
+  WriteTaskObservation(modes_.observation, target_, meas_, error_integral_, pe_integral_,
+                       observation_.data());
 }
 
 bool FlyControl::InsideArena(const Eigen::Vector3d& p) const {

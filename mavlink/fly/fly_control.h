@@ -43,6 +43,9 @@ class FlyControl {
   // One agent period later, at `meas`: the leg's bookkeeping (true on the step it settles), the
   // integrals and the next observation, in the env's order.
   bool Update(const disturbances::Measurement& meas);
+  // A new leg toward `target` from the current measurement, its integrals zero, and its
+  // observation (the env's SetTarget: what a mission does at each next waypoint).
+  void SetTarget(const Eigen::Vector3d& target);
 
   bool InsideArena(const Eigen::Vector3d& p) const;  // the arena, faces included
   const std::vector<float>& observation() const { return observation_; }
@@ -50,7 +53,8 @@ class FlyControl {
   const PidGains& gains() const { return gains_; }
   const Eigen::Vector3d& error_integral() const { return error_integral_; }
   double pe_integral() const { return pe_integral_; }
-  int steps() const { return leg_.steps(); }
+  const Eigen::Vector3d& target() const { return target_; }
+  int steps() const { return leg_.steps(); }  // of the current leg
   double agent_dt() const { return dt_; }
   // The leg so far; energy is not measured over MAVLink (NaN).
   LegMetrics Metrics() const;
@@ -61,6 +65,7 @@ class FlyControl {
   Eigen::Vector3d target_;
   double dt_;
   LegTracker leg_;
+  int leg_index_ = 0;
   disturbances::Measurement meas_;
   Eigen::Vector3d error_integral_ = Eigen::Vector3d::Zero();
   double pe_integral_ = 0.0;
