@@ -162,18 +162,25 @@ const stats::MeanCi* GroupStats::Find(const std::string& metric) const {
   return nullptr;
 }
 
-Report BuildReport(const std::string& path) {
-  if (!std::filesystem::exists(path)) throw BadInputError(path + ": no such file");
-  h5::File f = h5::File::OpenReadOnly(path);
-  const h5::Group root = f.root();
-  Report report;
-  report.file = path;
-  const ResultsHeader header = ReadHeader(root);
-  report.sweep_name = header.sweep_name;
-  report.sweep_id = header.sweep_id;
-  report.runs_planned = header.runs_planned;
+Report BuildReport(const std::string& path) { return BuildReport(std::vector<std::string>{path}); }
 
-  const std::vector<RunRecord> runs = ReadCompleteRuns(root, report);
+Report BuildReport(const std::vector<std::string>& paths) {
+  Report report;
+  std::vector<RunRecord> runs;
+  for (const std::string& path : paths) {
+    if (!std::filesystem::exists(path)) throw BadInputError(path + ": no such file");
+    h5::File f = h5::File::OpenReadOnly(path);
+    const h5::Group root = f.root();
+    const ResultsHeader header = ReadHeader(root);
+    const bool first = report.file.empty();
+    report.file += (first ? "" : " + ") + path;
+    report.sweep_name += (first ? "" : " + ") + header.sweep_name;
+    report.sweep_id += (first ? "" : " + ") + header.sweep_id;
+    report.runs_planned += header.runs_planned;
+    // Runs of several files side by side (a sweep's simulations beside `airpilot fly` flights,
+    // which carry a `source` key of their own), grouped as the runs of one file.
+    for (RunRecord& r : ReadCompleteRuns(root, report)) runs.push_back(std::move(r));
+  }
   report.key_names = GroupKeyNames(runs);
   for (const RunGroup& group : GroupRuns(runs, report.key_names)) {
     report.groups.push_back(StatsOf(group));

@@ -44,6 +44,9 @@ std::string CsvField(std::string_view text);
 
 // Throws BadInputError for a missing file or one that is not a results file.
 Report BuildReport(const std::string& path);
+// Several files as one report: their complete runs pooled and grouped together (file names,
+// sweep names and ids joined with " + ").
+Report BuildReport(const std::vector<std::string>& paths);
 
 std::string ReportMarkdown(const Report& report);
 // RFC 4180 CSV, one row per group and metric, LF line ends; fields quoted by CsvField.

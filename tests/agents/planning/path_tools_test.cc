@@ -72,5 +72,20 @@ TEST(PathToolsTest, DistanceToPolyline) {
   EXPECT_DOUBLE_EQ(PolylineLength(path), 4.0);
 }
 
+TEST(PathToolsTest, NextWaypointOnArrivalOrByTheClockNeverPastTheLast) {
+  const Polyline w = {{0, 0, 1}, {1, 0, 1}, {2, 0, 1}, {3, 0, 1}};
+  const SetpointMode reach = SetpointMode::kReach, timed = SetpointMode::kTimed;
+  // Reach: the next one only within the acceptance radius of the current one (faces included).
+  EXPECT_EQ(NextWaypoint(reach, 0.15, w, 1, {0.8, 0, 1}, 99), 1u);
+  EXPECT_EQ(NextWaypoint(reach, 0.15, w, 1, {1, 0.15, 1}, 0), 2u);
+  EXPECT_EQ(NextWaypoint(reach, 0.15, w, 2, {1, 0, 1}, 0), 2u);  // near an earlier one: stays
+  EXPECT_EQ(NextWaypoint(reach, 0.15, w, 3, {3, 0, 1}, 0), 3u);  // the last one is kept
+  // Timed: waypoint k at k s (kSetpointRateHz = 1), whether or not the drone kept up.
+  EXPECT_EQ(NextWaypoint(timed, 0.15, w, 1, {0, 0, 1}, 0.99), 1u);
+  EXPECT_EQ(NextWaypoint(timed, 0.15, w, 1, {0, 0, 1}, 1.0), 2u);
+  EXPECT_EQ(NextWaypoint(timed, 0.15, w, 1, {0, 0, 1}, 2.5), 3u);
+  EXPECT_EQ(NextWaypoint(timed, 0.15, w, 1, {0, 0, 1}, 1e6), 3u);
+}
+
 }  // namespace
 }  // namespace airpilot::planning

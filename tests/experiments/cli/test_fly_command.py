@@ -11,6 +11,7 @@ import signal
 import socket
 import subprocess
 import threading
+import time
 import tty
 
 import pytest
@@ -310,3 +311,157 @@ def test_fly_asks_for_the_hold_on_sigint(airpilot, codec_tool):
         vehicle.wait()
     assert fly.returncode == 1, err
     assert "interrupted (SIGINT)" in err and "DO_SET_MODE AUTO.LAND: ACCEPTED" in err, err
+
+
+SCENE = "models/scenes/pillars_boxes.xml"
+
+
+def sitl_in(airpilot, scene, pace="--lockstep"):
+    """`airpilot sitl --lockstep` in `scene` (its obstacles): the process, its port and home."""
+    sitl, line = start([airpilot, "sitl", "--link", "udpin://127.0.0.1:0", *pace.split(), "--set",
+                        f'model.path="{scene}"'], "sitl: a PX4 quadrotor")
+    port = int(line.split("udpin://127.0.0.1:")[1].split(",")[0])
+    return sitl, port, line.split(", home ")[1].split(" ")[0]
+
+
+def fly_mission_args(port, home, *args):
+    return ["fly", "--link", f"udp://127.0.0.1:{port}", "--controller", "paper-pid", "--mission",
+            SCENE, "--arm", "--sitl-reset", "--origin", home, "--telemetry-timeout", "10", *args]
+
+
+@pytest.fixture(scope="module")
+def mission_flight(airpilot, tmp_path_factory):
+    """paper-pid's mission through pillars_boxes flown over MAVLink (--out), and `airpilot
+    mission` of the same controller and scene (--out)."""
+    folder = tmp_path_factory.mktemp("fly_mission")
+    sitl, port, home = sitl_in(airpilot, SCENE)
+    try:
+        r = run(airpilot, *fly_mission_args(port, home, "--json", "--out", folder / "flight.h5"))
+    finally:
+        stop(sitl)
+    assert r.returncode == 0, r.stderr
+    m = run(airpilot, "mission", "--scene", SCENE, "--controller", "paper-pid", "--json", "--out",
+            folder / "mission.h5")
+    assert m.returncode == 0, m.stderr
+    return json.loads(r.stdout), json.loads(m.stdout), folder
+
+
+def test_fly_mission_against_lockstep_sitl_flies_the_waypoints_mission_flies(mission_flight):
+    flown, simulated, _ = mission_flight
+    assert flown["completed"] is True
+    fm = flown["mission"]
+    # The same plan, the same waypoints sent at the same steps, the same end.
+    for key in ["start", "goal", "length_m", "waypoints", "setpoints_sent", "samples",
+                "reached_goal"]:
+        assert fm[key] == simulated[key], key
+    assert fm["reached_goal"] is True and fm["setpoints_sent"] == fm["waypoints"] - 2
+    assert fm["time_s"] == pytest.approx(simulated["time_s"], abs=1e-9)
+    legs, ref = flown["per_leg"], simulated["per_leg"]
+    assert len(legs) == len(ref) == fm["waypoints"] - 1
+    for leg, r in zip(legs, ref):
+        assert leg["target"] == r["target"]
+        assert leg["duration_s"] == r["duration_s"] and leg["settled"] == r["settled"]
+        assert leg["settling_time_s"] == r["settling_time_s"]
+        # Each leg starts where the drone is: the env's true position, fly's measured one (one
+        # physics step, 2 ms, earlier): they differ by 2 ms x the speed (docs/mavlink.md).
+        for key in ["distance_m", "nav_error_m", "final_error_m", "overshoot_m"]:
+            assert leg[key] == pytest.approx(r[key], abs=3e-3), key
+        assert leg["start"] == pytest.approx(r["start"], abs=3e-3)
+    stats = flown["link_stats"]
+    assert stats["control_steps"] == fm["samples"] - 1
+    assert stats["dropped"] == 0 and set(stats["dropped_by_reason"]) >= {"bad_crc", "garbage"}
+
+
+def test_the_flight_file_renders_and_reports_beside_the_simulated_mission(airpilot,
+                                                                          mission_flight):
+    flown, _, folder = mission_flight
+    h5py = pytest.importorskip("h5py")
+    with h5py.File(folder / "flight.h5", "r") as f:
+        (run_id,) = list(f["runs"])
+        g = f["runs"][run_id]
+        assert g.attrs["status"] == "complete" and g["flight"].attrs["status"] == "completed"
+        n = flown["mission"]["samples"]
+        assert g["trajectories/leg_0/position"].shape == (n, 3)
+        assert g["trajectories/leg_0/setpoint"].shape == (n, 4)
+        assert g["trajectories/leg_0/planned_path"].shape[0] >= 2
+        assert g["evaluation/legs"].attrs["rows"] == len(flown["per_leg"])
+        assert g["flight"].attrs["control_steps"] == n - 1
+        assert g["flight/waypoints"].shape == (flown["mission"]["waypoints"], 3)
+        assert "[mission]" in g["config_toml"][()].decode()
+    video = folder / "flight.mp4"
+    r = run(airpilot, "render", folder / "flight.h5", "--run", "controller=paper-pid", "--out",
+            video, "--set", "render.width=320", "--set", "render.height=240", "--set",
+            "render.end_time=1")
+    assert r.returncode == 0, r.stderr
+    probe = run("ffprobe", "-v", "error", "-select_streams", "v:0", "-show_entries",
+                "stream=codec_name,nb_frames", "-of", "csv=p=0", video)
+    codec, frames = probe.stdout.strip().split(",")
+    assert codec == "h264" and int(frames) > 10
+    r = run(airpilot, "report", folder / "mission.h5", folder / "flight.h5", "--json")
+    assert r.returncode == 0, r.stderr
+    report = json.loads(r.stdout)
+    groups = {g["keys"]["source"]: g for g in report["groups"]}
+    assert set(groups) == {"", '"mavlink"'}, groups  # the simulation and the flight apart
+    speed = {k: g["metrics"]["effective_speed_mps"] for k, g in groups.items()}
+    assert speed['"mavlink"']["mean"] == pytest.approx(flown["effective_speed_mps"])
+    assert speed[""]["mean"] == pytest.approx(speed['"mavlink"']["mean"], abs=1e-3)
+
+
+def test_ctrl_c_mid_mission_leaves_a_complete_file_of_the_flown_part(airpilot, tmp_path):
+    out = tmp_path / "flight.h5"
+    sitl, port, home = sitl_in(airpilot, SCENE, "--speed 1")  # real time: 37 s to fly it all
+    try:
+        fly = subprocess.Popen([airpilot, *fly_mission_args(port, home, "--out", out)],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                               stdin=subprocess.DEVNULL, text=True)
+        err = ""
+        for _ in range(50):
+            err += fly.stderr.readline()
+            if "mission of 32 waypoints" in err:
+                break
+        time.sleep(1.0)  # some of the mission's 920 steps flown, far from all
+        fly.send_signal(signal.SIGINT)
+        _, rest = fly.communicate(timeout=TIMEOUT)
+        err += rest
+    finally:
+        stop(sitl)
+    assert fly.returncode == 1, err
+    assert "interrupted (SIGINT)" in err and "DO_SET_MODE AUTO.LOITER: ACCEPTED" in err, err
+    assert [p.name for p in tmp_path.iterdir()] == ["flight.h5"]  # no temporary left
+    h5py = pytest.importorskip("h5py")
+    with h5py.File(out, "r") as f:
+        (g,) = f["runs"].values()
+        assert g["flight"].attrs["status"] == "stopped"
+        assert g["flight"].attrs["stopped"].startswith("interrupted (SIGINT)")
+        n = g["trajectories/leg_0"].attrs["samples"]
+        assert 1 <= n < 921  # the flown part, not the whole mission
+        assert g["trajectories/leg_0/position"].shape == (n, 3)
+        assert g["trajectories/leg_0/setpoint"].shape == (n, 4)
+        # The last setpoint sent may still wait for its telemetry.
+        assert g["flight"].attrs["control_steps"] in (n - 1, n)
+        assert g["evaluation/legs"].attrs["rows"] >= 1  # the leg flown when it stopped
+    r = run(airpilot, "report", out, "--json")
+    assert r.returncode == 0, r.stderr
+
+
+@pytest.mark.parametrize("args, flag, why", [
+    (["--mission", SCENE, "--target", "5,5,1.5"], "--target and --mission", "give one"),
+    (["--mission", "models/scenes/no_such_scene.xml"], "--mission models/scenes/no_such",
+     "no such file"),
+    (["--mission", "models/scenes/narrow_gap.xml", "--start", "2,5,1"], "--start (mission.start)",
+     "inside obstacle 'obstacle_wall_left'"),
+    (["--mission", "models/scenes/narrow_gap.xml", "--goal", "50,5,1"], "--goal (mission.goal)",
+     "outside the room"),
+    (["--mission", "models/scenes/narrow_gap.xml", "--start", "1,1,1", "--goal", "9,9,1.5",
+      "--set", "planner.safety_margin=0.25"], "--mission models/scenes/narrow_gap.xml",
+     "no collision-free path"),
+    (["--target", "5,5,1.5", "--start", "1,1,1"], "--start and --goal go with --mission", ""),
+])
+def test_fly_refuses_a_bad_mission_before_sending(airpilot, tmp_path, args, flag, why):
+    with Listener() as vehicle:
+        r = run(airpilot, "fly", "--link", vehicle.url, "--controller", "paper-pid", *args,
+                "--out", tmp_path / "flight.h5")
+        assert r.returncode == 2, r.stderr
+        assert flag in r.stderr and why in r.stderr, r.stderr
+        assert vehicle.received() is None
+    assert list(tmp_path.iterdir()) == []

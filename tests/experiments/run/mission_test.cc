@@ -72,6 +72,17 @@ TEST_P(MissionTest, ReachesTheGoalWithoutObstacleContacts) {
   EXPECT_LT((t.samples.back().position - kGoal).norm(), s.config.run.env.task.tolerance);
   EXPECT_EQ(t.samples.back().target, kGoal);
   EXPECT_NEAR(t.samples.back().time_s, r.flight_s, 1e-9);
+  // One leg per waypoint flown to, in order, their steps adding up to the flight's; the last
+  // settled at the goal.
+  ASSERT_EQ(r.legs.size(), static_cast<size_t>(r.setpoints_sent + 1));
+  double flown_s = 0;
+  for (size_t i = 0; i < r.legs.size(); ++i) {
+    EXPECT_EQ(r.legs[i].target, plan.plan.waypoints[i + 1]) << i;
+    flown_s += r.legs[i].duration_s;
+  }
+  EXPECT_NEAR(flown_s, r.flight_s, 1e-6);
+  EXPECT_TRUE(r.legs.back().settled);
+  EXPECT_EQ(r.legs.back().target, kGoal);
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, MissionTest,

@@ -1,6 +1,7 @@
 // The bridge's agent step against the env's: for the same state, FlyControl (what `airpilot fly`
 // runs on telemetry) builds the observation the env builds and asks for the setpoint the env
-// sets, step after step, in every observation set and action mode; and the same through the
+// sets, step after step, in every observation set and action mode, across a mission's switch to
+// its next waypoint (SetTarget); and the same through the
 // MAVLink messages, to their float precision.
 #include "mavlink/fly/fly_control.h"
 
@@ -96,7 +97,15 @@ TEST_P(FlyControlTest, BuildsTheEnvsObservationAndSetpointForTheSameState) {
   ObservationController controller(config.task.action_mode);
   const Eigen::Vector3d origin(0.5, -1.0, 0.05);
   int moved = 0;
+  const Eigen::Vector3d second(2, 6, 2);  // a mission's next waypoint, sent at step 20
   for (int step = 0; step < 40; ++step) {
+    if (step == 20) {
+      env.SetTarget(second, obs.data());
+      fly.SetTarget(second);
+      ASSERT_EQ(fly.target(), env.target());
+      ASSERT_EQ(fly.error_integral(), env.task_state().error_integral);
+      ASSERT_EQ(fly.steps(), 0);
+    }
     ASSERT_EQ(fly.observation(), obs) << "step " << step;
     // The env's action on its observation, and the bridge's on its own.
     agents::ControllerInput in;
@@ -143,7 +152,7 @@ TEST_P(FlyControlTest, BuildsTheEnvsObservationAndSetpointForTheSameState) {
     ASSERT_EQ(fly.error_integral(), env.task_state().error_integral);
     ASSERT_EQ(fly.pe_integral(), env.task_state().pe_integral);
     std::vector<float> wire_obs(obs.size());
-    WriteTaskObservation(config.task.ObservationSetKind(), target, wire, fly.error_integral(),
+    WriteTaskObservation(config.task.ObservationSetKind(), fly.target(), wire, fly.error_integral(),
                          fly.pe_integral(), wire_obs.data());
     for (size_t i = 0; i < obs.size(); ++i) {
       EXPECT_NEAR(wire_obs[i], obs[i], 1e-5 * (1 + std::abs(obs[i]))) << step << " " << i;
@@ -151,6 +160,11 @@ TEST_P(FlyControlTest, BuildsTheEnvsObservationAndSetpointForTheSameState) {
     moved += d.measurement.velocity.norm() > 0.05;
   }
   EXPECT_GT(moved, 10) << "the controller should have moved the drone";
+  // The second leg's bookkeeping: the env's, from the measured start.
+  const LegMetrics leg = fly.Metrics();
+  EXPECT_EQ(leg.leg_index, env.task_state().leg.MetricsSoFar(false).leg_index);
+  EXPECT_EQ(leg.duration_s, env.task_state().leg.MetricsSoFar(false).duration_s);
+  EXPECT_EQ(leg.target, second);
 }
 
 INSTANTIATE_TEST_SUITE_P(Modes, FlyControlTest,
