@@ -223,7 +223,7 @@ def test_fly_against_lockstep_sitl_over_a_serial_pty_pair(airpilot):
     assert leg["effective_speed_mps"] == pytest.approx(ref["effective_speed_mps"], rel=1e-12)
 
 
-def test_fly_stops_and_holds_when_the_drone_leaves_the_arena(airpilot):
+def test_fly_stops_and_holds_when_the_drone_leaves_the_arena(airpilot, tmp_path):
     # paper-pid overshoots (5, 5, 1.5) by 2.3 m along the diagonal: past an arena edge at 6.5 m.
     sitl, line = start([airpilot, "sitl", "--link", "udpin://127.0.0.1:0", "--lockstep"],
                        "sitl: a PX4 quadrotor")
@@ -232,7 +232,8 @@ def test_fly_stops_and_holds_when_the_drone_leaves_the_arena(airpilot):
         home = line.split(", home ")[1].split(" ")[0]
         r = run(airpilot, "fly", "--link", f"udp://127.0.0.1:{port}", "--controller",
                 "paper-pid", "--target", "5,5,1.5", "--arm", "--sitl-reset", "--origin", home,
-                "--telemetry-timeout", "10", "--set", "task.arena_max=[6.5, 6.5, 6]", "--json")
+                "--telemetry-timeout", "10", "--set", "task.arena_max=[6.5, 6.5, 6]", "--json",
+                "--out", tmp_path / "flight.h5")
     finally:
         stop(sitl)
         out = sitl.stdout.read()
@@ -242,6 +243,17 @@ def test_fly_stops_and_holds_when_the_drone_leaves_the_arena(airpilot):
     assert not report["per_leg"][0]["settled"] and report["link_stats"]["control_steps"] > 25
     assert "DO_SET_MODE AUTO.LOITER: ACCEPTED" in r.stderr
     assert "armed AUTO.LOITER" in out  # sitl's summary: the vehicle holds
+    # The safety stop still writes the flight flown, marked with how it ended.
+    h5py = pytest.importorskip("h5py")
+    with h5py.File(tmp_path / "flight.h5", "r") as f:
+        (g,) = f["runs"].values()
+        assert g["flight"].attrs["status"] == "stopped"
+        assert g["flight"].attrs["stopped"] == report["stopped"]
+        n = g["trajectories/leg_0"].attrs["samples"]
+        assert n == report["link_stats"]["control_steps"] + 1
+        assert max(g["trajectories/leg_0/position"][n - 1, :2]) > 6.5  # the sample outside
+        assert g["evaluation/legs"].attrs["rows"] == 1
+        assert g["evaluation/legs/settled"][0] == 0
 
 
 def fly_at(airpilot, codec_tool, faults, *args):
