@@ -431,7 +431,13 @@ FlyReport FlyBridge::Run() {
     FlyLeg();
     report_.legs.push_back(control_.Metrics());
     leg_begun_ = false;
-    log_(report_.legs.back().settled ? "leg settled" : "leg ended unsettled (its time limit)");
+    if (params_.waypoints.empty()) {
+      log_(report_.legs.back().settled ? "leg settled" : "leg ended unsettled (its time limit)");
+    } else {
+      log_(report_.reached_goal ? "mission: settled at the goal after " +
+                                      std::to_string(report_.waypoints_sent) + " waypoints"
+                                : "mission: the goal not reached within mission.time_limit");
+    }
     Hold(false);
     report_.completed = true;
   } catch (const Stop& s) {
