@@ -102,7 +102,9 @@ size_t NextWaypoint(SetpointMode mode, double acceptance_radius, const Polyline&
                     size_t current, const Eigen::Vector3d& position, double time_s) {
   const size_t last = waypoints.size() - 1;
   if (mode == SetpointMode::kTimed) {
-    return std::min(last, 1 + static_cast<size_t>(time_s * kSetpointRateHz));
+    // 1e-9: a clock summed from physics steps can read just under k s at k s, when waypoint
+    // k + 1 is due (as on a vehicle's integer-millisecond clock).
+    return std::min(last, 1 + static_cast<size_t>(std::max(0.0, time_s * kSetpointRateHz + 1e-9)));
   }
   if (current < last && (position - waypoints[current]).norm() <= acceptance_radius) {
     return current + 1;

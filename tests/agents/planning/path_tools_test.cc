@@ -83,6 +83,8 @@ TEST(PathToolsTest, NextWaypointOnArrivalOrByTheClockNeverPastTheLast) {
   // Timed: waypoint k at k s (kSetpointRateHz = 1), whether or not the drone kept up.
   EXPECT_EQ(NextWaypoint(timed, 0.15, w, 1, {0, 0, 1}, 0.99), 1u);
   EXPECT_EQ(NextWaypoint(timed, 0.15, w, 1, {0, 0, 1}, 1.0), 2u);
+  // A clock summed from physics steps can read just under 1 s at 1 s: still waypoint 2.
+  EXPECT_EQ(NextWaypoint(timed, 0.15, w, 1, {0, 0, 1}, 1.0 - 1e-12), 2u);
   EXPECT_EQ(NextWaypoint(timed, 0.15, w, 1, {0, 0, 1}, 2.5), 3u);
   EXPECT_EQ(NextWaypoint(timed, 0.15, w, 1, {0, 0, 1}, 1e6), 3u);
 }

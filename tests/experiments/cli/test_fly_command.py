@@ -384,6 +384,25 @@ def test_fly_mission_against_lockstep_sitl_flies_the_waypoints_mission_flies(mis
     assert stats["dropped"] == 0 and set(stats["dropped_by_reason"]) >= {"bad_crc", "garbage"}
 
 
+def test_fly_mission_with_timed_setpoints_sends_them_at_the_steps_mission_does(airpilot):
+    scene, timed = "models/scenes/narrow_gap.xml", ["--set", "mission.setpoints=timed"]
+    sitl, port, home = sitl_in(airpilot, scene)
+    try:
+        r = run(airpilot, "fly", "--link", f"udp://127.0.0.1:{port}", "--controller",
+                "px4-default", "--mission", scene, "--arm", "--sitl-reset", "--origin", home,
+                "--telemetry-timeout", "10", "--json", *timed)
+    finally:
+        stop(sitl)
+    assert r.returncode == 0, r.stderr
+    m = run(airpilot, "mission", "--scene", scene, "--controller", "px4-default", "--json", *timed)
+    flown, simulated = json.loads(r.stdout), json.loads(m.stdout)
+    # Waypoint k at k s: on the vehicle's clock and on the simulation's, the same step.
+    for key in ["samples", "setpoints_sent", "reached_goal"]:
+        assert flown["mission"][key] == simulated[key], key
+    assert [leg["duration_s"] for leg in flown["per_leg"]] == [
+        leg["duration_s"] for leg in simulated["per_leg"]]
+
+
 def test_the_flight_file_renders_and_reports_beside_the_simulated_mission(airpilot,
                                                                           mission_flight):
     flown, _, folder = mission_flight
