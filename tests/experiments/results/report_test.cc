@@ -89,6 +89,38 @@ TEST(ReportTest, GroupsMeansIntervalsAndComparisons) {
       << json;
 }
 
+TEST(ReportTest, SeveralFilesArePooledTheirRunsGroupedTogether) {
+  const std::string base =
+      (std::filesystem::temp_directory_path() / ("report_test_pool_" + std::to_string(::getpid())))
+          .string();
+  ResultsHeader h;
+  h.sweep_id = "a";
+  h.sweep_name = "simulated";
+  h.runs_planned = 2;
+  WriteResultsFileAtomically(
+      base + "_a.h5", h,
+      {MakeRun(0, "paper-pid", 0, 1.0, 0.1), MakeRun(1, "paper-pid", 1, 1.2, 0.1)});
+  h.sweep_id = "b";
+  h.sweep_name = "flown";
+  h.runs_planned = 1;
+  RunRecord flight = MakeRun(0, "paper-pid", 0, 0.5, 0.3);
+  flight.id = "flight";
+  flight.axes["source"] = "\"mavlink\"";
+  WriteResultsFileAtomically(base + "_b.h5", h, {flight});
+  const Report r = BuildReport(std::vector<std::string>{base + "_a.h5", base + "_b.h5"});
+  std::filesystem::remove(base + "_a.h5");
+  std::filesystem::remove(base + "_b.h5");
+  EXPECT_EQ(r.runs_complete, 3);
+  EXPECT_EQ(r.runs_planned, 3);
+  EXPECT_EQ(r.sweep_name, "simulated + flown");
+  EXPECT_EQ(r.key_names, (std::vector<std::string>{"run.controller", "source"}));
+  ASSERT_EQ(r.groups.size(), 2u);  // the simulations, and the flight apart
+  EXPECT_EQ(r.groups[0].keys.at("source"), "");
+  EXPECT_DOUBLE_EQ(r.groups[0].Find("effective_speed_mps")->mean, 1.1);
+  EXPECT_EQ(r.groups[1].keys.at("source"), "\"mavlink\"");
+  EXPECT_DOUBLE_EQ(r.groups[1].Find("effective_speed_mps")->mean, 0.5);
+}
+
 TEST(ReportTest, BadInput) {
   EXPECT_THROW(BuildReport("/nonexistent/results.h5"), airpilot::BadInputError);
 }
