@@ -496,3 +496,16 @@ def test_fly_refuses_a_bad_mission_before_sending(airpilot, tmp_path, args, flag
         assert flag in r.stderr and why in r.stderr, r.stderr
         assert vehicle.received() is None
     assert list(tmp_path.iterdir()) == []
+
+
+def test_fly_refuses_an_out_it_cannot_write_before_sending(airpilot, tmp_path):
+    taken = tmp_path / "taken.h5"
+    taken.write_bytes(b"a flight of before")
+    with Listener() as vehicle:
+        for out, why in [(taken, "exists (nothing was overwritten)"),
+                         (tmp_path / "no_folder" / "f.h5", "no such folder")]:
+            r = run(airpilot, "fly", "--link", vehicle.url, "--controller", "paper-pid",
+                    "--target", "5,5,1.5", "--out", out)
+            assert r.returncode == 2 and f"--out {out}" in r.stderr and why in r.stderr, r.stderr
+        assert vehicle.received() is None
+    assert taken.read_bytes() == b"a flight of before"
