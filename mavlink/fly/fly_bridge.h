@@ -2,12 +2,14 @@
 // examples fly PX4: its HEARTBEAT (MAV_AUTOPILOT_PX4: its system id is taken) ->
 // SET_MESSAGE_INTERVAL (LOCAL_POSITION_NED, ATTITUDE) -> velocity setpoints streamed for more
 // than a second -> DO_SET_MODE OFFBOARD -> arming (only when asked; else a pilot arms) -> the
-// controller at the agent rate on the telemetry (FlyControl) -> the leg's end -> AUTO.LOITER
-// (or AUTO.LAND). Safety: leaving the arena, stale telemetry or a non-finite action stop the
-// controller, send zero velocity, then ask for the hold; a vehicle that leaves OFFBOARD or
-// disarms (a pilot took over) is left alone; a signal asks for the hold at once; a link
-// without HEARTBEAT is lost. A refused command (COMMAND_ACK not ACCEPTED) ends the flight.
-// The wall clock paces the stream; the vehicle's clock (time_boot_ms) paces the controller.
+// controller at the agent rate on the telemetry (FlyControl) -> the leg's end (a mission's
+// waypoints: a leg each, the next chosen by planning::NextWaypoint as `airpilot mission` does)
+// -> AUTO.LOITER (or AUTO.LAND); the flight recorded as a Trajectory with its setpoints. Safety:
+// leaving the arena, stale telemetry or a non-finite action stop the controller, send zero
+// velocity, then ask for the hold; a vehicle that leaves OFFBOARD or disarms (a pilot took over) is
+// left alone; a signal asks for the hold at once; a link without HEARTBEAT is lost. A refused
+// command (COMMAND_ACK not ACCEPTED) ends the flight. The wall clock paces the stream; the
+// vehicle's clock (time_boot_ms) paces the controller.
 #pragma once
 
 #include <Eigen/Core>
