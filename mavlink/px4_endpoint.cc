@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace airpilot::mavlink {
 namespace {
@@ -14,23 +15,27 @@ constexpr uint16_t kIgnoreX = 1, kIgnoreY = 2, kIgnoreZ = 4, kIgnoreVx = 8, kIgn
                    kIgnoreVz = 32, kIgnoreAx = 64, kIgnoreAy = 128, kIgnoreAz = 256,
                    kForceSet = 512, kIgnoreYaw = 1024, kIgnoreYawRate = 2048;
 
-// PX4's default rates [Hz] of an onboard (API) link and a normal (GCS) link (MAIN); 0 = off.
+// PX4's default rates [Hz] of an onboard (API) link and a normal (GCS) link (MAIN), and of
+// SITL's GCS link (normal with SITL's `mavlink stream -r 50` overrides, RCM); 0 = off.
 struct DefaultRate {
   uint32_t msgid;
   double onboard_hz;
   double normal_hz;
+  double sitl_gcs_hz;
 };
 constexpr DefaultRate kDefaultRates[] = {
-    {Heartbeat::kId, 1, 1},
-    {SysStatus::kId, 5, 1},
-    {SystemTime::kId, 1, 0},
-    {Attitude::kId, 100, 15},
-    {AttitudeQuaternion::kId, 50, 10},
-    {LocalPositionNed::kId, 30, 1},
-    {PositionTargetLocalNed::kId, 10, 1.5},
-    {Timesync::kId, 10, 0},
-    {ExtendedSysState::kId, 5, 1},
+    {Heartbeat::kId, 1, 1, 1},
+    {SysStatus::kId, 5, 1, 1},
+    {SystemTime::kId, 1, 0, 0},
+    {Attitude::kId, 100, 15, 50},
+    {AttitudeQuaternion::kId, 50, 10, 50},
+    {LocalPositionNed::kId, 30, 1, 50},
+    {PositionTargetLocalNed::kId, 10, 1.5, 50},
+    {Timesync::kId, 10, 0, 0},
+    {ExtendedSysState::kId, 5, 1, 1},
 };
+// A stream is due this long before its time (Tick).
+constexpr double kDueTolerance = 1e-6;
 
 // Rotates v (FRD) into NED by q (w, x, y, z).
 std::array<float, 3> Rotate(const std::array<float, 4>& q, const std::array<float, 3>& v) {
@@ -73,24 +78,32 @@ std::string Px4ModeName(const Px4Mode& m) {
   return "mode " + std::to_string(m.main) + "." + std::to_string(m.sub);
 }
 
-Px4Endpoint::Px4Endpoint(const Params& params)
-    : params_(params), encoder_(params.sysid, params.compid) {
-  for (const DefaultRate& r : kDefaultRates) {
-    const double hz = params.onboard_link ? r.onboard_hz : r.normal_hz;
-    const double interval = hz > 0 ? 1.0 / hz : 0.0;
-    streams_.push_back({r.msgid, interval, interval, 0.0});
-  }
+Px4Endpoint::Px4Endpoint(const Params& params) : params_(params) {
+  AddLink(params.onboard_link ? LinkMode::kOnboard : LinkMode::kNormal);
 }
 
-Px4Endpoint::Stream* Px4Endpoint::FindStream(uint32_t msgid) {
-  for (Stream& s : streams_) {
+int Px4Endpoint::AddLink(LinkMode mode) {
+  LinkState link{Encoder(params_.sysid, params_.compid), {}};
+  for (const DefaultRate& r : kDefaultRates) {
+    const double hz = mode == LinkMode::kOnboard  ? r.onboard_hz
+                      : mode == LinkMode::kNormal ? r.normal_hz
+                                                  : r.sitl_gcs_hz;
+    const double interval = hz > 0 ? 1.0 / hz : 0.0;
+    link.streams.push_back({r.msgid, interval, interval, 0.0});
+  }
+  links_.push_back(std::move(link));
+  return static_cast<int>(links_.size()) - 1;
+}
+
+Px4Endpoint::Stream* Px4Endpoint::FindStream(uint32_t msgid, int link) {
+  for (Stream& s : links_.at(link).streams) {
     if (s.msgid == msgid) return &s;
   }
   return nullptr;
 }
 
-double Px4Endpoint::StreamInterval(uint32_t msgid) const {
-  for (const Stream& s : streams_) {
+double Px4Endpoint::StreamInterval(uint32_t msgid, int link) const {
+  for (const Stream& s : links_.at(link).streams) {
     if (s.msgid == msgid) return s.interval;
   }
   return 0;
@@ -111,11 +124,12 @@ std::optional<OffboardSetpoint> Px4Endpoint::setpoint() const {
   return last_setpoint_;
 }
 
-void Px4Endpoint::StatusText(uint8_t severity, const std::string& text, std::vector<Frame>* out) {
+void Px4Endpoint::StatusText(uint8_t severity, const std::string& text, std::vector<Frame>* out,
+                             int link) {
   mavlink::StatusText s;
   s.severity = severity;
   std::copy_n(text.begin(), std::min(text.size(), s.text.size()), s.text.begin());
-  out->push_back(encoder_(s));
+  out->push_back(links_[link].encoder(s));
 }
 
 uint8_t Px4Endpoint::SetMode(uint8_t base_mode, uint8_t main, uint8_t sub, double t) {
@@ -132,7 +146,8 @@ uint8_t Px4Endpoint::SetMode(uint8_t base_mode, uint8_t main, uint8_t sub, doubl
   return mav::kResultAccepted;
 }
 
-uint8_t Px4Endpoint::HandleCommand(const CommandLong& c, double t, std::vector<Frame>* out) {
+uint8_t Px4Endpoint::HandleCommand(const CommandLong& c, double t, std::vector<Frame>* out,
+                                   int link) {
   switch (c.command) {
     case mav::kCmdComponentArmDisarm:
       if (c.param1 == 1.0f) {
@@ -152,7 +167,7 @@ uint8_t Px4Endpoint::HandleCommand(const CommandLong& c, double t, std::vector<F
         failsafe_ = false;
         return mav::kResultAccepted;
       }
-      StatusText(2, "Unsupported ARM_DISARM param", out);
+      StatusText(2, "Unsupported ARM_DISARM param", out, link);
       return mav::kResultUnsupported;
     case mav::kCmdDoSetMode:
       return SetMode(static_cast<uint8_t>(c.param1), static_cast<uint8_t>(c.param2),
@@ -163,7 +178,7 @@ uint8_t Px4Endpoint::HandleCommand(const CommandLong& c, double t, std::vector<F
       return SetMode(mav::kModeFlagCustomModeEnabled, mav::kPx4MainAuto, mav::kPx4AutoLand, t);
     case mav::kCmdSetMessageInterval: {
       const uint32_t id = static_cast<uint32_t>(c.param1);
-      Stream* s = FindStream(id);
+      Stream* s = FindStream(id, link);  // this link's stream only, as in PX4
       if (s == nullptr || id == Heartbeat::kId) return mav::kResultFailed;
       if (c.param2 < 0) {
         s->interval = 0;
@@ -177,8 +192,8 @@ uint8_t Px4Endpoint::HandleCommand(const CommandLong& c, double t, std::vector<F
     }
     case mav::kCmdRequestMessage: {
       const uint32_t id = static_cast<uint32_t>(c.param1);
-      if (FindStream(id) == nullptr) return mav::kResultDenied;
-      Emit(id, t, out);
+      if (FindStream(id, link) == nullptr) return mav::kResultDenied;
+      Emit(id, t, out, link);
       return mav::kResultAccepted;
     }
   }
@@ -186,7 +201,7 @@ uint8_t Px4Endpoint::HandleCommand(const CommandLong& c, double t, std::vector<F
 }
 
 void Px4Endpoint::HandleSetpoint(const SetPositionTargetLocalNed& s, double t,
-                                 std::vector<Frame>* out) {
+                                 std::vector<Frame>* out, int link) {
   if ((s.target_system != 0 && s.target_system != params_.sysid) ||
       (s.target_component != 0 && s.target_component != params_.compid)) {
     return;
@@ -195,7 +210,7 @@ void Px4Endpoint::HandleSetpoint(const SetPositionTargetLocalNed& s, double t,
     StatusText(4,
                "SET_POSITION_TARGET_LOCAL_NED coordinate frame " +
                    std::to_string(s.coordinate_frame) + " unsupported",
-               out);
+               out, link);
     return;
   }
   const uint16_t m = s.type_mask;
@@ -210,11 +225,11 @@ void Px4Endpoint::HandleSetpoint(const SetPositionTargetLocalNed& s, double t,
     return std::any_of(v.begin(), v.end(), [](float x) { return !std::isnan(x); });
   };
   if ((m & kForceSet) && any(sp.acceleration)) {
-    StatusText(4, "SET_POSITION_TARGET_LOCAL_NED force not supported", out);
+    StatusText(4, "SET_POSITION_TARGET_LOCAL_NED force not supported", out, link);
     return;
   }
   if (!any(sp.position) && !any(sp.velocity) && !any(sp.acceleration)) {
-    StatusText(4, "SET_POSITION_TARGET_LOCAL_NED invalid", out);
+    StatusText(4, "SET_POSITION_TARGET_LOCAL_NED invalid", out, link);
     return;
   }
   if (s.coordinate_frame == mav::kFrameBodyNed) {
@@ -229,7 +244,8 @@ void Px4Endpoint::HandleSetpoint(const SetPositionTargetLocalNed& s, double t,
   last_setpoint_ = sp;
 }
 
-void Px4Endpoint::Handle(const Packet& p, double t, std::vector<Frame>* out) {
+void Px4Endpoint::Handle(const Packet& p, double t, std::vector<Frame>* out, int link) {
+  Encoder& encoder = links_.at(link).encoder;
   if (p.sysid == params_.sysid && p.compid == params_.compid) return;  // our own echo
   if (auto c = Decode<CommandLong>(p)) {
     if (c->target_system != params_.sysid ||
@@ -239,15 +255,15 @@ void Px4Endpoint::Handle(const Packet& p, double t, std::vector<Frame>* out) {
       ack.result = mav::kResultFailed;
       ack.target_system = p.sysid;
       ack.target_component = p.compid;
-      out->push_back(encoder_(ack));
+      out->push_back(encoder(ack));
       return;
     }
     CommandAck ack;
     ack.command = c->command;
-    ack.result = HandleCommand(*c, t, out);
+    ack.result = HandleCommand(*c, t, out, link);
     ack.target_system = p.sysid;
     ack.target_component = p.compid;
-    out->push_back(encoder_(ack));
+    out->push_back(encoder(ack));
   } else if (auto m = Decode<mavlink::SetMode>(p)) {
     // PX4 turns SET_MODE into DO_SET_MODE and acks it as such.
     if (m->target_system != params_.sysid) return;
@@ -257,9 +273,9 @@ void Px4Endpoint::Handle(const Packet& p, double t, std::vector<Frame>* out) {
                          static_cast<uint8_t>(m->custom_mode >> 24), t);
     ack.target_system = p.sysid;
     ack.target_component = p.compid;
-    out->push_back(encoder_(ack));
+    out->push_back(encoder(ack));
   } else if (auto s = Decode<SetPositionTargetLocalNed>(p)) {
-    HandleSetpoint(*s, t, out);
+    HandleSetpoint(*s, t, out, link);
   } else if (auto ts = Decode<Timesync>(p)) {
     if (ts->tc1 == 0) {  // a request: answer with our clock
       Timesync reply;
@@ -267,12 +283,19 @@ void Px4Endpoint::Handle(const Packet& p, double t, std::vector<Frame>* out) {
       reply.ts1 = ts->ts1;
       reply.target_system = p.sysid;
       reply.target_component = p.compid;
-      out->push_back(encoder_(reply));
+      out->push_back(encoder(reply));
     }
   }
 }
 
-void Px4Endpoint::Tick(double t, const VehicleTelemetry& state, std::vector<Frame>* out) {
+void Px4Endpoint::Tick(double t, const VehicleTelemetry& state,
+                       std::span<std::vector<Frame>* const> outs) {
+  if (outs.size() != links_.size()) {
+    throw std::logic_error("Px4Endpoint::Tick: one output per link");
+  }
+  auto status_text = [&](uint8_t severity, const std::string& text) {
+    for (int i = 0; i < link_count(); ++i) StatusText(severity, text, outs[i], i);
+  };
   if (state_.landed && !state.landed) took_off_ = true;
   if (!state_.landed && state.landed) landed_since_ = t;
   state_ = state;
@@ -285,7 +308,7 @@ void Px4Endpoint::Tick(double t, const VehicleTelemetry& state, std::vector<Fram
       } else {
         const double lost_at =
             last_setpoint_ ? last_setpoint_->received_s + params_.com_of_loss_t : t;
-        if (!failsafe_) StatusText(4, "Failsafe activated: no offboard signal", out);
+        if (!failsafe_) status_text(4, "Failsafe activated: no offboard signal");
         failsafe_ = true;
         if (t < lost_at + params_.com_fail_act_t) {
           nav_ = kModeHold;
@@ -322,27 +345,30 @@ void Px4Endpoint::Tick(double t, const VehicleTelemetry& state, std::vector<Fram
          (took_off_ && t - landed_since_ > params_.com_disarm_land))) {
       armed_ = false;
       failsafe_ = false;
-      StatusText(6, "Disarmed by auto disarm", out);
+      status_text(6, "Disarmed by auto disarm");
     }
   } else {
     nav_ = intended_;
   }
-  for (Stream& s : streams_) {
-    if (s.interval <= 0 || t < s.next_due) continue;
-    Emit(s.msgid, t, out);
-    // The next one an interval after this one was due (no drift), unless ticks are coarser.
-    s.next_due += s.interval;
-    if (s.next_due <= t) s.next_due = t + s.interval;
+  for (int i = 0; i < link_count(); ++i) {
+    for (Stream& s : links_[i].streams) {
+      if (s.interval <= 0 || t < s.next_due - kDueTolerance) continue;
+      Emit(s.msgid, t, outs[i], i);
+      // The next one an interval after this one was due (no drift), unless ticks are coarser.
+      s.next_due += s.interval;
+      if (s.next_due <= t + kDueTolerance) s.next_due = t + s.interval;
+    }
   }
 }
 
 void Px4Endpoint::SendNow(uint32_t msgid, double t, const VehicleTelemetry& state,
-                          std::vector<Frame>* out) {
+                          std::vector<Frame>* out, int link) {
   state_ = state;
-  Emit(msgid, t, out);
+  Emit(msgid, t, out, link);
 }
 
-void Px4Endpoint::Emit(uint32_t msgid, double t, std::vector<Frame>* out) {
+void Px4Endpoint::Emit(uint32_t msgid, double t, std::vector<Frame>* out, int link) {
+  Encoder& encoder = links_.at(link).encoder;
   const auto boot_ms = static_cast<uint32_t>(std::llround(t * 1e3));
   switch (msgid) {
     case Heartbeat::kId: {
@@ -359,7 +385,7 @@ void Px4Endpoint::Emit(uint32_t msgid, double t, std::vector<Frame>* out) {
       hb.custom_mode = nav_.custom_mode();
       hb.system_status =
           !armed_ ? mav::kStateStandby : (failsafe_ ? mav::kStateCritical : mav::kStateActive);
-      out->push_back(encoder_(hb));
+      out->push_back(encoder(hb));
       break;
     }
     case SysStatus::kId: {
@@ -368,13 +394,13 @@ void Px4Endpoint::Emit(uint32_t msgid, double t, std::vector<Frame>* out) {
       s.onboard_control_sensors_present = sensors;
       s.onboard_control_sensors_enabled = sensors;
       s.onboard_control_sensors_health = sensors | (CanRun(intended_, t) ? 268435456u : 0u);
-      out->push_back(encoder_(s));
+      out->push_back(encoder(s));
       break;
     }
     case SystemTime::kId: {
       SystemTime s;
       s.time_boot_ms = boot_ms;  // time_unix_usec 0: the simulator has no wall clock to give
-      out->push_back(encoder_(s));
+      out->push_back(encoder(s));
       break;
     }
     case Attitude::kId: {
@@ -387,7 +413,7 @@ void Px4Endpoint::Emit(uint32_t msgid, double t, std::vector<Frame>* out) {
       a.rollspeed = state_.rates_frd[0];
       a.pitchspeed = state_.rates_frd[1];
       a.yawspeed = state_.rates_frd[2];
-      out->push_back(encoder_(a));
+      out->push_back(encoder(a));
       break;
     }
     case AttitudeQuaternion::kId: {
@@ -400,7 +426,7 @@ void Px4Endpoint::Emit(uint32_t msgid, double t, std::vector<Frame>* out) {
       a.rollspeed = state_.rates_frd[0];
       a.pitchspeed = state_.rates_frd[1];
       a.yawspeed = state_.rates_frd[2];
-      out->push_back(encoder_(a));
+      out->push_back(encoder(a));
       break;
     }
     case LocalPositionNed::kId: {
@@ -412,7 +438,7 @@ void Px4Endpoint::Emit(uint32_t msgid, double t, std::vector<Frame>* out) {
       l.vx = state_.velocity_ned[0];
       l.vy = state_.velocity_ned[1];
       l.vz = state_.velocity_ned[2];
-      out->push_back(encoder_(l));
+      out->push_back(encoder(l));
       break;
     }
     case PositionTargetLocalNed::kId: {
@@ -441,19 +467,19 @@ void Px4Endpoint::Emit(uint32_t msgid, double t, std::vector<Frame>* out) {
       put(sp->yaw, &p.yaw, kIgnoreYaw);
       put(sp->yaw_rate, &p.yaw_rate, kIgnoreYawRate);
       p.type_mask = mask;
-      out->push_back(encoder_(p));
+      out->push_back(encoder(p));
       break;
     }
     case Timesync::kId: {
       Timesync ts;  // a request: tc1 = 0, ts1 = our clock [ns]
       ts.ts1 = static_cast<int64_t>(std::llround(t * 1e9));
-      out->push_back(encoder_(ts));
+      out->push_back(encoder(ts));
       break;
     }
     case ExtendedSysState::kId: {
       ExtendedSysState e;
       e.landed_state = state_.landed ? 1 : 2;  // ON_GROUND, IN_AIR
-      out->push_back(encoder_(e));
+      out->push_back(encoder(e));
       break;
     }
   }

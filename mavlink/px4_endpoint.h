@@ -10,6 +10,7 @@
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -54,6 +55,20 @@ struct OffboardSetpoint {
   double received_s = 0;
 };
 
+// The stream set and default rates of one of PX4's MAVLink links (reference §6.4).
+enum class LinkMode {
+  kOnboard,  // PX4's onboard (API) link, -m onboard: LOCAL_POSITION_NED 30 Hz, ATTITUDE 100 Hz
+  kNormal,   // PX4's normal (GCS) link, -m normal: LOCAL_POSITION_NED 1 Hz, ATTITUDE 15 Hz
+  // What PX4 SITL's GCS link on 14550 carries: normal, plus the `mavlink stream -r 50` of
+  // SITL's start-up script for LOCAL_POSITION_NED, ATTITUDE, ATTITUDE_QUATERNION and
+  // POSITION_TARGET_LOCAL_NED.
+  kSitlGcs,
+};
+
+// One vehicle (commander: arming, modes, the offboard setpoint, failsafe) seen over one or more
+// links, each with its own stream set, rates, SET_MESSAGE_INTERVAL and sequence numbers, as
+// PX4's mavlink instances are. A command on any link acts on the one vehicle; its ACK goes back
+// on that link. Link 0 is the one of Params; AddLink adds the others.
 class Px4Endpoint {
  public:
   struct Params {
@@ -69,10 +84,23 @@ class Px4Endpoint {
   };
   explicit Px4Endpoint(const Params& params);
 
-  // One packet received at time t [s since boot]; replies are appended to out.
-  void Handle(const Packet& p, double t, std::vector<Frame>* out);
-  // The vehicle's state at time t: failsafe and auto-disarm, then every stream that is due.
-  void Tick(double t, const VehicleTelemetry& state, std::vector<Frame>* out);
+  // A further link with `mode`'s streams; returns its index (1, 2, ...).
+  int AddLink(LinkMode mode);
+  int link_count() const { return static_cast<int>(links_.size()); }
+
+  // One packet received on `link` at time t [s since boot]; replies (for that link) are
+  // appended to out.
+  void Handle(const Packet& p, double t, std::vector<Frame>* out, int link = 0);
+  // The vehicle's state at time t: failsafe and auto-disarm, then every stream that is due on
+  // every link; outs[i] takes link i's frames (STATUSTEXT goes to every link). A stream is due
+  // from 1 us before its time on, so that ticks at a simulator's physics steps, whose clock
+  // adds up in floating point, meet every multiple of their period.
+  void Tick(double t, const VehicleTelemetry& state, std::span<std::vector<Frame>* const> outs);
+  // The same for a vehicle with one link.
+  void Tick(double t, const VehicleTelemetry& state, std::vector<Frame>* out) {
+    std::vector<Frame>* outs[] = {out};
+    Tick(t, state, outs);
+  }
 
   bool armed() const { return armed_; }
   const Px4Mode& intended_mode() const { return intended_; }
@@ -80,16 +108,17 @@ class Px4Endpoint {
   bool in_failsafe() const { return failsafe_; }
   // The setpoint the vehicle follows: only while OFFBOARD runs.
   std::optional<OffboardSetpoint> setpoint() const;
-  // A stream's interval [s]; 0 = off.
-  double StreamInterval(uint32_t msgid) const;
+  // A stream's interval [s] on `link`; 0 = off.
+  double StreamInterval(uint32_t msgid, int link = 0) const;
   uint8_t sysid() const { return params_.sysid; }
   // Sends the message msgid (a stream's: LOCAL_POSITION_NED, ATTITUDE, ...) at once with
   // `state`, outside its stream's schedule: for a vehicle whose state jumped (the gym's reset).
-  void SendNow(uint32_t msgid, double t, const VehicleTelemetry& state, std::vector<Frame>* out);
-  // Sends m from this vehicle (its ids and sequence): for extensions built around it.
+  void SendNow(uint32_t msgid, double t, const VehicleTelemetry& state, std::vector<Frame>* out,
+               int link = 0);
+  // Sends m from this vehicle (its ids and `link`'s sequence): for extensions built around it.
   template <class M>
-  void Reply(const M& m, std::vector<Frame>* out) {
-    out->push_back(encoder_(m));
+  void Reply(const M& m, std::vector<Frame>* out, int link = 0) {
+    out->push_back(links_.at(link).encoder(m));
   }
 
  private:
@@ -99,17 +128,22 @@ class Px4Endpoint {
     double interval;
     double next_due;
   };
+  struct LinkState {
+    Encoder encoder;
+    std::vector<Stream> streams;
+  };
   bool StreamFresh(double t) const;
   bool CanRun(const Px4Mode& m, double t) const;
-  uint8_t HandleCommand(const CommandLong& c, double t, std::vector<Frame>* out);
+  uint8_t HandleCommand(const CommandLong& c, double t, std::vector<Frame>* out, int link);
   uint8_t SetMode(uint8_t base_mode, uint8_t main, uint8_t sub, double t);
-  void HandleSetpoint(const SetPositionTargetLocalNed& s, double t, std::vector<Frame>* out);
-  void Emit(uint32_t msgid, double t, std::vector<Frame>* out);
-  void StatusText(uint8_t severity, const std::string& text, std::vector<Frame>* out);
-  Stream* FindStream(uint32_t msgid);
+  void HandleSetpoint(const SetPositionTargetLocalNed& s, double t, std::vector<Frame>* out,
+                      int link);
+  void Emit(uint32_t msgid, double t, std::vector<Frame>* out, int link);
+  void StatusText(uint8_t severity, const std::string& text, std::vector<Frame>* out, int link);
+  Stream* FindStream(uint32_t msgid, int link);
 
   Params params_;
-  Encoder encoder_;
+  std::vector<LinkState> links_;
   bool armed_ = false;
   double armed_at_ = 0;
   bool took_off_ = false;
@@ -119,7 +153,6 @@ class Px4Endpoint {
   bool failsafe_ = false;
   std::optional<OffboardSetpoint> last_setpoint_;
   VehicleTelemetry state_;
-  std::vector<Stream> streams_;
 };
 
 }  // namespace airpilot::mavlink

@@ -1,5 +1,6 @@
 #include "experiments/results/statistics.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -91,6 +92,18 @@ MeanCi MeanWithCi95(const std::vector<double>& values) {
   const double sd = std::sqrt(ss / (r.n - 1));
   r.ci95 = StudentTQuantile(0.975, r.n - 1) * sd / std::sqrt(static_cast<double>(r.n));
   return r;
+}
+
+}  // namespace airpilot::stats
+
+namespace airpilot::stats {
+
+double NearestRankQuantile(std::vector<double> values, double q) {
+  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(values.begin(), values.end());
+  if (q <= 0) return values.front();
+  const auto rank = static_cast<size_t>(std::ceil(q * static_cast<double>(values.size())));
+  return values[std::min(values.size(), std::max<size_t>(rank, 1)) - 1];
 }
 
 }  // namespace airpilot::stats

@@ -14,6 +14,10 @@ struct MeanCi {
 
 MeanCi MeanWithCi95(const std::vector<double>& values);
 
+// The q-quantile (q in [0, 1]) by nearest rank: the smallest value with at least q of the values
+// at or below it (q = 0: the smallest, 1: the largest); NaN for no values.
+double NearestRankQuantile(std::vector<double> values, double q);
+
 // The p-quantile of Student's t with df degrees of freedom (p in (0, 1), df >= 1).
 double StudentTQuantile(double p, double df);
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "envs/frames.h"
 
@@ -21,22 +22,38 @@ bool AllFinite(const std::array<float, 3>& v) {
 
 }  // namespace
 
+std::unique_ptr<Drone> SitlVehicle::MakeDrone(std::shared_ptr<const QuadrotorModel> model,
+                                              const ModelParams& model_params,
+                                              const control::CascadeParams& cascade,
+                                              const disturbances::DisturbanceParams& dist) {
+  const double physics_rate_hz = 1.0 / model->model()->opt.timestep;
+  return std::make_unique<Drone>(std::move(model), model_params, cascade, dist, physics_rate_hz);
+}
+
 SitlVehicle::SitlVehicle(std::unique_ptr<Drone> drone, const Px4Endpoint::Params& params,
-                         const Eigen::Vector3d& home, uint64_t seed)
+                         const Eigen::Vector3d& home, double agent_rate_hz, uint64_t seed)
     : drone_(std::move(drone)),
       endpoint_(params),
       home_(home),
       hold_(drone_->position()),
       rng_(seed, 7) {
+  if (drone_->physics_steps_per_step() != 1) {
+    throw std::logic_error("SitlVehicle: the drone must step one physics step (MakeDrone)");
+  }
+  steps_per_period_ =
+      static_cast<int>(std::lround(1.0 / (agent_rate_hz * drone_->mj_model()->opt.timestep)));
+  if (steps_per_period_ < 1) throw std::logic_error("SitlVehicle: agent rate above physics");
   hold_yaw_ = YawEnu(drone_->attitude());
   flown_ = endpoint_.mode();
   drone_->SetPositionSetpoint(hold_, hold_yaw_);
 }
 
-void SitlVehicle::Handle(const Packet& p, std::vector<Frame>* out) {
+double SitlVehicle::physics_dt() const { return drone_->mj_model()->opt.timestep; }
+
+void SitlVehicle::Handle(const Packet& p, std::vector<Frame>* out, int link) {
   const auto c = Decode<CommandLong>(p);
   if (!c || c->command != kCmdResetEpisode || c->target_system != endpoint_.sysid()) {
-    endpoint_.Handle(p, time(), out);
+    endpoint_.Handle(p, time(), out, link);
     return;
   }
   Eigen::Vector3d ned(c->param1, c->param2, c->param3);
@@ -55,16 +72,16 @@ void SitlVehicle::Handle(const Packet& p, std::vector<Frame>* out) {
   ack.result = mav::kResultAccepted;
   ack.target_system = p.sysid;
   ack.target_component = p.compid;
-  endpoint_.Reply(ack, out);
+  endpoint_.Reply(ack, out, link);
   // The new state at once, before any step: a client (`airpilot fly --sitl-reset`) starts its
   // leg from it, as the env's first observation is that of its reset.
   for (uint32_t id : {LocalPositionNed::kId, Attitude::kId, AttitudeQuaternion::kId}) {
-    SendNow(id, out);
+    SendNow(id, out, link);
   }
 }
 
-void SitlVehicle::SendNow(uint32_t msgid, std::vector<Frame>* out) {
-  endpoint_.SendNow(msgid, time(), Telemetry(), out);
+void SitlVehicle::SendNow(uint32_t msgid, std::vector<Frame>* out, int link) {
+  endpoint_.SendNow(msgid, time(), Telemetry(), out, link);
 }
 
 VehicleTelemetry SitlVehicle::Telemetry() const {
@@ -122,11 +139,23 @@ void SitlVehicle::FlyMode() {
   }
 }
 
-DroneStepResult SitlVehicle::Step(std::vector<Frame>* out) {
+DroneStepResult SitlVehicle::SubStep(std::span<std::vector<Frame>* const> outs) {
   FlyMode();
   const DroneStepResult r = drone_->Step();
-  endpoint_.Tick(time(), Telemetry(), out);
+  endpoint_.Tick(time(), Telemetry(), outs);
   return r;
+}
+
+DroneStepResult SitlVehicle::Step(std::span<std::vector<Frame>* const> outs) {
+  DroneStepResult sum;
+  for (int k = 0; k < steps_per_period_; ++k) {
+    const DroneStepResult r = SubStep(outs);
+    sum.energy_j += r.energy_j;
+    sum.max_tilt_deg = std::max(sum.max_tilt_deg, r.max_tilt_deg);
+    if (sum.contact_geom < 0) sum.contact_geom = r.contact_geom;
+    sum.diverged = r.diverged;
+  }
+  return sum;
 }
 
 }  // namespace airpilot::mavlink

@@ -17,12 +17,13 @@ class SitlVehicleTest : public airpilot::testing::MujocoTest {
   void SetUp() override {
     MujocoTest::SetUp();
     const EnvConfig c = airpilot::testing::TestConfig();
-    auto drone = std::make_unique<Drone>(airpilot::testing::SharedScene(), c.model, c.cascade,
-                                         c.disturbances, c.task.agent_rate_hz);
+    auto drone = SitlVehicle::MakeDrone(airpilot::testing::SharedScene(), c.model, c.cascade,
+                                        c.disturbances);
     drone->Seed(1);
     Rng rng;
     drone->Reset(home_, rng);
-    vehicle_ = std::make_unique<SitlVehicle>(std::move(drone), Px4Endpoint::Params{}, home_);
+    vehicle_ = std::make_unique<SitlVehicle>(std::move(drone), Px4Endpoint::Params{}, home_,
+                                             c.task.agent_rate_hz);
   }
 
   std::vector<Packet> Send(const Frame& f) {
