@@ -127,7 +127,12 @@ add_test(NAME mavlink_node_endpoint
 add_test(NAME mavlink_node_sitl
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/mavlink/node/run.sh check_endpoint.js
                  $<TARGET_FILE:airpilot>)
-set_tests_properties(mavlink_node mavlink_node_endpoint mavlink_node_sitl PROPERTIES TIMEOUT 300)
+# A ground station on `airpilot sitl --gcs` while `airpilot fly` flies on the first link.
+add_test(NAME mavlink_node_gcs
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/mavlink/node/run.sh check_gcs.js
+                 $<TARGET_FILE:airpilot>)
+set_tests_properties(mavlink_node mavlink_node_endpoint mavlink_node_sitl mavlink_node_gcs
+                     PROPERTIES TIMEOUT 300)
 
 # The Python side (Debian's python3, not a virtualenv's): the analysis scripts, the HDF5 schema
 # from h5py and pandas, sweeps under kills, the Slurm array (which starts a local Slurm and
