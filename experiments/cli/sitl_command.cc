@@ -103,8 +103,8 @@ int RunSitl(const SitlOptions& o) {
     }
   }
   const auto model = LoadModel(config);
-  auto drone = mavlink::SitlVehicle::MakeDrone(model, config.model, config.cascade,
-                                               config.disturbances);
+  auto drone =
+      mavlink::SitlVehicle::MakeDrone(model, config.model, config.cascade, config.disturbances);
   drone->Seed(static_cast<uint64_t>(config.vec_env.seed));
   Rng rng(static_cast<uint64_t>(config.vec_env.seed));
   const Eigen::Vector3d home(config.task.start[0], config.task.start[1], RestHeight(*model));
@@ -116,9 +116,9 @@ int RunSitl(const SitlOptions& o) {
 
   // The line a client waits for (stderr, so that --json's stdout stays one object).
   // Home (the local frame's origin) in the arena's ENU: `airpilot fly --origin` takes it.
-  fmt::print(stderr, "sitl: a PX4 quadrotor (sysid 1) on {}{}, home {},{},{} (ENU m){}\n",
-             where[0], o.lockstep ? ", lockstep" : fmt::format(", {} x real time", o.speed),
-             home.x(), home.y(), home.z(),
+  fmt::print(stderr, "sitl: a PX4 quadrotor (sysid 1) on {}{}, home {},{},{} (ENU m){}\n", where[0],
+             o.lockstep ? ", lockstep" : fmt::format(", {} x real time", o.speed), home.x(),
+             home.y(), home.z(),
              links.size() > 1 ? fmt::format("; GCS link {}", where[1]) : std::string());
   std::fflush(stderr);
 

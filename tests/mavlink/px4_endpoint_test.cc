@@ -265,5 +265,100 @@ TEST_F(Px4EndpointTest, AnswersATimesyncRequestWithItsClock) {
   EXPECT_EQ(reply.ts1, 123456789);
 }
 
+// A second link as PX4 SITL's GCS link (`airpilot sitl --gcs`): its own streams, rates and
+// sequence; a command on it acts on the one vehicle and is acknowledged on it alone; its
+// SET_MESSAGE_INTERVAL changes its own stream only.
+TEST(Px4EndpointLinksTest, EachLinkHasItsStreamsAndACommandOnAnyActsOnTheOneVehicle) {
+  Px4Endpoint vehicle(Px4Endpoint::Params{});
+  ASSERT_EQ(vehicle.AddLink(LinkMode::kSitlGcs), 1);
+  ASSERT_EQ(vehicle.link_count(), 2);
+  VehicleTelemetry state;
+  std::vector<std::map<uint32_t, std::vector<Packet>>> sent(2);
+  double t = 0;
+  auto run_until = [&](double end) {
+    for (auto& s : sent) s.clear();
+    for (; t < end - 1e-9; t += 0.001) {
+      std::vector<Frame> out0, out1;
+      std::vector<Frame>* outs[] = {&out0, &out1};
+      vehicle.Tick(t, state, outs);
+      for (const Packet& p : Packets(out0)) sent[0][p.msgid].push_back(p);
+      for (const Packet& p : Packets(out1)) sent[1][p.msgid].push_back(p);
+    }
+  };
+  run_until(1.0);
+  // Sequence numbers are per link: each starts at 0.
+  EXPECT_EQ(sent[0].at(Heartbeat::kId)[0].seq, 0);
+  EXPECT_EQ(sent[1].at(Heartbeat::kId)[0].seq, 0);
+  EXPECT_EQ(sent[0].at(Attitude::kId).size(), 100u);  // onboard
+  EXPECT_EQ(sent[0].at(LocalPositionNed::kId).size(), 30u);
+  EXPECT_EQ(sent[1].at(Heartbeat::kId).size(), 1u);  // SITL's GCS link: normal + its -r 50
+  EXPECT_EQ(sent[1].at(Attitude::kId).size(), 50u);
+  EXPECT_EQ(sent[1].at(AttitudeQuaternion::kId).size(), 50u);
+  EXPECT_EQ(sent[1].at(LocalPositionNed::kId).size(), 50u);
+  EXPECT_EQ(sent[1].at(SysStatus::kId).size(), 1u);
+  EXPECT_EQ(sent[1].count(Timesync::kId), 0u);
+  EXPECT_EQ(sent[1].count(SystemTime::kId), 0u);
+
+  Encoder gcs(255, 190);
+  auto command = [&](int link, uint16_t cmd, float p1, float p2) {
+    CommandLong c;
+    c.target_system = 1;
+    c.target_component = 1;
+    c.command = cmd;
+    c.param1 = p1;
+    c.param2 = p2;
+    std::vector<Frame> out;
+    vehicle.Handle(AsPacket(gcs(c)), t, &out, link);
+    const auto packets = Packets(out);
+    EXPECT_EQ(packets.size(), 1u);
+    const auto ack = Decode<CommandAck>(packets.at(0));
+    EXPECT_TRUE(ack.has_value());
+    EXPECT_EQ(ack->target_system, 255);
+    return ack->result;
+  };
+  EXPECT_EQ(command(1, mav::kCmdComponentArmDisarm, 1, 0), mav::kResultAccepted);
+  EXPECT_TRUE(vehicle.armed());  // the one vehicle, armed from the GCS link
+  EXPECT_EQ(command(1, mav::kCmdSetMessageInterval, LocalPositionNed::kId, 100000),
+            mav::kResultAccepted);
+  EXPECT_DOUBLE_EQ(vehicle.StreamInterval(LocalPositionNed::kId, 1), 0.1);
+  EXPECT_DOUBLE_EQ(vehicle.StreamInterval(LocalPositionNed::kId, 0), 1.0 / 30);
+  run_until(2.0);
+  EXPECT_EQ(sent[1].at(LocalPositionNed::kId).size(), 10u);
+  EXPECT_EQ(sent[0].at(LocalPositionNed::kId).size(), 30u);
+  EXPECT_EQ(command(0, mav::kCmdComponentArmDisarm, 0, 0), mav::kResultAccepted);
+  EXPECT_FALSE(vehicle.armed());  // and disarmed from the other
+  std::vector<Frame> only;
+  EXPECT_THROW(vehicle.Tick(t, state, &only), std::logic_error);  // one output per link
+}
+
+// Ticks at a simulator's physics steps, whose clock adds up in floating point, meet every
+// multiple of a stream's period: 50 Hz at 2 ms steps is every 10th step, never the 11th.
+TEST(Px4EndpointLinksTest, AStreamAtPhysicsStepsLeavesOnEveryMultipleOfItsPeriod) {
+  Px4Endpoint vehicle(Px4Endpoint::Params{});
+  VehicleTelemetry state;
+  Encoder gcs(255, 190);
+  CommandLong c;
+  c.target_system = 1;
+  c.target_component = 1;
+  c.command = mav::kCmdSetMessageInterval;
+  c.param1 = LocalPositionNed::kId;
+  c.param2 = 20000;
+  std::vector<Frame> out;
+  vehicle.Handle(AsPacket(gcs(c)), 0, &out);
+  vehicle.Tick(0, state, &out);  // the first at once, at t = 0
+  double t = 0;
+  std::vector<int> steps;
+  for (int k = 1; k <= 5000; ++k) {
+    t += 0.002;  // as MuJoCo's time adds up
+    out.clear();
+    vehicle.Tick(t, state, &out);
+    for (const Packet& p : Packets(out)) {
+      if (p.msgid == LocalPositionNed::kId) steps.push_back(k);
+    }
+  }
+  ASSERT_EQ(steps.size(), 500u);
+  for (size_t i = 0; i < steps.size(); ++i) EXPECT_EQ(steps[i], 10 * static_cast<int>(i + 1));
+}
+
 }  // namespace
 }  // namespace airpilot::mavlink

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <optional>
 #include <vector>
 
@@ -164,6 +165,51 @@ TEST_F(SitlVehicleTest, TheResetCommandPutsTheDroneWhereItIsToldAndKeepsItsMode)
   EXPECT_NEAR(l.x, 3, 0.1);
   EXPECT_NEAR(l.y, 4, 0.1);
   EXPECT_NEAR(l.z, -SitlVehicle::kTakeoffAltitude, 0.15);
+}
+
+// The streams leave at their own rates, stamped with the physics step they come from, not
+// once per agent period: ATTITUDE at PX4's 100 Hz is 4 per 25 Hz period, 10 ms apart. At 50 Hz
+// (what `airpilot fly` asks for) each period's last LOCAL_POSITION_NED is of the period's end,
+// which is what fly's pacing in lockstep waits for.
+TEST_F(SitlVehicleTest, StreamsLeaveAtTheirRatesFromThePhysicsStepsNotOncePerPeriod) {
+  ASSERT_EQ(vehicle_->steps_per_period(), 20);  // 500 Hz physics, 25 Hz agent
+  std::vector<uint32_t> attitude_ms, position_ms;
+  std::vector<uint32_t> last_position_ms;  // per period
+  auto fly = [&](int periods) {
+    attitude_ms.clear();
+    position_ms.clear();
+    last_position_ms.clear();
+    for (int i = 0; i < periods; ++i) {
+      std::vector<Frame> out;
+      vehicle_->Step(&out);
+      for (const Packet& p : Parse(out)) {
+        if (auto a = Decode<Attitude>(p)) attitude_ms.push_back(a->time_boot_ms);
+        if (auto l = Decode<LocalPositionNed>(p)) position_ms.push_back(l->time_boot_ms);
+      }
+      if (!position_ms.empty()) last_position_ms.push_back(position_ms.back());
+    }
+  };
+  fly(1);  // the first tick sends every stream at once
+  fly(25);
+  ASSERT_EQ(attitude_ms.size(), 100u);  // 1 s at 100 Hz
+  for (size_t i = 1; i < attitude_ms.size(); ++i) {
+    EXPECT_EQ(attitude_ms[i] - attitude_ms[i - 1], 10u) << i;
+  }
+  EXPECT_EQ(position_ms.size(), 30u);  // 30 Hz: at the first physics step past each 33.3 ms
+  CommandLong c;
+  c.target_system = 1;
+  c.target_component = 1;
+  c.command = mav::kCmdSetMessageInterval;
+  c.param1 = LocalPositionNed::kId;
+  c.param2 = 20000;
+  Send(gcs_(c));
+  fly(1);
+  fly(10);
+  ASSERT_EQ(position_ms.size(), 20u);
+  for (size_t i = 0; i < last_position_ms.size(); ++i) {
+    EXPECT_EQ(last_position_ms[i], static_cast<uint32_t>(std::lround(vehicle_->time() * 1e3)) -
+                                       40 * (last_position_ms.size() - 1 - i));
+  }
 }
 
 }  // namespace
