@@ -86,11 +86,12 @@ def main():
     airpilot = os.path.abspath(o.bin)
     pin = ["taskset", "-c", str(o.core)]
 
-    # (a) A leg that cannot settle (a 0.1 mm tolerance) flies for exactly --seconds.
+    # (a) A leg that cannot settle flies for exactly --seconds: a settle needs all but the
+    # first of its steps at the target, 7 m from the start.
     steps = int(round(o.seconds * 25))
     flown, summary, _ = session([], airpilot, ["--speed", "1"],
                                 ["--rate", "25", "--set", f"task.episode_steps={steps}",
-                                 "--set", "task.tolerance=1e-4"])
+                                 "--set", f"task.settle_steps={steps - 1}"])
     link = flown["link_stats"]
     a = {k: link[k] for k in ["control_steps", "latency_ms_median", "latency_ms_p99",
                               "latency_ms_max"]}
