@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "envs/aero_model.h"
@@ -167,7 +168,17 @@ void Drone::SensePhysicsStep() {
   vehicle_.body_rates = frames::FluToFrd(meas.body_rates);
 }
 
-void Drone::SpinRotors() { state_.motors.Update(state_.cascade.outputs().motors, physics_dt_); }
+void Drone::SpinRotors() {
+  if (motors_cut_) {
+    // Below any command, under the armed idle speed (command_offset): the reference speed
+    // clamps to 0 and the rotors spin down to a stop.
+    state_.motors.Update(Eigen::Vector4d::Constant(std::numeric_limits<double>::lowest()),
+                         physics_dt_);
+    state_.cascade.Reset();  // no integrator winds up while nothing flies
+  } else {
+    state_.motors.Update(state_.cascade.outputs().motors, physics_dt_);
+  }
+}
 
 void Drone::ApplyRotorForces(double& energy_j, double& min_cos_tilt) {
   const QuadrotorIds& ids = model_->ids();

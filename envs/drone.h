@@ -82,6 +82,12 @@ class Drone {
   // Setpoints for the cascade (ENU, yaw in rad ENU); held until the next one.
   void SetVelocitySetpoint(const Eigen::Vector3d& velocity, double yaw);
   void SetPositionSetpoint(const Eigen::Vector3d& position, double yaw);
+  // Motors cut (commanded to zero, the rotors spinning down by the motor model, the cascade held
+  // reset as PX4's controllers are while disarmed) or given the cascade's commands again: what a
+  // disarmed PX4 vehicle does (mavlink/sitl). Not part of DroneState: no env cuts its motors, so
+  // a checkpoint never holds it.
+  void SetMotorsCut(bool cut) { motors_cut_ = cut; }
+  bool motors_cut() const { return motors_cut_; }
   // The physics steps of one agent step (stops early once diverged).
   DroneStepResult Step();
   // Step() of n drones (1 to kMaxTogether) at once, physics step by physics step and, within
@@ -138,6 +144,7 @@ class Drone {
   // From SensePhysicsStep to ApplyRotorForces: the truth and the cascade's view of it (NED/FRD).
   disturbances::Measurement truth_;
   control::VehicleState vehicle_;
+  bool motors_cut_ = false;
   int physics_per_step_ = 20;
   double physics_dt_ = 0.002;
   double nominal_mass_ = 1.5;

@@ -105,6 +105,7 @@ VehicleTelemetry SitlVehicle::Telemetry() const {
 void SitlVehicle::FlyMode() {
   const Px4Mode mode = endpoint_.mode();
   const bool armed = endpoint_.armed();
+  drone_->SetMotorsCut(!armed);  // disarmed, PX4's motors stop (in the air too: it falls)
   if (!(mode == flown_) || armed != flown_armed_) {  // a new mode holds where it begins
     hold_ = drone_->position();
     hold_yaw_ = YawEnu(drone_->attitude());

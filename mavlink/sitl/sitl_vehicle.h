@@ -6,7 +6,8 @@
 // How each mode is flown (simpler than PX4's flight tasks; docs/mavlink.md):
 //   OFFBOARD: the setpoint's position if given, else its velocity (an ignored axis 0), and its
 //     yaw if given (else the heading held); yaw_rate and acceleration are not followed.
-//   AUTO.LOITER, POSCTL, ALTCTL, MANUAL, and disarmed: hold the position where the mode began.
+//   AUTO.LOITER, POSCTL, ALTCTL, MANUAL: hold the position where the mode began.
+//   Disarmed: the motors cut (Drone::SetMotorsCut), as PX4's; in the air it falls.
 //   AUTO.TAKEOFF: climb to kTakeoffAltitude (MIS_TAKEOFF_ALT) above home and hold there.
 //   AUTO.LAND: descend at kLandSpeed (MPC_LAND_SPEED) where it is, until landed.
 //   AUTO.RTL: fly to above home at its altitude, then land.

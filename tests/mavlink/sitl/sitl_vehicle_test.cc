@@ -212,5 +212,25 @@ TEST_F(SitlVehicleTest, StreamsLeaveAtTheirRatesFromThePhysicsStepsNotOncePerPer
   }
 }
 
+// Disarmed, PX4's motors stop: standing on the floor the rotors spin down from the reset's
+// hover speed; armed, they spin up and it takes off; disarmed in the air (forced), it falls.
+TEST_F(SitlVehicleTest, DisarmedTheMotorsAreCutAndInTheAirItFalls) {
+  Fly(1, false);
+  EXPECT_TRUE(vehicle_->drone().motors_cut());
+  EXPECT_LT(vehicle_->drone().state().motors.rot_velocity().maxCoeff(), 1.0);  // rad/s: stopped
+  EXPECT_NEAR(vehicle_->drone().position().z(), home_.z(), 0.01);
+  ASSERT_EQ(Command(mav::kCmdComponentArmDisarm, 1), mav::kResultAccepted);
+  ASSERT_EQ(Command(mav::kCmdNavTakeoff), mav::kResultAccepted);
+  LocalPositionNed l = Fly(6, false);
+  EXPECT_FALSE(vehicle_->drone().motors_cut());
+  EXPECT_NEAR(l.z, -SitlVehicle::kTakeoffAltitude, 0.15);
+  ASSERT_EQ(Command(mav::kCmdComponentArmDisarm, 0), mav::kResultTemporarilyRejected);  // in air
+  ASSERT_EQ(Command(mav::kCmdComponentArmDisarm, 0, 21196), mav::kResultAccepted);      // forced
+  l = Fly(0.3, false);
+  EXPECT_GT(l.vz, 1.5);  // NED: falling (g x 0.3 s is 2.9 m/s, less the rotors spinning down)
+  Fly(1.5, false);
+  EXPECT_LT(vehicle_->drone().position().z() - home_.z(), 0.3);  // down on the floor
+}
+
 }  // namespace
 }  // namespace airpilot::mavlink
