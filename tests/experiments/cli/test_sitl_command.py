@@ -24,6 +24,15 @@ def test_sitl_refuses_a_bad_link_naming_it(airpilot):
         assert r.stdout == ""
 
 
+def test_sitl_refuses_a_bad_gcs_link_naming_it(airpilot):
+    for url, why in [("tcp://127.0.0.1:14550", "unknown scheme 'tcp'"),
+                     ("udp://127.0.0.1:0", "bad port '0'")]:
+        r = sitl(airpilot, "--link", "udpin://127.0.0.1:0", "--gcs", url, "--duration", "1")
+        assert r.returncode == 2, (url, r.stderr)
+        assert url in r.stderr and why in r.stderr and "--gcs" in r.stderr, r.stderr
+        assert r.stdout == ""
+
+
 def test_sitl_refuses_a_port_in_use(airpilot):
     with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
         s.bind(("127.0.0.1", 0))
