@@ -39,8 +39,8 @@ function fail(msg) {
 
 async function main() {
   setTimeout(() => fail('no end after 60 s'), 60000).unref();
-  // `airpilot` itself: `airpilot sitl`, the drone flying (its streams tick at the agent rate,
-  // 100 Hz here); else mavlink_codec_tool's vehicle, standing still.
+  // `airpilot` itself: `airpilot sitl`, the drone flying (its streams at their rates, from the
+  // physics steps; agent rate 100 Hz here); else mavlink_codec_tool's vehicle, standing still.
   const sitl = path.basename(tool) === 'airpilot';
   const args = sitl ? ['sitl', '--link', 'udpin://127.0.0.1:0', '--set', 'task.agent_rate_hz=100']
                     : ['vehicle'];

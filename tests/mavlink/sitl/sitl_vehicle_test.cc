@@ -210,6 +210,13 @@ TEST_F(SitlVehicleTest, StreamsLeaveAtTheirRatesFromThePhysicsStepsNotOncePerPer
     EXPECT_EQ(last_position_ms[i], static_cast<uint32_t>(std::lround(vehicle_->time() * 1e3)) -
                                        40 * (last_position_ms.size() - 1 - i));
   }
+  // Asked for faster than the physics rate (1 kHz), ATTITUDE comes at every physics step.
+  c.param1 = Attitude::kId;
+  c.param2 = 1000;
+  Send(gcs_(c));
+  fly(1);
+  fly(2);
+  EXPECT_EQ(attitude_ms.size(), 40u);  // 2 periods of 20 physics steps
 }
 
 // Disarmed, PX4's motors stop: standing on the floor the rotors spin down from the reset's
