@@ -43,5 +43,16 @@ TEST(StatisticsTest, MeanAndCiOverSeeds) {
   EXPECT_DOUBLE_EQ(MeanWithCi95({2.0, 2.0, 2.0}).ci95, 0.0);
 }
 
+TEST(StatisticsTest, NearestRankQuantiles) {
+  const std::vector<double> v = {5, 1, 4, 2, 3, 6, 7, 8, 9, 10};  // unsorted on purpose
+  EXPECT_DOUBLE_EQ(NearestRankQuantile(v, 0.0), 1);
+  EXPECT_DOUBLE_EQ(NearestRankQuantile(v, 0.5), 5);    // rank ceil(5) = 5
+  EXPECT_DOUBLE_EQ(NearestRankQuantile(v, 0.51), 6);   // rank ceil(5.1) = 6
+  EXPECT_DOUBLE_EQ(NearestRankQuantile(v, 0.99), 10);  // rank ceil(9.9) = 10
+  EXPECT_DOUBLE_EQ(NearestRankQuantile(v, 1.0), 10);
+  EXPECT_DOUBLE_EQ(NearestRankQuantile({7}, 0.5), 7);
+  EXPECT_TRUE(std::isnan(NearestRankQuantile({}, 0.5)));
+}
+
 }  // namespace
 }  // namespace airpilot::stats
