@@ -27,9 +27,6 @@
 namespace airpilot {
 namespace {
 
-// train.learner = "sb3": this process becomes `/usr/bin/python3 -m airpilot.sb3_run` (exec, so a
-// sweep's child, a Slurm task and a user's command line all get the same process, its progress
-// lines, log and exit status) with the resolved config written beside the work folder.
 // The folder holding the airpilot Python package, found beside the command as CMake puts it:
 // PREFIX/lib/python3/dist-packages once installed, build/python in a build tree; "" when neither.
 std::string PythonPackageFolder(std::string* tried) {
@@ -45,8 +42,9 @@ std::string PythonPackageFolder(std::string* tried) {
   return "";
 }
 
-int HandToSb3(const RunCommandOptions& o, const std::string& toml, const std::string& file) {
-  namespace fs = std::filesystem;
+}  // namespace
+
+void ExecPythonLearner(const std::vector<std::string>& module_args) {
   std::string tried;
   const std::string package = PythonPackageFolder(&tried);
   if (package.empty()) {
@@ -54,15 +52,6 @@ int HandToSb3(const RunCommandOptions& o, const std::string& toml, const std::st
         "train.learner = \"sb3\" needs the airpilot Python package, "
         "which this build lacks (tried " +
         tried + "; build with -DAIRPILOT_BUILD_PYTHON=ON)");
-  }
-  const std::string work_dir = o.work_dir.empty() ? o.out + ".work" : o.work_dir;
-  fs::create_directories(work_dir);
-  const std::string config_path = (fs::path(work_dir) / "run.toml").string();
-  {
-    std::ofstream file(config_path, std::ios::trunc);
-    file << toml;
-    file.close();
-    if (!file) throw std::runtime_error(config_path + ": cannot write the run's config");
   }
   const char* inherited = std::getenv("PYTHONPATH");
   const std::string path = package + (inherited && *inherited ? ":" + std::string(inherited) : "");
@@ -74,8 +63,33 @@ int HandToSb3(const RunCommandOptions& o, const std::string& toml, const std::st
   for (const char* name : {"OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"}) {
     setenv(name, "1", 1);
   }
-  std::vector<std::string> args = {"/usr/bin/python3", "-m",    "airpilot.sb3_run",
-                                   config_path,        "--out", o.out};
+  std::vector<std::string> args = {"/usr/bin/python3", "-m", "airpilot.sb3_run"};
+  args.insert(args.end(), module_args.begin(), module_args.end());
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::fflush(stdout);
+  execv(argv[0], argv.data());
+  throw std::runtime_error(std::string("cannot start /usr/bin/python3: ") + std::strerror(errno));
+}
+
+namespace {
+
+// train.learner = "sb3": this process becomes `/usr/bin/python3 -m airpilot.sb3_run` (exec, so a
+// sweep's child, a Slurm task and a user's command line all get the same process, its progress
+// lines, log and exit status) with the resolved config written beside the work folder.
+int HandToSb3(const RunCommandOptions& o, const std::string& toml, const std::string& file) {
+  namespace fs = std::filesystem;
+  const std::string work_dir = o.work_dir.empty() ? o.out + ".work" : o.work_dir;
+  fs::create_directories(work_dir);
+  const std::string config_path = (fs::path(work_dir) / "run.toml").string();
+  {
+    std::ofstream file(config_path, std::ios::trunc);
+    file << toml;
+    file.close();
+    if (!file) throw std::runtime_error(config_path + ": cannot write the run's config");
+  }
+  std::vector<std::string> args = {config_path, "--out", o.out};
   if (!o.work_dir.empty()) args.insert(args.end(), {"--work-dir", o.work_dir});
   // The config is copied into the work folder: its paths still resolve from where it was.
   std::error_code ec;
@@ -88,12 +102,8 @@ int HandToSb3(const RunCommandOptions& o, const std::string& toml, const std::st
   if (o.threads > 0) args.insert(args.end(), {"--threads", std::to_string(o.threads)});
   if (o.progress) args.push_back("--progress");
   if (o.common.json) args.push_back("--json");
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  std::fflush(stdout);
-  execv(argv[0], argv.data());
-  throw std::runtime_error(std::string("cannot start /usr/bin/python3: ") + std::strerror(errno));
+  ExecPythonLearner(args);
+  return kExitFailure;  // not reached: ExecPythonLearner replaces this process or throws
 }
 
 }  // namespace

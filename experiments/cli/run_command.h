@@ -4,6 +4,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "experiments/cli/cli_common.h"
 #include "experiments/config/env_setup.h"
@@ -31,5 +32,11 @@ struct RunCommandOptions {
 // as the command's errors (RunGuarded turns them into messages and codes). train.learner = sb3
 // replaces this process with the Python learner (exec), which then ends it with its own status.
 int RunOne(const RunCommandOptions& o);
+
+// Replaces this process with `/usr/bin/python3 -m airpilot.sb3_run ARGS` (the airpilot package,
+// found beside this executable, first on PYTHONPATH; one OpenMP / BLAS thread); returns only by
+// throwing: BadInputError when this build has no Python package, std::runtime_error when python3
+// cannot be started. RunOne's SB3 runs and `airpilot worker --learner sb3` start it so.
+void ExecPythonLearner(const std::vector<std::string>& module_args);
 
 }  // namespace airpilot
