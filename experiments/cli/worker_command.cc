@@ -7,6 +7,10 @@
 // "worker started" and "worker finished CODE" (its exit code) on stdout. The worker exits at the
 // end of stdin, and after a run that rendered (a process keeps the GL backend it first used); a
 // run with train.learner = sb3 replaces it with the Python learner, whose exit ends that run.
+// With --learner sb3 (the sweep's worker for SB3 runs) it becomes at once the Python learner's
+// worker (`python3 -m airpilot.sb3_run --worker`: the same jobs and lines, torch and SB3 imported
+// once for all its runs); when that cannot start (no Python package in this build), it runs the
+// jobs itself, each failing as `airpilot run` fails it.
 // Not for users: hidden from --help.
 #include <fcntl.h>
 #include <fmt/format.h>
@@ -18,6 +22,7 @@
 #include <cstdio>
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include "envs/render/gl_context.h"
 #include "experiments/cli/run_command.h"
@@ -28,6 +33,7 @@ namespace {
 struct WorkerOptions {
   std::string videos_dir;
   std::string train_store;
+  std::string learner;  // "sb3": the Python learner's worker
   int threads = 0;
 };
 
@@ -83,6 +89,16 @@ int RunWorker(const WorkerOptions& w) {
   // Die with the sweep, as a run's child does (run_command.cc).
   prctl(PR_SET_PDEATHSIG, SIGTERM);
   if (getppid() == 1) return kExitFailure;
+  if (w.learner == "sb3") {
+    std::vector<std::string> args = {"--worker", "--videos-dir", w.videos_dir, "--train-store",
+                                     w.train_store};
+    if (w.threads > 0) args.insert(args.end(), {"--threads", std::to_string(w.threads)});
+    try {
+      ExecPythonLearner(args);
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "airpilot worker: {}; running the jobs here\n", e.what());
+    }
+  }
   const auto models = std::make_shared<ModelCache>();  // each model parsed once per worker
   for (;;) {
     std::array<std::string, 5> job;
@@ -107,6 +123,8 @@ void RegisterWorkerCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--videos-dir", options->videos_dir, "folder for the runs' [render] videos");
   cmd->add_option("--train-store", options->train_store, "the runs' shared training store");
   cmd->add_option("--threads", options->threads, "VecEnv threads")->check(CLI::Range(1, 1024));
+  cmd->add_option("--learner", options->learner, "sb3: the Python learner's worker")
+      ->check(CLI::IsMember({"sb3"}));
   cmd->callback([options, exit_code] {
     *exit_code = RunGuarded("worker", [&] { return RunWorker(*options); });
   });

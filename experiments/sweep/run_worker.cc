@@ -32,15 +32,17 @@ std::string PartRunId(const std::string& part) {
 }
 
 RunWorker::RunWorker(const std::string& binary, int threads, const std::string& videos_dir,
-                     const std::string& train_store) {
+                     const std::string& train_store, const std::string& learner)
+    : kind_(learner) {
   ProcessOptions o;
   o.in = ProcessOptions::Stream::kPipe;
   o.out = ProcessOptions::Stream::kPipe;
   o.err = ProcessOptions::Stream::kCapture;  // the worker's own errors; runs write their logs
-  process_ = std::make_unique<Subprocess>(
-      std::vector<std::string>{binary, "worker", "--threads", std::to_string(threads),
-                               "--videos-dir", videos_dir, "--train-store", train_store},
-      o);
+  std::vector<std::string> args{
+      binary,         "worker",   "--threads",     std::to_string(threads),
+      "--videos-dir", videos_dir, "--train-store", train_store};
+  if (!learner.empty()) args.insert(args.end(), {"--learner", learner});
+  process_ = std::make_unique<Subprocess>(args, o);
 }
 
 bool RunWorker::Queue(const PlannedRun& run, const std::string& parts_dir) {
@@ -96,6 +98,7 @@ void RunWorker::ReadProgress(const OnStarted& on_started, const OnProgress& on_p
       for (Job& job : jobs_) {
         if (!job.started) {
           job.started = true;
+          ever_started_ = true;
           on_started(*job.run);
           break;
         }

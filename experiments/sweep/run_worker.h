@@ -43,9 +43,18 @@ class RunWorker {
   // that it starts the moment the previous one ends instead of after a round trip to us.
   static constexpr size_t kDepth = 2;
 
-  // Starts the worker; throws std::runtime_error when it cannot be started.
+  // Starts the worker; throws std::runtime_error when it cannot be started. learner "sb3": the
+  // Python learner's worker (`airpilot worker --learner sb3`), for runs with that learner only.
   RunWorker(const std::string& binary, int threads, const std::string& videos_dir,
-            const std::string& train_store);
+            const std::string& train_store, const std::string& learner = "");
+
+  // The worker that takes `run`: "sb3" for a run trained by SB3, "" for every other.
+  static std::string KindOf(const PlannedRun& run) { return run.learner == "sb3" ? "sb3" : ""; }
+  const std::string& kind() const { return kind_; }
+  // Whether it ever said "worker started": one that ended before that never ran a job.
+  bool ever_started() const { return ever_started_; }
+  // What the ended worker wrote on its own stderr (its errors, not a run's).
+  std::string Describe() const { return ended_ ? ended_->Describe() : ""; }
 
   // Hands the worker a run after those it holds (fewer than kDepth, and alive); false if the
   // worker has gone.
@@ -75,6 +84,8 @@ class RunWorker {
     bool started = false;     // the worker said "worker started"
     std::optional<int> code;  // ... and "worker finished CODE"
   };
+  std::string kind_;
+  bool ever_started_ = false;
   std::unique_ptr<Subprocess> process_;
   std::deque<Job> jobs_;  // handed over, in order; at most one started and not finished
   std::optional<ProcessResult> ended_;

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "experiments/config/config_loader.h"
+#include "experiments/config/controllers.h"
 #include "experiments/config/toml_writer.h"
 #include "experiments/sweep/run_config.h"
 #include "experiments/sweep/stable_id.h"
@@ -110,6 +111,7 @@ void ExpandProduct(const std::string& path, const std::vector<std::string>& sets
       run.index = e.next_index++;
       run.seed = seed;
       run.controller = config.run.controller;
+      if (FindController(config.run.controller).needs_policy) run.learner = config.train.learner;
       run.config_toml = e.toml.Write(sections);
       run.inputs = e.inputs.Of(config.env.model.path, config.env.model.folder);
       run.config_folder = config.env.model.folder;

@@ -52,6 +52,7 @@ struct PlannedRun {
   std::string id;
   int seed = 0;
   std::string controller;
+  std::string learner;  // train.learner of a run whose controller trains ("" when it trains none)
   std::map<std::string, std::string> axes;  // key -> value, "run.seed" included when swept
   std::string config_toml;                  // fully resolved
   RunInputs inputs;                         // the model files it reads, hashed into the id

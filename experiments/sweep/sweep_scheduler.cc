@@ -114,8 +114,11 @@ class SweepExecution {
   // BadInputError naming the file when a run in `root` read another version of a file
   // the planned runs read (by name: RunInput::name).
   void CheckInputsUnchanged(const h5::Group& root, const std::string& source);
-  // Hands queued runs to a worker until it holds RunWorker::kDepth.
+  // Hands queued runs of the worker's kind (RunWorker::KindOf) to it, in queue order, until it
+  // holds RunWorker::kDepth.
   void Feed(RunWorker& worker);
+  // Whether a queued run is of that kind of worker.
+  bool Queued(const std::string& kind) const;
   void FinishRun(const PlannedRun& run, const RunFiles& files, const ProcessResult& result);
   void ReadProgress();
   void ReapFinished();
@@ -263,11 +266,21 @@ void SweepExecution::KeepDamagedSnapshots() {
 }
 
 void SweepExecution::Feed(RunWorker& worker) {
-  while (!queue_.empty() && worker.held() < RunWorker::kDepth) {
-    if (!worker.Queue(*queue_.front(), parts_dir_)) return;  // the worker has gone: reaped below
-    queue_.pop_front();
+  auto next = queue_.begin();
+  while (worker.held() < RunWorker::kDepth) {
+    next = std::find_if(next, queue_.end(), [&](const PlannedRun* r) {
+      return RunWorker::KindOf(*r) == worker.kind();
+    });
+    if (next == queue_.end()) return;
+    if (!worker.Queue(**next, parts_dir_)) return;  // the worker has gone: reaped below
+    next = queue_.erase(next);
     ++held_;
   }
+}
+
+bool SweepExecution::Queued(const std::string& kind) const {
+  return std::any_of(queue_.begin(), queue_.end(),
+                     [&](const PlannedRun* r) { return RunWorker::KindOf(*r) == kind; });
 }
 
 void SweepExecution::FinishRun(const PlannedRun& run, const RunFiles& files,
@@ -325,8 +338,20 @@ void SweepExecution::ReapFinished() {
       FinishRun(*done->run, done->files, done->result);
     }
     // Handed over but never started (the worker ended first): back to the front of the queue.
-    const std::vector<const PlannedRun*> unstarted = worker->TakeUnstarted();
+    std::vector<const PlannedRun*> unstarted = worker->TakeUnstarted();
     held_ -= static_cast<int>(unstarted.size());
+    if (!unstarted.empty() && !worker->ever_started() && !StopRequested()) {
+      // A worker that ended before its first run would end so again: that run fails with its
+      // words, instead of a new worker being started for it forever.
+      const PlannedRun& run = *unstarted.front();
+      unstarted.erase(unstarted.begin());
+      progress_.Clear();
+      const std::string why = "its worker ended before starting it: " + worker->Describe();
+      failed_to_commit_.push_back(FailedRecord(run, why));
+      ++outcome_.failed;
+      log_.error("run {} ({}, seed {}) failed ({})", run.id, run.controller, run.seed, why);
+      progress_.RunEnded(run.id, false);
+    }
     queue_.insert(queue_.begin(), unstarted.begin(), unstarted.end());
   }
   for (auto it = workers_.begin(); it != workers_.end();) {
@@ -399,16 +424,20 @@ void SweepExecution::RunChildren() {
         if (!worker->ended()) Feed(*worker);
       }
       while (!queue_.empty() && static_cast<int>(workers_.size()) < jobs) {
-        // The runs' shared training store lives with the parts: it goes when they go.
+        // The runs' shared training store lives with the parts: it goes when they go. Its kind
+        // is the next run's: an SB3 run's worker is Python's, kept for the SB3 runs after it.
+        const std::string kind = RunWorker::KindOf(*queue_.front());
         workers_.push_back(std::make_unique<RunWorker>(binary_, threads_, o_.out + ".videos",
-                                                       (fs::path(parts_dir_) / "train").string()));
-        log_.debug("worker {} started", workers_.back()->pid());
+                                                       (fs::path(parts_dir_) / "train").string(),
+                                                       kind));
+        log_.debug("worker {} ({}) started", workers_.back()->pid(), kind.empty() ? "C++" : kind);
         Feed(*workers_.back());
       }
     }
-    // Workers with nothing left to do exit at the end of their input.
-    if (queue_.empty() || stopping) {
-      for (auto& worker : workers_) worker->Close();
+    // Workers with nothing left of their kind to do exit at the end of their input (making room
+    // for a worker of the other kind).
+    for (auto& worker : workers_) {
+      if (stopping || !Queued(worker->kind())) worker->Close();
     }
     // Wake on progress output or an exit (pidfd), else every 100 ms for the progress bar.
     std::vector<pollfd> fds;

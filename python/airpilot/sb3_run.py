@@ -12,6 +12,17 @@ cannot resume bitwise, so a run without its snapshot trains from the start (snap
 goes): a sweep lists the largest budget first. The snapshot at T is the policy a run with budget T
 trains, as PPO's learning does not depend on its total budget (constant rate and clip range).
 
+Worker mode (`python3 -m airpilot.sb3_run --worker`, started by a sweep's `airpilot worker
+--learner sb3`): the jobs of `airpilot worker` (five NUL-terminated paths each: config, results
+file, work folder, log, config folder) read from stdin and run in turn by the same code as one
+run, each with its stderr in its log, between the lines "worker started" and "worker finished
+CODE" on stdout, so that torch and SB3 are imported once per worker instead of once per run. Every
+run starts from the same global state (Python's, NumPy's and torch's random generators seeded
+from its config, torch's thread counts and grad mode set), so its numbers are those of a run in a
+fresh process. The worker exits at the end of stdin, and after a run that rendered videos (a
+process keeps the GL backend it first used); a crash ends it with the run in flight, which the
+sweep then records as failed, handing the rest to a new worker.
+
 Threads: --threads (or vec_env.threads) are the VecEnv's; torch runs one intra-op and one inter-op
 thread, and `airpilot run` starts this module with OMP_NUM_THREADS, OPENBLAS_NUM_THREADS and
 MKL_NUM_THREADS = 1: the networks are too small to split, and idle OpenMP workers spin (with 2
@@ -21,6 +32,7 @@ torch threads a run took about 7 x the CPU time of one: docs/performance.md, iss
 import argparse
 import contextlib
 import fcntl
+import gc
 import json
 import math
 import os
@@ -35,8 +47,10 @@ NO_SB3 = ("train.learner = \"sb3\" needs Gymnasium and Stable-Baselines3 on PYTH
 
 def parse(argv):
     p = argparse.ArgumentParser(prog="airpilot.sb3_run", description=__doc__.split("\n\n")[0])
-    p.add_argument("file", help="run config (TOML), as `airpilot run` takes it")
-    p.add_argument("--out", required=True, help="results file to write (HDF5)")
+    p.add_argument("file", nargs="?", help="run config (TOML), as `airpilot run` takes it")
+    p.add_argument("--out", help="results file to write (HDF5)")
+    p.add_argument("--worker", action="store_true",
+                   help="run the jobs of `airpilot worker` from stdin, one after another")
     p.add_argument("--work-dir", default="", help="kept for `airpilot run`'s arguments")
     p.add_argument("--config-folder", default="",
                    help="where the config's relative paths resolve (default: its own folder)")
@@ -45,7 +59,12 @@ def parse(argv):
     p.add_argument("--train-store", default="", help="training store shared with other runs")
     p.add_argument("--progress", action="store_true", help="print progress lines on stdout")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
-    return p.parse_args(argv)
+    args = p.parse_args(argv)
+    if args.worker and (args.file or args.out):
+        p.error("--worker takes its runs from stdin: no CONFIG or --out")
+    if not args.worker and not (args.file and args.out):
+        p.error("the following arguments are required: file, --out")
+    return args
 
 
 def progress_printer(enabled):
@@ -160,12 +179,25 @@ def limit_torch_threads():
         torch.set_num_interop_threads(1)
 
 
+def reset_global_state(config):
+    """What a run in a fresh process starts from, whatever runs came before it in this one: the
+    random generators of Python, NumPy and torch seeded as SB3 seeds them (from ppo.seed; SB3
+    seeds them again when it builds the model), gradients on, one torch thread."""
+    import torch
+    from stable_baselines3.common.utils import set_random_seed
+    limit_torch_threads()
+    torch.set_grad_enabled(True)
+    seed = config.get("ppo", {}).get("seed")
+    set_random_seed(int(seed) if seed is not None else 0)
+
+
 def run(args):
     from . import _core, _sb3
     start = time.monotonic()
     limit_torch_threads()
     session = _core.Sb3Run(args.file, args.out, args.threads, args.config_folder)
     config = tomllib.loads(session.config_toml)
+    reset_global_state(config)
     emit = progress_printer(args.progress)
     model, env = train_or_load(session, args, config, emit)
     policy = _sb3.deterministic_policy(model, env)
@@ -183,8 +215,8 @@ def run(args):
     return 0
 
 
-def main(argv=None):
-    args = parse(sys.argv[1:] if argv is None else argv)
+def execute(args):
+    """One run: its exit status, its errors on stderr (as `airpilot run`'s)."""
     try:
         import stable_baselines3  # noqa: F401
     except ImportError as e:
@@ -201,6 +233,87 @@ def main(argv=None):
     finally:
         if not args.work_dir and os.path.isdir(args.out + ".work"):
             shutil.rmtree(args.out + ".work", ignore_errors=True)
+
+
+def read_jobs(fd):
+    """`airpilot worker`'s jobs from fd: five NUL-terminated fields each, until the end of the
+    input (a partial job is no job)."""
+    pending, fields = b"", []
+    while True:
+        chunk = os.read(fd, 65536)
+        if not chunk:
+            return
+        pending += chunk
+        *complete, pending = pending.split(b"\0")
+        for field in complete:
+            fields.append(os.fsdecode(field))
+            if len(fields) == 5:
+                yield fields
+                fields = []
+
+
+@contextlib.contextmanager
+def stderr_to(path):
+    """This process's stderr (fd 2: Python's and the C++ core's) in `path` while inside."""
+    sys.stderr.flush()
+    saved = os.dup(2)
+    try:
+        fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC | os.O_CLOEXEC, 0o644)
+    except OSError:
+        fd = -1
+    if fd >= 0:
+        os.dup2(fd, 2)
+        os.close(fd)
+    try:
+        yield
+    finally:
+        sys.stderr.flush()
+        os.dup2(saved, 2)
+        os.close(saved)
+
+
+def job_arguments(worker, job):
+    """The arguments `airpilot run` hands a sweep's SB3 run (run_command.cc's HandToSb3)."""
+    config, out, work, _, folder = job
+    argv = [config, "--out", out, "--work-dir", work, "--config-folder", folder, "--progress"]
+    if worker.videos_dir:
+        argv += ["--videos-dir", worker.videos_dir]
+    if worker.train_store:
+        argv += ["--train-store", worker.train_store]
+    if worker.threads > 0:
+        argv += ["--threads", str(worker.threads)]
+    return parse(argv)
+
+
+def renders(config_path):
+    try:
+        with open(config_path, "rb") as f:
+            return int(tomllib.load(f).get("render", {}).get("videos", 0)) > 0
+    except (OSError, ValueError):
+        return False
+
+
+def work(worker):
+    """The worker loop (see the module's text); returns its exit status."""
+    for job in read_jobs(sys.stdin.fileno()):
+        print("worker started", flush=True)
+        if not all(job):
+            code = 2
+            print("airpilot worker: a job needs five non-empty paths (config, out, work dir, log, "
+                  "config folder)", file=sys.stderr, flush=True)
+        else:
+            with stderr_to(job[3]):
+                code = execute(job_arguments(worker, job))
+        gc.collect()  # the run's model, envs and buffers, before the next run builds its own
+        print(f"worker finished {code}", flush=True)
+        if all(job) and renders(job[0]):
+            break  # the next run gets a fresh process (and GL backend)
+    return 0
+
+
+def main(argv=None):
+    args = parse(sys.argv[1:] if argv is None else argv)
+    return work(args) if args.worker else execute(args)
 
 
 if __name__ == "__main__":

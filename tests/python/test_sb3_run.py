@@ -363,3 +363,160 @@ def test_a_flipped_byte_in_the_curves_of_an_sb3_snapshot_is_refused(tmp_path):
         curves.write_bytes(bytes(damaged))
         with pytest.raises(ValueError, match="64.curves: corrupt: its CRC-32 does not match"):
             session.load_curves(str(curves))
+
+
+def run_data(path):
+    """Every dataset and attribute of a results file's one run but its wall_s: what a rerun of
+    the same run must reproduce bit for bit."""
+    import numpy as np
+    data = {}
+    with h5py.File(path, "r") as f:
+        (run,) = f["runs"].values()
+
+        def visit(name, item):
+            for key, value in item.attrs.items():
+                if key != "wall_s":
+                    data[f"{name}@{key}"] = np.asarray(value).tobytes()
+            if isinstance(item, h5py.Dataset):
+                data[name] = np.asarray(item[()]).tobytes()
+
+        visit("", run)
+        run.visititems(visit)
+    return data
+
+
+def worker_jobs(folder, configs):
+    """`airpilot worker`'s stdin for these configs (five NUL-terminated paths per job) and the
+    jobs' files: config, results file, work folder, log, config folder."""
+    jobs, text = [], b""
+    for name, config in configs:
+        toml = folder / f"{name}.toml"
+        toml.write_text(config)
+        job = [str(toml), str(folder / f"{name}.h5"), str(folder / name), str(folder / f"{name}.log"),
+               str(folder)]
+        jobs.append(job)
+        text += b"".join(os.fsencode(field) + b"\0" for field in job)
+    return jobs, text
+
+
+# Imported by every python3 the sweep starts when first on its PYTHONPATH: notes the process's
+# start in PROBE_STARTS; with PROBE_FAIL = "raise" or "segv", the second run of the process that
+# opens a training-store lock raises or dies by SIGSEGV there, once (PROBE_MARKER).
+START_PROBE = """
+import os, signal, sys
+
+with open(os.environ["PROBE_STARTS"], "a") as f:
+    f.write(f"{os.getpid()}\\n")
+_locks = [0]
+
+def _hook(event, args):
+    if event != "open" or not isinstance(args[0], str) or not args[0].endswith(os.sep + "lock"):
+        return
+    _locks[0] += 1
+    marker = os.environ.get("PROBE_MARKER", "")
+    if _locks[0] == 2 and os.environ.get("PROBE_FAIL") and not os.path.exists(marker):
+        open(marker, "w").close()
+        if os.environ["PROBE_FAIL"] == "segv":
+            os.kill(os.getpid(), signal.SIGSEGV)
+        raise RuntimeError("probe: this run fails")
+
+sys.addaudithook(_hook)
+"""
+
+
+def probed_environment(tmp_path, fail=""):
+    probe = tmp_path / "probe"
+    probe.mkdir(exist_ok=True)
+    (probe / "sitecustomize.py").write_text(START_PROBE)
+    env = environment()
+    env["PYTHONPATH"] = f"{probe}:{PYDEPS}"
+    env.update(PROBE_STARTS=str(tmp_path / "starts"), PROBE_FAIL=fail,
+               PROBE_MARKER=str(tmp_path / "failed_once"))
+    return env
+
+
+def python_starts(tmp_path):
+    path = tmp_path / "starts"
+    return len(path.read_text().split()) if path.exists() else 0
+
+
+def test_a_run_done_second_in_a_reused_worker_equals_the_run_done_alone(tmp_path):
+    """`airpilot worker --learner sb3` runs its jobs in one Python process (torch and SB3
+    imported once); the second job's results file is, bit for bit, that of the same run done
+    alone by `airpilot run` in a fresh process: nothing of the first run carries over."""
+    if not os.path.isdir(os.path.join(PYDEPS, "stable_baselines3")):
+        pytest.skip(NO_PYDEPS)
+    second = STORE_RUN.replace("[evaluation]\nepisodes = 2\ntrajectories = 0",
+                               "[evaluation]\nepisodes = 3\ntrajectories = 2")
+    first = "[run]\nseed = 3\n" + second.replace("n_epochs = 2", "n_epochs = 3")
+    (tmp_path / "alone.toml").write_text(second)
+    env = probed_environment(tmp_path)
+    r = subprocess.run([AIRPILOT, "run", str(tmp_path / "alone.toml"), "--out",
+                        str(tmp_path / "alone.h5"), "--threads", "1", "--train-store",
+                        str(tmp_path / "store_alone")], env=env, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert python_starts(tmp_path) == 1
+    jobs, stdin = worker_jobs(tmp_path, [("first", first), ("second", second)])
+    r = subprocess.run([AIRPILOT, "worker", "--learner", "sb3", "--threads", "1", "--videos-dir",
+                        str(tmp_path / "videos"), "--train-store", str(tmp_path / "store")],
+                       input=stdin, env=env, capture_output=True)
+    assert r.returncode == 0, r.stderr
+    lines = [line for line in r.stdout.decode().splitlines() if line.startswith("worker")]
+    assert lines == ["worker started", "worker finished 0"] * 2, r.stdout
+    assert python_starts(tmp_path) == 2  # the one of `airpilot run` and the worker's one
+    assert run_data(jobs[0][1]) != run_data(jobs[1][1])
+    assert run_data(jobs[1][1]) == run_data(tmp_path / "alone.h5")
+
+
+SB3_SWEEP = STORE_RUN.replace("timesteps = 512", "timesteps = 256").replace(
+    "checkpoint_interval = 256", "checkpoint_interval = 128") + """
+[sweep]
+name = "sb3_workers"
+seeds = 3
+"""
+
+
+def sb3_sweep(tmp_path, env, *extra):
+    path = tmp_path / "sb3.toml"
+    path.write_text(SB3_SWEEP)
+    out = tmp_path / "sb3.h5"
+    r = subprocess.run([AIRPILOT, "sweep", str(path), "--out", str(out), "--jobs", "1", *extra],
+                       env=env, capture_output=True, text=True)
+    statuses = {}
+    if out.exists():
+        with h5py.File(out, "r") as f:
+            statuses = {int(run.attrs["seed"]): (run.attrs["status"], run.attrs.get("error", ""))
+                        for run in f["runs"].values()}
+    return r, statuses
+
+
+@pytest.mark.parametrize("fail", ["raise", "segv"])
+def test_a_failing_sb3_run_fails_alone_and_the_worker_goes_on_or_is_replaced(tmp_path, fail):
+    """A sweep's SB3 runs share one Python worker. The second of three raises (its error in its
+    log and the results file, the worker goes on: one Python process) or dies by SIGSEGV (the
+    run is recorded killed by signal 11, a new worker takes the third: two processes); the other
+    runs complete, and --resume completes the failed one."""
+    if not os.path.isdir(os.path.join(PYDEPS, "stable_baselines3")):
+        pytest.skip(NO_PYDEPS)
+    r, statuses = sb3_sweep(tmp_path, probed_environment(tmp_path, fail))
+    assert r.returncode == 1, r.stderr
+    failed = [seed for seed, (status, _) in statuses.items() if status == "failed"]
+    assert len(statuses) == 3 and len(failed) == 1, statuses
+    error = statuses[failed[0]][1]
+    assert ("RuntimeError: probe: this run fails" if fail == "raise" else "signal 11") in error
+    assert python_starts(tmp_path) == (1 if fail == "raise" else 2)
+    r, statuses = sb3_sweep(tmp_path, probed_environment(tmp_path, fail), "--resume")
+    assert r.returncode == 0, r.stderr
+    assert [status for status, _ in statuses.values()] == ["complete"] * 3
+
+
+def test_a_sweep_imports_torch_once_per_worker_not_once_per_run(tmp_path):
+    """Three SB3 runs, one at a time: one Python process (the worker's), where each run had its
+    own before."""
+    if not os.path.isdir(os.path.join(PYDEPS, "stable_baselines3")):
+        pytest.skip(NO_PYDEPS)
+    r, statuses = sb3_sweep(tmp_path, probed_environment(tmp_path))
+    assert r.returncode == 0, r.stderr
+    assert [status for status, _ in statuses.values()] == ["complete"] * 3
+    assert python_starts(tmp_path) == 1
+

@@ -118,5 +118,18 @@ TEST_F(SweepSchedulerTest, StopsOnItsTokenAndASecondCallStartsClean) {
   EXPECT_EQ(Disposition(SIGTERM).sa_handler, term_before);
 }
 
+TEST(OrderLongestFirstTest, ARunsLearnerIsSetOnlyWhenItsControllerTrains) {
+  airpilot::testing::TempDir temp("order_longest_first");
+  const std::string file = (temp.path() / "learners.toml").string();
+  std::ofstream(file) << "[sweep]\nname = \"l\"\nseeds = 1\n\n[sweep.groups.p]\n"
+                         "\"run.controller\" = [\"airpilot\"]\n\"train.learner\" = [\"ppo\", "
+                         "\"sb3\"]\n\n[sweep.groups.f]\n\"run.controller\" = [\"px4-default\"]\n";
+  const SweepPlan plan = PlanSweep(file, {});
+  ASSERT_EQ(plan.runs.size(), 3u);
+  EXPECT_EQ(plan.runs[0].learner, "ppo");
+  EXPECT_EQ(plan.runs[1].learner, "sb3");
+  EXPECT_EQ(plan.runs[2].learner, "");
+}
+
 }  // namespace
 }  // namespace airpilot
