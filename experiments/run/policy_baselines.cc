@@ -35,16 +35,21 @@ std::function<void(int, const DroneEnv&)> RecordGainSchedule(const EnvConfig& co
 
 agents::Gains SteadyStateGains(const PolicyFunction& policy, const RunConfig& config,
                                std::shared_ptr<const QuadrotorModel> model) {
+  return SteadyStateGains(
+      RowByRow(policy, config.env.task.ObservationSize(), TaskParams::kActionSize), config,
+      std::move(model));
+}
+
+agents::Gains SteadyStateGains(const BatchPolicyFunction& policy, const RunConfig& config,
+                               std::shared_ptr<const QuadrotorModel> model) {
   const int window = config.env.task.settle_steps;
   std::vector<std::vector<agents::Gains>> flown(config.train.eval_episodes);
-  const EvaluationResult r = Evaluate(
-      model, config.env,
-      [&] { return std::make_unique<PolicyController>(policy, "airpilot", "gains"); },
-      config.train.eval_episodes, static_cast<uint64_t>(config.train.eval_seed), std::nullopt,
-      [&](int k, const DroneEnv& env) {
-        const PidGains& g = env.task_state().gains;
-        flown[k].push_back({g.kp, g.ki, g.kd});
-      });
+  const EvaluationResult r = EvaluateTogether(model, config.env, policy, config.train.eval_episodes,
+                                              static_cast<uint64_t>(config.train.eval_seed),
+                                              std::nullopt, [&](int k, const DroneEnv& env) {
+                                                const PidGains& g = env.task_state().gains;
+                                                flown[k].push_back({g.kp, g.ki, g.kd});
+                                              });
   agents::Gains sum{0, 0, 0};
   int legs = 0;
   for (size_t k = 0; k < r.legs.size(); ++k) {
@@ -83,7 +88,8 @@ ControllerFactory MakePolicyBaseline(const std::string& name,
 
 ControllerFactory MakePolicyBaseline(const std::string& name, PolicyFunction policy,
                                      const RunConfig& config,
-                                     std::shared_ptr<const QuadrotorModel> model) {
+                                     std::shared_ptr<const QuadrotorModel> model,
+                                     const BatchPolicyFunction& batch) {
   const std::string& mode = config.env.task.action_mode;
   const ControllerInfo& info = FindController(name);
   const std::string& needed = info.action_mode;
@@ -97,7 +103,8 @@ ControllerFactory MakePolicyBaseline(const std::string& name, PolicyFunction pol
     return [policy, name, mode] { return std::make_unique<PolicyController>(policy, name, mode); };
   }
   if (info.build == ControllerBuild::kSteadyState) {
-    const agents::Gains g = SteadyStateGains(policy, config, model);
+    const agents::Gains g =
+        batch ? SteadyStateGains(batch, config, model) : SteadyStateGains(policy, config, model);
     const PidGains gains{g[0], g[1], g[2]};
     const PidGainBounds bounds = config.env.task.gain_bounds();
     return [gains, bounds] { return std::make_unique<agents::FixedPidController>(gains, bounds); };

@@ -27,7 +27,11 @@ struct GainSample {
 
 // The steady-state gains: fly the policy over the evaluation targets of config.train; for each
 // leg that settled, the mean gains over its settling window (its last settle_steps agent steps);
-// their mean over those legs. Throws std::runtime_error if no leg settled.
+// their mean over those legs. Throws std::runtime_error if no leg settled. The episodes fly
+// together (EvaluateTogether): a one-row policy is called row by row, a batch policy once per
+// agent step for the episodes still flying, with the numbers each row gets alone.
+agents::Gains SteadyStateGains(const BatchPolicyFunction& policy, const RunConfig& config,
+                               std::shared_ptr<const QuadrotorModel> model);
 agents::Gains SteadyStateGains(const PolicyFunction& policy, const RunConfig& config,
                                std::shared_ptr<const QuadrotorModel> model);
 
@@ -43,8 +47,11 @@ ControllerFactory MakePolicyBaseline(const std::string& name,
                                      std::shared_ptr<agents::PpoTrainer> policy,
                                      const RunConfig& config,
                                      std::shared_ptr<const QuadrotorModel> model);
+// `batch`, when given, is `policy` for many rows at once (row i's action from row i alone): the
+// steady-state search then flies with it.
 ControllerFactory MakePolicyBaseline(const std::string& name, PolicyFunction policy,
                                      const RunConfig& config,
-                                     std::shared_ptr<const QuadrotorModel> model);
+                                     std::shared_ptr<const QuadrotorModel> model,
+                                     const BatchPolicyFunction& batch = {});
 
 }  // namespace airpilot

@@ -7,6 +7,7 @@
 #include "envs/render/render_trajectory.h"
 #include "experiments/config/controllers.h"
 #include "experiments/run/baselines.h"
+#include "experiments/run/evaluation.h"
 #include "experiments/run/policy_baselines.h"
 #include "experiments/run/training.h"
 #include "experiments/sweep/run_config.h"
@@ -78,7 +79,7 @@ RunRecord ExecuteRun(RunConfig config, const std::string& config_toml, const Run
 RunRecord EvaluateRun(const RunConfig& config, const std::string& config_toml,
                       const ControllerFactory& factory, std::optional<TrainingCurves> training,
                       const RunOptions& options, std::shared_ptr<const QuadrotorModel> model,
-                      const RunInputs* inputs) {
+                      const RunInputs* inputs, const BatchPolicyFunction& together) {
   const auto progress = [&](const char* phase, int64_t done, int64_t total) {
     if (options.on_progress) options.on_progress({phase, done, total});
   };
@@ -104,16 +105,25 @@ RunRecord EvaluateRun(const RunConfig& config, const std::string& config_toml,
     record.trajectory_legs.push_back(k);
   }
   int last_episode = -1;
-  record.evaluation = Evaluate(model, config.env, factory, e.episodes,
-                               static_cast<uint64_t>(e.seed) + config.run.seed, target,
-                               [&](int k, const DroneEnv& env) {
-                                 if (k != last_episode) {
-                                   progress("evaluate", k, e.episodes);
-                                   last_episode = k;
-                                 }
-                                 if (k < stored)
-                                   record.trajectories[k].samples.push_back(SampleOf(env));
-                               });
+  const uint64_t seed = static_cast<uint64_t>(e.seed) + config.run.seed;
+  if (together) {
+    // The episodes' steps interleave: progress at the start and the end only.
+    progress("evaluate", 0, e.episodes);
+    record.evaluation = EvaluateTogether(
+        model, config.env, together, e.episodes, seed, target, [&](int k, const DroneEnv& env) {
+          if (k < stored) record.trajectories[k].samples.push_back(SampleOf(env));
+        });
+  } else {
+    record.evaluation = Evaluate(model, config.env, factory, e.episodes, seed, target,
+                                 [&](int k, const DroneEnv& env) {
+                                   if (k != last_episode) {
+                                     progress("evaluate", k, e.episodes);
+                                     last_episode = k;
+                                   }
+                                   if (k < stored)
+                                     record.trajectories[k].samples.push_back(SampleOf(env));
+                                 });
+  }
   progress("evaluate", e.episodes, e.episodes);
   const int videos = std::min<int>(config.render.videos, record.trajectories.size());
   if (videos > 0 && !options.videos_dir.empty()) {

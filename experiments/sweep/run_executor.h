@@ -11,6 +11,7 @@
 #include "experiments/config/env_setup.h"
 #include "experiments/results/results_file.h"
 #include "experiments/run/baselines.h"
+#include "experiments/run/policy_controller.h"
 #include "experiments/sweep/run_inputs.h"
 
 namespace airpilot {
@@ -47,11 +48,14 @@ RunRecord ExecuteRun(const std::string& config_toml, const std::string& source,
 // stored flights and videos, into a RunRecord that holds `training` (none for a fixed
 // controller). ExecuteRun ends with it, and so does an SB3 run (python/airpilot/sb3_run.py).
 // `inputs` are the run's model files as hashed when it started (nullptr: read now); the record's
-// id is RunId(config_toml, inputs).
+// id is RunId(config_toml, inputs). `together`, when given, is the policy the factory's
+// controllers fly, for many rows at once (row i's action from row i alone: an SB3 policy's
+// predict): the episodes then fly together (EvaluateTogether), one call per agent step for those
+// still flying, with the numbers each gets flown alone.
 RunRecord EvaluateRun(const RunConfig& config, const std::string& config_toml,
                       const ControllerFactory& factory, std::optional<TrainingCurves> training,
                       const RunOptions& options, std::shared_ptr<const QuadrotorModel> model,
-                      const RunInputs* inputs = nullptr);
+                      const RunInputs* inputs = nullptr, const BatchPolicyFunction& together = {});
 
 // A results file holding one run (as `airpilot run` writes it), written atomically to `out`.
 void WriteRunFile(const std::string& out, const std::string& config_toml, const RunRecord& record);

@@ -103,10 +103,17 @@ py::dict Sb3Run::Evaluate(py::object policy, int64_t timestep) {
 py::dict Sb3Run::Finish(py::object policy, const std::string& videos_dir, py::object on_progress,
                         double train_wall_s) {
   const auto start = std::chrono::steady_clock::now();
+  // The evaluation episodes (and steady-state's search) fly together: one SB3 forward per agent
+  // step for the episodes still flying, whose rows get what each gets alone (a batched forward of
+  // SB3's small networks on one thread rounds as row by row does:
+  // tests/python/test_sb3_run.py).
+  const int obs_size = config_.env.task.ObservationSize();
+  const BatchPolicyFunction batch = PythonBatchPolicy(policy, obs_size, TaskParams::kActionSize);
   const ControllerFactory factory = MakePolicyBaseline(
-      config_.run.controller,
-      PythonPolicy(std::move(policy), config_.env.task.ObservationSize(), TaskParams::kActionSize),
-      config_, model_);
+      config_.run.controller, PythonPolicy(std::move(policy), obs_size, TaskParams::kActionSize),
+      config_, model_, batch);
+  const bool flies_policy =
+      FindController(config_.run.controller).build == ControllerBuild::kPolicy;
   RunOptions options;
   options.videos_dir = videos_dir;
   if (!on_progress.is_none()) {
@@ -119,7 +126,8 @@ py::dict Sb3Run::Finish(py::object policy, const std::string& videos_dir, py::ob
   RunRecord record;
   {
     py::gil_scoped_release release;
-    record = EvaluateRun(config_, toml_, factory, curves_, options, model_, &inputs_);
+    record = EvaluateRun(config_, toml_, factory, curves_, options, model_, &inputs_,
+                         flies_policy ? batch : BatchPolicyFunction{});
     record.wall_s = train_wall_s +
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     WriteRunFile(out_, toml_, record);

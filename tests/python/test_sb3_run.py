@@ -520,3 +520,34 @@ def test_a_sweep_imports_torch_once_per_worker_not_once_per_run(tmp_path):
     assert [status for status, _ in statuses.values()] == ["complete"] * 3
     assert python_starts(tmp_path) == 1
 
+
+def test_the_final_evaluation_flies_together_with_the_numbers_of_row_by_row(tmp_path):
+    """The run's evaluation (and its stored flights) asks the SB3 policy once per agent step for
+    the episodes still flying, and its results are those of the same policy asked row by row."""
+    import tomllib
+
+    import numpy as np
+    _sb3 = pytest.importorskip("airpilot._sb3", reason=NO_PYDEPS)
+    from airpilot import _core
+    from airpilot._vec_env import AirPilotVecEnv
+    path = tmp_path / "sb3.toml"
+    path.write_text('[task]\nepisode_steps = 100\n[train]\nlearner = "sb3"\ntimesteps = 64\n'
+                    '[evaluation]\nepisodes = 3\ntrajectories = 2\n')
+    first = _core.Sb3Run(str(path), str(tmp_path / "together.h5"), 1)
+    ppo = tomllib.loads(first.config_toml)["ppo"]
+    env = _sb3.wrap_env(AirPilotVecEnv(first.vec_env(), "clover"), ppo)
+    policy = _sb3.deterministic_policy(_sb3.make_ppo(env, ppo), env)
+    rows = []
+
+    def together(observations):
+        rows.append(observations.shape[0])
+        return policy(observations)
+
+    def row_by_row(observations):
+        return np.concatenate([policy(observations[i:i + 1]) for i in range(len(observations))])
+
+    first.finish(together, str(tmp_path / "v"), None, 0.0)
+    second = _core.Sb3Run(str(path), str(tmp_path / "rows.h5"), 1)
+    second.finish(row_by_row, str(tmp_path / "v"), None, 0.0)
+    assert rows[0] == 3 and len(rows) <= 100 and rows == sorted(rows, reverse=True)
+    assert run_data(tmp_path / "together.h5") == run_data(tmp_path / "rows.h5")
