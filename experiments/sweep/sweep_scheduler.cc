@@ -71,6 +71,43 @@ RunRecord FailedRecord(const PlannedRun& run, const std::string& error) {
   return r;
 }
 
+}  // namespace
+
+double EstimatedRunCost(const PlannedRun& run, bool trains) {
+  // Seconds per run on the reference machine (docs/performance.md, reproduction.toml's runs'
+  // wall_s on 2 cores): only their order matters.
+  constexpr double kSb3PerStep = 3.0e-4;  // 1,226 s for 20 SB3 trainings of 204,800 steps
+  constexpr double kPpoPerStep = 6.3e-5;  // 516 s for 40 of ours
+  constexpr double kTunedPid = 4.3;       // 258 s for 60 gain searches
+  constexpr double kEvaluation = 0.36;    // 320 s for the 880 other runs
+  if (!run.learner.empty() && trains) {
+    return static_cast<double>(std::max<int64_t>(TrainingBudget(run.config_toml), 0)) *
+           (run.learner == "sb3" ? kSb3PerStep : kPpoPerStep);
+  }
+  if (FindController(run.controller).build == ControllerBuild::kTunedPid) return kTunedPid;
+  return kEvaluation;
+}
+
+void OrderLongestFirst(std::deque<const PlannedRun*>& queue) {
+  // The run that trains a key is its first with the largest budget; the others of the key read
+  // its snapshots (training_store.h) and cost an evaluation.
+  std::map<std::string, const PlannedRun*> trainer;
+  for (const PlannedRun* r : queue) {
+    if (r->learner.empty()) continue;
+    const PlannedRun*& t = trainer[TrainingKeyId(r->config_toml, r->inputs.Text())];
+    if (!t || TrainingBudget(r->config_toml) > TrainingBudget(t->config_toml)) t = r;
+  }
+  std::set<const PlannedRun*> trains;
+  for (const auto& [key, r] : trainer) trains.insert(r);
+  std::map<const PlannedRun*, double> cost;
+  for (const PlannedRun* r : queue) cost[r] = EstimatedRunCost(*r, trains.count(r) > 0);
+  std::stable_sort(queue.begin(), queue.end(), [&](const PlannedRun* a, const PlannedRun* b) {
+    return cost.at(a) > cost.at(b);
+  });
+}
+
+namespace {
+
 // One call of RunSweep, as named stages: CheckOutput -> FindFinishedRuns -> RunChildren ->
 // Finish. It owns the workers (one still running when it is destroyed is killed).
 class SweepExecution {
@@ -94,7 +131,7 @@ class SweepExecution {
   // collects the runs that are complete in it.
   void CheckOutput();
   // --resume: what earlier calls finished (complete in the file, or as part files) is not run
-  // again; the rest is queued in plan order.
+  // again; the rest is queued longest first (OrderLongestFirst).
   void FindFinishedRuns();
   // Runs the queue J children at a time until it is empty or a stop was requested, committing
   // finished runs as it goes.
@@ -223,6 +260,7 @@ void SweepExecution::FindFinishedRuns() {
     }
     queue_.push_back(r);
   }
+  OrderLongestFirst(queue_);
   outcome_.complete = outcome_.skipped;
   if (outcome_.skipped) {
     log_.info("resuming: {} of {} runs already complete", outcome_.skipped, selected_.size());

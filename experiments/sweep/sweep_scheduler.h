@@ -8,6 +8,7 @@
 
 #include <spdlog/logger.h>
 
+#include <deque>
 #include <optional>
 #include <string>
 #include <utility>
@@ -52,6 +53,15 @@ std::string PartsFolder(const std::string& out);
 // Throws BadInputError when the output exists without --resume, or holds another sweep.
 SweepOutcome RunSweep(const SweepPlan& plan, const SweepOptions& options, SweepProgress& progress,
                       spdlog::logger& log);
+
+// The runs to do, longest first, so that the long trainings start first and every core stays
+// busy to the end: by an estimated cost (seconds on the reference machine, docs/performance.md):
+// for the run that trains a training key (training_store.h: its first with the largest budget)
+// its budget times its learner's time per step, for a tuned-pid run its gain search, for any
+// other an evaluation. Stable (plan order among equals), the trainer of a key before the others
+// of the key, which read its snapshots: results and run ids do not change.
+void OrderLongestFirst(std::deque<const PlannedRun*>& queue);
+double EstimatedRunCost(const PlannedRun& run, bool trains);
 
 // The CPUs this process may run on (its affinity mask; Slurm's --cpus-per-task shows here).
 int UsableCores();

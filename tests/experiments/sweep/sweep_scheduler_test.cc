@@ -118,6 +118,50 @@ TEST_F(SweepSchedulerTest, StopsOnItsTokenAndASecondCallStartsClean) {
   EXPECT_EQ(Disposition(SIGTERM).sa_handler, term_before);
 }
 
+// A planned run of a minimal resolved config: its training key is the learner and ppo.seed.
+PlannedRun Planned(int index, const std::string& controller, const std::string& learner,
+                   int64_t timesteps, int seed) {
+  PlannedRun r;
+  r.index = index;
+  r.id = "run" + std::to_string(index);
+  r.controller = controller;
+  r.learner = learner;
+  r.config_toml = "[run]\ncontroller = \"" + controller + "\"\n\n[train]\nlearner = \"" +
+                  (learner.empty() ? "ppo" : learner) +
+                  "\"\ntimesteps = " + std::to_string(timesteps) +
+                  "\n\n[ppo]\nseed = " + std::to_string(seed) + "\n";
+  return r;
+}
+
+std::vector<int> Indices(const std::deque<const PlannedRun*>& queue) {
+  std::vector<int> indices;
+  for (const PlannedRun* r : queue) indices.push_back(r->index);
+  return indices;
+}
+
+TEST(OrderLongestFirstTest, TrainingsFirstSb3BeforeOursThenGainSearchesThenPlanOrder) {
+  const std::vector<PlannedRun> runs = {
+      Planned(0, "px4-default", "", 0, 0),
+      Planned(1, "airpilot", "ppo", 20480, 0),       // reads run 2's snapshot
+      Planned(2, "steady-state", "ppo", 204800, 0),  // trains key (ppo, 0)
+      Planned(3, "airpilot", "sb3", 102400, 0),      // reads run 5's snapshot
+      Planned(4, "tuned-pid", "", 0, 0),
+      Planned(5, "airpilot", "sb3", 204800, 0),  // trains key (sb3, 0)
+      Planned(6, "airpilot", "ppo", 204800, 1),  // trains key (ppo, 1)
+      Planned(7, "airpilot", "ppo", 204800, 0),  // a second largest of (ppo, 0): reads
+  };
+  std::deque<const PlannedRun*> queue;
+  for (const PlannedRun& r : runs) queue.push_back(&r);
+  OrderLongestFirst(queue);
+  EXPECT_EQ(Indices(queue), (std::vector<int>{5, 2, 6, 4, 0, 1, 3, 7}));
+  // The costs behind it: an SB3 training is longer than ours of the same budget, a gain search
+  // longer than an evaluation, and a run reading a snapshot costs an evaluation.
+  EXPECT_GT(EstimatedRunCost(runs[5], true), EstimatedRunCost(runs[2], true));
+  EXPECT_GT(EstimatedRunCost(runs[2], true), EstimatedRunCost(runs[4], false));
+  EXPECT_GT(EstimatedRunCost(runs[4], false), EstimatedRunCost(runs[1], false));
+  EXPECT_EQ(EstimatedRunCost(runs[1], false), EstimatedRunCost(runs[0], false));
+}
+
 TEST(OrderLongestFirstTest, ARunsLearnerIsSetOnlyWhenItsControllerTrains) {
   airpilot::testing::TempDir temp("order_longest_first");
   const std::string file = (temp.path() / "learners.toml").string();
