@@ -400,13 +400,17 @@ def worker_jobs(folder, configs):
 
 
 # Imported by every python3 the sweep starts when first on its PYTHONPATH: notes the process's
-# start in PROBE_STARTS; with PROBE_FAIL = "raise" or "segv", the second run of the process that
-# opens a training-store lock raises or dies by SIGSEGV there, once (PROBE_MARKER).
+# start in PROBE_STARTS; with PROBE_FAIL = "start" it exits 3 at once; with "raise" or "segv", the
+# second run of the process that opens a training-store lock raises or dies by SIGSEGV there, once
+# (PROBE_MARKER).
 START_PROBE = """
 import os, signal, sys
 
 with open(os.environ["PROBE_STARTS"], "a") as f:
     f.write(f"{os.getpid()}\\n")
+if os.environ.get("PROBE_FAIL") == "start":
+    print("probe: this python3 cannot start", file=sys.stderr)
+    os._exit(3)
 _locks = [0]
 
 def _hook(event, args):
@@ -414,7 +418,8 @@ def _hook(event, args):
         return
     _locks[0] += 1
     marker = os.environ.get("PROBE_MARKER", "")
-    if _locks[0] == 2 and os.environ.get("PROBE_FAIL") and not os.path.exists(marker):
+    if _locks[0] == 2 and os.environ.get("PROBE_FAIL") in ("raise", "segv") and \\
+            not os.path.exists(marker):
         open(marker, "w").close()
         if os.environ["PROBE_FAIL"] == "segv":
             os.kill(os.getpid(), signal.SIGSEGV)
@@ -508,6 +513,20 @@ def test_a_failing_sb3_run_fails_alone_and_the_worker_goes_on_or_is_replaced(tmp
     r, statuses = sb3_sweep(tmp_path, probed_environment(tmp_path, fail), "--resume")
     assert r.returncode == 0, r.stderr
     assert [status for status, _ in statuses.values()] == ["complete"] * 3
+
+
+def test_a_python_worker_that_cannot_start_fails_its_runs_instead_of_restarting_forever(
+        tmp_path):
+    """Every python3 exits 3 before reading a job: each worker fails the run it was started for,
+    with the worker's own words; the sweep ends (exit 1) with three failed runs and one worker
+    start per run, not a worker restarted for ever."""
+    r, statuses = sb3_sweep(tmp_path, probed_environment(tmp_path, "start"))
+    assert r.returncode == 1, r.stderr
+    assert [status for status, _ in statuses.values()] == ["failed"] * 3, statuses
+    for _, error in statuses.values():
+        assert "its worker ended before starting it: exit status 3" in error, error
+        assert "probe: this python3 cannot start" in error, error
+    assert python_starts(tmp_path) == 3
 
 
 def test_a_sweep_imports_torch_once_per_worker_not_once_per_run(tmp_path):
