@@ -570,3 +570,48 @@ def test_the_final_evaluation_flies_together_with_the_numbers_of_row_by_row(tmp_
     second.finish(row_by_row, str(tmp_path / "v"), None, 0.0)
     assert rows[0] == 3 and len(rows) <= 100 and rows == sorted(rows, reverse=True)
     assert run_data(tmp_path / "together.h5") == run_data(tmp_path / "rows.h5")
+
+
+def test_ctrl_c_stops_a_sweep_of_sb3_runs_cleanly_and_resume_ends_with_the_same_data(tmp_path):
+    """SIGINT to the sweep's process group (a terminal's Ctrl-C) while its Python worker runs the
+    second of five SB3 runs: the sweep exits 1 keeping the runs completed, no process of it is
+    left, and --resume ends with the data of an uninterrupted sweep."""
+    import signal
+    import time
+    if not os.path.isdir(os.path.join(PYDEPS, "stable_baselines3")):
+        pytest.skip(NO_PYDEPS)
+    path = tmp_path / "sb3.toml"
+    path.write_text(SB3_SWEEP.replace("seeds = 3", "seeds = 5"))
+    whole, out = tmp_path / "whole.h5", tmp_path / "r.h5"
+    r = subprocess.run([AIRPILOT, "sweep", str(path), "--out", str(whole), "--jobs", "1"],
+                       env=environment(), capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    sweep = subprocess.Popen([AIRPILOT, "sweep", str(path), "--out", str(out), "--jobs", "1",
+                              "--commit-interval", "0"], env=environment(),
+                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                             start_new_session=True)
+    deadline = time.time() + 300
+    while not out.exists() and time.time() < deadline:
+        time.sleep(0.02)
+    os.killpg(sweep.pid, signal.SIGINT)
+    _, err = sweep.communicate(timeout=60)
+    assert sweep.returncode == 1, err
+    with h5py.File(out, "r") as f:
+        kept = [run.attrs["status"] for run in f["runs"].values()]
+    assert 1 <= len(kept) < 5 and set(kept) == {"complete"}, kept
+    def group_alive():
+        try:
+            os.killpg(sweep.pid, 0)
+            return True
+        except ProcessLookupError:
+            return False
+    deadline = time.time() + 30
+    while group_alive() and time.time() < deadline:
+        time.sleep(0.02)
+    assert not group_alive()  # nothing of the sweep's group is left (its workers die with it)
+    r = subprocess.run([AIRPILOT, "sweep", str(path), "--out", str(out), "--resume", "--jobs",
+                        "1"], env=environment(), capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    r = subprocess.run([sys.executable, os.path.join(ROOT, "analysis", "compare.py"), str(whole),
+                        str(out)], capture_output=True, text=True)
+    assert r.returncode == 0 and "same data" in r.stdout, r.stdout
