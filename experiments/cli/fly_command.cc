@@ -12,7 +12,6 @@
 
 #include <fmt/format.h>
 
-#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -32,6 +31,7 @@
 #include "experiments/results/metrics_report.h"
 #include "experiments/results/record_fields.h"
 #include "experiments/results/results_file.h"
+#include "experiments/results/statistics.h"
 #include "experiments/run/evaluation.h"
 #include "experiments/run/mission.h"
 #include "experiments/sweep/run_inputs.h"
@@ -58,13 +58,6 @@ struct FlyOptions {
   double link_timeout = 3.0;
   double arm_timeout = 60.0;
 };
-
-double Quantile(std::vector<double> v, double q) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const size_t i = std::min(v.size() - 1, static_cast<size_t>(std::ceil(q * v.size())) - 1);
-  return v[q <= 0 ? 0 : i];
-}
 
 // A bad-input message of the planner or a scene lookup, said of the flag that chose it.
 [[noreturn]] void RethrowNamingTheFlag(const BadInputError& e, const std::string& scene) {
@@ -145,7 +138,8 @@ struct Latency {
 Latency LatencyOf(const std::vector<double>& latency_s) {
   std::vector<double> ms;
   for (double l : latency_s) ms.push_back(l * 1e3);
-  return {Quantile(ms, 0.5), Quantile(ms, 0.99), Quantile(ms, 1.0)};
+  return {stats::NearestRankQuantile(ms, 0.5), stats::NearestRankQuantile(ms, 0.99),
+          stats::NearestRankQuantile(ms, 1.0)};
 }
 
 // The flight as a one-run results file (docs/hdf5.md): the run's legs under evaluation/, its
