@@ -1,6 +1,7 @@
 """`airpilot fly` (experiments/cli/fly_command.cc, mavlink/fly/): bad input is refused (exit 2)
 before anything is sent; against `airpilot sitl --lockstep` over loopback UDP it flies the leg
-`airpilot eval` flies, with the same metrics; against a PX4 endpoint with faults
+`airpilot eval` flies, with the same metrics, and against `sitl --speed 1` a trained policy
+settles as fast as in lockstep; against a PX4 endpoint with faults
 (mavlink_codec_tool vehicle, tests/mavlink/mavlink_codec_tool.cc) it stops and holds when
 OFFBOARD is refused, the heartbeat stops, the telemetry stalls, the vehicle is outside the arena
 or a signal comes (exit 1, naming why). Real processes, bounded waits."""
@@ -19,8 +20,8 @@ import pytest
 TIMEOUT = 60
 
 
-def run(*args, **kwargs):
-    return subprocess.run([str(a) for a in args], capture_output=True, text=True, timeout=TIMEOUT,
+def run(*args, timeout=TIMEOUT, **kwargs):
+    return subprocess.run([str(a) for a in args], capture_output=True, text=True, timeout=timeout,
                           stdin=subprocess.DEVNULL, **kwargs)
 
 
@@ -84,20 +85,22 @@ def test_fly_refuses_a_target_outside_the_arena_before_sending(airpilot):
 
 
 @pytest.fixture(scope="module")
-def tiny_policy(airpilot, tmp_path_factory):
-    """A policy of a tiny training (1024 steps) with the rich observation (12 values)."""
+def trained_policy(airpilot, tmp_path_factory):
+    """A policy trained to the paper's budget (20,480 steps, seed 1: about 1 s of CPU) in the
+    default task (40 s episodes) with the rich observation (12 values). `eval` flies it to
+    (5, 5, 1.5) and it settles there after 10.04 s. Every budget tried from one rollout (2,048
+    steps) to 40,960 settles there; 100-step episodes cannot hold the 12 s leg."""
     out = tmp_path_factory.mktemp("fly_policy") / "train"
-    t = run(airpilot, "train", "--timesteps", "1024", "--set", "ppo.n_steps=1024", "--set",
-            "train.eval_episodes=1", "--set", "task.episode_steps=100", "--set",
-            "task.observation=rich", "--out", out)
+    t = run(airpilot, "train", "--timesteps", "20480", "--seed", "1", "--set",
+            "train.eval_episodes=1", "--set", "task.observation=rich", "--out", out, timeout=300)
     assert t.returncode == 0, t.stderr
     return out / "final.ckpt"
 
 
-def test_fly_refuses_a_policy_of_another_task_before_sending(airpilot, tiny_policy):
+def test_fly_refuses_a_policy_of_another_task_before_sending(airpilot, trained_policy):
     with Listener() as vehicle:
         r = run(airpilot, "fly", "--link", vehicle.url, "--controller", "airpilot",
-                "--checkpoint", tiny_policy, "--set", "task.observation=paper", "--target",
+                "--checkpoint", trained_policy, "--set", "task.observation=paper", "--target",
                 "5,5,1.5")
         assert r.returncode == 2, r.stderr
         assert "another env or task" in r.stderr, r.stderr
@@ -117,40 +120,78 @@ def start(args, ready):
 
 
 def stop(p):
+    """SIGINT, then what it printed on stdout (its summary)."""
     if p.poll() is None:
         p.send_signal(signal.SIGINT)
-        try:
-            p.wait(timeout=10)
-        except subprocess.TimeoutExpired:
-            p.kill()
-            p.wait()
+    try:
+        return p.communicate(timeout=30)[0]
+    except subprocess.TimeoutExpired:
+        p.kill()
+        return p.communicate()[0]
+
+
+def start_sitl(airpilot, *args):
+    """`airpilot sitl --link udpin://127.0.0.1:0 ARGS` up: the process, its port and its home."""
+    sitl, line = start([airpilot, "sitl", "--link", "udpin://127.0.0.1:0", *args],
+                       "sitl: a PX4 quadrotor")
+    port = int(line.split("udpin://127.0.0.1:")[1].split(",")[0])
+    return sitl, port, line.split(", home ")[1].split(" ")[0]
+
+
+def fly_against_sitl(airpilot, fly_args, sitl_args=("--lockstep",)):
+    """`airpilot fly FLY_ARGS` against `airpilot sitl SITL_ARGS` over loopback UDP, the drone put
+    at sitl's home (--sitl-reset --origin) and armed by fly: (fly's completed process, sitl's
+    stdout). Generous timeouts: a loaded machine must not stop a flight."""
+    sitl, port, home = start_sitl(airpilot, *sitl_args)
+    try:
+        return run(airpilot, "fly", "--link", f"udp://127.0.0.1:{port}", *fly_args, "--arm",
+                   "--sitl-reset", "--origin", home, "--telemetry-timeout", "10",
+                   timeout=300), stop(sitl)
+    except BaseException:
+        stop(sitl)
+        raise
+
+
+def policy_args(controller, policy):
+    return ["--controller", controller] + (["--checkpoint", policy] if controller == "airpilot"
+                                           else [])
+
+
+@pytest.fixture(scope="module")
+def lockstep_flight(airpilot, trained_policy):
+    """CONTROLLER -> (fly's --json, sitl's --json) of its flight to (5, 5, 1.5) against `sitl
+    --lockstep` (airpilot: the trained policy), flown once per module."""
+    flights = {}
+
+    def flight(controller):
+        if controller not in flights:
+            r, out = fly_against_sitl(
+                airpilot, [*policy_args(controller, trained_policy), "--target", "5,5,1.5",
+                           "--json"], ["--lockstep", "--json"])
+            assert r.returncode == 0, r.stderr
+            flights[controller] = json.loads(r.stdout), json.loads(out)
+        return flights[controller]
+
+    return flight
 
 
 @pytest.mark.parametrize("controller", ["paper-pid", "airpilot"])
-def test_fly_against_lockstep_sitl_flies_the_leg_eval_flies(airpilot, tiny_policy, controller):
-    policy = ["--checkpoint", tiny_policy] if controller == "airpilot" else []
-    # The tiny policy's training config flies 100-step episodes: both fly the same leg to its end.
-    sitl, line = start([airpilot, "sitl", "--link", "udpin://127.0.0.1:0", "--lockstep"],
-                       "sitl: a PX4 quadrotor")
-    try:
-        port = int(line.split("udpin://127.0.0.1:")[1].split(",")[0])
-        home = line.split(", home ")[1].split(" ")[0]
-        r = run(airpilot, "fly", "--link", f"udp://127.0.0.1:{port}", "--controller", controller,
-                *policy, "--target", "5,5,1.5", "--arm", "--sitl-reset", "--origin", home,
-                "--telemetry-timeout", "10", "--json")
-    finally:
-        stop(sitl)
-    assert r.returncode == 0, r.stderr
-    flown = json.loads(r.stdout)
-    e = run(airpilot, "eval", "--controller", controller, *policy, "--target", "5,5,1.5",
+def test_fly_against_lockstep_sitl_flies_the_leg_eval_flies(airpilot, trained_policy,
+                                                            lockstep_flight, controller):
+    flown, _ = lockstep_flight(controller)
+    e = run(airpilot, "eval", *policy_args(controller, trained_policy), "--target", "5,5,1.5",
             "--episodes", "1", "--json")
     assert e.returncode == 0, e.stderr
     evaluated = json.loads(e.stdout)
     assert flown["completed"] is True and flown["stopped"] == ""
     leg, ref = flown["per_leg"][0], evaluated["per_leg"][0]
-    assert leg["settled"] == ref["settled"]
-    assert bool(leg["settled"]) is (controller == "paper-pid")
-    assert leg["settling_time_s"] == ref["settling_time_s"]  # the same step (null: unsettled)
+    assert leg["settled"] and ref["settled"]  # both settle: the leg ends 50 steps after
+    # The same step. fly decides it on the measured position, eval on the true one 2 ms later
+    # (below): a leg whose sample at the edge of task.tolerance lies within 2 ms x its speed of
+    # it settles one step apart. Here the nearest samples lie 3.2 mm from it at 2 ms x 0.2 m/s =
+    # 0.4 mm (the policy), 0.16 mm at 0.05 mm (paper-pid); a different seed (20,480 steps, seed
+    # 2) lay 0.04 mm from it and settled 40 ms later in fly.
+    assert leg["settling_time_s"] == ref["settling_time_s"], "see docs/mavlink.md"
     assert leg["duration_s"] == ref["duration_s"]
     # The start is the reset's, the settle step the same: to the last bit.
     for key in ["distance_m", "effective_speed_mps"]:
@@ -170,6 +211,30 @@ def test_fly_against_lockstep_sitl_flies_the_leg_eval_flies(airpilot, tiny_polic
     assert stats["crc_errors"] == 0 and stats["dropped"] == 0
     assert stats["control_steps"] == round(ref["duration_s"] * 25)
     assert stats["latency_ms_max"] >= stats["latency_ms_median"] >= 0
+
+
+def test_fly_against_real_time_sitl_settles_as_fast_as_against_lockstep(airpilot, trained_policy,
+                                                                        lockstep_flight):
+    # Issue 25 §4: the trained policy flown against `sitl --speed 1` settles, its EffectiveSpeed
+    # within 10 % of its lockstep flight. In real time the setpoints meet the physics steps
+    # wherever the wall clock puts them, so the legs differ a little; lockstep is exact. About
+    # 15 s of wall time: 1.2 s of setpoints before OFFBOARD, the 12.2 s leg, the hold.
+    lock, lock_sitl = lockstep_flight("airpilot")
+    r, out = fly_against_sitl(airpilot, [*policy_args("airpilot", trained_policy), "--target",
+                                         "5,5,1.5", "--json"], ["--speed", "1", "--json"])
+    assert r.returncode == 0, r.stderr
+    real, real_sitl = json.loads(r.stdout), json.loads(out)
+    a, b = lock["per_leg"][0], real["per_leg"][0]
+    assert a["settled"] and b["settled"], (a, b)
+    assert b["effective_speed_mps"] == pytest.approx(a["effective_speed_mps"], rel=0.10), (a, b)
+    assert b["distance_m"] == pytest.approx(a["distance_m"], abs=0.05)
+    # Real time was paced: the vehicle's clock went no faster than the wall's (a generous
+    # bound the other way: a loaded machine may fall behind).
+    assert real_sitl["sim_time_s"] <= real_sitl["wall_time_s"] * 1.02 + 0.05
+    # It heard fly's setpoints about every agent period (40 ms; fly streams at 50 Hz before
+    # the leg), and lockstep none at a wall-clock pace.
+    assert 15 <= real_sitl["setpoint_interval_ms_median"] <= 45, real_sitl
+    assert real_sitl["setpoints_received"] > 150 and lock_sitl["setpoints_received"] > 150
 
 
 class PtyPair:
@@ -225,18 +290,9 @@ def test_fly_against_lockstep_sitl_over_a_serial_pty_pair(airpilot):
 
 def test_fly_stops_and_holds_when_the_drone_leaves_the_arena(airpilot, tmp_path):
     # paper-pid overshoots (5, 5, 1.5) by 2.3 m along the diagonal: past an arena edge at 6.5 m.
-    sitl, line = start([airpilot, "sitl", "--link", "udpin://127.0.0.1:0", "--lockstep"],
-                       "sitl: a PX4 quadrotor")
-    try:
-        port = int(line.split("udpin://127.0.0.1:")[1].split(",")[0])
-        home = line.split(", home ")[1].split(" ")[0]
-        r = run(airpilot, "fly", "--link", f"udp://127.0.0.1:{port}", "--controller",
-                "paper-pid", "--target", "5,5,1.5", "--arm", "--sitl-reset", "--origin", home,
-                "--telemetry-timeout", "10", "--set", "task.arena_max=[6.5, 6.5, 6]", "--json",
-                "--out", tmp_path / "flight.h5")
-    finally:
-        stop(sitl)
-        out = sitl.stdout.read()
+    r, out = fly_against_sitl(airpilot, ["--controller", "paper-pid", "--target", "5,5,1.5",
+                                         "--set", "task.arena_max=[6.5, 6.5, 6]", "--json",
+                                         "--out", tmp_path / "flight.h5"])
     assert r.returncode == 1, r.stderr
     report = json.loads(r.stdout)
     assert report["stopped"].startswith("the vehicle left the arena (task.arena_min/max) at (6.")
@@ -328,17 +384,9 @@ def test_fly_asks_for_the_hold_on_sigint(airpilot, codec_tool):
 SCENE = "models/scenes/pillars_boxes.xml"
 
 
-def sitl_in(airpilot, scene, pace="--lockstep"):
-    """`airpilot sitl --lockstep` in `scene` (its obstacles): the process, its port and home."""
-    sitl, line = start([airpilot, "sitl", "--link", "udpin://127.0.0.1:0", *pace.split(), "--set",
-                        f'model.path="{scene}"'], "sitl: a PX4 quadrotor")
-    port = int(line.split("udpin://127.0.0.1:")[1].split(",")[0])
-    return sitl, port, line.split(", home ")[1].split(" ")[0]
-
-
-def fly_mission_args(port, home, *args):
-    return ["fly", "--link", f"udp://127.0.0.1:{port}", "--controller", "paper-pid", "--mission",
-            SCENE, "--arm", "--sitl-reset", "--origin", home, "--telemetry-timeout", "10", *args]
+def in_scene(scene, pace="--lockstep"):
+    """sitl's arguments for `scene` (its obstacles)."""
+    return [*pace.split(), "--set", f'model.path="{scene}"']
 
 
 @pytest.fixture(scope="module")
@@ -346,11 +394,8 @@ def mission_flight(airpilot, tmp_path_factory):
     """paper-pid's mission through pillars_boxes flown over MAVLink (--out), and `airpilot
     mission` of the same controller and scene (--out)."""
     folder = tmp_path_factory.mktemp("fly_mission")
-    sitl, port, home = sitl_in(airpilot, SCENE)
-    try:
-        r = run(airpilot, *fly_mission_args(port, home, "--json", "--out", folder / "flight.h5"))
-    finally:
-        stop(sitl)
+    r, _ = fly_against_sitl(airpilot, ["--controller", "paper-pid", "--mission", SCENE, "--json",
+                                       "--out", folder / "flight.h5"], in_scene(SCENE))
     assert r.returncode == 0, r.stderr
     m = run(airpilot, "mission", "--scene", SCENE, "--controller", "paper-pid", "--json", "--out",
             folder / "mission.h5")
@@ -386,13 +431,8 @@ def test_fly_mission_against_lockstep_sitl_flies_the_waypoints_mission_flies(mis
 
 def test_fly_mission_with_timed_setpoints_sends_them_at_the_steps_mission_does(airpilot):
     scene, timed = "models/scenes/narrow_gap.xml", ["--set", "mission.setpoints=timed"]
-    sitl, port, home = sitl_in(airpilot, scene)
-    try:
-        r = run(airpilot, "fly", "--link", f"udp://127.0.0.1:{port}", "--controller",
-                "px4-default", "--mission", scene, "--arm", "--sitl-reset", "--origin", home,
-                "--telemetry-timeout", "10", "--json", *timed)
-    finally:
-        stop(sitl)
+    r, _ = fly_against_sitl(airpilot, ["--controller", "px4-default", "--mission", scene, "--json",
+                                       *timed], in_scene(scene))
     assert r.returncode == 0, r.stderr
     m = run(airpilot, "mission", "--scene", scene, "--controller", "px4-default", "--json", *timed)
     flown, simulated = json.loads(r.stdout), json.loads(m.stdout)
@@ -440,9 +480,12 @@ def test_the_flight_file_renders_and_reports_beside_the_simulated_mission(airpil
 
 def test_ctrl_c_mid_mission_leaves_a_complete_file_of_the_flown_part(airpilot, tmp_path):
     out = tmp_path / "flight.h5"
-    sitl, port, home = sitl_in(airpilot, SCENE, "--speed 1")  # real time: 37 s to fly it all
+    sitl, port, home = start_sitl(airpilot, *in_scene(SCENE, "--speed 1"))  # 37 s to fly it all
     try:
-        fly = subprocess.Popen([airpilot, *fly_mission_args(port, home, "--out", out)],
+        fly = subprocess.Popen([airpilot, "fly", "--link", f"udp://127.0.0.1:{port}",
+                                "--controller", "paper-pid", "--mission", SCENE, "--arm",
+                                "--sitl-reset", "--origin", home, "--telemetry-timeout", "10",
+                                "--out", out],
                                stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                stdin=subprocess.DEVNULL, text=True)
         err = ""

@@ -1,11 +1,10 @@
 """`airpilot sitl` (experiments/cli/sitl_command.cc): bad links and numbers are bad input (exit 2,
 naming them), a run for --duration simulated seconds ends with its summary. The protocol is
-tested by tests/mavlink/ and, against this command, by ctest's mavlink_node_sitl."""
+tested by tests/mavlink/ and, against this command, by ctest's mavlink_node_sitl; `airpilot fly`
+against it (lockstep and `--speed 1`) by test_fly_command.py."""
 import json
 import socket
 import subprocess
-
-import pytest
 
 
 def sitl(airpilot, *args):
@@ -125,50 +124,3 @@ def test_sitl_lockstep_answers_a_heartbeat_at_once_and_names_its_home(airpilot):
         p.send_signal(2)
         out, _ = p.communicate(timeout=30)
     assert p.returncode == 0 and "; 1 packets in (0 dropped)" in out, out
-
-
-def fly_against_sitl(airpilot, *sitl_args):
-    """`airpilot fly` flying paper-pid to (5, 5, 1.5) against `airpilot sitl SITL_ARGS`:
-    (fly's --json, sitl's --json)."""
-    p = subprocess.Popen([airpilot, "sitl", "--link", "udpin://127.0.0.1:0", "--json", *sitl_args],
-                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, stdin=subprocess.DEVNULL,
-                         text=True)
-    try:
-        line = p.stderr.readline()
-        port = int(line.split("udpin://127.0.0.1:")[1].split(",")[0])
-        home = line.split(", home ")[1].split(" ")[0]
-        # Generous timeouts: a loaded machine must not stop the flight; the leg's metrics are
-        # what is compared.
-        r = subprocess.run([airpilot, "fly", "--link", f"udp://127.0.0.1:{port}", "--controller",
-                            "paper-pid", "--target", "5,5,1.5", "--arm", "--sitl-reset",
-                            "--origin", home, "--telemetry-timeout", "10", "--json"],
-                           capture_output=True, text=True, timeout=300, stdin=subprocess.DEVNULL)
-    finally:
-        p.send_signal(2)
-        try:
-            out, _ = p.communicate(timeout=30)
-        except subprocess.TimeoutExpired:
-            p.kill()
-            out, _ = p.communicate()
-    assert r.returncode == 0, r.stderr
-    assert p.returncode == 0
-    return json.loads(r.stdout), json.loads(out)
-
-
-def test_fly_against_real_time_sitl_settles_as_fast_as_against_lockstep(airpilot):
-    # Issue 25 §4: `sitl --speed 1` + `fly` settles, its EffectiveSpeed within 10 % of the
-    # lockstep flight of the same controller. In real time the setpoints meet the physics steps
-    # wherever the wall clock puts them, so the legs differ a little; lockstep is exact.
-    lock, lock_sitl = fly_against_sitl(airpilot, "--lockstep")
-    real, real_sitl = fly_against_sitl(airpilot, "--speed", "1")
-    a, b = lock["per_leg"][0], real["per_leg"][0]
-    assert a["settled"] and b["settled"], (a, b)
-    assert b["effective_speed_mps"] == pytest.approx(a["effective_speed_mps"], rel=0.10), (a, b)
-    assert b["distance_m"] == pytest.approx(a["distance_m"], abs=0.05)
-    # Real time was paced: the vehicle's clock went no faster than the wall's (a generous
-    # bound the other way: a loaded machine may fall behind).
-    assert real_sitl["sim_time_s"] <= real_sitl["wall_time_s"] * 1.02 + 0.05
-    # It heard fly's setpoints about every agent period (40 ms; fly streams at 50 Hz before
-    # the leg), and lockstep none at a wall-clock pace.
-    assert 15 <= real_sitl["setpoint_interval_ms_median"] <= 45, real_sitl
-    assert real_sitl["setpoints_received"] > 150 and lock_sitl["setpoints_received"] > 150
