@@ -9,19 +9,14 @@
 'use strict';
 
 const fs = require('fs');
-const path = require('path');
 const { spawn, spawnSync } = require('child_process');
 
-const here = __dirname;
-if (!fs.existsSync(path.join(here, 'node_modules', 'node-mavlink'))) {
-  console.error(`check_codec: node-mavlink is not installed in ${path.join(here, 'node_modules')}: ` +
-                'run `bash scripts/setup.sh` (it runs `npm ci` there)');
-  process.exit(1);
-}
+const { requireNodeMavlink } = require('./ground_station');
+
 const {
   MavLinkPacketSplitter, MavLinkPacketParser, MavLinkProtocolV1, MavLinkProtocolV2, x25crc,
   MSG_ID_MAGIC_NUMBER, minimal, common,
-} = require('node-mavlink');
+} = requireNodeMavlink('check_codec');
 const REGISTRY = { ...minimal.REGISTRY, ...common.REGISTRY };
 
 const tool = process.argv[2];

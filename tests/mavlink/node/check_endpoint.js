@@ -14,15 +14,9 @@ const fs = require('fs');
 const path = require('path');
 const dgram = require('dgram');
 const { spawn } = require('child_process');
-const { PassThrough } = require('stream');
+const { requireNodeMavlink, groundStation, sleep } = require('./ground_station');
 
-if (!fs.existsSync(path.join(__dirname, 'node_modules', 'node-mavlink'))) {
-  console.error(`check_endpoint: node-mavlink is not installed in ${path.join(__dirname, 'node_modules')}: ` +
-                'run `bash scripts/setup.sh` (it runs `npm ci` there)');
-  process.exit(1);
-}
-const { MavLinkPacketSplitter, MavLinkPacketParser, MavLinkProtocolV2, minimal, common } =
-    require('node-mavlink');
+const { minimal, common } = requireNodeMavlink('check_endpoint');
 
 const tool = process.argv[2];
 if (!tool || !fs.existsSync(tool)) {
@@ -58,53 +52,15 @@ async function main() {
   const port = Number(portLine.exec(sitl ? stderr : stdout)[1]);
 
   const sock = dgram.createSocket('udp4');
-  const input = new PassThrough();
-  const seen = [];  // { t, name, data }
-  const waiters = [];
-  input.pipe(new MavLinkPacketSplitter()).pipe(new MavLinkPacketParser()).on('data', (p) => {
-    const cls = { ...minimal.REGISTRY, ...common.REGISTRY }[p.header.msgid];
-    if (!cls) return;
-    const e = { t: Date.now(), name: cls.MSG_NAME, data: p.protocol.data(p.payload, cls), sysid: p.header.sysid };
-    seen.push(e);
-    for (const w of waiters.slice()) w(e);
-  });
-  sock.on('message', (m) => input.write(m));
+  const gcs = groundStation(sock, { clock: 'wall', to: port, fail });
+  const { seen, send, next, command } = gcs;
   await new Promise((r) => sock.bind(0, '127.0.0.1', r));
-  const proto = new MavLinkProtocolV2(255, 190);
-  let seq = 0;
-  const send = (msg) => new Promise((r, j) =>
-    sock.send(proto.serialize(msg, seq++ & 0xff), port, '127.0.0.1', (e) => (e ? j(e) : r())));
-  // The first message for which pred holds, waiting at most ms.
-  const next = (pred, ms, what) => new Promise((resolve) => {
-    const w = (e) => {
-      if (!pred(e)) return;
-      waiters.splice(waiters.indexOf(w), 1);
-      clearTimeout(timer);
-      resolve(e);
-    };
-    const timer = setTimeout(() => fail(`no ${what} within ${ms} ms`), ms);
-    waiters.push(w);
-  });
-  const command = async (cmd, params, what) => {
-    const c = new common.CommandLong();
-    c.targetSystem = 1;
-    c.targetComponent = 1;
-    c.command = cmd;
-    params.forEach((v, i) => { c[`_param${i + 1}`] = v; });
-    const ack = next((e) => e.name === 'COMMAND_ACK' && e.data.command === cmd, 3000, `ACK of ${what}`);
-    await send(c);
-    return (await ack).data.result;
-  };
   const heartbeat = (pred, ms, what) =>
     next((e) => e.name === 'HEARTBEAT' && pred(e.data), ms, what);
 
   // A GCS heartbeat first: the vehicle latches onto us.
-  const gcs = new minimal.Heartbeat();
-  gcs.type = minimal.MavType.GCS;
-  gcs.autopilot = minimal.MavAutopilot.INVALID;
-  gcs.mavlinkVersion = 3;
   const hb = heartbeat(() => true, 3000, 'HEARTBEAT');
-  await send(gcs);
+  await send(gcs.heartbeat());
   const first = (await hb).data;
   if (first.type !== minimal.MavType.QUADROTOR || first.autopilot !== minimal.MavAutopilot.PX4) {
     fail(`not a PX4 quadrotor: type ${first.type}, autopilot ${first.autopilot}`);
@@ -179,10 +135,6 @@ async function main() {
               'after the last setpoint sent' +
               (gap ? `; vehicle time from the last setpoint ${Number(gap[1]).toFixed(3)} s` : '') +
               `; LOCAL_POSITION_NED at ${rate} Hz` + (sitl ? `; ${moved.toFixed(2)} m north in 1 s)` : ')'));
-}
-
-function sleep(ms) {
-  return new Promise((r) => setTimeout(r, ms));
 }
 
 main().catch((e) => fail(e.stack || String(e)));

@@ -12,18 +12,11 @@
 'use strict';
 
 const fs = require('fs');
-const path = require('path');
 const dgram = require('dgram');
 const { spawn } = require('child_process');
-const { PassThrough } = require('stream');
+const { requireNodeMavlink, groundStation, sleep } = require('./ground_station');
 
-if (!fs.existsSync(path.join(__dirname, 'node_modules', 'node-mavlink'))) {
-  console.error(`check_gcs: node-mavlink is not installed in ${path.join(__dirname, 'node_modules')}: ` +
-                'run `bash scripts/setup.sh` (it runs `npm ci` there)');
-  process.exit(1);
-}
-const { MavLinkPacketSplitter, MavLinkPacketParser, MavLinkProtocolV2, minimal, common } =
-    require('node-mavlink');
+const { minimal, common } = requireNodeMavlink('check_gcs');
 
 const airpilot = process.argv[2];
 if (!airpilot || !fs.existsSync(airpilot)) {
@@ -70,50 +63,9 @@ async function main() {
   }
   const [, port, home] = ready.exec(sitl.stderr);
 
-  const input = new PassThrough();
-  const seen = [];  // { t: vehicle ms, name, data, sysid }
-  let clock = 0;
-  const waiters = [];
-  let vehicle = null;  // the GCS link's far end (sitl sends from an ephemeral port)
-  input.pipe(new MavLinkPacketSplitter()).pipe(new MavLinkPacketParser()).on('data', (p) => {
-    const cls = { ...minimal.REGISTRY, ...common.REGISTRY }[p.header.msgid];
-    if (!cls) return;
-    const data = p.protocol.data(p.payload, cls);
-    if (data.timeBootMs !== undefined) clock = data.timeBootMs;
-    const e = { t: clock, name: cls.MSG_NAME, data, sysid: p.header.sysid };
-    seen.push(e);
-    for (const w of waiters.slice()) w(e);
-  });
-  sock.on('message', (m, rinfo) => {
-    vehicle = rinfo.port;
-    input.write(m);
-  });
-  const proto = new MavLinkProtocolV2(255, 190);
-  let seq = 0;
-  const send = (msg) => new Promise((r, j) =>
-    sock.send(proto.serialize(msg, seq++ & 0xff), vehicle, '127.0.0.1', (e) => (e ? j(e) : r())));
-  const next = (pred, ms, what) => new Promise((resolve) => {
-    const w = (e) => {
-      if (!pred(e)) return;
-      waiters.splice(waiters.indexOf(w), 1);
-      clearTimeout(timer);
-      resolve(e);
-    };
-    const timer = setTimeout(() => fail(`no ${what} within ${ms} ms`), ms);
-    waiters.push(w);
-  });
-  const command = async (cmd, params, what) => {
-    const c = new common.CommandLong();
-    c.targetSystem = 1;
-    c.targetComponent = 1;
-    c.command = cmd;
-    params.forEach((v, i) => { c[`_param${i + 1}`] = v; });
-    const ack = next((e) => e.name === 'COMMAND_ACK' && e.data.command === cmd, 5000, `ACK of ${what}`);
-    await send(c);
-    const a = (await ack).data;
-    if (a.targetSystem !== 255 || a.targetComponent !== 190) fail(`${what}: ACK not addressed to the GCS`);
-    return a.result;
-  };
+  // Rates on the vehicle's clock; replies to the port the GCS link sends from.
+  const gcs = groundStation(sock, { clock: 'vehicle', fail });
+  const { seen, send, next, command } = gcs;
 
   // fly on the first link, waiting for a pilot (this GCS) to arm.
   const fly = run(['fly', '--link', `udp://127.0.0.1:${port}`, '--controller', 'paper-pid',
@@ -124,11 +76,7 @@ async function main() {
       hb.sysid !== 1) {
     fail(`not a PX4 quadrotor: type ${hb.data.type}, autopilot ${hb.data.autopilot}, sysid ${hb.sysid}`);
   }
-  const gcsHb = new minimal.Heartbeat();
-  gcsHb.type = minimal.MavType.GCS;
-  gcsHb.autopilot = minimal.MavAutopilot.INVALID;
-  gcsHb.mavlinkVersion = 3;
-  await send(gcsHb);
+  await send(gcs.heartbeat());
   // fly asks for OFFBOARD after its stream; the GCS sees it, then arms as a pilot would.
   await next((e) => e.name === 'HEARTBEAT' && e.data.customMode === OFFBOARD, 20000, 'OFFBOARD heartbeat');
   const ARM = common.MavCmd.COMPONENT_ARM_DISARM;
@@ -175,10 +123,6 @@ async function main() {
               `LOCAL_POSITION_NED ${rates.LOCAL_POSITION_NED.toFixed(1)} Hz then ` +
               `${rates['LOCAL_POSITION_NED after SET_MESSAGE_INTERVAL'].toFixed(1)} Hz; it moved ` +
               `${moved.toFixed(2)} m while fly flew it; fly settled)`);
-}
-
-function sleep(ms) {
-  return new Promise((r) => setTimeout(r, ms));
 }
 
 main().catch((e) => fail(e.stack || String(e)));
