@@ -1,6 +1,7 @@
 // Random messages and their fields as text, for the codec's tests and for mavlink_codec_tool,
 // which node-mavlink's check drives (tests/mavlink/node/check_codec.js): one piece of code
-// writes "name=value" for both.
+// writes "name=value" for both. Also what the endpoint's and the SITL vehicle's tests share: a
+// ground station's COMMAND_LONG and the packets of a vehicle's frames.
 #pragma once
 
 #include <array>
@@ -16,6 +17,7 @@
 #include <vector>
 
 #include "mavlink/codec.h"
+#include "mavlink/parser.h"
 
 namespace airpilot::mavlink::testing {
 
@@ -135,6 +137,33 @@ inline std::vector<uint8_t> Unhex(const std::string& hex) {
   for (std::size_t i = 0; i + 1 < hex.size(); i += 2) {
     out.push_back(static_cast<uint8_t>(std::stoul(hex.substr(i, 2), nullptr, 16)));
   }
+  return out;
+}
+
+// A ground station's COMMAND_LONG to component 1 of `target_system`, with its first parameters.
+inline CommandLong CommandTo(uint16_t command, float p1 = 0, float p2 = 0, float p3 = 0,
+                             uint8_t target_system = 1) {
+  CommandLong c;
+  c.target_system = target_system;
+  c.target_component = 1;
+  c.command = command;
+  c.param1 = p1;
+  c.param2 = p2;
+  c.param3 = p3;
+  return c;
+}
+
+// The packets of `frames` as one receiver parses them; its counts into `stats` when given.
+inline std::vector<Packet> ParsePackets(const std::vector<Frame>& frames,
+                                        ParserStats* stats = nullptr) {
+  Parser parser;
+  std::vector<Packet> out;
+  for (const Frame& f : frames) {
+    parser.Push(f.span());
+    Packet p;
+    while (parser.Next(&p)) out.push_back(p);
+  }
+  if (stats != nullptr) *stats = parser.stats();
   return out;
 }
 

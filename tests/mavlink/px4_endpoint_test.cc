@@ -8,19 +8,17 @@
 #include <vector>
 
 #include "mavlink/parser.h"
+#include "tests/mavlink/mavlink_test_support.h"
 
 namespace airpilot::mavlink {
 namespace {
 
+using testing::CommandTo;
+
 std::vector<Packet> Packets(const std::vector<Frame>& frames) {
-  Parser parser;
-  std::vector<Packet> out;
-  for (const Frame& f : frames) {
-    parser.Push(f.span());
-    Packet p;
-    while (parser.Next(&p)) out.push_back(p);
-  }
-  EXPECT_EQ(parser.stats().dropped(), 0u);
+  ParserStats stats;
+  auto out = testing::ParsePackets(frames, &stats);
+  EXPECT_EQ(stats.dropped(), 0u);
   return out;
 }
 
@@ -33,14 +31,7 @@ class Px4EndpointTest : public ::testing::Test {
 
   // Sends a COMMAND_LONG at time t_ and returns the ACK's result.
   int Command(uint16_t command, float p1 = 0, float p2 = 0, float p3 = 0, uint8_t target = 1) {
-    CommandLong c;
-    c.target_system = target;
-    c.target_component = 1;
-    c.command = command;
-    c.param1 = p1;
-    c.param2 = p2;
-    c.param3 = p3;
-    return Ack(gcs_(c), command);
+    return Ack(gcs_(CommandTo(command, p1, p2, p3, target)), command);
   }
   int Ack(const Frame& f, uint16_t command) {
     std::vector<Frame> out;
@@ -301,14 +292,8 @@ TEST(Px4EndpointLinksTest, EachLinkHasItsStreamsAndACommandOnAnyActsOnTheOneVehi
 
   Encoder gcs(255, 190);
   auto command = [&](int link, uint16_t cmd, float p1, float p2) {
-    CommandLong c;
-    c.target_system = 1;
-    c.target_component = 1;
-    c.command = cmd;
-    c.param1 = p1;
-    c.param2 = p2;
     std::vector<Frame> out;
-    vehicle.Handle(AsPacket(gcs(c)), t, &out, link);
+    vehicle.Handle(AsPacket(gcs(CommandTo(cmd, p1, p2))), t, &out, link);
     const auto packets = Packets(out);
     EXPECT_EQ(packets.size(), 1u);
     const auto ack = Decode<CommandAck>(packets.at(0));
@@ -337,14 +322,9 @@ TEST(Px4EndpointLinksTest, AStreamAtPhysicsStepsLeavesOnEveryMultipleOfItsPeriod
   Px4Endpoint vehicle(Px4Endpoint::Params{});
   VehicleTelemetry state;
   Encoder gcs(255, 190);
-  CommandLong c;
-  c.target_system = 1;
-  c.target_component = 1;
-  c.command = mav::kCmdSetMessageInterval;
-  c.param1 = LocalPositionNed::kId;
-  c.param2 = 20000;
   std::vector<Frame> out;
-  vehicle.Handle(AsPacket(gcs(c)), 0, &out);
+  vehicle.Handle(
+      AsPacket(gcs(CommandTo(mav::kCmdSetMessageInterval, LocalPositionNed::kId, 20000))), 0, &out);
   vehicle.Tick(0, state, &out);  // the first at once, at t = 0
   double t = 0;
   std::vector<int> steps;

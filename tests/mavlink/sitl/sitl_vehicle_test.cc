@@ -9,6 +9,7 @@
 
 #include "mavlink/parser.h"
 #include "tests/envs/mujoco_test_support.h"
+#include "tests/mavlink/mavlink_test_support.h"
 
 namespace airpilot::mavlink {
 namespace {
@@ -28,32 +29,17 @@ class SitlVehicleTest : public airpilot::testing::MujocoTest {
   }
 
   std::vector<Packet> Send(const Frame& f) {
-    Parser parser;
-    parser.Push(f.span());
-    Packet p;
-    EXPECT_TRUE(parser.Next(&p));
+    const auto in = Parse({f});
+    EXPECT_EQ(in.size(), 1u);
     std::vector<Frame> out;
-    vehicle_->Handle(p, &out);
+    vehicle_->Handle(in.at(0), &out);
     return Parse(out);
   }
   static std::vector<Packet> Parse(const std::vector<Frame>& frames) {
-    Parser parser;
-    std::vector<Packet> packets;
-    for (const Frame& f : frames) {
-      parser.Push(f.span());
-      Packet p;
-      while (parser.Next(&p)) packets.push_back(p);
-    }
-    return packets;
+    return testing::ParsePackets(frames);
   }
   int Command(uint16_t command, float p1 = 0, float p2 = 0) {
-    CommandLong c;
-    c.target_system = 1;
-    c.target_component = 1;
-    c.command = command;
-    c.param1 = p1;
-    c.param2 = p2;
-    for (const Packet& p : Send(gcs_(c))) {
+    for (const Packet& p : Send(gcs_(testing::CommandTo(command, p1, p2)))) {
       if (auto ack = Decode<CommandAck>(p)) return ack->result;
     }
     return -1;
@@ -196,12 +182,7 @@ TEST_F(SitlVehicleTest, StreamsLeaveAtTheirRatesFromThePhysicsStepsNotOncePerPer
     EXPECT_EQ(attitude_ms[i] - attitude_ms[i - 1], 10u) << i;
   }
   EXPECT_EQ(position_ms.size(), 30u);  // 30 Hz: at the first physics step past each 33.3 ms
-  CommandLong c;
-  c.target_system = 1;
-  c.target_component = 1;
-  c.command = mav::kCmdSetMessageInterval;
-  c.param1 = LocalPositionNed::kId;
-  c.param2 = 20000;
+  CommandLong c = testing::CommandTo(mav::kCmdSetMessageInterval, LocalPositionNed::kId, 20000);
   Send(gcs_(c));
   fly(1);
   fly(10);
