@@ -358,26 +358,33 @@ def test_fly_refuses_a_vehicle_outside_the_arena(airpilot, codec_tool):
     assert report["link_stats"]["commands_sent"] == 2  # the two intervals, no mode asked for
 
 
+def interrupted(args, said, after=0.0):
+    """`args` started, SIGINT `after` s once it said `said` on stderr: (its exit code, stderr)."""
+    p = subprocess.Popen([str(a) for a in args], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                         stdin=subprocess.DEVNULL, text=True)
+    err = ""
+    for _ in range(50):
+        err += p.stderr.readline()
+        if said in err:
+            break
+    time.sleep(after)
+    p.send_signal(signal.SIGINT)
+    err += p.communicate(timeout=TIMEOUT)[1]
+    return p.returncode, err
+
+
 def test_fly_asks_for_the_hold_on_sigint(airpilot, codec_tool):
     vehicle, line = start([codec_tool, "vehicle"], "port ")
     try:
         port = int(line.split()[1])
-        fly = subprocess.Popen(
-            [airpilot, "fly", "--link", f"udp://127.0.0.1:{port}", "--controller", "paper-pid",
-             "--target", "5,5,1.5", "--land"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-            stdin=subprocess.DEVNULL, text=True)
-        err = ""
-        for _ in range(50):  # without --arm it waits for a pilot
-            err += fly.stderr.readline()
-            if "waiting for a pilot to arm" in err:
-                break
-        fly.send_signal(signal.SIGINT)
-        out, rest = fly.communicate(timeout=TIMEOUT)
-        err += rest
+        # Without --arm it waits for a pilot.
+        code, err = interrupted([airpilot, "fly", "--link", f"udp://127.0.0.1:{port}",
+                                 "--controller", "paper-pid", "--target", "5,5,1.5", "--land"],
+                                "waiting for a pilot to arm")
     finally:
         vehicle.kill()
         vehicle.wait()
-    assert fly.returncode == 1, err
+    assert code == 1, err
     assert "interrupted (SIGINT)" in err and "DO_SET_MODE AUTO.LAND: ACCEPTED" in err, err
 
 
@@ -482,24 +489,14 @@ def test_ctrl_c_mid_mission_leaves_a_complete_file_of_the_flown_part(airpilot, t
     out = tmp_path / "flight.h5"
     sitl, port, home = start_sitl(airpilot, *in_scene(SCENE, "--speed 1"))  # 37 s to fly it all
     try:
-        fly = subprocess.Popen([airpilot, "fly", "--link", f"udp://127.0.0.1:{port}",
-                                "--controller", "paper-pid", "--mission", SCENE, "--arm",
-                                "--sitl-reset", "--origin", home, "--telemetry-timeout", "10",
-                                "--out", out],
-                               stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                               stdin=subprocess.DEVNULL, text=True)
-        err = ""
-        for _ in range(50):
-            err += fly.stderr.readline()
-            if "mission of 32 waypoints" in err:
-                break
-        time.sleep(1.0)  # some of the mission's 920 steps flown, far from all
-        fly.send_signal(signal.SIGINT)
-        _, rest = fly.communicate(timeout=TIMEOUT)
-        err += rest
+        # 1 s in: some of the mission's 920 steps flown, far from all.
+        code, err = interrupted([airpilot, "fly", "--link", f"udp://127.0.0.1:{port}",
+                                 "--controller", "paper-pid", "--mission", SCENE, "--arm",
+                                 "--sitl-reset", "--origin", home, "--telemetry-timeout", "10",
+                                 "--out", out], "mission of 32 waypoints", after=1.0)
     finally:
         stop(sitl)
-    assert fly.returncode == 1, err
+    assert code == 1, err
     assert "interrupted (SIGINT)" in err and "DO_SET_MODE AUTO.LOITER: ACCEPTED" in err, err
     assert [p.name for p in tmp_path.iterdir()] == ["flight.h5"]  # no temporary left
     h5py = pytest.importorskip("h5py")
