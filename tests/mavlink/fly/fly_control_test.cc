@@ -170,7 +170,12 @@ TEST_P(FlyControlTest, BuildsTheEnvsObservationAndSetpointForTheSameState) {
 INSTANTIATE_TEST_SUITE_P(Modes, FlyControlTest,
                          ::testing::Values(Case{"paper", "gains"}, Case{"rich", "gains"},
                                            Case{"rich", "velocity"}, Case{"paper", "velocity_mps"},
-                                           Case{"rich", "position"}));
+                                           Case{"rich", "position"}),
+                         // Readable names (the default prints the pointers' bytes).
+                         [](const ::testing::TestParamInfo<Case>& info) {
+                           return std::string(info.param.observation) + "_" +
+                                  info.param.action_mode;
+                         });
 
 TEST(FlyFramesTest, TelemetryFromTheOriginInTheArena) {
   LocalPositionNed l;
