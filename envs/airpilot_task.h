@@ -6,9 +6,11 @@
 #include <Eigen/Core>
 #include <cstdint>
 
+#include "common/binary_io.h"
 #include "common/rng.h"
 #include "envs/core/env.h"
 #include "envs/core/episode_tally.h"
+#include "envs/core/task.h"
 #include "envs/drone.h"
 #include "envs/gain_law.h"
 #include "envs/leg_metrics.h"
@@ -54,7 +56,7 @@ struct AirPilotTaskState {
   int episode_index = 0;
   double total_energy_j = 0.0;
 
-  // Every member: the task's part of an env's checkpoint (envs/env_state_io.cc, through
+  // Every member: the task's part of an env's checkpoint (envs/drone_env.h WriteState, through
   // common/binary_io.h Field); list each member added.
   template <typename Self, typename Visit>
   static void Fields(Self& s, Visit&& visit) {
@@ -70,12 +72,35 @@ struct AirPilotTaskState {
 void SetActionBounds(const TaskParams& task, core::EnvSpec& spec);
 
 // action -> Drone setpoint; DroneStepResult -> reward, legs, flags; measurement -> observation.
+// The env registry's "goto" task: a core::Task on the Drone (envs/core/task.h).
 class AirPilotTask {
  public:
+  struct Params {
+    TaskParams task;
+    RewardParams reward;
+
+    Params(const TaskParams& t, const RewardParams& r) : task(t), reward(r) {}
+    // From a config with [task] and [reward] (EnvConfig).
+    template <typename Config>
+    requires requires(const Config& c) {
+      c.task.agent_rate_hz;
+      c.reward;
+    }
+    explicit Params(const Config& config) : task(config.task), reward(config.reward) {}
+  };
+  using State = AirPilotTaskState;
+  using Info = StepInfo;
+  using Metrics = LegMetrics;  // its metric table: experiments/results/record_fields LegFields
+  using Before = double;       // distance_to_target() before the physics steps
+
   AirPilotTask(const TaskParams& task, const RewardParams& reward);
+  explicit AirPilotTask(const Params& params) : AirPilotTask(params.task, params.reward) {}
 
   int observation_size() const { return TaskParams::ObservationSize(observation_set_); }
   static constexpr int action_size() { return TaskParams::kActionSize; }
+
+  void SetActionBounds(core::EnvSpec& spec) const { airpilot::SetActionBounds(task_, spec); }
+  int episode_steps() const { return task_.episode_steps; }
 
   // Seeds the task's stream (stream 0 of `seed`).
   void Seed(uint64_t seed);
@@ -85,6 +110,12 @@ class AirPilotTask {
   // The action (action_size() values, unbounded) -> the drone's setpoint; kActionClipped /
   // kActionInvalid into `flags`.
   void ApplyAction(const float* action, Drone& drone, uint32_t& flags);
+  // The same, starting the step's `info` (its flags cleared first), as core::Task has it.
+  void ApplyAction(const float* action, Drone& drone, StepInfo& info) {
+    info.flags = 0;
+    ApplyAction(action, drone, info.flags);
+  }
+  Before BeforeStep(const Drone&) const { return distance_to_target(); }
   // After the drone's physics steps, in named stages: the step judged (divergence, crash,
   // arena), the leg's bookkeeping and settle, termination, the finished leg and flags into
   // `info`, the reward, the next leg and the error integral. `info`'s flags already hold
@@ -95,12 +126,18 @@ class AirPilotTask {
   // A new leg toward `target` from where the drone is now, and its observation.
   void SetTarget(const Eigen::Vector3d& target, const Drone& drone, float* observation);
   void WriteObservation(const disturbances::Measurement& meas, float* observation) const;
+  void WriteObservation(const Drone& drone, float* observation) const {
+    WriteObservation(drone.measurement(), observation);
+  }
 
   double distance_to_target() const { return state_.leg.distance_to_target(); }
   const Eigen::Vector3d& target() const { return state_.leg.target(); }
   double agent_dt() const { return agent_dt_; }
   const AirPilotTaskState& state() const { return state_; }
   void set_state(const AirPilotTaskState& state) { state_ = state; }
+  // The state by its field list (the TASK part of an env's checkpoint).
+  void WriteState(BinaryWriter& out) const { out.Field(state_); }
+  void ReadState(BinaryReader& in) { in.Field(state_, "env task state"); }
 
  private:
   // What a physics step did, judged once from the drone: the termination conditions that every
@@ -139,5 +176,7 @@ class AirPilotTask {
   double agent_dt_ = 0.04;
   AirPilotTaskState state_;
 };
+
+static_assert(core::Task<AirPilotTask, Drone, DroneStepResult>);
 
 }  // namespace airpilot

@@ -44,7 +44,7 @@ struct DroneState {
   Eigen::Vector3d position_setpoint = Eigen::Vector3d::Zero();  // m, ENU (position setpoints)
   bool diverged = false;
 
-  // Every member: the drone's part of an env's checkpoint (envs/env_state_io.cc, through
+  // Every member: the drone's part of an env's checkpoint (envs/drone_env.h WriteState, through
   // common/binary_io.h Field); list each member added.
   template <typename Self, typename Visit>
   static void Fields(Self& s, Visit&& visit) {

@@ -10,7 +10,10 @@
 
 namespace airpilot {
 
-class DroneEnv;
+class AirPilotTask;
+template <typename T>
+class DroneTaskEnv;
+using DroneEnv = DroneTaskEnv<AirPilotTask>;  // envs/drone_env.h
 
 struct TrajectorySample {
   double time_s = 0.0;
