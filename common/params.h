@@ -25,6 +25,9 @@ struct Param {
   // A path (kString): receives the folder its relative value resolves against, that of the config
   // file that set it ("" when none did); null for other keys.
   std::string* folder = nullptr;
+  // A kString left out of the resolved TOML while empty (a key added after configs were
+  // written, whose empty value means "as before": their text, and so their run ids, stay).
+  bool omit_when_empty = false;
 };
 
 // Collects the fields of one section. Fields are added in the order they are printed.
@@ -48,6 +51,10 @@ class ParamList {
   void AddPath(const std::string& name, std::string& v, std::string& folder,
                const std::string& doc) {
     params_.push_back({name, ParamKind::kString, &v, "", doc, 0, 0, {}, &folder});
+  }
+  // A string key written to the resolved TOML only when not empty (Param::omit_when_empty).
+  void AddOptional(const std::string& name, std::string& v, const std::string& doc) {
+    params_.push_back({name, ParamKind::kString, &v, "", doc, 0, 0, {}, nullptr, true});
   }
   void AddChoice(const std::string& name, std::string& v, std::vector<std::string> choices,
                  const std::string& doc) {

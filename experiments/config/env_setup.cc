@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <optional>
 #include <sstream>
 
 #include "experiments/config/config_loader.h"
@@ -120,8 +121,32 @@ std::vector<config::Section> RunSections(RunConfig& c, std::shared_ptr<ModelCach
   sections.push_back(MakeSection("baselines.paper_pid", c.baselines.paper_pid,
                                  [] { return std::vector<ParamError>{}; }));
   sections.push_back(MakeSection("ppo", c.ppo, [&c] { return c.ppo.Validate(c.num_envs()); }));
-  sections.push_back(MakeSection("train", c.train, [&c] { return c.train.Validate(); }));
+  config::Section train = MakeSection("train", c.train, [&c] {
+    std::vector<ParamError> errors = c.train.Validate();
+    // train.env stays as it was; a train.task beside it must name the same env.
+    const EnvEntry* task = c.envs().Find(c.train.task);
+    const EnvEntry* env = c.envs().Find(c.train.env);
+    if (task && env && task != env && c.train.env != TrainParams{}.env) {
+      errors.push_back({"task",
+                        "\"" + c.train.task + "\" is not train.env's env (\"" + c.train.env +
+                            "\"): set only train.task",
+                        {"env"}});
+    }
+    return errors;
+  });
+  train.check = [&c](const Param& p) -> std::optional<std::string> {
+    if (p.name != "task" || c.train.task.empty() || c.envs().Find(c.train.task)) {
+      return std::nullopt;
+    }
+    return c.envs().UnknownMessage(c.train.task);
+  };
+  sections.push_back(std::move(train));
   sections.push_back(MakeSection("pendulum", c.pendulum, [&c] { return c.pendulum.Validate(); }));
+  // Sections of registered envs of their own (the built-in ones have none beyond these).
+  for (const EnvEntry& e : c.envs().entries()) {
+    if (!e.sections) continue;
+    for (config::Section& s : e.sections(c)) sections.push_back(std::move(s));
+  }
   sections.push_back(MakeSection("run", c.run, [&c] { return c.run.Validate(); }));
   sections.push_back(MakeSection("evaluation", c.evaluation, [&c] {
     std::vector<ParamError> errors = c.evaluation.Validate();
@@ -133,6 +158,19 @@ std::vector<config::Section> RunSections(RunConfig& c, std::shared_ptr<ModelCach
     return c.render.Validate(std::min(c.evaluation.trajectories, c.evaluation.episodes));
   }));
   return sections;
+}
+
+const EnvEntry* RunConfig::FindEnvEntry() const {
+  return envs().Find(train.task.empty() ? train.env : train.task);
+}
+
+const EnvEntry& RunConfig::env_entry() const {
+  const EnvEntry* e = FindEnvEntry();
+  if (!e) {
+    throw BadInputError("train.task: " +
+                        envs().UnknownMessage(train.task.empty() ? train.env : train.task));
+  }
+  return *e;
 }
 
 EnvConfig LoadEnvConfig(const std::string& config_path, const std::vector<std::string>& sets) {

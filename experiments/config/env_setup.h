@@ -12,6 +12,7 @@
 #include "envs/pendulum/pendulum_env.h"
 #include "envs/quadrotor_model.h"
 #include "experiments/config/baseline_params.h"
+#include "experiments/config/env_registry.h"
 #include "experiments/config/run_params.h"
 #include "experiments/config/run_render_params.h"
 #include "experiments/config/section.h"
@@ -52,8 +53,18 @@ struct RunConfig {
   EvaluationParams evaluation;
   RunRenderParams render;
 
+  // The envs train.task is looked up in; not owned, not part of the TOML (null: BuiltinEnvs()).
+  const EnvRegistry* registry = nullptr;
+
+  const EnvRegistry& envs() const { return registry ? *registry : BuiltinEnvs(); }
+  // The entry train.task names (train.env's when it is empty); null for an unknown name (the
+  // config's validation refuses one, naming the key).
+  const EnvEntry* FindEnvEntry() const;
+  // FindEnvEntry, or BadInputError naming train.task and the known names.
+  const EnvEntry& env_entry() const;
   int num_envs() const {
-    return train.env == "pendulum" ? pendulum.num_envs : env.vec_env.num_envs;
+    const EnvEntry* e = FindEnvEntry();
+    return e ? e->num_envs(*this) : env.vec_env.num_envs;
   }
 };
 std::vector<config::Section> RunSections(RunConfig& config,

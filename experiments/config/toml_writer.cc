@@ -75,6 +75,10 @@ std::string TomlWriter::Write(const std::vector<Section>& sections) {
   for (const Section& section : sections) {
     out += texts_[i++];
     for (const Param& p : section.params.params()) {
+      if (p.omit_when_empty && static_cast<const std::string*>(p.ptr)->empty()) {
+        ++i;
+        continue;
+      }
       out += texts_[i++];
       out += FormatTomlValue(p);
       out += '\n';

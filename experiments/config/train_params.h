@@ -10,6 +10,9 @@
 namespace airpilot {
 
 struct TrainParams {
+  // The env registry's name of what is trained (experiments/config/env_registry.h); empty:
+  // train.env's. train.env is the key before it (clover = goto, pendulum), kept as it was.
+  std::string task;
   std::string env = "clover";       // clover | pendulum
   std::string learner = "ppo";      // ppo (ours, C++) | sb3 (Stable-Baselines3, a Python child)
   int timesteps = 20000;            // env steps in all (the paper's budget)
@@ -20,6 +23,10 @@ struct TrainParams {
 
   void Describe(ParamList& p) {
     p.AddChoice("env", env, {"clover", "pendulum"}, "environment to train on");
+    p.AddOptional("task", task,
+                  "the task trained and evaluated, by its env registry name (goto: the AirPilot "
+                  "point-to-point task; pendulum; an unknown name lists the known ones); empty: "
+                  "train.env's (clover: goto)");
     p.AddChoice("learner", learner, {"ppo", "sb3"},
                 "who trains the policy of a run: our PPO, or Stable-Baselines3's PPO in a Python "
                 "child (python3 -m airpilot.sb3_run) with the same [ppo] keys");

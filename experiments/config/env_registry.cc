@@ -1,0 +1,113 @@
+#include "experiments/config/env_registry.h"
+
+#include <stdexcept>
+
+#include "envs/drone_vec_env.h"
+#include "envs/pendulum/pendulum_env.h"
+#include "experiments/config/env_setup.h"
+
+namespace airpilot {
+
+void EnvRegistry::Add(EnvEntry entry) {
+  if (!entry.num_envs || !entry.spec || !entry.make_vec_env) {
+    throw std::logic_error("EnvRegistry::Add: " + entry.name +
+                           " lacks num_envs, spec or make_vec_env");
+  }
+  std::vector<std::string> names = entry.aliases;
+  names.push_back(entry.name);
+  for (const std::string& n : names) {
+    if (n.empty() || Find(n)) throw std::logic_error("EnvRegistry::Add: name \"" + n + "\" taken");
+  }
+  entries_.push_back(std::move(entry));
+}
+
+const EnvEntry* EnvRegistry::Find(std::string_view name) const {
+  for (const EnvEntry& e : entries_) {
+    if (e.name == name) return &e;
+    for (const std::string& alias : e.aliases) {
+      if (alias == name) return &e;
+    }
+  }
+  return nullptr;
+}
+
+std::string EnvRegistry::UnknownMessage(std::string_view name) const {
+  std::string known;
+  for (const std::string& n : Names()) known += (known.empty() ? "" : ", ") + n;
+  return "unknown task \"" + std::string(name) + "\"; known: " + known;
+}
+
+std::vector<std::string> EnvRegistry::Names() const {
+  std::vector<std::string> names;
+  for (const EnvEntry& e : entries_) names.push_back(e.name);
+  return names;
+}
+
+namespace {
+
+// The AirPilot point-to-point task on the drone: [task], [reward] and the drone's sections.
+EnvEntry GotoEntry() {
+  EnvEntry e;
+  e.name = "goto";
+  e.aliases = {"clover"};
+  e.doc = "the AirPilot point-to-point task: fly legs to seeded targets (the paper's)";
+  e.drone = true;
+  e.num_envs = [](const RunConfig& c) { return c.env.vec_env.num_envs; };
+  e.spec = [](const RunConfig& c) {
+    core::EnvSpec spec = core::EnvSpec::Unbounded(
+        c.env.task.ObservationSize(), TaskParams::kActionSize, c.env.task.episode_steps);
+    SetActionBounds(c.env.task, spec);
+    return spec;
+  };
+  e.make_vec_env =
+      [](const RunConfig& c,
+         std::shared_ptr<const QuadrotorModel> model) -> std::unique_ptr<core::VectorEnv> {
+    return std::make_unique<DroneVecEnv>(std::move(model), c.env);
+  };
+  e.evaluation = EvaluationKind::kLegs;
+  e.metrics = {"legs",
+               "success_rate",
+               "nav_error_m",
+               "effective_speed_mps",
+               "settling_time_s",
+               "overshoot_m",
+               "energy_j",
+               "max_tilt_deg",
+               "crash_rate",
+               "diverged_rate",
+               "invalid_action_rate",
+               "mean_return"};
+  return e;
+}
+
+// Gymnasium's Pendulum-v1: [pendulum].
+EnvEntry PendulumEntry() {
+  EnvEntry e;
+  e.name = "pendulum";
+  e.doc = "Gymnasium's Pendulum-v1 swing-up (a check of the learners)";
+  e.drone = false;
+  e.num_envs = [](const RunConfig& c) { return c.pendulum.num_envs; };
+  e.spec = [](const RunConfig& c) { return pendulum::PendulumEnv(c.pendulum, 0).spec(); };
+  e.make_vec_env = [](const RunConfig& c,
+                      std::shared_ptr<const QuadrotorModel>) -> std::unique_ptr<core::VectorEnv> {
+    return std::make_unique<pendulum::PendulumVecEnv>(c.pendulum);
+  };
+  e.evaluation = EvaluationKind::kEpisodeReturns;
+  e.metrics = {"mean_return"};
+  return e;
+}
+
+}  // namespace
+
+const EnvRegistry& BuiltinEnvs() {
+  static const EnvRegistry registry = [] {
+    EnvRegistry r;
+    // One line per env.
+    r.Add(GotoEntry());
+    r.Add(PendulumEntry());
+    return r;
+  }();
+  return registry;
+}
+
+}  // namespace airpilot
