@@ -1,7 +1,8 @@
-// `airpilot train`: config + overrides -> PPO on the Clover or the pendulum -> OUT/final.ckpt
+// `airpilot train`: config + overrides -> PPO on an env of the registry -> OUT/final.ckpt
 // and the final evaluation, as text or one JSON object (metric names of docs/metrics.md).
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <memory>
 
@@ -22,25 +23,26 @@
 namespace airpilot {
 namespace {
 
-// --env, --timesteps, --seed and --threads stand for config keys (flag_overrides.h).
+// --task, --env, --timesteps, --seed and --threads stand for config keys (flag_overrides.h).
 struct TrainCommandOptions {
   CommonOptions common;
   TrainOptions train;
 };
 
-// The final evaluation's means, mean_return first: the pendulum has no legs, so only its return
-// means anything there.
-void WriteEvaluation(JsonWriter& j, const EvaluationSummary& s, bool pendulum) {
+// The final evaluation's means, mean_return first, then the others of the env's metric table
+// (the pendulum's has only its return).
+void WriteEvaluation(JsonWriter& j, const EvaluationSummary& s, const EnvEntry& env) {
   WriteFields(j, SummaryFields(), s,
               [](const Field<EvaluationSummary>& f) { return f.name == "mean_return"; });
-  if (pendulum) return;
-  WriteFields(j, SummaryFields(), s, [](const Field<EvaluationSummary>& f) {
-    return f.name != "legs" && f.name != "mean_return";
+  WriteFields(j, SummaryFields(), s, [&env](const Field<EvaluationSummary>& f) {
+    return f.name != "legs" && f.name != "mean_return" &&
+           std::find(env.metrics.begin(), env.metrics.end(), f.name) != env.metrics.end();
   });
 }
 
 int RunTrain(const TrainCommandOptions& o, const CLI::App& cmd) {
   FlagOverrides flags(cmd);
+  flags.Add("--task", {"train.task"});
   flags.Add("--env", {"train.env"});
   flags.Add("--timesteps", {"train.timesteps"});
   flags.Add("--seed", {"ppo.seed", "vec_env.seed", "pendulum.seed"});
@@ -69,27 +71,28 @@ int RunTrain(const TrainCommandOptions& o, const CLI::App& cmd) {
                       ReadRunInputs(config.env.model.path,
                                     config.env.model.folder));  // before its first checkpoint
   const TrainResult r = RunTraining(config, config::ToToml(sections), o.train);
-  const bool pendulum = config.train.env == "pendulum";
+  const EnvEntry& env = config.env_entry();
   if (o.common.json) {
     JsonWriter j;
     j.BeginObject()
         .Value("env", config.train.env)
+        .Value("task", env.name)
         .Value("timesteps", static_cast<long>(r.timesteps))
         .Value("wall_s", r.wall_s)
         .Value("final_checkpoint", r.final_checkpoint)
         .Value("episodes",
                static_cast<long>(r.curves.updates.empty() ? 0 : r.curves.updates.back().episodes))
         .Value("updates", static_cast<long>(r.curves.updates.size()));
-    WriteEvaluation(j, r.final_evaluation, pendulum);
+    WriteEvaluation(j, r.final_evaluation, env);
     j.EndObject();
     fmt::print("{}\n", j.str());
     return kExitOk;
   }
   const EvaluationSummary& s = r.final_evaluation;
   fmt::print("trained {} for {} steps in {:.2f} s ({} updates, {} episodes); final policy: {}\n",
-             config.train.env, r.timesteps, r.wall_s, r.curves.updates.size(),
+             env.name, r.timesteps, r.wall_s, r.curves.updates.size(),
              r.curves.updates.empty() ? 0 : r.curves.updates.back().episodes, r.final_checkpoint);
-  if (pendulum) {
+  if (env.evaluation == EvaluationKind::kEpisodeReturns) {
     fmt::print("evaluation: mean return {:.1f} over {} episodes\n", s.mean_return,
                config.train.eval_episodes);
   } else {
@@ -105,7 +108,10 @@ void RegisterTrainCommand(CLI::App& app, int* exit_code) {
   CLI::App* cmd = app.add_subcommand("train", "train a PPO policy (the AirPilot gain policy)");
   AddCommonOptions(cmd, options->common);
   // Each stands for its config keys, whose rules check it (flag_overrides.h).
-  cmd->add_option("--env", "clover or pendulum (train.env)")->type_name("ENV");
+  cmd->add_option("--task", "the env registry's task, e.g. goto or pendulum (train.task)")
+      ->type_name("TASK");
+  cmd->add_option("--env", "clover or pendulum (train.env, the key before train.task)")
+      ->type_name("ENV");
   cmd->add_option("--timesteps", "env steps in all (train.timesteps)")->type_name("N");
   cmd->add_option("--seed",
                   "seed of the policy and the envs (ppo.seed, vec_env.seed, pendulum.seed)")

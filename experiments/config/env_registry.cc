@@ -9,9 +9,9 @@
 namespace airpilot {
 
 void EnvRegistry::Add(EnvEntry entry) {
-  if (!entry.num_envs || !entry.spec || !entry.make_vec_env) {
+  if (!entry.vec_env_options || !entry.spec || !entry.make_vec_env) {
     throw std::logic_error("EnvRegistry::Add: " + entry.name +
-                           " lacks num_envs, spec or make_vec_env");
+                           " lacks vec_env_options, spec or make_vec_env");
   }
   std::vector<std::string> names = entry.aliases;
   names.push_back(entry.name);
@@ -52,19 +52,23 @@ EnvEntry GotoEntry() {
   e.aliases = {"clover"};
   e.doc = "the AirPilot point-to-point task: fly legs to seeded targets (the paper's)";
   e.drone = true;
-  e.num_envs = [](const RunConfig& c) { return c.env.vec_env.num_envs; };
+  e.vec_env_options = [](const RunConfig& c) { return VecEnvOptionsOf(c.env.vec_env); };
   e.spec = [](const RunConfig& c) {
     core::EnvSpec spec = core::EnvSpec::Unbounded(
         c.env.task.ObservationSize(), TaskParams::kActionSize, c.env.task.episode_steps);
     SetActionBounds(c.env.task, spec);
     return spec;
   };
-  e.make_vec_env =
-      [](const RunConfig& c,
-         std::shared_ptr<const QuadrotorModel> model) -> std::unique_ptr<core::VectorEnv> {
-    return std::make_unique<DroneVecEnv>(std::move(model), c.env);
+  e.make_vec_env = [](const RunConfig& c, std::shared_ptr<const QuadrotorModel> model,
+                      const core::VecEnvOptions& o) -> std::unique_ptr<core::VectorEnv> {
+    EnvConfig env = c.env;
+    env.vec_env.num_envs = o.num_envs;
+    env.vec_env.threads = o.threads;
+    env.vec_env.seed = static_cast<int>(o.seed);
+    return std::make_unique<DroneVecEnv>(std::move(model), env);
   };
   e.evaluation = EvaluationKind::kLegs;
+  // Every EvaluationSummary member (docs/metrics.md).
   e.metrics = {"legs",
                "success_rate",
                "nav_error_m",
@@ -86,11 +90,16 @@ EnvEntry PendulumEntry() {
   e.name = "pendulum";
   e.doc = "Gymnasium's Pendulum-v1 swing-up (a check of the learners)";
   e.drone = false;
-  e.num_envs = [](const RunConfig& c) { return c.pendulum.num_envs; };
+  e.vec_env_options = [](const RunConfig& c) {
+    return core::VecEnvOptions{c.pendulum.num_envs, 1, static_cast<uint64_t>(c.pendulum.seed)};
+  };
   e.spec = [](const RunConfig& c) { return pendulum::PendulumEnv(c.pendulum, 0).spec(); };
-  e.make_vec_env = [](const RunConfig& c,
-                      std::shared_ptr<const QuadrotorModel>) -> std::unique_ptr<core::VectorEnv> {
-    return std::make_unique<pendulum::PendulumVecEnv>(c.pendulum);
+  e.make_vec_env = [](const RunConfig& c, std::shared_ptr<const QuadrotorModel>,
+                      const core::VecEnvOptions& o) -> std::unique_ptr<core::VectorEnv> {
+    pendulum::PendulumParams p = c.pendulum;
+    p.num_envs = o.num_envs;
+    p.seed = static_cast<int>(o.seed);
+    return std::make_unique<pendulum::PendulumVecEnv>(p);
   };
   e.evaluation = EvaluationKind::kEpisodeReturns;
   e.metrics = {"mean_return"};

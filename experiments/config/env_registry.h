@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "envs/core/env.h"
+#include "envs/core/vec_env.h"
 #include "envs/core/vector_env.h"
 #include "envs/quadrotor_model.h"
 #include "experiments/config/section.h"
@@ -45,11 +46,14 @@ struct EnvEntry {
   // The entry's own config sections besides the drone's, bound to storage in the RunConfig (the
   // built-in ones: none for goto, [pendulum] is always read); may be empty.
   std::function<std::vector<config::Section>(RunConfig&)> sections;
-  std::function<int(const RunConfig&)> num_envs;        // envs a training steps together
+  // How many envs a training steps, on how many threads, from which seed (env i: seed + i).
+  std::function<core::VecEnvOptions(const RunConfig&)> vec_env_options;
   std::function<core::EnvSpec(const RunConfig&)> spec;  // of one env
-  // The envs a training steps (`model`: the drone's, null unless `drone`).
+  // `options.num_envs` envs seeded options.seed + i (a training's: vec_env_options; an
+  // evaluation's: one); `model`: the drone's, null unless `drone`.
   std::function<std::unique_ptr<core::VectorEnv>(const RunConfig&,
-                                                 std::shared_ptr<const QuadrotorModel> model)>
+                                                 std::shared_ptr<const QuadrotorModel> model,
+                                                 const core::VecEnvOptions& options)>
       make_vec_env;
   EvaluationKind evaluation = EvaluationKind::kEpisodeReturns;
   // Overrides `evaluation` where set (defined by the task's own files, in the run layer or above).

@@ -64,7 +64,7 @@ struct RunConfig {
   const EnvEntry& env_entry() const;
   int num_envs() const {
     const EnvEntry* e = FindEnvEntry();
-    return e ? e->num_envs(*this) : env.vec_env.num_envs;
+    return e ? e->vec_env_options(*this).num_envs : env.vec_env.num_envs;
   }
 };
 std::vector<config::Section> RunSections(RunConfig& config,

@@ -2,6 +2,7 @@
 // docs/metrics.md, or as plain text for a terminal. Nothing here names a metric.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -17,7 +18,7 @@ namespace airpilot {
 // `include`, if given, picks the fields.
 template <class T>
 void WriteFields(JsonWriter& j, const std::vector<Field<T>>& fields, const T& record,
-                 std::type_identity_t<bool (*)(const Field<T>&)> include = nullptr) {
+                 const std::type_identity_t<std::function<bool(const Field<T>&)>>& include = {}) {
   for (size_t i = 0; i < fields.size();) {
     const Field<T>& f = fields[i];
     size_t end = i + 1;

@@ -30,20 +30,21 @@ std::string TrainedPart(const std::string& toml) {
   return config::WithoutTables(toml, {"train", "run", "evaluation", "render"});
 }
 
-double PendulumMeanReturn(const PolicyFunction& policy, const RunConfig& config) {
-  pendulum::PendulumParams p = config.pendulum;
-  p.num_envs = 1;
-  p.seed = config.train.eval_seed;
-  pendulum::PendulumVecEnv env(p);
-  env.Reset();
+// EvaluationKind::kEpisodeReturns: eval_episodes episodes of one env of the entry seeded
+// eval_seed, the mean return (any env of the registry).
+double MeanEpisodeReturn(const BatchPolicyFunction& policy, const EnvEntry& entry,
+                         const RunConfig& config, std::shared_ptr<const QuadrotorModel> model) {
+  std::unique_ptr<core::VectorEnv> env = entry.make_vec_env(
+      config, std::move(model), {1, 1, static_cast<uint64_t>(config.train.eval_seed)});
+  env->Reset();
   double total = 0.0;
-  core::BatchMatrix actions(1, env.action_size());
+  core::BatchMatrix actions(1, env->action_size());
   for (int episode = 0; episode < config.train.eval_episodes;) {
-    policy(env.observations().data(), actions.data());
-    core::ClipToActionBounds(env.spec(), actions);
-    env.Step(actions);
-    total += env.rewards()[0];
-    if (env.terminated()[0] || env.truncated()[0]) ++episode;
+    policy(env->observations().data(), 1, actions.data());
+    core::ClipToActionBounds(env->spec(), actions);
+    env->Step(actions);
+    total += env->rewards()[0];
+    if (env->terminated()[0] || env->truncated()[0]) ++episode;
   }
   return total / config.train.eval_episodes;
 }
@@ -58,24 +59,25 @@ EvaluationResult EvaluatePolicy(const PolicyFunction& policy, const RunConfig& c
                                 std::shared_ptr<const QuadrotorModel> model) {
   // Row by row: each episode's numbers as flown alone (a batched forward of our network may
   // round differently; docs/performance.md, issue 28).
-  const bool swing = config.train.env == "pendulum";
-  return EvaluatePolicy(
-      RowByRow(policy, swing ? pendulum::kObservationSize : config.env.task.ObservationSize(),
-               swing ? pendulum::kActionSize : TaskParams::kActionSize),
-      config, std::move(model));
+  const core::EnvSpec spec = config.env_entry().spec(config);
+  return EvaluatePolicy(RowByRow(policy, spec.observation_size, spec.action_size), config,
+                        std::move(model));
 }
 
 EvaluationResult EvaluatePolicy(const BatchPolicyFunction& policy, const RunConfig& config,
                                 std::shared_ptr<const QuadrotorModel> model) {
-  if (config.train.env == "pendulum") {
-    EvaluationResult r;
-    r.summary.mean_return = PendulumMeanReturn(
-        [&policy](const float* observation, float* action) { policy(observation, 1, action); },
-        config);
-    return r;
+  const EnvEntry& entry = config.env_entry();
+  if (entry.evaluate) return entry.evaluate(policy, config, std::move(model));
+  switch (entry.evaluation) {
+    case EvaluationKind::kLegs:
+      return EvaluateTogether(std::move(model), config.env, policy, config.train.eval_episodes,
+                              static_cast<uint64_t>(config.train.eval_seed));
+    case EvaluationKind::kEpisodeReturns:
+      break;
   }
-  return EvaluateTogether(std::move(model), config.env, policy, config.train.eval_episodes,
-                          static_cast<uint64_t>(config.train.eval_seed));
+  EvaluationResult r;
+  r.summary.mean_return = MeanEpisodeReturn(policy, entry, config, std::move(model));
+  return r;
 }
 
 LoadedPolicy LoadPolicy(const std::string& path) {
@@ -128,9 +130,9 @@ OutputFiles PrepareOutput(const TrainOptions& options) {
   return files;
 }
 
-// The env a training steps and checkpoints: the pendulum's VecEnv, or the drone's with the
-// recorder that files its episodes and legs into the curves (whose running sums follow the
-// env's state in a checkpoint).
+// The env a training steps and checkpoints: the registry entry's VectorEnv, with the recorder
+// that files the drone's episodes and legs into the curves where its infos are the drone's
+// (whose running sums follow the env's state in a checkpoint).
 struct TrainingEnv {
   std::unique_ptr<core::VectorEnv> vec;
   std::unique_ptr<CurvesRecorder> recorder;  // the drone's only; destroyed before vec
@@ -145,19 +147,18 @@ struct TrainingEnv {
   }
 };
 
-// `model`: the drone's (unused for the pendulum); the recorder files into `curves`.
+// `model`: the drone's (null for an env without it); the recorder files into `curves`.
 TrainingEnv MakeTrainingEnv(const RunConfig& config,
                             const std::shared_ptr<const QuadrotorModel>& model,
                             TrainingCurves* curves) {
+  const EnvEntry& entry = config.env_entry();
   TrainingEnv env;
-  if (config.train.env == "pendulum") {
-    env.vec = std::make_unique<pendulum::PendulumVecEnv>(config.pendulum);
-    return env;
+  const core::VecEnvOptions options = entry.vec_env_options(config);
+  if (entry.drone) CheckVecEnvMemory(*model, config.env, options.num_envs);
+  env.vec = entry.make_vec_env(config, model, options);
+  if (auto* drone = dynamic_cast<DroneVecEnv*>(env.vec.get())) {
+    env.recorder = std::make_unique<CurvesRecorder>(*drone, curves);
   }
-  CheckVecEnvMemory(*model, config.env, config.env.vec_env.num_envs);
-  auto drone = std::make_unique<DroneVecEnv>(model, config.env);
-  env.recorder = std::make_unique<CurvesRecorder>(*drone, curves);
-  env.vec = std::move(drone);
   return env;
 }
 
@@ -240,7 +241,7 @@ TrainResult RunTraining(const RunConfig& config, const std::string& config_toml,
   const OutputFiles files = PrepareOutput(options);
   TrainResult result;
   std::shared_ptr<const QuadrotorModel> model =
-      config.train.env == "pendulum" ? nullptr : LoadModel(config.env, options.models);
+      config.env_entry().drone ? LoadModel(config.env, options.models) : nullptr;
   TrainingEnv env = MakeTrainingEnv(config, model, &result.curves);
   std::shared_ptr<agents::PpoTrainer> trainer =
       options.resume ? Resume(files.checkpoint, config_toml, env, result.curves)
