@@ -78,7 +78,8 @@ airpilot_tests(planning_test DEPS airpilot_planning
       agents/planning/planner_test.cc)
 airpilot_tests(config_test DEPS airpilot_config
   SOURCES experiments/config/config_loader_test.cc experiments/config/edit_distance_test.cc
-      experiments/config/data_paths_test.cc experiments/config/env_setup_test.cc
+      experiments/config/data_paths_test.cc experiments/config/env_registry_test.cc
+      experiments/config/env_setup_test.cc
       experiments/config/toml_parse_test.cc
       experiments/config/toml_writer_test.cc
       experiments/config/controllers_test.cc experiments/config/run_checks_test.cc)
@@ -90,7 +91,8 @@ airpilot_tests(run_test DEPS airpilot_run
       experiments/run/checkpoint_test.cc
       experiments/run/evaluation_test.cc
       experiments/run/mission_test.cc
-      experiments/run/scene_obstacles_test.cc)
+      experiments/run/scene_obstacles_test.cc
+      experiments/run/training_test.cc)
 airpilot_tests(results_test DEPS airpilot_results
   SOURCES experiments/results/report_test.cc experiments/results/results_file_test.cc
       experiments/results/statistics_test.cc experiments/results/json_writer_test.cc
