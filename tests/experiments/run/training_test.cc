@@ -165,7 +165,7 @@ double FlownByHand(const PolicyFunction& policy, const RunConfig& c, const Reach
       policy(obs, action);
       action[0] = std::clamp(action[0], -1.0f, 1.0f);
       r = env.Step(action, obs);
-      total += r.reward;
+      total += static_cast<float>(r.reward);  // the VecEnv keeps float rewards
     } while (!r.terminated && !r.truncated);
   }
   return total / episodes;
@@ -177,12 +177,13 @@ TEST(TrainingTest, TrainsAndEvaluatesATaskRegisteredInTheTest) {
   RunConfig config;
   config.registry = &registry;
   std::vector<config::Section> sections = RunSections(config);
-  config::LoadConfig("",
-                     {"train.task=reach1d", "reach1d.target_x=1.5", "train.timesteps=3072",
-                      "train.eval_interval=0", "train.checkpoint_interval=0",
-                      "train.eval_episodes=2", "vec_env.num_envs=2", "ppo.n_steps=256",
-                      "ppo.batch_size=128", "ppo.n_epochs=4", "ppo.learning_rate=0.003"},
-                     sections);
+  config::LoadConfig(
+      "",
+      {"train.task=reach1d", "reach1d.target_x=1.5", "reach1d.episode_steps=100",
+       "train.timesteps=16384", "train.eval_interval=0", "train.checkpoint_interval=0",
+       "train.eval_episodes=2", "vec_env.num_envs=2", "ppo.n_steps=512", "ppo.batch_size=128",
+       "ppo.n_epochs=10", "ppo.learning_rate=0.001"},
+      sections);
   ASSERT_EQ(&config.env_entry(), registry.Find("reach1d"));
   EXPECT_EQ(params->target_x, 1.5);  // its own section was read
   const std::string toml = config::ToToml(sections);
@@ -193,7 +194,7 @@ TEST(TrainingTest, TrainsAndEvaluatesATaskRegisteredInTheTest) {
   TrainOptions options;
   options.out_dir = (dir.path() / "train").string();
   const TrainResult r = RunTraining(config, toml, options);
-  EXPECT_EQ(r.timesteps, 3072);
+  EXPECT_EQ(r.timesteps, 16384);
   ASSERT_FALSE(r.curves.updates.empty());
 
   // The registry's evaluation flies the task's env: the same mean return as by hand.
@@ -202,16 +203,16 @@ TEST(TrainingTest, TrainsAndEvaluatesATaskRegisteredInTheTest) {
   EXPECT_DOUBLE_EQ(r.final_evaluation.mean_return, by_hand);
   EXPECT_DOUBLE_EQ(EvaluatePolicy(trained, config, LoadModel(config.env)).summary.mean_return,
                    by_hand);
-  // It learned: hovering where it starts (action 0) scores about -1.5 per step.
+  // It learned: hovering where it starts (action 0) scores -1.5 per step.
   const double hover =
       FlownByHand([](const float*, float* a) { a[0] = 0.0f; }, config, *params, 2, 1000);
-  EXPECT_GT(r.final_evaluation.mean_return, hover + 5.0)
+  EXPECT_GT(r.final_evaluation.mean_return, 0.6 * hover)
       << "trained " << r.final_evaluation.mean_return << ", hovering " << hover;
 
   // The task's own state goes through the checkpoint: a resumed run continues.
   options.resume = true;
-  config.train.timesteps = 3584;
-  EXPECT_EQ(RunTraining(config, toml, options).timesteps, 3584);
+  config.train.timesteps = 17408;
+  EXPECT_EQ(RunTraining(config, toml, options).timesteps, 17408);
 }
 
 TEST(TrainingTest, AnUnknownTaskListsTheKnownOnes) {
