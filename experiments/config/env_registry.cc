@@ -53,6 +53,7 @@ EnvEntry GotoEntry() {
   e.doc = "the AirPilot point-to-point task: fly legs to seeded targets (the paper's)";
   e.drone = true;
   e.vec_env_options = [](const RunConfig& c) { return VecEnvOptionsOf(c.env.vec_env); };
+  e.vec_env_keys = {"vec_env.num_envs", "vec_env.threads", "vec_env.seed"};
   e.spec = [](const RunConfig& c) {
     core::EnvSpec spec = core::EnvSpec::Unbounded(
         c.env.task.ObservationSize(), TaskParams::kActionSize, c.env.task.episode_steps);
@@ -93,6 +94,7 @@ EnvEntry PendulumEntry() {
   e.vec_env_options = [](const RunConfig& c) {
     return core::VecEnvOptions{c.pendulum.num_envs, 1, static_cast<uint64_t>(c.pendulum.seed)};
   };
+  e.vec_env_keys = {"pendulum.num_envs", "", "pendulum.seed"};
   e.spec = [](const RunConfig& c) { return pendulum::PendulumEnv(c.pendulum, 0).spec(); };
   e.make_vec_env = [](const RunConfig& c, std::shared_ptr<const QuadrotorModel>,
                       const core::VecEnvOptions& o) -> std::unique_ptr<core::VectorEnv> {

@@ -48,6 +48,11 @@ struct EnvEntry {
   std::function<std::vector<config::Section>(RunConfig&)> sections;
   // How many envs a training steps, on how many threads, from which seed (env i: seed + i).
   std::function<core::VecEnvOptions(const RunConfig&)> vec_env_options;
+  // The config keys ("section.key") those options come from, for callers that set them (Python's
+  // make_vec_env); threads "" where the env has no such key (one thread).
+  struct VecEnvKeys {
+    std::string num_envs, threads, seed;
+  } vec_env_keys;
   std::function<core::EnvSpec(const RunConfig&)> spec;  // of one env
   // `options.num_envs` envs seeded options.seed + i (a training's: vec_env_options; an
   // evaluation's: one); `model`: the drone's, null unless `drone`.

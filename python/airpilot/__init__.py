@@ -12,12 +12,18 @@ import numpy as np
 from . import _core
 from ._vec_env import AirPilotVecEnv
 
-__all__ = ["make_env", "make_vec_env", "evaluate", "resolve_config", "AirPilotVecEnv"]
+__all__ = ["make_env", "make_vec_env", "evaluate", "resolve_config", "tasks", "AirPilotVecEnv"]
 
-ENVS = ("clover", "pendulum")
+ENVS = ("clover", "pendulum")  # train.env's values (the key before train.task)
 
 
-def _sets(overrides, env=None):
+def tasks():
+    """The env registry's tasks (experiments/config/env_registry.h), in order: dicts with name,
+    aliases, doc, drone (flies the drone) and metrics (the names of its evaluation's metrics)."""
+    return _core.tasks()
+
+
+def _sets(overrides, env=None, task=None):
     """Overrides as `--set` arguments; TOML text for values that are not plain strings."""
     sets = []
     if overrides is not None:
@@ -27,6 +33,8 @@ def _sets(overrides, env=None):
             sets.append(f"{key}={_toml_value(value)}")
     if env is not None:
         sets.append(f"train.env={env}")
+    if task is not None:
+        sets.append(f"train.task={task}")
     return sets
 
 
@@ -70,9 +78,12 @@ def resolve_config(config=None, overrides=None):
     return _core.resolve_config(_config(config), _sets(overrides))
 
 
-def make_env(config=None, overrides=None, seed=None, env="clover", render_mode=None):
+def make_env(config=None, overrides=None, seed=None, env="clover", render_mode=None, task=None):
     """One env with Gymnasium's API (a gymnasium.Env when Gymnasium is importable).
 
+    `task` is the env registry's name (train.task: "goto", the AirPilot point-to-point task, or
+    "pendulum"; tasks() lists them); None keeps the config's (train.task, else train.env, whose
+    values `env` still takes). An unknown task raises ValueError listing the known ones.
     reset(seed=None, options=None) -> (obs, info); step(a) -> (obs, reward, terminated,
     truncated, info), with the step's flags (action_clipped, action_invalid, diverged, crashed,
     out_of_bounds, settled, leg_done) and, when a leg ends, its metrics (docs/metrics.md) in
@@ -88,37 +99,35 @@ def make_env(config=None, overrides=None, seed=None, env="clover", render_mode=N
     if render_mode is not None and env != "clover":
         raise ValueError(f"render_mode {render_mode!r} is offered by the Clover env only")
     seed_value = 0 if seed is None else int(seed)
-    if env == "clover":
-        core = _core.DroneEnv(_config(config), _sets(overrides, env), seed_value,
-                               rgb_array=render_mode == "rgb_array")
-    else:
-        core = _core.PendulumEnv(_config(config), _sets(overrides, env), seed_value)
-    return AirPilotEnv(core, env, seed, render_mode)
+    sets = _sets(overrides, env, task)
+    core = _core.make_env(_config(config), sets, seed_value, rgb_array=render_mode == "rgb_array")
+    return AirPilotEnv(core, env if task is None else task, seed, render_mode)
 
 
-def make_vec_env(num_envs, threads=1, config=None, overrides=None, seed=0, env="clover"):
+def make_vec_env(num_envs, threads=1, config=None, overrides=None, seed=0, env="clover",
+                 task=None):
     """num_envs envs stepped together in C++ on `threads` threads, env i seeded seed + i.
 
-    A stable_baselines3 VecEnv when SB3 is importable (a plain class with the same methods
-    otherwise): reset(), step_async/step_wait, auto-reset with infos[i]["terminal_observation"]
-    and infos[i]["TimeLimit.truncated"], SB3's Monitor entry infos[i]["episode"] when an episode
-    ends. See AirPilotVecEnv for what is copied and when.
+    `task` as for make_env. A stable_baselines3 VecEnv when SB3 is importable (a plain class with
+    the same methods otherwise): reset(), step_async/step_wait, auto-reset with
+    infos[i]["terminal_observation"] and infos[i]["TimeLimit.truncated"], SB3's Monitor entry
+    infos[i]["episode"] when an episode ends. See AirPilotVecEnv for what is copied and when.
     """
-    # The values are config keys (vec_env.num_envs, vec_env.threads, vec_env.seed or the
-    # pendulum's): out of range, the config's validation says so as `--set` would be told.
+    # The values are config keys (the task's: vec_env.num_envs, vec_env.threads, vec_env.seed,
+    # or the pendulum's): out of range, the config's validation says so as `--set` would be told.
     _check_env_name(env, config, overrides)
     for name, value in (("num_envs", num_envs), ("threads", threads), ("seed", seed)):
         _check_integer(name, value)
-    if env == "pendulum" and threads < 1:  # the pendulum's VecEnv has no threads key
+    keys = _core.task_of(_config(config), _sets(overrides, env, task))
+    if not keys["threads_key"] and threads < 1:  # this env's VecEnv has no threads key
         raise ValueError(f"threads must be >= 1, not {threads}")
-    section = "vec_env" if env == "clover" else "pendulum"
     overrides = dict(overrides or {})
-    overrides[f"{section}.num_envs"] = int(num_envs)
-    overrides[f"{section}.seed"] = int(seed)
-    if env == "clover":
-        overrides["vec_env.threads"] = int(threads)
-    make = _core.make_clover_vec_env if env == "clover" else _core.make_pendulum_vec_env
-    return AirPilotVecEnv(make(_config(config), _sets(overrides, env)), env)
+    overrides[keys["num_envs_key"]] = int(num_envs)
+    overrides[keys["seed_key"]] = int(seed)
+    if keys["threads_key"]:
+        overrides[keys["threads_key"]] = int(threads)
+    core = _core.make_vec_env(_config(config), _sets(overrides, env, task))
+    return AirPilotVecEnv(core, env if task is None else task)
 
 
 def evaluate(policy, config=None, overrides=None, controller="airpilot", episodes=10, seed=1000,

@@ -39,6 +39,85 @@ std::shared_ptr<PendulumVector> MakePendulumVecEnv(const std::string& config,
       std::make_shared<pendulum::PendulumVecEnv>(run.config.pendulum));
 }
 
+// The env train.task names (train.env's when empty), made by its registry entry's factory and
+// bound by the type that factory makes: a drone env of the AirPilot task or a pendulum (a task
+// of another type needs its own binding first: ValueError naming it).
+py::object MakeTaskEnv(const std::string& config, const std::vector<std::string>& sets,
+                       uint64_t seed, bool rgb_array) {
+  LoadedRun run = Load(config, sets, /*needs_model=*/false);
+  const EnvEntry& entry = run.config.env_entry();
+  if (entry.drone) run.model = LoadModel(run.config.env, Models());
+  const std::unique_ptr<core::VectorEnv> probe =
+      entry.make_vec_env(run.config, run.model, {1, 1, seed});
+  if (dynamic_cast<DroneVecEnv*>(probe.get())) {
+    auto env = std::make_unique<DroneSingle>(seed, run.model, run.config.env);
+    if (rgb_array) env->EnableRendering(run.config.render.video);
+    return py::cast(std::move(env));
+  }
+  if (rgb_array) {
+    throw py::value_error(
+        "render_mode 'rgb_array' is offered by the drone's AirPilot task only, "
+        "not by train.task = \"" +
+        entry.name + "\"");
+  }
+  if (dynamic_cast<pendulum::PendulumVecEnv*>(probe.get())) {
+    return py::cast(std::make_unique<PendulumSingle>(seed, run.config.pendulum));
+  }
+  throw py::value_error("train.task = \"" + entry.name +
+                        "\" has no Python binding yet (python/src/py_envs.cc)");
+}
+
+py::object MakeTaskVecEnv(const std::string& config, const std::vector<std::string>& sets) {
+  LoadedRun run = Load(config, sets, /*needs_model=*/false);
+  const EnvEntry& entry = run.config.env_entry();
+  const core::VecEnvOptions options = entry.vec_env_options(run.config);
+  if (entry.drone) {
+    run.model = LoadModel(run.config.env, Models());
+    CheckVecEnvMemory(*run.model, run.config.env, options.num_envs);
+  }
+  std::unique_ptr<core::VectorEnv> vec = entry.make_vec_env(run.config, run.model, options);
+  if (auto* drone = dynamic_cast<DroneVecEnv*>(vec.get())) {
+    vec.release();
+    return py::cast(std::make_shared<DroneVector>(std::shared_ptr<DroneVecEnv>(drone)));
+  }
+  if (auto* swing = dynamic_cast<pendulum::PendulumVecEnv*>(vec.get())) {
+    vec.release();
+    return py::cast(
+        std::make_shared<PendulumVector>(std::shared_ptr<pendulum::PendulumVecEnv>(swing)));
+  }
+  throw py::value_error("train.task = \"" + entry.name +
+                        "\" has no Python binding yet (python/src/py_envs.cc)");
+}
+
+// The entry train.task names in this config: what Python needs to set its VecEnv's keys.
+py::dict TaskOf(const std::string& config, const std::vector<std::string>& sets) {
+  const LoadedRun run = Load(config, sets, /*needs_model=*/false);
+  const EnvEntry& e = run.config.env_entry();
+  py::dict d;
+  d["name"] = e.name;
+  d["drone"] = e.drone;
+  d["num_envs_key"] = e.vec_env_keys.num_envs;
+  d["threads_key"] = e.vec_env_keys.threads;
+  d["seed_key"] = e.vec_env_keys.seed;
+  d["metrics"] = e.metrics;
+  return d;
+}
+
+// The built-in registry's entries, in order: name, aliases, doc.
+py::list Tasks() {
+  py::list out;
+  for (const EnvEntry& e : BuiltinEnvs().entries()) {
+    py::dict d;
+    d["name"] = e.name;
+    d["aliases"] = e.aliases;
+    d["doc"] = e.doc;
+    d["drone"] = e.drone;
+    d["metrics"] = e.metrics;
+    out.append(std::move(d));
+  }
+  return out;
+}
+
 template <class T>
 void BindVector(py::module_& m, const char* name) {
   py::class_<T, std::shared_ptr<T>>(m, name)
@@ -80,6 +159,11 @@ void BindEnvs(py::module_& m) {
   BindVector<PendulumVector>(m, "PendulumVecEnv");
   m.def("make_clover_vec_env", &MakeDroneVecEnv, py::arg("config"), py::arg("sets"));
   m.def("make_pendulum_vec_env", &MakePendulumVecEnv, py::arg("config"), py::arg("sets"));
+  m.def("make_env", &MakeTaskEnv, py::arg("config"), py::arg("sets"), py::arg("seed"),
+        py::arg("rgb_array") = false);
+  m.def("make_vec_env", &MakeTaskVecEnv, py::arg("config"), py::arg("sets"));
+  m.def("task_of", &TaskOf, py::arg("config"), py::arg("sets"));
+  m.def("tasks", &Tasks);
 }
 
 }  // namespace airpilot::python

@@ -405,3 +405,28 @@ def test_a_huge_finite_float64_action_is_clipped_not_flagged_invalid():
     vec.reset()
     _, _, _, infos = vec.step(np.array([[1e300, 0, 0], [0, -1e300, 0]], np.float64))
     assert all(i["action_clipped"] and not i["action_invalid"] for i in infos)
+
+
+def test_tasks_come_from_the_env_registry_and_make_env_takes_one():
+    names = [t["name"] for t in airpilot.tasks()]
+    assert names[:2] == ["goto", "pendulum"]
+    assert airpilot.tasks()[0]["aliases"] == ["clover"]
+    swing = airpilot.make_env(task="pendulum", seed=1)
+    obs, _ = swing.reset(seed=1)
+    assert obs.shape == (3,) and swing.action_space.shape == (1,)
+    drone = airpilot.make_env(task="goto", seed=1)
+    assert drone.reset(seed=1)[0].shape == (3,) and drone.action_space.shape == (3,)
+    vec = airpilot.make_vec_env(2, task="pendulum", seed=4)
+    assert vec.reset().shape == (2, 3)
+
+
+def test_an_unknown_task_lists_the_known_ones_as_the_command_line_does():
+    with pytest.raises(ValueError) as e:
+        airpilot.make_env(task="trak")
+    assert "known: goto, pendulum" in str(e.value)
+    cli = subprocess.run([AIRPILOT, "config", "--set", "train.task=trak"], capture_output=True,
+                         text=True)
+    assert cli.returncode == 2
+    assert cli.stderr == f"airpilot config: {e.value}\n"
+    with pytest.raises(ValueError, match="train.task"):
+        airpilot.make_vec_env(2, env="pendulum", task="goto")

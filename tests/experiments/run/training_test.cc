@@ -131,6 +131,7 @@ EnvEntry Reach1DEntry(std::shared_ptr<Reach1DParams> params) {
     return core::VecEnvOptions{c.env.vec_env.num_envs, 1,
                                static_cast<uint64_t>(c.env.vec_env.seed)};
   };
+  e.vec_env_keys = {"vec_env.num_envs", "", "vec_env.seed"};
   e.spec = [params](const RunConfig&) {
     core::EnvSpec spec = core::EnvSpec::Unbounded(2, 1, params->episode_steps);
     Reach1DTask(*params).SetActionBounds(spec);
