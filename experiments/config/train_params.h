@@ -26,7 +26,7 @@ struct TrainParams {
     p.AddOptional("task", task,
                   "the task trained and evaluated, by its env registry name (goto: the AirPilot "
                   "point-to-point task; pendulum; an unknown name lists the known ones); empty: "
-                  "train.env's (clover: goto)");
+                  "train.env's (clover: goto), and left out of the resolved config");
     p.AddChoice("learner", learner, {"ppo", "sb3"},
                 "who trains the policy of a run: our PPO, or Stable-Baselines3's PPO in a Python "
                 "child (python3 -m airpilot.sb3_run) with the same [ppo] keys");

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "common/atomic_file.h"
+#include "common/errors.h"
 #include "envs/render/render_trajectory.h"
 #include "experiments/config/controllers.h"
 #include "experiments/run/baselines.h"
@@ -26,6 +27,15 @@ RunRecord ExecuteRun(const std::string& config_toml, const std::string& source,
 RunRecord ExecuteRun(RunConfig config, const std::string& config_toml, const RunOptions& options,
                      std::shared_ptr<ModelCache> models) {
   const auto start = std::chrono::steady_clock::now();
+  // An experiment run flies the controllers through the drone's legs (its results file is the
+  // legs' tables): an env of the registry evaluated otherwise is trained by `airpilot train`.
+  const EnvEntry& env = config.env_entry();
+  if (env.evaluation != EvaluationKind::kLegs) {
+    throw BadInputError("train.task = \"" + env.name +
+                        "\": an experiment run (airpilot run, a sweep's runs) flies the drone's "
+                        "legs and stores their metrics; this task is evaluated otherwise"
+                        ": train it with `airpilot train`");
+  }
   // Hashed before the model is loaded: what the id says the run read.
   const RunInputs inputs = ReadRunInputs(config.env.model.path, config.env.model.folder);
   if (!models) models = std::make_shared<ModelCache>();

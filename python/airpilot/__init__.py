@@ -96,8 +96,6 @@ def make_env(config=None, overrides=None, seed=None, env="clover", render_mode=N
     from ._env import AirPilotEnv
     if render_mode not in AirPilotEnv.metadata["render_modes"] + [None]:
         raise ValueError(f"render_mode must be None or 'rgb_array', not {render_mode!r}")
-    if render_mode is not None and env != "clover":
-        raise ValueError(f"render_mode {render_mode!r} is offered by the Clover env only")
     seed_value = 0 if seed is None else int(seed)
     sets = _sets(overrides, env, task)
     core = _core.make_env(_config(config), sets, seed_value, rgb_array=render_mode == "rgb_array")

@@ -56,7 +56,7 @@ py::object MakeTaskEnv(const std::string& config, const std::vector<std::string>
   }
   if (rgb_array) {
     throw py::value_error(
-        "render_mode 'rgb_array' is offered by the drone's AirPilot task only, "
+        "render_mode 'rgb_array' is offered by the Clover env only (the drone's AirPilot task), "
         "not by train.task = \"" +
         entry.name + "\"");
   }

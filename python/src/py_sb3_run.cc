@@ -30,11 +30,13 @@ Sb3Run::Sb3Run(const std::string& config_path, const std::string& out, int threa
   inputs_ = ReadRunInputs(config_.env.model.path,
                           config_.env.model.folder);  // before the model is loaded
   id_ = RunId(toml_, inputs_);
-  if (config_.train.env != "clover") {
+  // An experiment run's env: the drone's legs (the entry's make_vec_env is the drone's VecEnv).
+  const EnvEntry& env = config_.env_entry();
+  if (env.evaluation != EvaluationKind::kLegs) {
     throw BadInputError(
-        "train.learner = \"sb3\" runs train on the Clover (train.env = "
-        "\"clover\"); this config has train.env = \"" +
-        config_.train.env + "\"");
+        "train.learner = \"sb3\" runs train on the drone's legs (train.task = \"goto\", "
+        "train.env = \"clover\"); this config has train.task = \"" +
+        env.name + "\" (train.env = \"" + config_.train.env + "\")");
   }
   if (!FindController(config_.run.controller).needs_policy) {
     throw BadInputError("controller '" + config_.run.controller +

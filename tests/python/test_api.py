@@ -430,3 +430,8 @@ def test_an_unknown_task_lists_the_known_ones_as_the_command_line_does():
     assert cli.stderr == f"airpilot config: {e.value}\n"
     with pytest.raises(ValueError, match="train.task"):
         airpilot.make_vec_env(2, env="pendulum", task="goto")
+
+
+def test_frames_are_the_drones_only():
+    with pytest.raises(ValueError, match="rgb_array"):
+        airpilot.make_env(task="pendulum", render_mode="rgb_array")
