@@ -585,3 +585,27 @@ TEST_F(SweepTest, ShardArguments) {
 
 }  // namespace
 }  // namespace airpilot
+
+namespace airpilot {
+namespace {
+
+// train.task is an axis like any key: each run's resolved config holds its task, and a name the
+// env registry lacks is reported where the axis writes it, with the known names.
+TEST_F(SweepTest, TheTaskIsASweepAxis) {
+  const SweepPlan plan = PlanSweep(Write("t.toml", R"([sweep.axes]
+"train.task" = ["goto", "pendulum"]
+)"),
+                                   {});
+  ASSERT_EQ(plan.runs.size(), 2u);
+  EXPECT_EQ(LoadResolvedRunConfig(plan.runs[0].config_toml, "r0").env_entry().name, "goto");
+  EXPECT_EQ(LoadResolvedRunConfig(plan.runs[1].config_toml, "r1").env_entry().name, "pendulum");
+  const std::string bad = ErrorOf(Write("u.toml", R"([sweep.axes]
+"train.task" = ["goto",
+  "trak"]
+)"));
+  EXPECT_NE(bad.find("u.toml:3:3"), std::string::npos) << bad;
+  EXPECT_NE(bad.find("unknown task \"trak\"; known: goto, pendulum"), std::string::npos) << bad;
+}
+
+}  // namespace
+}  // namespace airpilot
