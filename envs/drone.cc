@@ -130,6 +130,14 @@ void Drone::SetPositionSetpoint(const Eigen::Vector3d& position, double yaw) {
   state_.cascade.SetPositionSetpoint(frames::EnuToNed(position), frames::EnuYawToNed(yaw));
 }
 
+void Drone::SetPositionSetpoint(const Eigen::Vector3d& position, const Eigen::Vector3d& velocity_ff,
+                                double yaw) {
+  state_.position_setpoint = position;
+  state_.velocity_setpoint = velocity_ff;
+  state_.cascade.SetPositionSetpoint(frames::EnuToNed(position), frames::EnuToNed(velocity_ff),
+                                     frames::EnuYawToNed(yaw));
+}
+
 disturbances::Measurement Drone::ReadTruth() const {
   const QuadrotorIds& ids = model_->ids();
   const mjtNum* s = data_->sensordata;

@@ -82,6 +82,9 @@ class Drone {
   // Setpoints for the cascade (ENU, yaw in rad ENU); held until the next one.
   void SetVelocitySetpoint(const Eigen::Vector3d& velocity, double yaw);
   void SetPositionSetpoint(const Eigen::Vector3d& position, double yaw);
+  // A position setpoint with PX4's velocity feed-forward (m/s, ENU), for moving references.
+  void SetPositionSetpoint(const Eigen::Vector3d& position, const Eigen::Vector3d& velocity_ff,
+                           double yaw);
   // The physics steps of one agent step (stops early once diverged).
   DroneStepResult Step();
   // Step() of n drones (1 to kMaxTogether) at once, physics step by physics step and, within

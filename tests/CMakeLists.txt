@@ -54,6 +54,10 @@ airpilot_tests(envs_test COUNT_ALLOCATIONS DEPS airpilot_envs
       envs/env_state_io_test.cc envs/frames_test.cc envs/gain_law_test.cc envs/leg_metrics_test.cc
       envs/mujoco_errors_test.cc
       envs/reward_test.cc envs/step_state_test.cc)
+airpilot_tests(track_test COUNT_ALLOCATIONS DEPS airpilot_track
+  SOURCES envs/track/reference_path_test.cc envs/track/track_metrics_test.cc
+      envs/track/track_params_test.cc envs/track/track_reward_test.cc
+      envs/track/track_task_test.cc)
 airpilot_tests(pendulum_test DEPS airpilot_pendulum
   SOURCES envs/pendulum/pendulum_env_test.cc)
 airpilot_tests(render_test DEPS airpilot_render

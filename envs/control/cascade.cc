@@ -70,6 +70,12 @@ void Cascade::SetPositionSetpoint(const Eigen::Vector3d& position_ned, double ya
   }
 }
 
+void Cascade::SetPositionSetpoint(const Eigen::Vector3d& position_ned,
+                                  const Eigen::Vector3d& velocity_ff_ned, double yaw) {
+  SetPositionSetpoint(position_ned, yaw);
+  if (velocity_ff_ned.allFinite()) velocity_sp_ = velocity_ff_ned;
+}
+
 void Cascade::SetVelocitySetpoint(const Eigen::Vector3d& velocity_ned, double yaw) {
   velocity_mode_ = true;
   hold_position_pending_ = false;
@@ -102,7 +108,8 @@ void Cascade::RunPositionLoop(const VehicleState& state) {
   // that could not be captured yet (non-finite state) does the same, with zero velocity.
   const Eigen::Vector3d pos_sp =
       (velocity_mode_ || hold_position_pending_) ? Eigen::Vector3d::Constant(nan) : position_sp_;
-  const Eigen::Vector3d vel_ff = velocity_mode_ ? velocity_sp_ : Eigen::Vector3d::Zero();
+  // Position mode's feed-forward is zero unless a setpoint gave one.
+  const Eigen::Vector3d vel_ff = velocity_sp_;
 
   const Eigen::Vector3d vel_sp =
       position_.Update(pos_sp, vel_ff, state.position, state.velocity, dt);

@@ -74,6 +74,10 @@ class Cascade {
   // The stock PX4 position controller: position setpoint (m, NED), velocity feed-forward zero.
   // Non-finite position: hold the current position; non-finite yaw: hold the current yaw.
   void SetPositionSetpoint(const Eigen::Vector3d& position_ned, double yaw);
+  // The same with a velocity feed-forward (m/s, NED; non-finite: zero), as PX4 takes a
+  // trajectory setpoint's position and velocity together: vel_sp = vel_ff + Kp (pos_sp - pos).
+  void SetPositionSetpoint(const Eigen::Vector3d& position_ned,
+                           const Eigen::Vector3d& velocity_ff_ned, double yaw);
   // Offboard velocity setpoint (position bits ignored): the position P term adds nothing.
   // Non-finite velocity: zero velocity; non-finite yaw: hold the current yaw.
   void SetVelocitySetpoint(const Eigen::Vector3d& velocity_ned, double yaw);
@@ -139,8 +143,9 @@ class Cascade {
 
   // Setpoints as given (sanitised); the hold flags capture the state on the next Update.
   Eigen::Vector3d position_sp_ = Eigen::Vector3d::Zero();  // m, NED
-  Eigen::Vector3d velocity_sp_ = Eigen::Vector3d::Zero();  // m/s, NED (velocity mode)
-  double yaw_sp_ = 0.0;                                    // rad, NED
+  // m/s, NED: velocity mode's setpoint, position mode's feed-forward (zero unless given)
+  Eigen::Vector3d velocity_sp_ = Eigen::Vector3d::Zero();
+  double yaw_sp_ = 0.0;  // rad, NED
   // sin and cos of yaw_sp_, for the attitude setpoint of every position-loop run.
   double yaw_sin_ = 0.0, yaw_cos_ = 1.0;
   bool velocity_mode_ = false;
