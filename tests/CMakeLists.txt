@@ -57,7 +57,7 @@ airpilot_tests(envs_test COUNT_ALLOCATIONS DEPS airpilot_envs
 airpilot_tests(track_test COUNT_ALLOCATIONS DEPS airpilot_track
   SOURCES envs/track/reference_path_test.cc envs/track/track_metrics_test.cc
       envs/track/track_params_test.cc envs/track/track_reward_test.cc
-      envs/track/track_task_test.cc)
+      envs/track/track_env_test.cc envs/track/track_task_test.cc)
 airpilot_tests(pendulum_test DEPS airpilot_pendulum
   SOURCES envs/pendulum/pendulum_env_test.cc)
 airpilot_tests(render_test DEPS airpilot_render

@@ -13,10 +13,12 @@
 #include <Eigen/Core>
 #include <cstdint>
 
+#include "common/binary_io.h"
 #include "common/rng.h"
 #include "envs/airpilot_task.h"
 #include "envs/core/env.h"
 #include "envs/core/episode_tally.h"
+#include "envs/core/task.h"
 #include "envs/drone.h"
 #include "envs/reward.h"
 #include "envs/task_agent_io.h"
@@ -64,15 +66,41 @@ struct TrackTaskState {
   }
 };
 
+// A core::Task on the Drone (envs/core/task.h): the env registry's "track".
 class TrackTask {
  public:
+  struct Params {
+    TaskParams task;      // agent rate, arena, crash tilt, action and observation modes, gains box
+    RewardParams reward;  // tilt and crash penalties, Eq. 10's settle_scale
+    TrackParams track;
+
+    Params(const TaskParams& t, const RewardParams& r, const TrackParams& k)
+        : task(t), reward(r), track(k) {}
+    // From a config with [task], [reward] and [track].
+    template <typename Config>
+    requires requires(const Config& c) {
+      c.task.agent_rate_hz;
+      c.reward;
+      c.track.period;
+    }
+    explicit Params(const Config& config)
+        : task(config.task), reward(config.reward), track(config.track) {}
+  };
+  using State = TrackTaskState;
+  using Info = TrackStepInfo;
+  using Metrics = TrackMetrics;  // one row per episode
+  struct Before {};              // Evaluate needs nothing from before the physics steps
+
   // `track` must have passed TrackParams::Validate(task).
   TrackTask(const TaskParams& task, const RewardParams& reward, const TrackParams& track);
+  explicit TrackTask(const Params& p) : TrackTask(p.task, p.reward, p.track) {}
 
   int observation_size() const { return TaskParams::ObservationSize(modes_.observation); }
   static constexpr int action_size() { return TaskParams::kActionSize; }
   // Agent steps of an episode (track.laps x track.period; task.episode_steps is not read).
   int episode_steps() const { return episode_steps_; }
+  // As the AirPilot task's (the same action modes): [-1, 1], or the arena in position mode.
+  void SetActionBounds(core::EnvSpec& spec) const { airpilot::SetActionBounds(task_, spec); }
 
   // Seeds the task's stream (stream 0 of `seed`).
   void Seed(uint64_t seed);
@@ -82,14 +110,28 @@ class TrackTask {
   // The action (action_size() values, unbounded) at the reference of this step's start -> the
   // drone's setpoint; kActionClipped / kActionInvalid into `flags`.
   void ApplyAction(const float* action, Drone& drone, uint32_t& flags);
+  // The same, starting the step's `info` (its flags cleared first), as core::Task has it.
+  void ApplyAction(const float* action, Drone& drone, TrackStepInfo& info) {
+    info.flags = 0;
+    info.lap_done = false;
+    ApplyAction(action, drone, info.flags);
+  }
+  Before BeforeStep(const Drone&) const { return {}; }
   // After the drone's physics steps: the step judged (divergence, crash, arena), the error to
   // the reference at the step's end, laps, termination, the episode's metrics when it ends, the
   // reward and the error integral. `info`'s flags already hold ApplyAction's.
   core::StepResult Evaluate(const Drone& drone, const DroneStepResult& physics,
                             TrackStepInfo& info);
+  core::StepResult Evaluate(const Drone& drone, const DroneStepResult& physics, const Before&,
+                            TrackStepInfo& info) {
+    return Evaluate(drone, physics, info);
+  }
   // The observation of `meas` against the reference at the current time (the task's
   // observation set: paper (PE, dPE/dt, int PE) or rich, with de/dt = v_ref - v).
   void WriteObservation(const disturbances::Measurement& meas, float* observation) const;
+  void WriteObservation(const Drone& drone, float* observation) const {
+    WriteObservation(drone.measurement(), observation);
+  }
 
   // The measurement as the fixed-target gain law must see it to track the reference: velocity
   // relative to the reference's (so -velocity is de/dt). What controllers are given too.
@@ -101,6 +143,9 @@ class TrackTask {
   double agent_dt() const { return agent_dt_; }
   const TrackTaskState& state() const { return state_; }
   void set_state(const TrackTaskState& state) { state_ = state; }
+  // The state by its field list (the TASK part of an env's checkpoint).
+  void WriteState(BinaryWriter& out) const { out.Field(state_); }
+  void ReadState(BinaryReader& in) { in.Field(state_, "env track task state"); }
 
  private:
   TaskParams task_;
@@ -114,5 +159,7 @@ class TrackTask {
   int episode_steps_ = 1000;
   TrackTaskState state_;
 };
+
+static_assert(core::Task<TrackTask, Drone, DroneStepResult>);
 
 }  // namespace airpilot
