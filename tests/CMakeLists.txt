@@ -94,7 +94,7 @@ airpilot_tests(run_test DEPS airpilot_run
       experiments/run/checkpoint_test.cc
       experiments/run/evaluation_test.cc
       experiments/run/mission_test.cc
-      experiments/run/scene_obstacles_test.cc)
+      experiments/run/scene_obstacles_test.cc experiments/run/track_evaluation_test.cc)
 airpilot_tests(results_test DEPS airpilot_results
   SOURCES experiments/results/report_test.cc experiments/results/results_file_test.cc
       experiments/results/statistics_test.cc experiments/results/json_writer_test.cc

@@ -14,6 +14,9 @@ struct ControllerInput {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  // m, ENU, measured
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  // m/s, ENU, measured
   double dt = 0.04;                                    // s, one agent step
+  // The target moves every step (the track task's reference; velocity is then relative to the
+  // reference's, so that -velocity is de/dt): a changed target is no new leg.
+  bool moving_target = false;
 };
 
 class Controller {

@@ -21,8 +21,9 @@ PaperPidController::PaperPidController(const PidGains& gains, double integral_li
 }
 
 void PaperPidController::Act(const ControllerInput& input, float* action) {
-  // A new target starts a new leg: the integral restarts, as the env's own does at a leg change.
-  if (input.target != last_target_) {
+  // A new target starts a new leg: the integral restarts, as the env's own does at a leg change
+  // (a moving reference is one leg: its integral runs on).
+  if (!input.moving_target && input.target != last_target_) {
     integral_.setZero();
     last_target_ = input.target;
   }

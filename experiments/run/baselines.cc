@@ -9,7 +9,6 @@
 #include "experiments/run/evaluation.h"
 
 namespace airpilot {
-namespace {
 
 ControllerFactory FixedPid(const agents::Gains& g, const TaskParams& task) {
   const PidGains gains{g[0], g[1], g[2]};
@@ -18,8 +17,6 @@ ControllerFactory FixedPid(const agents::Gains& g, const TaskParams& task) {
   agents::FixedPidController check(gains, bounds);
   return [gains, bounds] { return std::make_unique<agents::FixedPidController>(gains, bounds); };
 }
-
-}  // namespace
 
 agents::GainTunerResult TunePidGains(std::shared_ptr<const QuadrotorModel> model,
                                      const EnvConfig& config, const BaselineParams& p) {

@@ -18,6 +18,9 @@ namespace airpilot {
 
 using ControllerFactory = std::function<std::unique_ptr<agents::Controller>()>;
 
+// fixed-pid at gains `g` (Kp, Ki, Kd) in `task`'s gains box; BadInputError outside it.
+ControllerFactory FixedPid(const agents::Gains& g, const TaskParams& task);
+
 // tuned-pid's search: the mean effective speed (0 for unsettled legs) over tune_targets training
 // targets, less 0.1 x the mean navigation error as a tie-break, maximised by the CEM.
 agents::GainTunerResult TunePidGains(std::shared_ptr<const QuadrotorModel> model,

@@ -47,6 +47,18 @@ TEST(PaperPidControllerTest, IntegralWindsUpUnlessLimitedAndRestartsOnANewTarget
   EXPECT_FLOAT_EQ(a[1], 1.0f);
 }
 
+TEST(PaperPidControllerTest, AMovingTargetKeepsItsIntegral) {
+  PaperPidController pid({0.0, 1.0, 0.0}, 0.0);
+  float a[3];
+  // The reference moves 0.1 m per step along y, the drone stays 1 m behind it along x.
+  for (int k = 1; k <= 4; ++k) {
+    ControllerInput in = At({0, 0.1 * k, 1}, {0, 0, 0}, {1, 0.1 * k, 1});
+    in.moving_target = true;
+    pid.Act(in, a);
+    EXPECT_FLOAT_EQ(a[0], 0.5f * k) << k;  // winds up as for a fixed target: one leg
+  }
+}
+
 TEST(PaperPidControllerTest, NegativeOrNonFiniteSettingsAreRejected) {
   EXPECT_THROW(PaperPidController({-1.0, 0.0, 0.0}, 0.0), airpilot::BadInputError);
   EXPECT_THROW(PaperPidController({1.0, NAN, 0.0}, 0.0), airpilot::BadInputError);
