@@ -85,7 +85,8 @@ airpilot_tests(config_test DEPS airpilot_config
       experiments/config/data_paths_test.cc experiments/config/env_setup_test.cc
       experiments/config/toml_parse_test.cc
       experiments/config/toml_writer_test.cc
-      experiments/config/controllers_test.cc experiments/config/run_checks_test.cc)
+      experiments/config/controllers_test.cc experiments/config/run_checks_test.cc
+      experiments/config/track_env_entry_test.cc)
 airpilot_tests(hdf5_test DEPS airpilot_hdf5
   SOURCES experiments/hdf5/h5_test.cc)
 airpilot_tests(run_test DEPS airpilot_run

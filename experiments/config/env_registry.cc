@@ -5,6 +5,7 @@
 #include "envs/drone_vec_env.h"
 #include "envs/pendulum/pendulum_env.h"
 #include "experiments/config/env_setup.h"
+#include "experiments/config/track_env_entry.h"
 
 namespace airpilot {
 
@@ -105,6 +106,7 @@ const EnvRegistry& BuiltinEnvs() {
     // One line per env.
     r.Add(GotoEntry());
     r.Add(PendulumEntry());
+    r.Add(TrackEnvEntry());
     return r;
   }();
   return registry;

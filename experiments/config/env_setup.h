@@ -11,6 +11,7 @@
 #include "envs/env_config.h"
 #include "envs/pendulum/pendulum_env.h"
 #include "envs/quadrotor_model.h"
+#include "envs/track/track_params.h"
 #include "experiments/config/baseline_params.h"
 #include "experiments/config/env_registry.h"
 #include "experiments/config/run_params.h"
@@ -52,6 +53,7 @@ struct RunConfig {
   RunParams run;
   EvaluationParams evaluation;
   RunRenderParams render;
+  TrackParams track;  // [track]: the track task's (experiments/config/track_env_entry.h)
 
   // The envs train.task is looked up in; not owned, not part of the TOML (null: BuiltinEnvs()).
   const EnvRegistry* registry = nullptr;

@@ -34,6 +34,9 @@ struct Section {
   // (after "section.key: ") blames the value where it is written. May be empty.
   std::function<std::optional<std::string>(const Param&)> check = {};
   std::vector<TomlParam> toml_params = {};  // keys read by their owner's reader
+  // False: left out of the resolved TOML (a task's own section while another task is chosen,
+  // so that the configs of other tasks keep their text and run ids). Empty: always written.
+  std::function<bool()> written = {};
 };
 
 }  // namespace airpilot::config

@@ -73,6 +73,10 @@ std::string TomlWriter::Write(const std::vector<Section>& sections) {
       "# Each comment gives what the key does, its unit and its valid range.\n";
   size_t i = 0;
   for (const Section& section : sections) {
+    if (section.written && !section.written()) {
+      i += 1 + section.params.params().size();
+      continue;
+    }
     out += texts_[i++];
     for (const Param& p : section.params.params()) {
       if (p.omit_when_empty && static_cast<const std::string*>(p.ptr)->empty()) {

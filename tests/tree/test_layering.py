@@ -20,6 +20,8 @@ ALLOWED = {
     "envs": ["common", "envs/core", "envs/control", "envs/disturbances"],
     "envs/pendulum": ["common", "envs/core"],
     "envs/render": ["common", "envs/core", "envs/control", "envs/disturbances", "envs"],
+    # The tasks beyond the paper's (the track task): the drone and the shared task code.
+    "envs/track": ["common", "envs/core", "envs/control", "envs/disturbances", "envs"],
     "agents/nn": ["common"],
     "agents/ppo": ["common", "agents/nn", "envs/core"],
     "agents/baselines": ["common", "envs/core"],

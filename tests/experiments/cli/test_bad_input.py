@@ -411,3 +411,34 @@ def test_a_mujoco_error_in_a_command_exits_1_with_its_message(airpilot, small_st
     assert "airpilot eval: error: MuJoCo error: Stack overflow" in r.stderr, r.stderr
     assert "Press Enter" not in r.stdout + r.stderr
     assert os.listdir(cwd) == []
+
+
+def test_a_track_reference_leaving_the_arena_or_without_a_positive_period_is_refused(airpilot,
+                                                                                     tmp_path):
+    """The track task's [track]: a period of 0 or less, or a reference that leaves task.arena_*,
+    is exit 2 naming the key (file:line, or the --set that set it); goto does not check a
+    reference it does not fly."""
+    config = tmp_path / "track.toml"
+    config.write_text('[train]\ntask = "track"\n[track]\nshape = "circle"\nperiod = 0\n')
+    r = run(airpilot, "config", "--config", config)
+    assert r.returncode == 2, r.stderr
+    assert f"{config}:5" in r.stderr and "track.period" in r.stderr, r.stderr
+    assert "must be > 0" in r.stderr, r.stderr
+    arena = ["task.arena_max=[1.5, 15, 6]", "task.first_target=[1, 1, 1.5]",
+             "task.target_box_max=[1, 6, 2.5]", "evaluation.target=[1, 1, 1.5]"]
+    for sets, key, why in ((["track.period=-2"], "--set track.period=-2", "must be > 0"),
+                           (["track.size=6"], "--set track.size=6", "leaves the arena"),
+                           (["track.height=7"], "--set track.height=7", "leaves the arena"),
+                           (arena, "--set task.arena_max", "leaves the arena")):
+        r = run(airpilot, "config", "--set", "train.task=track",
+                *[a for s in sets for a in ("--set", s)])
+        assert r.returncode == 2, (sets, r.stderr)
+        assert key in r.stderr and why in r.stderr, (sets, r.stderr)
+        assert "Traceback" not in r.stderr and "internal error" not in r.stderr
+    # The same size under goto: not flown, not checked, and no [track] in its resolved config.
+    r = run(airpilot, "config", "--set", "track.size=6")
+    assert r.returncode == 0, r.stderr
+    assert "[track]" not in r.stdout
+    # An unknown task lists the known ones, track among them.
+    r = run(airpilot, "config", "--set", "train.task=trak")
+    assert r.returncode == 2 and "track" in r.stderr, r.stderr

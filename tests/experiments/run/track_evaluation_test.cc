@@ -1,5 +1,6 @@
 // Every controller flies the track task: the fixed baselines, tuned-pid tuned for tracking, and a
-// PPO policy trained on the track VecEnv flown as airpilot and as its steady-state gains.
+// PPO policy trained on the registry's track VecEnv flown as airpilot and as its steady-state
+// gains.
 #include "experiments/run/track_evaluation.h"
 
 #include <gtest/gtest.h>
@@ -73,21 +74,30 @@ TEST(TrackEvaluationTest, TunedPidIsNeverWorseThanTheDefaultsOnItsTuningEpisodes
   EXPECT_EQ(tuned.evaluations, 12);
 }
 
-TEST(TrackEvaluationTest, APpoPolicyTrainedOnTheTrackVecEnvFliesAsAirpilotAndSteadyState) {
-  RunConfig config = ReadRunConfig("", {});
+TEST(TrackEvaluationTest, PpoTrainsOnTheRegistrysTrackEnvAndFliesAsAirpilotAndSteadyState) {
+  RunConfig config = ReadRunConfig("", {"train.task=track", "track.shape=circle", "track.size=1.5",
+                                        "track.period=4", "track.laps=1", "vec_env.num_envs=2"});
+  const EnvEntry& entry = config.env_entry();
+  ASSERT_EQ(entry.name, "track");
   const auto model = LoadModel(config.env);
-  const TrackParams track = Circle(4.0);  // 1 lap = 100 steps
-  EnvConfig env = config.env;
-  env.vec_env.num_envs = 2;
-  TrackVecEnv vec(model, env, track);
+  const std::unique_ptr<core::VectorEnv> vec = entry.make_vec_env(config, model);
+  EXPECT_EQ(vec->spec().max_episode_steps, 100);  // 1 lap x 4 s x 25 Hz
+  EXPECT_EQ(vec->spec().max_episode_steps, entry.spec(config).max_episode_steps);
+  const EnvConfig& env = config.env;
+  const TrackParams& track = config.track;
   agents::PpoParams ppo;
   ppo.n_steps = 128;
   ppo.batch_size = 64;
   ppo.n_epochs = 2;
-  auto trainer = std::make_shared<agents::PpoTrainer>(vec.spec().observation_size,
-                                                      vec.spec().action_size, 2, ppo);
-  trainer->Learn(vec, 512);
+  auto trainer = std::make_shared<agents::PpoTrainer>(vec->spec().observation_size,
+                                                      vec->spec().action_size, 2, ppo);
+  int64_t episodes = 0;
+  trainer->Learn(*vec, 512, [&](const agents::PpoStats& s) {
+    episodes = s.episodes;
+    return true;
+  });
   EXPECT_EQ(trainer->timesteps(), 512);
+  EXPECT_GE(episodes, 4);  // 100-step episodes, auto-reset by the VecEnv
   const PolicyFunction policy = PolicyOf(trainer);
   for (const char* name : {"airpilot", "steady-state"}) {
     const TrackEvaluationResult r = EvaluateTrack(
