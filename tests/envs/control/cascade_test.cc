@@ -198,6 +198,31 @@ TEST(CascadeTest, TracksAnOffboardVelocity) {
   EXPECT_LT((sim.state.velocity - Eigen::Vector3d(1.0, 0.5, -0.3)).norm(), 0.02);
 }
 
+TEST(CascadeTest, APositionSetpointsVelocityFeedForwardAddsToItsPTermUntilTheNextSetpoint) {
+  Cascade c = MakeCascade();
+  VehicleState s;
+  s.position = Eigen::Vector3d(1.0, 2.0, -3.0);
+  // At the setpoint: the P term is zero and the velocity setpoint is the feed-forward (once the
+  // MPC_ACC_HOR_MAX slew of position mode has reached it: 1 s at rest).
+  c.SetPositionSetpoint(s.position, Eigen::Vector3d(0.3, -0.2, 0.1), 0.0);
+  for (int k = 0; k < 500; ++k) c.Update(s);
+  EXPECT_LT((c.outputs().velocity_setpoint - Eigen::Vector3d(0.3, -0.2, 0.1)).norm(), 1e-12);
+  EXPECT_FALSE(c.velocity_mode());
+  // 0.5 m north of it: the P term (MPC_XY_P 0.95) adds to the feed-forward.
+  Cascade d = MakeCascade();
+  d.SetPositionSetpoint(s.position + Eigen::Vector3d(0.5, 0, 0), Eigen::Vector3d(0.3, 0, 0), 0.0);
+  for (int k = 0; k < 500; ++k) d.Update(s);
+  EXPECT_NEAR(d.outputs().velocity_setpoint.x(), 0.3 + 0.95 * 0.5, 1e-12);
+  // A plain position setpoint drops the feed-forward; a non-finite one is none.
+  for (const Eigen::Vector3d& ff : {Eigen::Vector3d(kNan, 0, 0), Eigen::Vector3d(0.3, 0, 0)}) {
+    Cascade e = MakeCascade();
+    e.SetPositionSetpoint(s.position, ff, 0.0);
+    if (ff.allFinite()) e.SetPositionSetpoint(s.position, 0.0);
+    for (int k = 0; k < 5; ++k) e.Update(s);
+    EXPECT_EQ(e.outputs().velocity_setpoint, Eigen::Vector3d::Zero());
+  }
+}
+
 TEST(CascadeTest, LargeStepSaturatesButStaysBoundedAndSettles) {
   QuadSim sim;
   Cascade c = MakeCascade();
