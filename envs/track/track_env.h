@@ -3,6 +3,7 @@
 #pragma once
 
 #include <memory>
+#include <utility>
 
 #include "envs/core/vec_env.h"
 #include "envs/drone_env.h"
@@ -21,10 +22,14 @@ inline TrackTask::Params TrackParamsOf(const EnvConfig& config, const TrackParam
 
 class TrackVecEnv : public core::VecEnv<TrackEnv> {
  public:
+  // `options.num_envs` envs, env i seeded options.seed + i (the registry's way).
+  TrackVecEnv(std::shared_ptr<const QuadrotorModel> model, const EnvConfig& config,
+              const TrackParams& track, const core::VecEnvOptions& options)
+      : core::VecEnv<TrackEnv>(options, model, config, TrackParamsOf(config, track)) {}
+  // As config.vec_env says.
   TrackVecEnv(std::shared_ptr<const QuadrotorModel> model, const EnvConfig& config,
               const TrackParams& track)
-      : core::VecEnv<TrackEnv>(VecEnvOptionsOf(config.vec_env), model, config,
-                               TrackParamsOf(config, track)) {}
+      : TrackVecEnv(std::move(model), config, track, VecEnvOptionsOf(config.vec_env)) {}
 };
 
 }  // namespace airpilot

@@ -41,7 +41,7 @@ EnvEntry TrackEnvEntry() {
     s.written = [&c] { return TrackChosen(c); };
     return std::vector<config::Section>{std::move(s)};
   };
-  e.num_envs = [](const RunConfig& c) { return c.env.vec_env.num_envs; };
+  e.vec_env_options = [](const RunConfig& c) { return VecEnvOptionsOf(c.env.vec_env); };
   e.spec = [](const RunConfig& c) {
     core::EnvSpec spec =
         core::EnvSpec::Unbounded(c.env.task.ObservationSize(), TaskParams::kActionSize,
@@ -49,10 +49,9 @@ EnvEntry TrackEnvEntry() {
     SetActionBounds(c.env.task, spec);
     return spec;
   };
-  e.make_vec_env =
-      [](const RunConfig& c,
-         std::shared_ptr<const QuadrotorModel> model) -> std::unique_ptr<core::VectorEnv> {
-    return std::make_unique<TrackVecEnv>(std::move(model), c.env, c.track);
+  e.make_vec_env = [](const RunConfig& c, std::shared_ptr<const QuadrotorModel> model,
+                      const core::VecEnvOptions& o) -> std::unique_ptr<core::VectorEnv> {
+    return std::make_unique<TrackVecEnv>(std::move(model), c.env, c.track, o);
   };
   // The run layer's evaluation of a policy: the mean return over train.eval_episodes episodes.
   // The task's own metric table (TrackMetrics) is experiments/run/track_evaluation.h's.

@@ -80,7 +80,8 @@ TEST(TrackEvaluationTest, PpoTrainsOnTheRegistrysTrackEnvAndFliesAsAirpilotAndSt
   const EnvEntry& entry = config.env_entry();
   ASSERT_EQ(entry.name, "track");
   const auto model = LoadModel(config.env);
-  const std::unique_ptr<core::VectorEnv> vec = entry.make_vec_env(config, model);
+  const std::unique_ptr<core::VectorEnv> vec =
+      entry.make_vec_env(config, model, entry.vec_env_options(config));
   EXPECT_EQ(vec->spec().max_episode_steps, 100);  // 1 lap x 4 s x 25 Hz
   EXPECT_EQ(vec->spec().max_episode_steps, entry.spec(config).max_episode_steps);
   const EnvConfig& env = config.env;
