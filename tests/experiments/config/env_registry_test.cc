@@ -28,13 +28,14 @@ std::string LoadError(const std::string& path, const std::vector<std::string>& s
 
 TEST(EnvRegistryTest, BuiltinEnvsByNameAndAlias) {
   const EnvRegistry& r = BuiltinEnvs();
-  EXPECT_EQ(r.Names(), (std::vector<std::string>{"goto", "pendulum"}));
+  EXPECT_EQ(r.Names(), (std::vector<std::string>{"goto", "pendulum", "track"}));
   ASSERT_NE(r.Find("goto"), nullptr);
   EXPECT_EQ(r.Find("clover"), r.Find("goto"));  // train.env's name for it
   EXPECT_TRUE(r.Find("goto")->drone);
   EXPECT_FALSE(r.Find("pendulum")->drone);
-  EXPECT_EQ(r.Find("track"), nullptr);
-  EXPECT_EQ(r.UnknownMessage("gotoo"), "unknown task \"gotoo\"; known: goto, pendulum");
+  EXPECT_TRUE(r.Find("track")->drone);
+  EXPECT_EQ(r.Find("trak"), nullptr);
+  EXPECT_EQ(r.UnknownMessage("gotoo"), "unknown task \"gotoo\"; known: goto, pendulum, track");
 }
 
 TEST(EnvRegistryTest, AddRefusesATakenNameOrAMissingFactory) {

@@ -227,7 +227,7 @@ TEST(TrainingTest, AnUnknownTaskListsTheKnownOnes) {
   } catch (const config::ConfigError& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find("train.task"), std::string::npos) << what;
-    EXPECT_NE(what.find("known: goto, pendulum, reach1d"), std::string::npos) << what;
+    EXPECT_NE(what.find("known: goto, pendulum, track, reach1d"), std::string::npos) << what;
   }
 }
 
