@@ -51,6 +51,24 @@ TEST(TrainCliTest, PendulumTrainsAndReportsItsReturn) {
   EXPECT_TRUE(fs::exists(out + "/final.ckpt"));
 }
 
+TEST(TrainCliTest, TheTrackTaskTrainsThroughTheRegistry) {
+  const std::string out = Fresh("track");
+  const CommandRun r =
+      Sh(Bin() + "train --task track --set track.shape=circle --set track.size=1.5" +
+         " --set track.period=8 --set track.laps=1" + kSmall + " --out " + out + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("\"task\":\"track\""), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("\"episodes\":"), std::string::npos) << r.output;  // 200-step laps
+  EXPECT_NE(r.output.find("\"mean_return\":-"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(out + "/final.ckpt"));
+  // A reference the arena cannot hold is refused before anything is trained.
+  const std::string bad = Fresh("track_bad");
+  const CommandRun b = Sh(Bin() + "train --task track --set track.size=9 --out " + bad);
+  EXPECT_EQ(b.exit_code, 2) << b.output;
+  EXPECT_NE(b.output.find("track.size"), std::string::npos) << b.output;
+  EXPECT_FALSE(fs::exists(bad + "/final.ckpt"));
+}
+
 TEST(TrainCliTest, CloverPolicyIsEvaluatedWithItsGainSchedule) {
   const std::string out = Fresh("clover");
   const CommandRun r = Sh(Bin() + "train" + kSmall + " --out " + out + " --json");
