@@ -42,6 +42,7 @@ EnvEntry TrackEnvEntry() {
     return std::vector<config::Section>{std::move(s)};
   };
   e.vec_env_options = [](const RunConfig& c) { return VecEnvOptionsOf(c.env.vec_env); };
+  e.vec_env_keys = {"vec_env.num_envs", "vec_env.threads", "vec_env.seed"};
   e.spec = [](const RunConfig& c) {
     core::EnvSpec spec =
         core::EnvSpec::Unbounded(c.env.task.ObservationSize(), TaskParams::kActionSize,

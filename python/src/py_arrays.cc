@@ -50,6 +50,35 @@ py::dict InfoDict(const StepInfo& info) {
 
 py::dict InfoDict(const pendulum::PendulumEnv::Info&) { return py::dict(); }
 
+py::dict InfoDict(const TrackStepInfo& info) {
+  py::dict d;
+  d["action_clipped"] = (info.flags & kActionClipped) != 0;
+  d["action_invalid"] = (info.flags & kActionInvalid) != 0;
+  d["diverged"] = (info.flags & kDiverged) != 0;
+  d["crashed"] = (info.flags & kCrashed) != 0;
+  d["out_of_bounds"] = (info.flags & kOutOfBounds) != 0;
+  d["lap_done"] = info.lap_done;
+  d["episode_return"] = info.episode_return;
+  d["episode_length"] = info.episode_length;
+  if (info.flags & kLegDone) {
+    const TrackMetrics& m = info.metrics;
+    py::dict t;
+    t["rms_error_m"] = m.rms_error_m;
+    t["max_error_m"] = m.max_error_m;
+    t["rms_error_after_first_lap_m"] = m.rms_error_after_first_lap_m;
+    t["on_track_share"] = m.on_track_share;
+    t["energy_j"] = m.energy_j;
+    t["max_tilt_deg"] = m.max_tilt_deg;
+    t["duration_s"] = m.duration_s;
+    t["laps"] = m.laps;
+    t["crashed"] = m.crashed;
+    t["diverged"] = m.diverged;
+    t["invalid_actions"] = m.invalid_actions;
+    d["track"] = t;
+  }
+  return d;
+}
+
 void CheckAction(const FloatArray& a, int size) {
   if (a.ndim() != 1 || a.shape(0) != size) {
     std::string shape = "(";

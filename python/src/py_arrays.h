@@ -13,6 +13,7 @@
 #include "envs/core/env.h"
 #include "envs/core/vector_env.h"
 #include "envs/pendulum/pendulum_env.h"
+#include "envs/track/track_task.h"
 #include "experiments/results/record_fields.h"
 
 namespace airpilot::python {
@@ -39,6 +40,8 @@ py::dict SpecDict(const core::EnvSpec& spec);
 // pendulum reports nothing.
 py::dict InfoDict(const StepInfo& info);
 py::dict InfoDict(const pendulum::PendulumEnv::Info& info);
+// The track task's: the flags, lap_done, and when the episode ended its metrics under "track".
+py::dict InfoDict(const TrackStepInfo& info);
 
 // A record as a dict of its metric table's fields (experiments/results/record_fields.h): the
 // names of the HDF5 columns and docs/metrics.md.

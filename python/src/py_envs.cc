@@ -63,6 +63,10 @@ py::object MakeTaskEnv(const std::string& config, const std::vector<std::string>
   if (dynamic_cast<pendulum::PendulumVecEnv*>(probe.get())) {
     return py::cast(std::make_unique<PendulumSingle>(seed, run.config.pendulum));
   }
+  if (dynamic_cast<TrackVecEnv*>(probe.get())) {
+    return py::cast(std::make_unique<TrackSingle>(seed, run.model, run.config.env,
+                                                  TrackParamsOf(run.config.env, run.config.track)));
+  }
   throw py::value_error("train.task = \"" + entry.name +
                         "\" has no Python binding yet (python/src/py_envs.cc)");
 }
@@ -84,6 +88,10 @@ py::object MakeTaskVecEnv(const std::string& config, const std::vector<std::stri
     vec.release();
     return py::cast(
         std::make_shared<PendulumVector>(std::shared_ptr<pendulum::PendulumVecEnv>(swing)));
+  }
+  if (auto* track = dynamic_cast<TrackVecEnv*>(vec.get())) {
+    vec.release();
+    return py::cast(std::make_shared<TrackVector>(std::shared_ptr<TrackVecEnv>(track)));
   }
   throw py::value_error("train.task = \"" + entry.name +
                         "\" has no Python binding yet (python/src/py_envs.cc)");
@@ -155,7 +163,23 @@ void BindEnvs(py::module_& m) {
       .def("seed", &PendulumSingle::Seed)
       .def("reset", &PendulumSingle::Reset)
       .def("step", &PendulumSingle::Step);
+  py::class_<TrackSingle>(m, "TrackEnv")
+      .def("spec", &TrackSingle::spec)
+      .def("seed", &TrackSingle::Seed)
+      .def("reset", &TrackSingle::Reset)
+      .def("step", &TrackSingle::Step)
+      .def("render", &TrackSingle::Render)
+      .def("position",
+           [](TrackSingle& e) {
+             EnvUse::Entry entry(e.use(), "position");
+             return e.env().position();
+           })
+      .def("target", [](TrackSingle& e) {  // the reference's position now
+        EnvUse::Entry entry(e.use(), "target");
+        return e.env().task().reference().position;
+      });
   BindVector<DroneVector>(m, "DroneVecEnv");
+  BindVector<TrackVector>(m, "TrackVecEnv");
   BindVector<PendulumVector>(m, "PendulumVecEnv");
   m.def("make_clover_vec_env", &MakeDroneVecEnv, py::arg("config"), py::arg("sets"));
   m.def("make_pendulum_vec_env", &MakePendulumVecEnv, py::arg("config"), py::arg("sets"));

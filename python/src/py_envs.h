@@ -20,6 +20,7 @@
 #include "envs/drone_env.h"
 #include "envs/drone_vec_env.h"
 #include "envs/pendulum/pendulum_env.h"
+#include "envs/track/track_env.h"
 #include "py_arrays.h"
 #include "py_render.h"
 
@@ -215,6 +216,8 @@ using DroneSingle = PySingleEnv<DroneEnv>;
 using PendulumSingle = PySingleEnv<pendulum::PendulumEnv>;
 using DroneVector = PyVecEnv<DroneVecEnv>;
 using PendulumVector = PyVecEnv<pendulum::PendulumVecEnv>;
+using TrackSingle = PySingleEnv<TrackEnv>;
+using TrackVector = PyVecEnv<TrackVecEnv>;
 
 // The env classes and their factories (config path, `--set` overrides) in module m.
 void BindEnvs(py::module_& m);

@@ -420,6 +420,28 @@ def test_tasks_come_from_the_env_registry_and_make_env_takes_one():
     assert vec.reset().shape == (2, 3)
 
 
+def test_the_track_task_from_python_flies_its_laps_and_reports_its_metrics():
+    short = {"track.shape": "circle", "track.size": 1.5, "track.period": 4, "track.laps": 1}
+    env = airpilot.make_env(task="track", seed=2, overrides=short)
+    obs, _ = env.reset(seed=2)
+    assert obs.shape == (3,) and env.action_space.shape == (3,)
+    steps, done = 0, False
+    while not done:  # fixed gains: Kp 1.55, Ki 0, Kd 0
+        obs, reward, terminated, truncated, info = env.step(np.array([0, -1, -1], np.float32))
+        steps, done = steps + 1, terminated or truncated
+    assert steps == 100 and truncated and not terminated  # 1 lap x 4 s x 25 Hz
+    metrics = info["track"]
+    assert metrics["laps"] == 1 and not metrics["crashed"] and not metrics["diverged"]
+    # 2.4 m/s around a 1.5 m circle: the gain law lags, but stays within the circle's diameter.
+    assert 0 < metrics["rms_error_m"] <= metrics["max_error_m"] < 3.0
+    # The tracking reward: -error x dt per step, so between -max error x 4 s and 0.
+    assert -metrics["max_error_m"] * 4.0 <= info["episode_return"] < 0
+    vec = airpilot.make_vec_env(2, task="track", seed=3, overrides=short)
+    assert vec.reset().shape == (2, 3)
+    with pytest.raises(ValueError, match="track.period"):
+        airpilot.make_env(task="track", overrides={"track.period": 0})
+
+
 def test_an_unknown_task_lists_the_known_ones_as_the_command_line_does():
     with pytest.raises(ValueError) as e:
         airpilot.make_env(task="trak")

@@ -43,6 +43,8 @@ TEST(TrackEnvEntryTest, TheRegistryHoldsTrackWithItsSpec) {
   EXPECT_EQ(spec.max_episode_steps, 250);  // 1 lap x 10 s x 25 Hz
   EXPECT_EQ(spec.observation_size, 3);
   EXPECT_EQ(spec.action_size, 3);
+  EXPECT_EQ(e->vec_env_keys.num_envs, "vec_env.num_envs");  // Python's make_vec_env sets them
+  EXPECT_EQ(e->vec_env_keys.seed, "vec_env.seed");
   EXPECT_NE(BuiltinEnvs().UnknownMessage("trak").find("track"), std::string::npos);
 }
 
