@@ -44,6 +44,12 @@ int RunEval(const EvalOptions& o, const CLI::App& cmd) {
   RunConfig config;
   const ControllerSetup setup =
       SetUpController(o.common, o.controller, o.checkpoint, flags, config);
+  // eval flies the drone's legs: a task evaluated otherwise (track) is refused, not flown as legs.
+  if (config.env_entry().evaluation != EvaluationKind::kLegs) {
+    throw BadInputError("train.task = \"" + config.env_entry().name +
+                        "\": airpilot eval flies the drone's legs; this task is evaluated "
+                        "otherwise (docs/tracking.md for track): train it with `airpilot train`");
+  }
   const std::shared_ptr<const QuadrotorModel>& model = setup.model;
   const EvaluationParams& e = config.evaluation;
   std::optional<Eigen::Vector3d> target;

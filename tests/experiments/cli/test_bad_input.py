@@ -439,6 +439,10 @@ def test_a_track_reference_leaving_the_arena_or_without_a_positive_period_is_ref
     r = run(airpilot, "config", "--set", "track.size=6")
     assert r.returncode == 0, r.stderr
     assert "[track]" not in r.stdout
+    # eval flies legs: the track task is refused, never flown as the goto task's legs.
+    r = run(airpilot, "eval", "--controller", "px4-default", "--episodes", "1",
+            "--set", "train.task=track")
+    assert r.returncode == 2 and "train.task" in r.stderr and "track" in r.stderr, r.stderr
     # An unknown task lists the known ones, track among them.
     r = run(airpilot, "config", "--set", "train.task=trak")
     assert r.returncode == 2 and "track" in r.stderr, r.stderr
