@@ -88,6 +88,9 @@ class Drone {
   // a checkpoint never holds it.
   void SetMotorsCut(bool cut) { motors_cut_ = cut; }
   bool motors_cut() const { return motors_cut_; }
+  // A position setpoint with PX4's velocity feed-forward (m/s, ENU), for moving references.
+  void SetPositionSetpoint(const Eigen::Vector3d& position, const Eigen::Vector3d& velocity_ff,
+                           double yaw);
   // The physics steps of one agent step (stops early once diverged).
   DroneStepResult Step();
   // Step() of n drones (1 to kMaxTogether) at once, physics step by physics step and, within

@@ -54,6 +54,10 @@ airpilot_tests(envs_test COUNT_ALLOCATIONS DEPS airpilot_envs
       envs/env_state_io_test.cc envs/frames_test.cc envs/gain_law_test.cc envs/leg_metrics_test.cc
       envs/mujoco_errors_test.cc
       envs/reward_test.cc envs/step_state_test.cc)
+airpilot_tests(track_test COUNT_ALLOCATIONS DEPS airpilot_track
+  SOURCES envs/track/reference_path_test.cc envs/track/track_metrics_test.cc
+      envs/track/track_params_test.cc envs/track/track_reward_test.cc
+      envs/track/track_env_test.cc envs/track/track_task_test.cc)
 airpilot_tests(pendulum_test DEPS airpilot_pendulum
   SOURCES envs/pendulum/pendulum_env_test.cc)
 airpilot_tests(render_test DEPS airpilot_render
@@ -82,7 +86,8 @@ airpilot_tests(config_test DEPS airpilot_config
       experiments/config/env_setup_test.cc
       experiments/config/toml_parse_test.cc
       experiments/config/toml_writer_test.cc
-      experiments/config/controllers_test.cc experiments/config/run_checks_test.cc)
+      experiments/config/controllers_test.cc experiments/config/run_checks_test.cc
+      experiments/config/track_env_entry_test.cc)
 airpilot_tests(hdf5_test DEPS airpilot_hdf5
   SOURCES experiments/hdf5/h5_test.cc)
 airpilot_tests(run_test DEPS airpilot_run
@@ -91,7 +96,7 @@ airpilot_tests(run_test DEPS airpilot_run
       experiments/run/checkpoint_test.cc
       experiments/run/evaluation_test.cc
       experiments/run/mission_test.cc
-      experiments/run/scene_obstacles_test.cc
+      experiments/run/scene_obstacles_test.cc experiments/run/track_evaluation_test.cc
       experiments/run/training_test.cc)
 airpilot_tests(results_test DEPS airpilot_results
   SOURCES experiments/results/report_test.cc experiments/results/results_file_test.cc
