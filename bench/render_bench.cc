@@ -44,7 +44,7 @@ using Clock = std::chrono::steady_clock;
 struct Options {
   // The shipped scene, found from this file's own path (CMake compiles it by absolute path).
   std::string model =
-      (std::filesystem::path(__FILE__).parent_path().parent_path() / "models/clover4/scene.xml")
+      (std::filesystem::path(__FILE__).parent_path().parent_path() / "models/airframes/clover4/scene.xml")
           .string();
   int width = 1280, height = 720, frames = 120, reps = 5;
   std::string camera = "overview";

@@ -20,7 +20,7 @@ enum class MassSet { kFile, kCloverCad };
 struct ModelParams {
   // Relative paths: from `folder` (the config file's that set it), the working folder, then the
   // installed data folder (experiments/config/data_paths.h).
-  std::string path = "models/clover4/scene.xml";
+  std::string path = "models/airframes/clover4/scene.xml";
   std::string folder;             // no key: set by the config loader
   std::string mass_set = "file";  // file: the MJCF's 1.5 kg box; clover-cad: 0.7 kg CAD inertia
   bool rotor_drag = true;         // Gazebo rotor drag (induced drag, linear in airspeed)

@@ -5,7 +5,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 runs=${1:-5}
-model=${2:-models/clover4/scene.xml}
+model=${2:-models/airframes/clover4/scene.xml}
 # With several threads testspeed prints the total on a line of its own (the other is thread 0's).
 testspeed() {
   if [ "$1" = 1 ]; then mujoco-testspeed "$model" 200000 1 | awk '/ Steps per second/ {print $5}'

@@ -48,7 +48,7 @@ def small_stack_scene(tmp_path):
     stack inside mj_step, a MuJoCo error ("Stack overflow"). In tmp_path/model/."""
     folder = tmp_path / "model"
     folder.mkdir()
-    models = os.path.join(ROOT, "models", "clover4")
+    models = os.path.join(ROOT, "models", "airframes", "clover4")
     with open(os.path.join(models, "scene.xml")) as f:
         scene = f.read()
     assert 'nstack="50000"' in scene

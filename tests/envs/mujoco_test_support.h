@@ -20,8 +20,8 @@ namespace airpilot::testing {
 inline std::string SourcePath(const std::string& relative) {
   return std::string(AIRPILOT_SOURCE_DIR) + "/" + relative;
 }
-inline std::string ScenePath() { return SourcePath("models/clover4/scene.xml"); }
-inline std::string DronePath() { return SourcePath("models/clover4/clover4.xml"); }
+inline std::string ScenePath() { return SourcePath("models/airframes/clover4/scene.xml"); }
+inline std::string DronePath() { return SourcePath("models/airframes/clover4/clover4.xml"); }
 
 inline std::string ReadFile(const std::string& path) {
   std::ifstream in(path);

@@ -101,7 +101,7 @@ def test_a_leg_counts_its_invalid_actions_and_a_diverged_leg_has_no_error(tmp_pa
     assert truncated and not terminated and info["leg_done"]
     assert info["leg"]["invalid_actions"] == 3 and info["leg"]["diverged"] is False
     assert np.isfinite(info["leg"]["nav_error_m"])
-    models = os.path.join(ROOT, "models", "clover4")
+    models = os.path.join(ROOT, "models", "airframes", "clover4")
     shutil.copy(os.path.join(models, "scene.xml"), tmp_path)
     with open(os.path.join(models, "clover4.xml")) as f:
         drone = f.read()

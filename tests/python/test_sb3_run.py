@@ -286,7 +286,7 @@ def test_a_diverging_sb3_run_reports_no_navigation_error_rather_than_a_number(tm
     nav_error_m null (JSON has no NaN) and its file diverged_rate 1, never an error of 0."""
     if not os.path.isdir(os.path.join(PYDEPS, "stable_baselines3")):
         pytest.skip(NO_PYDEPS)
-    models = os.path.join(ROOT, "models", "clover4")
+    models = os.path.join(ROOT, "models", "airframes", "clover4")
     (tmp_path / "scene.xml").write_text(open(os.path.join(models, "scene.xml")).read())
     drone = open(os.path.join(models, "clover4.xml")).read()
     assert drone.count('mass="1.5"') == 1

@@ -63,7 +63,7 @@ def run(args, cwd, **extra):
 
 
 def test_the_install_holds_the_command_the_data_and_the_package(airpilot, prefix):
-    for path in ("bin/airpilot", "share/airpilot/models/clover4/scene.xml",
+    for path in ("bin/airpilot", "share/airpilot/models/airframes/clover4/scene.xml",
                  "share/airpilot/experiments/configs/paper.toml", "share/airpilot/analysis/compare.py"):
         assert (prefix / path).exists(), path
     if python_built(airpilot):
@@ -78,14 +78,14 @@ def test_eval_sweep_report_and_import_work_outside_the_checkout(airpilot, prefix
     (work / "cfg").mkdir(parents=True)
     built_python = python_built(airpilot)
     airpilot = str(prefix / "bin" / "airpilot")
-    # eval: the default model, models/clover4/scene.xml, from P/share/airpilot.
+    # eval: the default model, models/airframes/clover4/scene.xml, from P/share/airpilot.
     r = run([airpilot, "eval", "--controller", "px4-default", "--episodes", "1", "--json"], work)
     assert r.returncode == 0, r.stderr
     assert '"episodes"' in r.stdout or '"success_rate"' in r.stdout, r.stdout
     # A sweep whose model is beside its config (a copy of the installed one, with its meshes),
     # run from another folder: the sweep and its worker children resolve it from the config's
     # folder.
-    shutil.copytree(prefix / "share/airpilot/models/clover4", work / "cfg" / "my_drone")
+    shutil.copytree(prefix / "share/airpilot/models/airframes/clover4", work / "cfg" / "my_drone")
     (work / "cfg" / "tiny.toml").write_text(SWEEP)
     r = run([airpilot, "sweep", str(work / "cfg" / "tiny.toml"), "--out", "r.h5"], work)
     assert r.returncode == 0, r.stderr

@@ -70,22 +70,23 @@ TEST(CliTest, EvalPrintsThePaperMetricsAsJson) {
 // A drone of 1e-9 kg: the first thrust throws it kilometres in one step and the physics diverge.
 // The evaluation must say so (every leg diverged, no navigation error), not report 0 legs with a
 // navigation error of 0 and no crash, as if the flight were perfect.
-// The models' folders copied into `dir` with the Clover's mass set to 1e-9 kg: clover4/scene.xml
-// and scenes/empty_lab.xml there fly that drone.
+// The models' folders copied into `dir` with the Clover's mass set to 1e-9 kg:
+// airframes/clover4/scene.xml and scenes/empty_lab.xml there fly that drone.
 void WriteDivergingModels(const std::filesystem::path& dir) {
   const std::filesystem::path models = std::filesystem::path(AIRPILOT_SOURCE_DIR) / "models";
-  std::filesystem::create_directories(dir / "clover4");
+  std::filesystem::create_directories(dir / "airframes/clover4");
   std::filesystem::create_directories(dir / "scenes");
-  std::filesystem::copy_file(models / "clover4/scene.xml", dir / "clover4/scene.xml");
+  std::filesystem::copy_file(models / "airframes/clover4/scene.xml",
+                             dir / "airframes/clover4/scene.xml");
   for (const char* scene : {"empty_lab.xml", "room_common.xml"}) {
     std::filesystem::copy_file(models / "scenes" / scene, dir / "scenes" / scene);
   }
-  std::ifstream in(models / "clover4/clover4.xml");
+  std::ifstream in(models / "airframes/clover4/clover4.xml");
   std::string drone((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   const std::string mass = "mass=\"1.5\"";
   ASSERT_NE(drone.find(mass), std::string::npos);
   drone.replace(drone.find(mass), mass.size(), "mass=\"1e-9\"");
-  std::ofstream(dir / "clover4/clover4.xml") << drone;
+  std::ofstream(dir / "airframes/clover4/clover4.xml") << drone;
 }
 
 TEST(CliTest, EvalOfADivergingModelReportsDivergenceNotAPerfectFlight) {
@@ -94,7 +95,7 @@ TEST(CliTest, EvalOfADivergingModelReportsDivergenceNotAPerfectFlight) {
 
   const CommandRun r =
       Airpilot("eval --controller px4-default --episodes 2 --json --set model.path=" +
-               (dir / "clover4/scene.xml").string());
+               (dir / "airframes/clover4/scene.xml").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("\"legs\":2,"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("\"diverged_rate\":1,"), std::string::npos) << r.output;

@@ -67,7 +67,7 @@ TEST(PlanCommandTest, BadInputIsExitTwoWithTheReason) {
       "--set planner.safety_margin=0.3",
       "no collision-free path from start (1, 1, 1.5) to goal (9, 9, 1.5)");
   // A scene without the room's numerics.
-  ExpectBadInput("plan --scene models/clover4/scene.xml", "numeric name=\"room_min\"");
+  ExpectBadInput("plan --scene models/airframes/clover4/scene.xml", "numeric name=\"room_min\"");
 }
 
 TEST(MissionCommandTest, FliesTheEmptyLabAndReportsAsJson) {
@@ -95,7 +95,7 @@ TEST(MissionCommandTest, BadInputIsExitTwoAndNothingIsFlown) {
       "no collision-free path");
   ExpectBadInput("mission --scene " + kForest + " --controller airpilot", "needs --checkpoint");
   // The Clover's own scene has no room to plan in.
-  ExpectBadInput("mission --controller fixed-pid --scene models/clover4/scene.xml", "room_min");
+  ExpectBadInput("mission --controller fixed-pid --scene models/airframes/clover4/scene.xml", "room_min");
 }
 
 }  // namespace

@@ -336,7 +336,7 @@ def test_temporary_files_a_kill_left_are_removed_by_the_next_write_of_the_output
 
 def model_with_timestep(folder, timestep):
     """A copy of the Clover's MJCF (scene and drone) in `folder` with <option timestep> replaced."""
-    source = os.path.join(ROOT, "models/clover4")
+    source = os.path.join(ROOT, "models/airframes/clover4")
     os.makedirs(folder, exist_ok=True)
     with open(os.path.join(source, "scene.xml")) as f:
         (folder / "scene.xml").write_text(f.read())

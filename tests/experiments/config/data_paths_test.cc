@@ -41,9 +41,9 @@ TEST_F(DataPathsTest, TheConfigFolderThenTheWorkingFolderThenTheDataFolder) {
   // In a build tree the data folder is build/share/airpilot, links into the source tree.
   const std::string data = DataFolder();
   ASSERT_EQ(data, fs::weakly_canonical(fs::path(AIRPILOT_BINARY_DIR) / "share" / "airpilot"));
-  Touch(config_ / "models" / "clover4" / "scene.xml");
-  Touch(work_ / "models" / "clover4" / "scene.xml");
-  const std::string model = "models/clover4/scene.xml";
+  Touch(config_ / "models" / "airframes" / "clover4" / "scene.xml");
+  Touch(work_ / "models" / "airframes" / "clover4" / "scene.xml");
+  const std::string model = "models/airframes/clover4/scene.xml";
   EXPECT_EQ(FindDataPath(model, config_.string()).found, (config_ / model).string());
   fs::remove(config_ / model);
   EXPECT_EQ(FindDataPath(model, config_.string()).found, (work_ / model).string());
@@ -62,7 +62,7 @@ TEST_F(DataPathsTest, TheConfigFolderThenTheWorkingFolderThenTheDataFolder) {
 
 TEST_F(DataPathsTest, APathResolvesFromTheFileThatSetIt) {
   // A base in cfg/ names a model beside it; the top file in the root names the base.
-  fs::copy(fs::path(AIRPILOT_SOURCE_DIR) / "models" / "clover4", config_ / "mine",
+  fs::copy(fs::path(AIRPILOT_SOURCE_DIR) / "models" / "airframes" / "clover4", config_ / "mine",
            fs::copy_options::recursive);
   std::ofstream(config_ / "base.toml") << "[model]\npath = \"mine/scene.xml\"\n";
   std::ofstream(root_ / "top.toml") << "base = \"cfg/base.toml\"\n";

@@ -85,7 +85,7 @@ std::string ModelWithTimestep(const std::string& folder, const std::string& time
   namespace fs = std::filesystem;
   const fs::path dir = airpilot::testing::TestTempFolder() / folder;  // removed when the test ends
   fs::create_directories(dir);
-  const fs::path source = fs::path(AIRPILOT_SOURCE_DIR) / "models/clover4";
+  const fs::path source = fs::path(AIRPILOT_SOURCE_DIR) / "models/airframes/clover4";
   fs::copy_file(source / "scene.xml", dir / "scene.xml", fs::copy_options::overwrite_existing);
   std::ifstream in(source / "clover4.xml");
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -151,7 +151,7 @@ TEST(EnvSetupTest, RateErrorsFromTheModelsTimestepNameTheModelFile) {
   EXPECT_NE(e.find("--set disturbances.latency_s=0.003: disturbances.latency_s:"),
             std::string::npos)
       << e;
-  EXPECT_NE(e.find("models/clover4/scene.xml, model.path)"), std::string::npos) << e;
+  EXPECT_NE(e.find("models/airframes/clover4/scene.xml, model.path)"), std::string::npos) << e;
   // A rate check that does not involve the physics rate names no model file.
   e = ErrorOf("", {"task.agent_rate_hz=30"});
   EXPECT_EQ(e.find("timestep"), std::string::npos) << e;

@@ -34,17 +34,17 @@ std::vector<std::string> Names(const RunInputs& inputs) {
 }
 
 TEST_F(RunInputsTest, TheShippedSceneIsItsFileAndTheDroneItIncludes) {
-  const RunInputs inputs = ReadRunInputs("models/clover4/scene.xml");
+  const RunInputs inputs = ReadRunInputs("models/airframes/clover4/scene.xml");
   EXPECT_EQ(Names(inputs),
-            (std::vector<std::string>{"models/clover4/scene.xml", "models/clover4/clover4.xml"}));
+            (std::vector<std::string>{"models/airframes/clover4/scene.xml", "models/airframes/clover4/clover4.xml"}));
   // Names as the config gives them (machine independent), paths where they were read.
   EXPECT_TRUE(fs::exists(inputs.files[1].path));
-  EXPECT_EQ(inputs.Text(), inputs.files[0].hash + " models/clover4/scene.xml\n" +
-                               inputs.files[1].hash + " models/clover4/clover4.xml\n");
+  EXPECT_EQ(inputs.Text(), inputs.files[0].hash + " models/airframes/clover4/scene.xml\n" +
+                               inputs.files[1].hash + " models/airframes/clover4/clover4.xml\n");
   const RunInputs rooms = ReadRunInputs("models/scenes/forest.xml");
   EXPECT_EQ(Names(rooms),
             (std::vector<std::string>{"models/scenes/forest.xml", "models/scenes/room_common.xml",
-                                      "models/clover4/clover4.xml"}));
+                                      "models/airframes/clover4/clover4.xml"}));
 }
 
 // Includes at any depth and asset files resolve against the main file's folder (meshdir and

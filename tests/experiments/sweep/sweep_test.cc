@@ -172,7 +172,7 @@ TEST_F(SweepTest, IdsAreStableAndFollowTheResolvedConfig) {
   for (size_t i = 0; i < a.runs.size(); ++i) {
     EXPECT_EQ(a.runs[i].id, b.runs[i].id);
     EXPECT_EQ(a.runs[i].id, RunId(a.runs[i].config_toml, a.runs[i].inputs));
-    EXPECT_EQ(a.runs[i].inputs.Text(), ReadRunInputs("models/clover4/scene.xml").Text());
+    EXPECT_EQ(a.runs[i].inputs.Text(), ReadRunInputs("models/airframes/clover4/scene.xml").Text());
     EXPECT_EQ(a.runs[i].id.size(), 16u);
   }
   EXPECT_EQ(a.id, b.id);

@@ -27,7 +27,7 @@ def test_a_model_named_by_a_base_in_another_folder_is_found_by_every_run(airpilo
     for folder in (shared, sweeps, elsewhere):
         folder.mkdir()
     # The model beside the base (a copy with its meshes), named relative to the base.
-    shutil.copytree(os.path.join(ROOT, "models", "clover4"), shared / "my_drone")
+    shutil.copytree(os.path.join(ROOT, "models", "airframes", "clover4"), shared / "my_drone")
     (shared / "base.toml").write_text('[model]\npath = "my_drone/scene.xml"\n')
     (sweeps / "sweep.toml").write_text(SWEEP)
     # Run from a third folder, so that neither the working folder nor the sweep file's folder

@@ -13,9 +13,9 @@ TINY = os.path.join(ROOT, "tests/data/sweeps/tiny.toml")
 
 
 def model_copy(tmp_path):
-    """models/clover4 copied: scene.xml includes clover4.xml, which holds the drone's mass."""
+    """models/airframes/clover4 copied: scene.xml includes clover4.xml, which holds the drone's mass."""
     folder = tmp_path / "clover4"
-    shutil.copytree(os.path.join(ROOT, "models/clover4"), folder)
+    shutil.copytree(os.path.join(ROOT, "models/airframes/clover4"), folder)
     return folder
 
 

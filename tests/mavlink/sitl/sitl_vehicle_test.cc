@@ -81,7 +81,7 @@ class SitlVehicleTest : public airpilot::testing::MujocoTest {
     return last;
   }
 
-  // On the floor: the collision box's half height (models/clover4/clover4.xml).
+  // On the floor: the collision box's half height (models/airframes/clover4/clover4.xml).
   const Eigen::Vector3d home_{0, 0, 0.0625};
   Encoder gcs_{255, 190};
   std::unique_ptr<SitlVehicle> vehicle_;
