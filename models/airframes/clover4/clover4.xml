@@ -1,4 +1,4 @@
-<!-- COEX Clover 4 quadrotor. Every physical number and its source: models/README.md.
+<!-- COEX Clover 4 quadrotor. Every physical number and its source: README.md beside this file.
      Frames: world ENU, body FLU (x forward, y left, z up). Rotor order is PX4's quad X order:
      1 front-right (CCW), 2 rear-left (CCW), 3 front-left (CW), 4 rear-right (CW). -->
 <mujoco model="clover4">
@@ -47,7 +47,7 @@
     <body name="clover4" pos="0 0 1" childclass="clover4">
       <freejoint name="root"/>
       <!-- 1.5 kg with the inertia of a 0.355 x 0.355 x 0.125 m box: the mass of the Clover
-           simulation that the paper flew (see models/README.md for the 0.7 kg CAD set). -->
+           simulation that the paper flew (see README.md for the 0.7 kg CAD set). -->
       <inertial pos="0 0 0" mass="1.5" diaginertia="0.017706 0.017706 0.031506"/>
       <geom name="body_collision" class="collision" size="0.1775 0.1775 0.0625"/>
       <geom name="deck" type="box" size="0.06 0.06 0.02" material="deck_white" class="visual"/>
