@@ -28,8 +28,18 @@ Drone::Drone(std::shared_ptr<const QuadrotorModel> model, const ModelParams& mod
       state_(control::Cascade(cascade, model_->geometry(), model_->physics_rate_hz()),
              control::MotorModel(model_->rotor())) {
   // A copy costs the whole model (textures included, megabytes): only when mass or inertia vary.
-  const MassSet mass_set = model_params_.MassSetKind();
-  if (mass_set != MassSet::kFile || dist_.randomize_mass > 0 || dist_.randomize_inertia > 0) {
+  // Another mass set than the MJCF's: the airframe's [mass_sets] (checked by the config).
+  const MassSetData* mass_set = nullptr;
+  if (model_params_.mass_set != "file") {
+    const auto& sets = model_->airframe().mass_sets;
+    const auto it = sets.find(model_params_.mass_set);
+    if (it == sets.end()) {
+      throw ModelError(model_->airframe().toml_path + ": no [mass_sets." + model_params_.mass_set +
+                       "] (model.mass_set)");
+    }
+    mass_set = &it->second;
+  }
+  if (mass_set || dist_.randomize_mass > 0 || dist_.randomize_inertia > 0) {
     own_model_ = mj_copyModel(nullptr, model_->model());
     if (!own_model_) throw std::runtime_error("MuJoCo could not copy the model");
   }
@@ -42,10 +52,9 @@ Drone::Drone(std::shared_ptr<const QuadrotorModel> model, const ModelParams& mod
   const int body = model_->ids().body;
   nominal_mass_ = m_->body_mass[body];
   nominal_inertia_ = Eigen::Vector3d(m_->body_inertia + 3 * body);
-  if (mass_set == MassSet::kCloverCad) {
-    // clover_description's "clover physics" option: 0.7 kg with the CAD inertia.
-    nominal_mass_ = 0.7;
-    nominal_inertia_ = {0.0347563, 0.0458929, 0.0977};
+  if (mass_set) {
+    nominal_mass_ = mass_set->mass;
+    nominal_inertia_ = mass_set->inertia;
   }
   nominal_rotor_ = model_->rotor();
   state_.sensors.Configure(dist_, physics_dt_);

@@ -8,13 +8,17 @@ namespace airpilot {
 void ModelParams::Describe(ParamList& p) {
   // The doc is written into every resolved config, which run ids hash: kept as it was (the
   // project root is the installed data folder's layout; docs/configuration.md says the order).
+  p.Add("airframe", airframe,
+        "the airframe flown: models/airframes/NAME (clover4, or any folder there)");
+  p.AddPath("airframe_dir", airframe_dir, airframe_folder,
+            "a folder of your own in the airframe format instead of model.airframe ('' for none)");
   p.AddPath("path", path, folder,
-            "MJCF scene with the Clover (relative paths: from the project root)");
-  p.AddChoice("mass_set", mass_set, {"file", "clover-cad"},
-              "file: the MJCF's mass and inertia (1.5 kg); clover-cad: 0.7 kg, CAD inertia");
+            "MJCF scene that includes airframe.xml ('' for the airframe's own scene.xml)");
+  p.Add("mass_set", mass_set,
+        "file: the MJCF's mass and inertia; else a [mass_sets] name of the airframe.toml");
   p.Add("rotor_drag", rotor_drag, "Gazebo rotor drag, linear in the in-plane airspeed");
   p.Add("body_drag", body_drag, "quadratic body drag with the MJCF's body_drag coefficients");
-  p.Add("axial_thrust_loss", axial_thrust_loss, "thrust scaled by (1 - v_axial / 25 m/s)");
+  p.Add("axial_thrust_loss", axial_thrust_loss, "thrust scaled by (1 - v_axial / the airframe's axial_thrust_speed)");
 }
 
 void VecEnvParams::Describe(ParamList& p) {

@@ -14,25 +14,23 @@
 
 namespace airpilot {
 
-// "file" | "clover-cad", parsed once (ModelParams::MassSetKind).
-enum class MassSet { kFile, kCloverCad };
-
 struct ModelParams {
-  // Relative paths: from `folder` (the config file's that set it), the working folder, then the
-  // installed data folder (experiments/config/data_paths.h).
-  std::string path = "models/airframes/clover4/scene.xml";
+  // The airframe flown (models/airframes/README.md): a folder models/airframes/NAME found through
+  // the data paths, or airframe_dir (a folder of the same format) when it is not empty.
+  std::string airframe = "clover4";
+  std::string airframe_dir;
+  std::string airframe_folder;  // no key: set by the config loader (airframe_dir's)
+  // The scene; "" for the airframe's own. Relative paths: from `folder` (the config file's that
+  // set it), the working folder, then the installed data folder (experiments/config/data_paths.h).
+  std::string path;
   std::string folder;             // no key: set by the config loader
-  std::string mass_set = "file";  // file: the MJCF's 1.5 kg box; clover-cad: 0.7 kg CAD inertia
+  std::string mass_set = "file";  // file: the MJCF's; else a [mass_sets] name of the airframe
   bool rotor_drag = true;         // Gazebo rotor drag (induced drag, linear in airspeed)
   bool body_drag = true;          // quadratic body drag
   bool axial_thrust_loss = true;  // thrust scaled by (1 - v_axial / 25) as the Gazebo rotor
 
   void Describe(ParamList& p);
   std::vector<ParamError> Validate() const { return {}; }
-  // An unknown string maps to kFile; the schema reports it.
-  MassSet MassSetKind() const {
-    return mass_set == "clover-cad" ? MassSet::kCloverCad : MassSet::kFile;
-  }
 };
 
 struct VecEnvParams {

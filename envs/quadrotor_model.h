@@ -1,5 +1,6 @@
-// QuadrotorModel: MJCF file -> compiled mjModel + the ids of every named element the env needs +
-// the rotor constants read from the model's <custom> numerics. Read-only after loading.
+// QuadrotorModel: a scene MJCF + an airframe (envs/airframe.h) -> the scene compiled with the
+// airframe's MJCF as its "airframe.xml" (MuJoCo 2.2's VFS) -> mjModel + the ids of every element
+// the airframe names + its rotor constants, checked against the MJCF. Read-only after loading.
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -10,6 +11,7 @@
 #include <string>
 
 #include "common/errors.h"
+#include "envs/airframe.h"
 #include "envs/control/cascade.h"
 #include "envs/control/motor_model.h"
 
@@ -37,30 +39,33 @@ struct ModelDeleter {
 };
 using ModelPtr = std::unique_ptr<mjModel, ModelDeleter>;
 
+// The airframe's MJCF (its folder's `mjcf` file) as bytes; ModelError naming its airframe.toml.
+std::string ReadMjcf(const Airframe& airframe);
+
 class QuadrotorModel {
  public:
-  // Loads and checks the model; throws ModelError naming `path` and what is wrong.
-  explicit QuadrotorModel(const std::string& path);
+  // Loads `path` (a scene) with the airframe's files in a VFS (models/airframes/README.md) and
+  // checks it against the airframe; throws ModelError naming the file, the element and the key.
+  QuadrotorModel(const std::string& path, const Airframe& airframe);
 
   const mjModel* model() const { return model_.get(); }
   const std::string& path() const { return path_; }
   const QuadrotorIds& ids() const { return ids_; }
-  const control::RotorParams& rotor() const { return rotor_; }
+  const Airframe& airframe() const { return airframe_; }
+  const control::RotorParams& rotor() const { return airframe_.rotor; }
   // Rotor positions relative to the centre of mass (body FRD) and spins, for the allocator.
   const control::QuadGeometry& geometry() const { return geometry_; }
-  double rotor_drag_coefficient() const { return rotor_drag_coefficient_; }
-  const Eigen::Vector3d& body_drag() const { return body_drag_; }  // N/(m/s)^2, body FLU
+  double rotor_drag_coefficient() const { return airframe_.rotor_drag_coefficient; }
+  const Eigen::Vector3d& body_drag() const { return airframe_.body_drag; }  // N/(m/s)^2, FLU
   double mass() const { return model_->body_subtreemass[ids_.body]; }
   double physics_rate_hz() const { return 1.0 / model_->opt.timestep; }
 
  private:
   std::string path_;
+  Airframe airframe_;
   ModelPtr model_;
   QuadrotorIds ids_;
-  control::RotorParams rotor_;
   control::QuadGeometry geometry_;
-  double rotor_drag_coefficient_ = 0.0;
-  Eigen::Vector3d body_drag_ = Eigen::Vector3d::Zero();
 };
 
 }  // namespace airpilot

@@ -5,11 +5,6 @@
 
 namespace airpilot::control {
 
-namespace {
-// Gazebo's axial-speed hack: no thrust left at 25 m/s along the rotor axis.
-constexpr double kZeroThrustAxialSpeed = 25.0;  // m/s
-}  // namespace
-
 MotorModel::MotorModel(const RotorParams& params) : params_(params) {}
 
 void MotorModel::set_params(const RotorParams& params) {
@@ -49,7 +44,7 @@ Eigen::Vector4d MotorModel::Thrust(const Eigen::Vector4d& axial_speed) const {
   for (int i = 0; i < 4; ++i) {
     const double w = rot_velocity_(i);
     const double v = std::isfinite(axial_speed(i)) ? std::fabs(axial_speed(i)) : 0.0;
-    const double scale = std::clamp(1.0 - v / kZeroThrustAxialSpeed, 0.0, 1.0);
+    const double scale = std::clamp(1.0 - v / params_.axial_thrust_speed, 0.0, 1.0);
     f(i) = params_.motor_constant * w * std::fabs(w) * scale;
   }
   return f;

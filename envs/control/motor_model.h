@@ -7,7 +7,8 @@
 
 namespace airpilot::control {
 
-// Defaults: the Clover / Iris Gazebo rotor (clover_description, PX4 SITL mixer scaling).
+// An airframe's rotor (its airframe.toml [rotor], models/airframes/README.md). The defaults are
+// the Clover / Iris Gazebo rotor, for the control laws' unit tests; the env takes the airframe's.
 struct RotorParams {
   double motor_constant = 8.54858e-6;  // N / (rad/s)^2: thrust = k w |w|
   double moment_constant = 0.06;       // m: reaction torque magnitude per newton of thrust
@@ -16,12 +17,14 @@ struct RotorParams {
   double max_rot_velocity = 1100.0;    // rad/s
   double command_scale = 1000.0;       // rad/s per unit command
   double command_offset = 100.0;       // rad/s at u = 0 (armed idle)
+  // m/s: thrust x (1 - |v_axial| / this), Gazebo classic's axial-speed loss (25); inf for none.
+  double axial_thrust_speed = 25.0;
 
   // Every member, for checkpoints (common/binary_io.h Field): list each member added.
   template <typename Self, typename Visit>
   static void Fields(Self& s, Visit&& visit) {
     visit(s.motor_constant, s.moment_constant, s.time_constant_up, s.time_constant_down,
-          s.max_rot_velocity, s.command_scale, s.command_offset);
+          s.max_rot_velocity, s.command_scale, s.command_offset, s.axial_thrust_speed);
   }
 };
 
@@ -40,7 +43,7 @@ class MotorModel {
 
   const Eigen::Vector4d& rot_velocity() const { return rot_velocity_; }  // rad/s
 
-  // Per-rotor thrust (N) along the rotor axis: k w |w| (1 - |v_axial| / 25 m/s), the scale
+  // Per-rotor thrust (N) along the rotor axis: k w |w| (1 - |v_axial| / axial_thrust_speed), the scale
   // clamped to [0, 1] as Gazebo does (it uses the magnitude of the air speed along the axis).
   Eigen::Vector4d Thrust(const Eigen::Vector4d& axial_speed = Eigen::Vector4d::Zero()) const;
 

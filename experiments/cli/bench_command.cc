@@ -102,7 +102,7 @@ void RegisterBenchCommand(CLI::App& app, int* exit_code) {
       if (options->common.json) {
         JsonWriter j;
         j.BeginObject()
-            .Value("model", ResolveModelPath(config.model.path, config.model.folder))
+            .Value("model", ResolveScenePath(config.model, ModelCache().AirframeOf(config.model)))
             .Value("envs", options->bench.envs)
             .Value("seconds", options->bench.seconds)
             .Value("repeats", options->bench.repeats)

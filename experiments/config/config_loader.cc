@@ -172,6 +172,28 @@ class Loader {
     if (param->folder) *param->folder = top_folder_;  // a --set is the top file's
   }
 
+  // The sections' implied values (Section::implied) for the keys no input set, once every input
+  // is in and passed its own checks.
+  void ApplyImplied() {
+    if (!issues_.empty()) return;
+    for (const Section& s : sections_) {
+      if (!s.implied) continue;
+      std::vector<ImpliedSet> implied;
+      try {
+        implied = s.implied();
+      } catch (const BadInputError& e) {
+        const std::string qualified = s.name + "." + s.implied_key;
+        issues_.push_back({Blame(s, qualified, s.implied_related), qualified + ": " + e.what()});
+        continue;
+      }
+      for (const ImpliedSet& set : implied) {
+        const std::string key = set.arg.substr(0, set.arg.find('='));
+        if (origin_.count(key)) continue;
+        ApplySet(set.arg, set.where);
+      }
+    }
+  }
+
   // Cross-field checks only make sense on values that all passed their own checks; a rejected
   // value would leave its default in place and could raise confusing follow-up errors.
   void Validate() {
@@ -438,6 +460,7 @@ void LoadConfigText(std::string_view toml_text, const std::string& source_name,
   loader.SortFileIssues();
   for (const std::string& arg : sets) loader.ApplySet(arg, SetWhere(arg));
   for (const Override& flag : flags) loader.ApplySet(flag.arg, flag.where);
+  loader.ApplyImplied();
   loader.Validate();
   if (!loader.issues().empty()) {
     before.Restore();

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "experiments/config/airframe_loader.h"
 #include "experiments/config/config_loader.h"
 #include "experiments/config/data_paths.h"
 #include "experiments/config/run_checks.h"
@@ -29,13 +30,27 @@ std::string ResolveModelPath(const std::string& path, const std::string& config_
   return search.found;
 }
 
-std::shared_ptr<const QuadrotorModel> ModelCache::Get(const std::string& path) {
-  std::shared_ptr<const QuadrotorModel>& model = models_[path];
+std::string ResolveScenePath(const ModelParams& model, const Airframe& airframe) {
+  return model.path.empty() ? airframe.ScenePath() : ResolveModelPath(model.path, model.folder);
+}
+
+const Airframe& ModelCache::AirframeOf(const ModelParams& model) {
+  const std::string folder = FindAirframeFolder(model);
+  auto it = airframes_.find(folder);
+  if (it == airframes_.end()) it = airframes_.emplace(folder, LoadAirframe(folder)).first;
+  return it->second;
+}
+
+std::shared_ptr<const QuadrotorModel> ModelCache::Get(const ModelParams& params) {
+  const Airframe& airframe = AirframeOf(params);
+  const std::pair<std::string, std::string> key{ResolveScenePath(params, airframe),
+                                                airframe.folder};
+  std::shared_ptr<const QuadrotorModel>& model = models_[key];
   if (!model) {
     try {
-      model = std::make_shared<const QuadrotorModel>(path);
+      model = std::make_shared<const QuadrotorModel>(key.first, airframe);
     } catch (...) {
-      models_.erase(path);
+      models_.erase(key);
       throw;
     }
   }
@@ -45,25 +60,52 @@ std::shared_ptr<const QuadrotorModel> ModelCache::Get(const std::string& path) {
 std::vector<config::Section> EnvSections(EnvConfig& c, std::shared_ptr<ModelCache> cache) {
   if (!cache) cache = std::make_shared<ModelCache>();
   // The rate checks need the physics rate, which lives in the model file the config names.
-  auto ModelOf = [cache](const EnvConfig& config) {
-    return cache->Get(ResolveModelPath(config.model.path, config.model.folder));
-  };
+  auto ModelOf = [cache](const EnvConfig& config) { return cache->Get(config.model); };
   std::vector<config::Section> sections;
-  // The model's timestep is the model file's: its errors are on model.path and name the file.
-  sections.push_back(MakeSection("model", c.model, [&c, ModelOf]() -> std::vector<ParamError> {
+  // The model's timestep is the model file's: its errors are on model.path and name the file
+  // (on model.airframe when the airframe's own scene or files are at fault).
+  sections.push_back(MakeSection("model", c.model, [&c, cache, ModelOf]() -> std::vector<ParamError> {
+    const std::string airframe_key = c.model.airframe_dir.empty() ? "airframe" : "airframe_dir";
+    const Airframe* airframe = nullptr;
+    try {
+      airframe = &cache->AirframeOf(c.model);
+    } catch (const ModelError& e) {
+      return {{airframe_key, e.what()}};
+    }
     std::shared_ptr<const QuadrotorModel> model;
     try {
       model = ModelOf(c);
     } catch (const ModelError& e) {
-      return {{"path", e.what()}};
+      if (c.model.path.empty()) return {{airframe_key, e.what()}};
+      return {{"path", e.what(), {"model." + airframe_key}}};
     }
     std::vector<ParamError> errors = c.model.Validate();
+    if (c.model.mass_set != "file" && !airframe->mass_sets.count(c.model.mass_set)) {
+      std::string sets = "file";
+      for (const auto& [name, unused] : airframe->mass_sets) sets += ", " + name;
+      errors.push_back({"mass_set",
+                        "'" + c.model.mass_set + "' is no mass set of " + airframe->toml_path +
+                            " (its sets: " + sets + ")",
+                        {"model." + airframe_key}});
+    }
     for (ParamError& e : ValidateTimestep(model->model()->opt.timestep, c.task.agent_rate_hz)) {
       errors.push_back(
           {"path", model->path() + " (or a file it includes): " + e.message, e.related});
     }
     return errors;
   }));
+  // The airframe's PX4 parameters are the cascade's defaults: they fill the [cascade] keys that
+  // no input set (models/airframes/README.md).
+  sections.back().implied = [&c, cache]() {
+    const Airframe& airframe = cache->AirframeOf(c.model);
+    std::vector<config::ImpliedSet> sets;
+    for (const auto& [key, value] : airframe.px4) {
+      sets.push_back({"cascade." + key + "=" + value, airframe.toml_path + " [px4] " + key});
+    }
+    return sets;
+  };
+  sections.back().implied_key = "airframe";
+  sections.back().implied_related = {"model.airframe_dir"};
   // A model that fails to load, or whose timestep is unusable, is reported once, under
   // model.path; rate checks then wait. Their errors that compare a key with the physics rate name
   // the model file too, and blame model.path as well as the key.
@@ -148,9 +190,8 @@ RunConfig ReadRunConfig(const std::string& config_path, const std::vector<std::s
 
 std::shared_ptr<const QuadrotorModel> LoadModel(const EnvConfig& config,
                                                 const std::shared_ptr<ModelCache>& cache) {
-  if (cache) return cache->Get(ResolveModelPath(config.model.path, config.model.folder));
-  return std::make_shared<const QuadrotorModel>(
-      ResolveModelPath(config.model.path, config.model.folder));
+  if (cache) return cache->Get(config.model);
+  return ModelCache().Get(config.model);
 }
 
 }  // namespace airpilot

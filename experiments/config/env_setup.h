@@ -19,15 +19,20 @@
 
 namespace airpilot {
 
-// Each model file loaded so far, by resolved path: rate checks need the model's physics rate and
-// the run needs the model, and a load (textures included) costs tens of milliseconds, so one
-// validation, one run or a sweep's many plans share one load.
+// Each airframe read and each model loaded so far, by folder and by (scene, airframe folder):
+// rate checks need the model's physics rate and the run needs the model, and a load (textures
+// included) costs tens of milliseconds, so one validation, one run or a sweep's many plans share
+// one load.
 class ModelCache {
  public:
-  std::shared_ptr<const QuadrotorModel> Get(const std::string& resolved_path);  // throws ModelError
+  // The airframe model.airframe or model.airframe_dir names (airframe_loader.h).
+  const Airframe& AirframeOf(const ModelParams& model);  // throws ModelError
+  // The scene (ResolveScenePath) compiled with that airframe.
+  std::shared_ptr<const QuadrotorModel> Get(const ModelParams& model);  // throws ModelError
 
  private:
-  std::map<std::string, std::shared_ptr<const QuadrotorModel>> models_;
+  std::map<std::string, Airframe> airframes_;
+  std::map<std::pair<std::string, std::string>, std::shared_ptr<const QuadrotorModel>> models_;
 };
 
 // Sections of the schema bound to the fields of `config`; `config` must outlive them. Rate checks
@@ -40,6 +45,8 @@ std::vector<config::Section> EnvSections(EnvConfig& config,
 // (ModelParams::folder), the working folder, then the data folder (data_paths.h). ModelError
 // naming every place tried when none has it.
 std::string ResolveModelPath(const std::string& path, const std::string& config_folder);
+// The scene a config flies: model.path resolved, or the airframe's own scene when it is "".
+std::string ResolveScenePath(const ModelParams& model, const Airframe& airframe);
 
 // Everything a run reads from its config: the env's sections plus the agents'.
 struct RunConfig {

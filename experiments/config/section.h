@@ -23,6 +23,13 @@ struct TomlParam {
   std::function<std::optional<ValueError>(const toml::node&)> read;
 };
 
+// A value that other keys' values imply (an airframe's [px4] parameter for [cascade]): arg is
+// "section.key=value" as for --set; where names its source in messages.
+struct ImpliedSet {
+  std::string arg;
+  std::string where;
+};
+
 // One TOML table bound to the fields of one params struct. The ParamList holds pointers into
 // that struct, so the struct must outlive the Section.
 struct Section {
@@ -34,6 +41,12 @@ struct Section {
   // (after "section.key: ") blames the value where it is written. May be empty.
   std::function<std::optional<std::string>(const Param&)> check = {};
   std::vector<TomlParam> toml_params = {};  // keys read by their owner's reader
+  // After every input (files, sets, flags), the values this section's keys imply for keys that no
+  // input set, applied and checked as a --set is. A BadInputError it throws is reported against
+  // implied_key (with implied_related for the blame). May be empty.
+  std::function<std::vector<ImpliedSet>()> implied = {};
+  std::string implied_key;
+  std::vector<std::string> implied_related = {};
 };
 
 }  // namespace airpilot::config

@@ -3,7 +3,7 @@
      (a few kB), unlike clover4/scene.xml's 5 MB skybox, because a scene is loaded per process
      and copied per env when the env randomises mass. Included by each room; not a model alone. -->
 <mujoco model="airpilot room">
-  <include file="../airframes/clover4/clover4.xml"/>
+  <include file="airframe.xml"/>
 
   <!-- Capacity for contacts and the solver's scratch stack, sized to the drone: MuJoCo's
        defaults (njmax 500, nconmax 100, nstack about 1.28M numbers) make every mjData 13 MB,

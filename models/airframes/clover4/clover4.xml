@@ -29,20 +29,6 @@
     <material name="deck_white" rgba="0.9 0.9 0.92 1"/>
   </asset>
 
-  <!-- Rotor model constants read by the environment (Gazebo rotor model of clover_description). -->
-  <custom>
-    <numeric name="motor_constant" data="8.54858e-06"/>       <!-- N / (rad/s)^2 -->
-    <numeric name="moment_constant" data="0.06"/>            <!-- m: yaw torque / thrust -->
-    <numeric name="time_constant_up" data="0.0125"/>         <!-- s -->
-    <numeric name="time_constant_down" data="0.025"/>        <!-- s -->
-    <numeric name="max_rot_velocity" data="1100"/>           <!-- rad/s -->
-    <numeric name="command_scale" data="1000"/>              <!-- rad/s per unit motor command -->
-    <numeric name="command_offset" data="100"/>              <!-- rad/s at zero command -->
-    <numeric name="rotor_drag_coefficient" data="1.75e-04"/> <!-- N s / (m rad), per rotor -->
-    <numeric name="body_drag" data="0.027 0.027 0.064"/>     <!-- N / (m/s)^2, body FLU axes -->
-    <numeric name="rotor_spin" data="1 1 -1 -1"/>            <!-- +1 CCW, -1 CW seen from above -->
-  </custom>
-
   <worldbody>
     <body name="clover4" pos="0 0 1" childclass="clover4">
       <freejoint name="root"/>
