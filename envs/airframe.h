@@ -26,20 +26,20 @@ struct AirframeNames {
 
 // Another mass and principal inertia than the MJCF's ([mass_sets.NAME]).
 struct MassSetData {
-  double mass = 0.0;                                     // kg
+  double mass = 0.0;                                  // kg
   Eigen::Vector3d inertia = Eigen::Vector3d::Zero();  // kg m^2, body FLU principal
 };
 
 struct Airframe {
-  std::string name;        // the folder's name
-  std::string folder;      // absolute, where the files were read
-  std::string toml_path;   // folder/airframe.toml, for messages
-  std::string mjcf;        // file name in folder: the drone alone (a scene's "airframe.xml")
-  std::string scene;       // file name in folder: the airframe's own scene
+  std::string name;       // the folder's name
+  std::string folder;     // absolute, where the files were read
+  std::string toml_path;  // folder/airframe.toml, for messages
+  std::string mjcf;       // file name in folder: the drone alone (a scene's "airframe.xml")
+  std::string scene;      // file name in folder: the airframe's own scene
   AirframeNames names;
   control::RotorParams rotor;
-  double rotor_drag_coefficient = 0.0;                   // N s^2 / (m rad)
-  std::array<int, 4> spin{};                             // +1 CCW, -1 CW seen from above
+  double rotor_drag_coefficient = 0.0;                  // N s^2 / (m rad)
+  std::array<int, 4> spin{};                            // +1 CCW, -1 CW seen from above
   Eigen::Vector3d body_drag = Eigen::Vector3d::Zero();  // N / (m/s)^2, body FLU
   std::map<std::string, MassSetData> mass_sets;
   // [px4] as (PARAM, its value as TOML text): the cascade's defaults, applied as a --set would be.

@@ -18,7 +18,8 @@ void ModelParams::Describe(ParamList& p) {
         "file: the MJCF's mass and inertia; else a [mass_sets] name of the airframe.toml");
   p.Add("rotor_drag", rotor_drag, "Gazebo rotor drag, linear in the in-plane airspeed");
   p.Add("body_drag", body_drag, "quadratic body drag with the MJCF's body_drag coefficients");
-  p.Add("axial_thrust_loss", axial_thrust_loss, "thrust scaled by (1 - v_axial / the airframe's axial_thrust_speed)");
+  p.Add("axial_thrust_loss", axial_thrust_loss,
+        "thrust scaled by (1 - v_axial / the airframe's axial_thrust_speed)");
 }
 
 void VecEnvParams::Describe(ParamList& p) {

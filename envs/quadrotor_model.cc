@@ -1,5 +1,6 @@
 #include "envs/quadrotor_model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -46,10 +47,7 @@ struct VfsDeleter {
   }
 };
 
-// The airframe's MJCF as "airframe.xml" and the other files of its folder (meshes, textures,
-// its includes) under their own names: MuJoCo 2.2 looks every file up in the VFS by its name
-// without folders before the disk. Its airframe.toml, README.md and own scene are left out, and
-// so is a file named as the main file (MuJoCo would read it instead of the main file).
+// The airframe's MJCF as "airframe.xml" and AirframeVfsFiles under their own names.
 std::unique_ptr<mjVFS, VfsDeleter> AirframeVfs(const std::string& path, const Airframe& a) {
   std::unique_ptr<mjVFS, VfsDeleter> vfs(new mjVFS);
   mj_defaultVFS(vfs.get());
@@ -59,28 +57,39 @@ std::unique_ptr<mjVFS, VfsDeleter> AirframeVfs(const std::string& path, const Ai
   }
   const int index = mj_findFileVFS(vfs.get(), kAirframeInclude);
   std::copy(mjcf.begin(), mjcf.end(), static_cast<char*>(vfs->filedata[index]));
-  std::error_code ec;
-  const std::string main_name = fs::path(path).filename().string();
-  for (const fs::directory_entry& e : fs::directory_iterator(a.folder, ec)) {
-    const std::string name = e.path().filename().string();
-    if (!e.is_regular_file(ec) || name == "airframe.toml" || name == "README.md" ||
-        name == a.scene || name == main_name || name == kAirframeInclude) {
-      continue;
-    }
+  for (const std::string& name : AirframeVfsFiles(a, path)) {
     // MuJoCo 2.2 opens `filename` as it is (its `directory` goes unused) and stores its name
     // without folders.
-    const int r = mj_addFileVFS(vfs.get(), "", e.path().string().c_str());
+    const std::string file = a.folder + "/" + name;
+    const int r = mj_addFileVFS(vfs.get(), "", file.c_str());
     if (r == 1) throw ModelError(a.folder + ": too many files for MuJoCo's VFS");
-    if (r < 0) throw ModelError(e.path().string() + ": cannot read it");
+    if (r < 0) throw ModelError(file + ": cannot read it");
   }
   return vfs;
 }
 
 }  // namespace
 
+std::vector<std::string> AirframeVfsFiles(const Airframe& a, const std::string& main_path) {
+  std::vector<std::string> names;
+  std::error_code ec;
+  const std::string main_name = fs::path(main_path).filename().string();
+  for (const fs::directory_entry& e : fs::directory_iterator(a.folder, ec)) {
+    const std::string name = e.path().filename().string();
+    if (!e.is_regular_file(ec) || name == "airframe.toml" || name == "README.md" ||
+        name == a.scene || name == a.mjcf || name == main_name || name == kAirframeInclude) {
+      continue;
+    }
+    names.push_back(name);
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
 std::string ReadMjcf(const Airframe& a) {
   std::ifstream in(a.MjcfPath(), std::ios::binary);
-  if (!in) throw ModelError(a.toml_path + ": mjcf = \"" + a.mjcf + "\": cannot read " + a.MjcfPath());
+  if (!in)
+    throw ModelError(a.toml_path + ": mjcf = \"" + a.mjcf + "\": cannot read " + a.MjcfPath());
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
@@ -109,8 +118,8 @@ QuadrotorModel::QuadrotorModel(const std::string& path, const Airframe& airframe
   const int joint =
       Require(m, mjOBJ_JOINT, a.names.root_joint, "free joint", where, names + "root_joint");
   if (m->jnt_type[joint] != mjJNT_FREE || m->jnt_bodyid[joint] != ids_.body) {
-    throw ModelError(where + ": joint '" + a.names.root_joint + "' must be the free joint of body '" +
-                     a.names.body + "'");
+    throw ModelError(where + ": joint '" + a.names.root_joint +
+                     "' must be the free joint of body '" + a.names.body + "'");
   }
   ids_.qpos_adr = m->jnt_qposadr[joint];
   ids_.qvel_adr = m->jnt_dofadr[joint];
@@ -146,8 +155,8 @@ QuadrotorModel::QuadrotorModel(const std::string& path, const Airframe& airframe
       s << where << ": actuator '" << a.names.rotors[i] << "' has gear (" << gear[0] << " "
         << gear[1] << " " << gear[2] << " " << gear[3] << " " << gear[4] << " " << gear[5]
         << "), which must be (0 0 1 0 0 " << expected << ") for " << a.toml_path
-        << " [rotor] moment_constant = " << a.rotor.moment_constant << " and spin["
-        << i << "] = " << a.spin[i];
+        << " [rotor] moment_constant = " << a.rotor.moment_constant << " and spin[" << i
+        << "] = " << a.spin[i];
       throw ModelError(s.str());
     }
   }

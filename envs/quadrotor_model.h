@@ -9,6 +9,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "common/errors.h"
 #include "envs/airframe.h"
@@ -41,6 +42,14 @@ using ModelPtr = std::unique_ptr<mjModel, ModelDeleter>;
 
 // The airframe's MJCF (its folder's `mjcf` file) as bytes; ModelError naming its airframe.toml.
 std::string ReadMjcf(const Airframe& airframe);
+
+// The files of the airframe's folder that a scene at main_path sees in MuJoCo's VFS under their
+// own names (meshes, textures, its MJCF's includes), besides its MJCF as "airframe.xml": MuJoCo 2.2
+// looks every file up in the VFS by its name without folders before the disk. Left out: its
+// airframe.toml, README.md, own scene and MJCF (a scene that includes the MJCF by its own name
+// gets the file beside it: a user's edited copy stays theirs), and a file named as the main file
+// (MuJoCo would read it instead of the main file). Sorted.
+std::vector<std::string> AirframeVfsFiles(const Airframe& airframe, const std::string& main_path);
 
 class QuadrotorModel {
  public:

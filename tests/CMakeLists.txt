@@ -77,7 +77,8 @@ airpilot_tests(planning_test DEPS airpilot_planning
       agents/planning/path_tools_test.cc agents/planning/planner_params_test.cc
       agents/planning/planner_test.cc)
 airpilot_tests(config_test DEPS airpilot_config
-  SOURCES experiments/config/config_loader_test.cc experiments/config/edit_distance_test.cc
+  SOURCES experiments/config/airframe_loader_test.cc experiments/config/config_loader_test.cc
+      experiments/config/edit_distance_test.cc
       experiments/config/data_paths_test.cc experiments/config/env_setup_test.cc
       experiments/config/toml_parse_test.cc
       experiments/config/toml_writer_test.cc

@@ -43,8 +43,8 @@ class MotorModel {
 
   const Eigen::Vector4d& rot_velocity() const { return rot_velocity_; }  // rad/s
 
-  // Per-rotor thrust (N) along the rotor axis: k w |w| (1 - |v_axial| / axial_thrust_speed), the scale
-  // clamped to [0, 1] as Gazebo does (it uses the magnitude of the air speed along the axis).
+  // Per-rotor thrust (N) along the rotor axis: k w |w| (1 - |v_axial| / axial_thrust_speed), the
+  // scale clamped to [0, 1] as Gazebo does (it uses the magnitude of the air speed along the axis).
   Eigen::Vector4d Thrust(const Eigen::Vector4d& axial_speed = Eigen::Vector4d::Zero()) const;
 
   // Per-rotor reaction-torque magnitude (N m): moment_constant * k w |w|. Gazebo computes it

@@ -46,7 +46,7 @@ void WriteMissionFile(const std::string& out, const std::string& config_toml,
                       const MissionResult& r, double wall_s) {
   RunRecord record;
   // Start, goal, seed and controller are in the config; the scene's bytes in the inputs.
-  const RunInputs inputs = ReadRunInputs(config.run.env.model.path, config.run.env.model.folder);
+  const RunInputs inputs = ReadRunInputs(config.run.env.model);
   record.id = RunId(config_toml, inputs);
   record.inputs = inputs.Text();
   record.status = RunStatus::kComplete;

@@ -114,7 +114,7 @@ int RunOne(const RunCommandOptions& o) {
   auto models = o.models ? o.models : std::make_shared<ModelCache>();
   std::string toml;
   RunConfig config = LoadRunConfig(file, o.common.sets, models, toml, o.config_folder);
-  const std::string id = RunId(toml, ReadRunInputs(config.env.model.path, config.env.model.folder));
+  const std::string id = RunId(toml, ReadRunInputs(config.env.model));
   namespace fs = std::filesystem;
   OutputLock lock(o.out, "run");  // one writer per output: before the check that it is new
   CheckNewOutputFile(o.out);

@@ -66,8 +66,7 @@ int RunTrain(const TrainCommandOptions& o, const CLI::App& cmd) {
     config::LoadConfig(o.common.config, o.common.sets, sections, {}, flags.list());
   }
   CheckTrainingInputs(o.train.out_dir, o.train.resume,
-                      ReadRunInputs(config.env.model.path,
-                                    config.env.model.folder));  // before its first checkpoint
+                      ReadRunInputs(config.env.model));  // before its first checkpoint
   const TrainResult r = RunTraining(config, config::ToToml(sections), o.train);
   const bool pendulum = config.train.env == "pendulum";
   if (o.common.json) {

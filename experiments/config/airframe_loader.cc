@@ -131,8 +131,9 @@ std::string Px4Value(AirframeToml& t, const Param& p, const toml::node& n) {
     case ParamKind::kDouble:
       return fmt::format("{}", t.NumberOf(n, shown, p.unit, -INFINITY, false));
     default:
-      t.Fail(shown, "is not a PX4 parameter of the cascade (px4_version and the loop rates are "
-                    "[cascade] keys of a config, not of an airframe)");
+      t.Fail(shown,
+             "is not a PX4 parameter of the cascade (px4_version and the loop rates are "
+             "[cascade] keys of a config, not of an airframe)");
   }
 }
 
@@ -160,9 +161,9 @@ std::string FindAirframeFolder(const ModelParams& model) {
     const DataPathSearch search = FindDataPath(model.airframe_dir, model.airframe_folder);
     std::error_code ec;
     if (search.found.empty() || !fs::is_directory(search.found, ec)) {
-      throw ModelError("model.airframe_dir = \"" + model.airframe_dir + "\": " +
-                       (search.found.empty() ? search.NotFound()
-                                             : search.found + " is not a folder"));
+      throw ModelError(
+          "model.airframe_dir = \"" + model.airframe_dir +
+          "\": " + (search.found.empty() ? search.NotFound() : search.found + " is not a folder"));
     }
     return search.found;
   }
@@ -170,8 +171,8 @@ std::string FindAirframeFolder(const ModelParams& model) {
   std::string list;
   for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
   const std::string& name = model.airframe;
-  const bool plain = !name.empty() && fs::path(name).filename().string() == name && name != "." &&
-                     name != "..";
+  const bool plain =
+      !name.empty() && fs::path(name).filename().string() == name && name != "." && name != "..";
   const DataPathSearch search =
       plain ? FindDataPath(std::string(kAirframesFolder) + "/" + name, "") : DataPathSearch{};
   std::error_code ec;
@@ -196,7 +197,8 @@ Airframe LoadAirframe(const std::string& folder) {
   a.toml_path = a.folder + "/airframe.toml";
   std::error_code ec;
   if (!fs::is_regular_file(a.toml_path, ec)) {
-    throw ModelError(a.toml_path + ": no such file (an airframe folder holds one; "
+    throw ModelError(a.toml_path +
+                     ": no such file (an airframe folder holds one; "
                      "models/airframes/README.md)");
   }
   std::string text;
@@ -296,8 +298,9 @@ Airframe LoadAirframe(const std::string& folder) {
     const auto it =
         std::find_if(all.begin(), all.end(), [&](const Param& p) { return p.name == name; });
     if (it == all.end()) {
-      t.Fail("[px4] " + name, "unknown: not a PX4 parameter of the cascade (docs/configuration.md, "
-                              "[cascade])");
+      t.Fail("[px4] " + name,
+             "unknown: not a PX4 parameter of the cascade (docs/configuration.md, "
+             "[cascade])");
     }
     a.px4.emplace_back(name, Px4Value(t, *it, node));
   }

@@ -64,36 +64,37 @@ std::vector<config::Section> EnvSections(EnvConfig& c, std::shared_ptr<ModelCach
   std::vector<config::Section> sections;
   // The model's timestep is the model file's: its errors are on model.path and name the file
   // (on model.airframe when the airframe's own scene or files are at fault).
-  sections.push_back(MakeSection("model", c.model, [&c, cache, ModelOf]() -> std::vector<ParamError> {
-    const std::string airframe_key = c.model.airframe_dir.empty() ? "airframe" : "airframe_dir";
-    const Airframe* airframe = nullptr;
-    try {
-      airframe = &cache->AirframeOf(c.model);
-    } catch (const ModelError& e) {
-      return {{airframe_key, e.what()}};
-    }
-    std::shared_ptr<const QuadrotorModel> model;
-    try {
-      model = ModelOf(c);
-    } catch (const ModelError& e) {
-      if (c.model.path.empty()) return {{airframe_key, e.what()}};
-      return {{"path", e.what(), {"model." + airframe_key}}};
-    }
-    std::vector<ParamError> errors = c.model.Validate();
-    if (c.model.mass_set != "file" && !airframe->mass_sets.count(c.model.mass_set)) {
-      std::string sets = "file";
-      for (const auto& [name, unused] : airframe->mass_sets) sets += ", " + name;
-      errors.push_back({"mass_set",
-                        "'" + c.model.mass_set + "' is no mass set of " + airframe->toml_path +
-                            " (its sets: " + sets + ")",
-                        {"model." + airframe_key}});
-    }
-    for (ParamError& e : ValidateTimestep(model->model()->opt.timestep, c.task.agent_rate_hz)) {
-      errors.push_back(
-          {"path", model->path() + " (or a file it includes): " + e.message, e.related});
-    }
-    return errors;
-  }));
+  sections.push_back(
+      MakeSection("model", c.model, [&c, cache, ModelOf]() -> std::vector<ParamError> {
+        const std::string airframe_key = c.model.airframe_dir.empty() ? "airframe" : "airframe_dir";
+        const Airframe* airframe = nullptr;
+        try {
+          airframe = &cache->AirframeOf(c.model);
+        } catch (const ModelError& e) {
+          return {{airframe_key, e.what()}};
+        }
+        std::shared_ptr<const QuadrotorModel> model;
+        try {
+          model = ModelOf(c);
+        } catch (const ModelError& e) {
+          if (c.model.path.empty()) return {{airframe_key, e.what()}};
+          return {{"path", e.what(), {"model." + airframe_key}}};
+        }
+        std::vector<ParamError> errors = c.model.Validate();
+        if (c.model.mass_set != "file" && !airframe->mass_sets.count(c.model.mass_set)) {
+          std::string sets = "file";
+          for (const auto& [name, unused] : airframe->mass_sets) sets += ", " + name;
+          errors.push_back({"mass_set",
+                            "'" + c.model.mass_set + "' is no mass set of " + airframe->toml_path +
+                                " (its sets: " + sets + ")",
+                            {"model." + airframe_key}});
+        }
+        for (ParamError& e : ValidateTimestep(model->model()->opt.timestep, c.task.agent_rate_hz)) {
+          errors.push_back(
+              {"path", model->path() + " (or a file it includes): " + e.message, e.related});
+        }
+        return errors;
+      }));
   // The airframe's PX4 parameters are the cascade's defaults: they fill the [cascade] keys that
   // no input set (models/airframes/README.md).
   sections.back().implied = [&c, cache]() {

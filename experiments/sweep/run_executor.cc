@@ -27,7 +27,7 @@ RunRecord ExecuteRun(RunConfig config, const std::string& config_toml, const Run
                      std::shared_ptr<ModelCache> models) {
   const auto start = std::chrono::steady_clock::now();
   // Hashed before the model is loaded: what the id says the run read.
-  const RunInputs inputs = ReadRunInputs(config.env.model.path, config.env.model.folder);
+  const RunInputs inputs = ReadRunInputs(config.env.model);
   if (!models) models = std::make_shared<ModelCache>();
   if (options.threads > 0) config.env.vec_env.threads = options.threads;
   const auto progress = [&](const char* phase, int64_t done, int64_t total) {
@@ -84,7 +84,7 @@ RunRecord EvaluateRun(const RunConfig& config, const std::string& config_toml,
   };
   RunRecord record;
   const RunInputs read =
-      inputs ? RunInputs{} : ReadRunInputs(config.env.model.path, config.env.model.folder);
+      inputs ? RunInputs{} : ReadRunInputs(config.env.model);
   if (!inputs) inputs = &read;
   record.id = RunId(config_toml, *inputs);
   record.inputs = inputs->Text();

@@ -8,6 +8,8 @@
 
 #include "common/atomic_file.h"
 #include "common/errors.h"
+#include "envs/quadrotor_model.h"
+#include "experiments/config/airframe_loader.h"
 #include "experiments/config/config_error.h"
 #include "experiments/config/env_setup.h"
 #include "experiments/sweep/stable_id.h"
@@ -46,13 +48,21 @@ std::vector<Element> ElementsOf(const std::string& xml) {
 
 class InputReader {
  public:
-  InputReader(const std::string& model_path, const std::string& config_folder)
-      : main_(ResolveModelPath(model_path, config_folder)),
+  explicit InputReader(const ModelParams& model)
+      : airframe_(LoadAirframe(FindAirframeFolder(model))),
+        airframe_name_(AirframeName(model)),
+        main_(ResolveScenePath(model, airframe_)),
+        main_name_(model.path.empty() ? (fs::path(airframe_name_) / airframe_.scene).string()
+                                      : model.path),
         main_dir_(fs::path(main_).parent_path()),
-        name_dir_(fs::path(model_path).parent_path()) {}
+        name_dir_(fs::path(main_name_).parent_path()) {
+    for (const std::string& f : AirframeVfsFiles(airframe_, main_)) vfs_.insert(f);
+  }
 
-  RunInputs Read(const std::string& model_path) {
-    Add(model_path, main_, "");
+  RunInputs Read() {
+    Add(main_name_, main_, "");
+    // The airframe's constants and PX4 parameters (its airframe.toml) shape the run too.
+    Add((fs::path(airframe_name_) / "airframe.toml").string(), airframe_.toml_path, "");
     return std::move(inputs_);
   }
 
@@ -86,6 +96,15 @@ class InputReader {
       if (!include && !mesh_like && e.tag != "texture") continue;
       for (const auto& [key, file] : e.attributes) {
         if (file.empty() || key.rfind("file", 0) != 0) continue;  // file, fileright, ...
+        // MuJoCo's VFS (models/airframes/README.md) answers first, by the name without folders:
+        // "airframe.xml" is the airframe's MJCF, and the airframe's other files are its own.
+        const std::string plain = fs::path(file).filename().string();
+        if (plain == kAirframeInclude || vfs_.count(plain)) {
+          const std::string in_folder = plain == kAirframeInclude ? airframe_.mjcf : plain;
+          Add((fs::path(airframe_name_) / in_folder).lexically_normal().string(),
+              (fs::path(airframe_.folder) / in_folder).string(), path);
+          continue;
+        }
         const std::string dir = include ? "" : mesh_like ? meshdir_ : texturedir_;
         const fs::path relative = fs::path(dir) / file;
         const fs::path at = relative.is_absolute() ? relative : main_dir_ / relative;
@@ -96,8 +115,12 @@ class InputReader {
     }
   }
 
+  Airframe airframe_;
+  std::string airframe_name_;
   std::string main_;
+  std::string main_name_;
   fs::path main_dir_, name_dir_;
+  std::set<std::string> vfs_;
   std::string meshdir_, texturedir_;
   std::set<std::string> seen_;
   RunInputs inputs_;
@@ -111,17 +134,20 @@ std::string RunInputs::Text() const {
   return text;
 }
 
+RunInputs ReadRunInputs(const ModelParams& model) { return InputReader(model).Read(); }
+
 RunInputs ReadRunInputs(const std::string& model_path, const std::string& config_folder) {
-  return InputReader(model_path, config_folder).Read(model_path);
+  ModelParams model;
+  model.path = model_path;
+  model.folder = config_folder;
+  return ReadRunInputs(model);
 }
 
-const RunInputs& RunInputsCache::Of(const std::string& model_path,
-                                    const std::string& config_folder) {
-  const std::pair<std::string, std::string> key{model_path, config_folder};
+const RunInputs& RunInputsCache::Of(const ModelParams& model) {
+  const std::vector<std::string> key{model.path, model.folder, model.airframe, model.airframe_dir,
+                                     model.airframe_folder};
   auto it = inputs_.find(key);
-  if (it == inputs_.end()) {
-    it = inputs_.emplace(key, ReadRunInputs(model_path, config_folder)).first;
-  }
+  if (it == inputs_.end()) it = inputs_.emplace(key, ReadRunInputs(model)).first;
   return it->second;
 }
 

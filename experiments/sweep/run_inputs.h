@@ -1,6 +1,8 @@
-// Run inputs: a run's model.path -> the files the run reads besides its config (the MJCF, every
+// Run inputs: a run's [model] -> the files the run reads besides its config (the scene, every
 // file it includes, recursively, and the mesh, texture, height-field and skin files it names,
-// resolved as MuJoCo 2.2 resolves them: against the main model file's folder) -> the bytes of
+// resolved as MuJoCo 2.2 resolves them: the airframe's files through its VFS, by name, first
+// (models/airframes/README.md), else against the main model file's folder; then the airframe's
+// airframe.toml) -> the bytes of
 // each hashed -> the text that, with the resolved config, makes the run id and the training
 // store's key, so that editing a model file changes the ids of the runs that read it.
 #pragma once
@@ -11,6 +13,7 @@
 #include <vector>
 
 #include "common/errors.h"
+#include "envs/env_config.h"
 
 namespace airpilot {
 
@@ -29,18 +32,20 @@ struct RunInputs {
   std::string Text() const;
 };
 
-// The inputs of a run whose model.path is `model_path`, resolved as the model loader resolves it
-// (ResolveModelPath: config_folder is ModelParams::folder). config::ConfigError naming model.path
-// and the file when a file cannot be read; ModelError when the model file is nowhere.
+// The inputs of a run with this [model], resolved as the model loader resolves it
+// (ResolveScenePath, FindAirframeFolder). config::ConfigError naming model.path and the file when
+// a file cannot be read; ModelError when the model file or the airframe is nowhere.
+RunInputs ReadRunInputs(const ModelParams& model);
+// The same for model.path = model_path (ModelParams::folder = config_folder), the default airframe.
 RunInputs ReadRunInputs(const std::string& model_path, const std::string& config_folder = "");
 
-// One read per model path (a sweep's runs mostly share one).
+// One read per [model] (a sweep's runs mostly share one).
 class RunInputsCache {
  public:
-  const RunInputs& Of(const std::string& model_path, const std::string& config_folder);
+  const RunInputs& Of(const ModelParams& model);
 
  private:
-  std::map<std::pair<std::string, std::string>, RunInputs> inputs_;
+  std::map<std::vector<std::string>, RunInputs> inputs_;
 };
 
 // The run id: 16 hex digits of FNV-1a 64 of the resolved config text followed by the inputs'

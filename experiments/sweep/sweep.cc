@@ -68,6 +68,9 @@ void ExpandProduct(const std::string& path, const std::vector<std::string>& sets
                    const SweepPlan& plan, Expansion& e,
                    const std::function<void(PlannedRun&&)>& on_run) {
   std::vector<size_t> pick(axes.size(), 0);
+  const bool airframe_axis = std::any_of(axes.begin(), axes.end(), [](const SweepAxis& a) {
+    return a.key == "model.airframe" || a.key == "model.airframe_dir";
+  });
   while (true) {
     for (int seed : plan.seeds) {
       std::vector<std::string> axis_sets;
@@ -86,7 +89,19 @@ void ExpandProduct(const std::string& path, const std::vector<std::string>& sets
       RunConfig config = e.base;
       std::vector<config::Section> sections = RunSections(config, models);
       try {
-        config::LoadConfigText("", path, axis_sets, sections);
+        if (airframe_axis) {
+          // The airframe's [px4] fill the [cascade] keys the file and sets leave: the run is
+          // loaded from the file, which knows which keys those are (the base does not).
+          std::vector<std::string> run_sets = sets;
+          run_sets.insert(run_sets.end(), axis_sets.begin(), axis_sets.end());
+          config = RunConfig();
+          sections = RunSections(config, models);
+          config::LoadConfig(path, run_sets, sections, {"sweep"});
+        } else {
+          // The base has its airframe's [px4] applied already, under the file's [cascade] keys.
+          for (config::Section& s : sections) s.implied = nullptr;
+          config::LoadConfigText("", path, axis_sets, sections);
+        }
       } catch (const ConfigError&) {
         // A bad run: loaded again from the file itself, so that the message names the file's
         // lines, the --set flags and the axis values as written.
@@ -111,7 +126,7 @@ void ExpandProduct(const std::string& path, const std::vector<std::string>& sets
       run.seed = seed;
       run.controller = config.run.controller;
       run.config_toml = e.toml.Write(sections);
-      run.inputs = e.inputs.Of(config.env.model.path, config.env.model.folder);
+      run.inputs = e.inputs.Of(config.env.model);
       run.config_folder = config.env.model.folder;
       run.id = RunId(run.config_toml, run.inputs);
       if (!e.ids.insert(run.id).second) {

@@ -40,6 +40,17 @@ def _toml_value(value):
     return str(value)
 
 
+def _with_airframe(overrides, airframe):
+    """airframe= as the key it stands for, model.airframe (a folder of models/airframes)."""
+    if airframe is None:
+        return overrides
+    if not isinstance(airframe, str):
+        raise ValueError(f"airframe must be the name of an airframe (a string), not {airframe!r}")
+    overrides = dict(overrides or {})
+    overrides["model.airframe"] = airframe
+    return overrides
+
+
 def _config(config):
     if config is None:
         return ""
@@ -70,7 +81,8 @@ def resolve_config(config=None, overrides=None):
     return _core.resolve_config(_config(config), _sets(overrides))
 
 
-def make_env(config=None, overrides=None, seed=None, env="clover", render_mode=None):
+def make_env(config=None, overrides=None, seed=None, env="clover", render_mode=None,
+             airframe=None):
     """One env with Gymnasium's API (a gymnasium.Env when Gymnasium is importable).
 
     reset(seed=None, options=None) -> (obs, info); step(a) -> (obs, reward, terminated,
@@ -79,7 +91,9 @@ def make_env(config=None, overrides=None, seed=None, env="clover", render_mode=N
     info["leg"]. The env does not reset itself: call reset() after terminated or truncated.
     render_mode="rgb_array" (the Clover): render() returns the frame of `airpilot render`'s
     offscreen renderer, (render.height, render.width, 3) uint8, camera and quality from [render].
+    airframe="x500" flies that folder of models/airframes (model.airframe; default clover4).
     """
+    overrides = _with_airframe(overrides, airframe)
     _check_env_name(env, config, overrides)
     _check_seed(seed)
     from ._env import AirPilotEnv
@@ -96,14 +110,16 @@ def make_env(config=None, overrides=None, seed=None, env="clover", render_mode=N
     return AirPilotEnv(core, env, seed, render_mode)
 
 
-def make_vec_env(num_envs, threads=1, config=None, overrides=None, seed=0, env="clover"):
+def make_vec_env(num_envs, threads=1, config=None, overrides=None, seed=0, env="clover",
+                 airframe=None):
     """num_envs envs stepped together in C++ on `threads` threads, env i seeded seed + i.
 
     A stable_baselines3 VecEnv when SB3 is importable (a plain class with the same methods
     otherwise): reset(), step_async/step_wait, auto-reset with infos[i]["terminal_observation"]
     and infos[i]["TimeLimit.truncated"], SB3's Monitor entry infos[i]["episode"] when an episode
-    ends. See AirPilotVecEnv for what is copied and when.
+    ends. See AirPilotVecEnv for what is copied and when. airframe= as for make_env.
     """
+    overrides = _with_airframe(overrides, airframe)
     # The values are config keys (vec_env.num_envs, vec_env.threads, vec_env.seed or the
     # pendulum's): out of range, the config's validation says so as `--set` would be told.
     _check_env_name(env, config, overrides)

@@ -27,8 +27,7 @@ Sb3Run::Sb3Run(const std::string& config_path, const std::string& out, int threa
                const std::string& config_folder)
     : out_(out) {
   config_ = LoadRunConfig(config_path, {}, Models(), toml_, config_folder);
-  inputs_ = ReadRunInputs(config_.env.model.path,
-                          config_.env.model.folder);  // before the model is loaded
+  inputs_ = ReadRunInputs(config_.env.model);  // before the model is loaded
   id_ = RunId(toml_, inputs_);
   if (config_.train.env != "clover") {
     throw BadInputError(

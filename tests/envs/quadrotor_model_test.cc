@@ -11,6 +11,8 @@ using testing::DronePath;
 using testing::MujocoTest;
 using testing::ReadFile;
 using testing::ScenePath;
+using testing::SourcePath;
+using testing::TestTempFolder;
 using testing::WriteTemp;
 
 class QuadrotorModelTest : public MujocoTest {};
@@ -24,8 +26,11 @@ std::string ThrowsFor(const std::string& from, const std::string& to) {
     xml.replace(at, from.size(), to);
   }
   const std::string path = WriteTemp("clover4.xml", xml);
+  Airframe airframe = testing::CloverAirframe();
+  airframe.folder = std::filesystem::path(path).parent_path().string();
+  airframe.scene = "none.xml";
   try {
-    QuadrotorModel model(path);
+    QuadrotorModel model(path, airframe);
   } catch (const ModelError& e) {
     const std::string message = e.what();
     EXPECT_NE(message.find(path), std::string::npos) << message;
@@ -36,7 +41,7 @@ std::string ThrowsFor(const std::string& from, const std::string& to) {
 }
 
 TEST_F(QuadrotorModelTest, LoadsTheShippedSceneWithEveryNamedElement) {
-  QuadrotorModel model(ScenePath());
+  QuadrotorModel model(ScenePath(), testing::CloverAirframe());
   EXPECT_DOUBLE_EQ(model.physics_rate_hz(), 500.0);
   EXPECT_DOUBLE_EQ(model.mass(), 1.5);
   EXPECT_DOUBLE_EQ(model.rotor().motor_constant, 8.54858e-06);
@@ -60,7 +65,7 @@ TEST_F(QuadrotorModelTest, LoadsTheShippedSceneWithEveryNamedElement) {
 
 TEST_F(QuadrotorModelTest, MissingFileNamesIt) {
   try {
-    QuadrotorModel model("/nonexistent/clover.xml");
+    QuadrotorModel model("/nonexistent/clover.xml", testing::CloverAirframe());
     FAIL();
   } catch (const ModelError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/clover.xml"), std::string::npos);
@@ -82,8 +87,9 @@ TEST_F(QuadrotorModelTest, MissingElementsAreNamed) {
   EXPECT_NE(ThrowsFor("<gyro name=\"body_rates\"", "<gyro name=\"gyro\"")
                 .find("sensor named 'body_rates'"),
             std::string::npos);
-  EXPECT_NE(ThrowsFor("name=\"motor_constant\"", "name=\"kf\"").find("motor_constant"),
-            std::string::npos);
+  EXPECT_NE(
+      ThrowsFor("<camera name=\"onboard\"", "<camera name=\"cam\"").find("camera named 'onboard'"),
+      std::string::npos);
   EXPECT_NE(ThrowsFor("<key name=\"hover\"", "<key name=\"rest\"").find("keyframe named 'hover'"),
             std::string::npos);
 }
@@ -94,10 +100,45 @@ TEST_F(QuadrotorModelTest, YawGearThatContradictsTheSpinIsRejected) {
   EXPECT_NE(message.find("gear"), std::string::npos) << message;
 }
 
+// The airframe's moment constant (airframe.toml) against the MJCF's gears: the error names the
+// MJCF, the actuator, and the key with its value.
+TEST_F(QuadrotorModelTest, MomentConstantThatDisagreesWithTheMjcfNamesFileActuatorAndKey) {
+  Airframe airframe = testing::CloverAirframe();
+  airframe.rotor.moment_constant = 0.05;
+  try {
+    QuadrotorModel model(ScenePath(), airframe);
+    FAIL();
+  } catch (const ModelError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(airframe.MjcfPath()), std::string::npos) << m;
+    EXPECT_NE(m.find("actuator 'rotor1'"), std::string::npos) << m;
+    EXPECT_NE(m.find("airframe.toml [rotor] moment_constant = 0.05"), std::string::npos) << m;
+  }
+}
+
+// A room includes "airframe.xml": MuJoCo's VFS gives it the airframe flown, here a copy of the
+// Clover's folder with another mass, and the copy's other files (its own scene aside).
+TEST_F(QuadrotorModelTest, ARoomTakesTheAirframeItIsGivenThroughTheVfs) {
+  const QuadrotorModel shipped(SourcePath("models/scenes/empty_lab.xml"),
+                               testing::CloverAirframe());
+  EXPECT_DOUBLE_EQ(shipped.mass(), 1.5);
+  const std::filesystem::path copy = TestTempFolder() / "heavy";
+  std::filesystem::create_directories(copy);
+  std::string drone = ReadFile(DronePath());
+  drone.replace(drone.find("mass=\"1.5\""), 10, "mass=\"2.5\"");
+  std::ofstream(copy / "heavy.xml") << drone;
+  Airframe heavy = testing::CloverAirframe(copy.string());
+  heavy.mjcf = "heavy.xml";
+  const QuadrotorModel model(SourcePath("models/scenes/empty_lab.xml"), heavy);
+  EXPECT_DOUBLE_EQ(model.mass(), 2.5);
+  EXPECT_EQ(AirframeVfsFiles(heavy, SourcePath("models/scenes/empty_lab.xml")),
+            std::vector<std::string>{});  // its MJCF is there as airframe.xml only
+}
+
 // The physics, not the file: extra thrust on one rotor lifts, rolls and pitches the body
 // according to where the rotor sits, and yaws it against the rotor's spin.
 TEST_F(QuadrotorModelTest, EachRotorLiftsTiltsAndYawsWithTheRightSign) {
-  QuadrotorModel model(ScenePath());
+  QuadrotorModel model(ScenePath(), testing::CloverAirframe());
   const mjModel* m = model.model();
   for (int i = 0; i < 4; ++i) {
     mjData* d = mj_makeData(m);
@@ -117,7 +158,7 @@ TEST_F(QuadrotorModelTest, EachRotorLiftsTiltsAndYawsWithTheRightSign) {
 }
 
 TEST_F(QuadrotorModelTest, HoverKeyframeHolds) {
-  QuadrotorModel model(ScenePath());
+  QuadrotorModel model(ScenePath(), testing::CloverAirframe());
   mjData* d = mj_makeData(model.model());
   mj_resetDataKeyframe(model.model(), d, model.ids().hover_key);
   const Eigen::Vector3d start(d->qpos);
