@@ -60,6 +60,24 @@ def small_stack_scene(tmp_path):
     return str(folder / "scene.xml")
 
 
+@pytest.fixture
+def airframe_copy(tmp_path):
+    """copy(name, toml={old: new}, mjcf={old: new}): models/airframes/clover4 copied to
+    tmp_path/name with each `old` of its airframe.toml and its MJCF replaced once (each must be
+    there); returns the folder, for model.airframe_dir."""
+    def copy(name, toml=None, mjcf=None):
+        folder = tmp_path / name
+        shutil.copytree(os.path.join(ROOT, "models", "airframes", "clover4"), folder)
+        for file, edits in (("airframe.toml", toml or {}), ("clover4.xml", mjcf or {})):
+            text = (folder / file).read_text()
+            for old, new in edits.items():
+                assert old in text, (file, old)
+                text = text.replace(old, new, 1)
+            (folder / file).write_text(text)
+        return folder
+    return copy
+
+
 @pytest.fixture(autouse=True)
 def _remove_tmp_path(request):
     """Each test's tmp_path goes when the test ends: pytest itself keeps the last three runs'

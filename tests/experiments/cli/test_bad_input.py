@@ -411,3 +411,34 @@ def test_a_mujoco_error_in_a_command_exits_1_with_its_message(airpilot, small_st
     assert "airpilot eval: error: MuJoCo error: Stack overflow" in r.stderr, r.stderr
     assert "Press Enter" not in r.stdout + r.stderr
     assert os.listdir(cwd) == []
+
+
+def test_an_airframe_that_cannot_be_used_is_refused_naming_the_file_and_the_key(airpilot,
+                                                                               airframe_copy):
+    def refused(*sets):
+        r = run(airpilot, "config", *[a for s in sets for a in ("--set", s)], timeout=60)
+        assert r.returncode == 2 and r.stdout == "", r.stderr
+        return r.stderr
+
+    e = refused("model.airframe=x9000")
+    assert ("--set model.airframe=x9000: model.airframe: unknown airframe 'x9000'; known "
+            "airframes: clover4") in e, e
+    no_mjcf = airframe_copy("no_mjcf")
+    os.remove(no_mjcf / "clover4.xml")
+    e = refused(f"model.airframe_dir={no_mjcf}")
+    assert f'{no_mjcf}/airframe.toml: mjcf: "clover4.xml": no such file {no_mjcf}/clover4.xml' in e, e
+    no_site = airframe_copy("no_site", mjcf={'<site name="rotor3"': '<site name="rotor_c"',
+                                             'site="rotor3"': 'site="rotor_c"'})
+    e = refused(f"model.airframe_dir={no_site}")
+    assert (f"(airframe MJCF {no_site}/clover4.xml): the model has no site named 'rotor3' "
+            f"({no_site}/airframe.toml [names] rotors)") in e, e
+    no_constant = airframe_copy("no_constant", toml={"motor_constant = 8.54858e-06": ""})
+    e = refused(f"model.airframe_dir={no_constant}")
+    assert f"{no_constant}/airframe.toml: [rotor] motor_constant: missing" in e, e
+    km = airframe_copy("km", toml={"moment_constant = 0.06": "moment_constant = 0.05"})
+    e = refused(f"model.airframe_dir={km}")
+    assert (f"{km}/clover4.xml): actuator 'rotor1' has gear (0 0 1 0 0 -0.06), which must be "
+            f"(0 0 1 0 0 -0.05) for {km}/airframe.toml [rotor] moment_constant = 0.05") in e, e
+    # The same folder through a room: the room's airframe.xml is that airframe's MJCF.
+    e = refused(f"model.airframe_dir={km}", "model.path=models/scenes/forest.xml")
+    assert f"[rotor] moment_constant = 0.05" in e and "forest.xml" in e, e

@@ -34,17 +34,45 @@ std::vector<std::string> Names(const RunInputs& inputs) {
 }
 
 TEST_F(RunInputsTest, TheShippedSceneIsItsFileAndTheDroneItIncludes) {
-  const RunInputs inputs = ReadRunInputs("models/airframes/clover4/scene.xml");
-  EXPECT_EQ(Names(inputs),
-            (std::vector<std::string>{"models/airframes/clover4/scene.xml", "models/airframes/clover4/clover4.xml"}));
+  const std::string clover = "models/airframes/clover4/";
+  const RunInputs inputs = ReadRunInputs(clover + "scene.xml");
+  EXPECT_EQ(Names(inputs), (std::vector<std::string>{clover + "scene.xml", clover + "clover4.xml",
+                                                     clover + "airframe.toml"}));
   // Names as the config gives them (machine independent), paths where they were read.
   EXPECT_TRUE(fs::exists(inputs.files[1].path));
-  EXPECT_EQ(inputs.Text(), inputs.files[0].hash + " models/airframes/clover4/scene.xml\n" +
-                               inputs.files[1].hash + " models/airframes/clover4/clover4.xml\n");
+  EXPECT_EQ(inputs.Text(), inputs.files[0].hash + " " + clover + "scene.xml\n" +
+                               inputs.files[1].hash + " " + clover + "clover4.xml\n" +
+                               inputs.files[2].hash + " " + clover + "airframe.toml\n");
+  // The default (model.path = ""): the airframe's own scene, the same files.
+  EXPECT_EQ(ReadRunInputs(ModelParams()).Text(), inputs.Text());
+  // A room's "airframe.xml" is the airframe's MJCF, as MuJoCo's VFS gives it.
   const RunInputs rooms = ReadRunInputs("models/scenes/forest.xml");
   EXPECT_EQ(Names(rooms),
             (std::vector<std::string>{"models/scenes/forest.xml", "models/scenes/room_common.xml",
-                                      "models/airframes/clover4/clover4.xml"}));
+                                      clover + "clover4.xml", clover + "airframe.toml"}));
+}
+
+// An airframe of one's own (model.airframe_dir): its files under the name the config gives the
+// folder, its mesh found through the VFS before a file of the same name beside the scene.
+TEST_F(RunInputsTest, AnAirframeDirIsNamedAsTheConfigNamesIt) {
+  const fs::path mine = temp_.path() / "mine";
+  fs::copy(fs::path(AIRPILOT_SOURCE_DIR) / "models/airframes/clover4", mine,
+           fs::copy_options::recursive);
+  Write("mine/frame.stl", "solid");
+  Write("room/frame.stl", "another");
+  const std::string room = Write("room/room.xml", R"(<mujoco><include file="airframe.xml"/>
+<asset><mesh name="m" file="frame.stl"/></asset></mujoco>)");
+  ModelParams m;
+  m.airframe_dir = mine.string();
+  m.path = room;
+  const RunInputs inputs = ReadRunInputs(m);
+  const std::string dir = mine.lexically_normal().string();
+  EXPECT_EQ(Names(inputs), (std::vector<std::string>{room, dir + "/clover4.xml", dir + "/frame.stl",
+                                                     dir + "/airframe.toml"}));
+  // Editing the airframe's constants changes the inputs, so the run ids.
+  const std::string before = inputs.Text();
+  std::ofstream(mine / "airframe.toml", std::ios::app) << "\n# edited\n";
+  EXPECT_NE(ReadRunInputs(m).Text(), before);
 }
 
 // Includes at any depth and asset files resolve against the main file's folder (meshdir and

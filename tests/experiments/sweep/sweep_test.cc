@@ -189,6 +189,60 @@ TEST_F(SweepTest, IdsAreStableAndFollowTheResolvedConfig) {
   EXPECT_EQ(ids.size(), a.runs.size());
 }
 
+// The airframe is a sweep axis like any key: each run flies its folder with that folder's [px4]
+// as the cascade's defaults, a [cascade] key of the file winning over them; without such an axis
+// the file's [cascade] keys stay as written.
+TEST_F(SweepTest, TheAirframeIsASweepAxisEachRunWithItsPx4Defaults) {
+  const fs::path source = fs::path(AIRPILOT_SOURCE_DIR) / "models/airframes/clover4";
+  for (const char* name : {"a", "b"}) fs::copy(source, dir_ / name, fs::copy_options::recursive);
+  std::ofstream(dir_ / "b" / "airframe.toml", std::ios::app)
+      << "MC_ROLLRATE_P = 0.14\nMC_PITCHRATE_P = 0.13\n";
+  const std::string path = Write("airframes.toml", R"([cascade]
+MC_PITCHRATE_P = 0.2
+
+[sweep]
+name = "airframes"
+seeds = 1
+
+[sweep.axes]
+"model.airframe_dir" = ["a", "b"]
+)");
+  const SweepPlan plan = PlanSweep(path, {});
+  ASSERT_EQ(plan.runs.size(), 2u);
+  const RunConfig a = LoadResolvedRunConfig(plan.runs[0].config_toml, "run 0");
+  const RunConfig b = LoadResolvedRunConfig(plan.runs[1].config_toml, "run 1");
+  EXPECT_EQ(a.env.cascade.MC_ROLLRATE_P, 0.15);  // PX4's default: the Clover sets none
+  EXPECT_EQ(b.env.cascade.MC_ROLLRATE_P, 0.14);  // b's [px4]
+  EXPECT_EQ(a.env.cascade.MC_PITCHRATE_P, 0.2);  // the file's [cascade] over both
+  EXPECT_EQ(b.env.cascade.MC_PITCHRATE_P, 0.2);
+  EXPECT_NE(plan.runs[0].inputs.Text(), plan.runs[1].inputs.Text());  // b's airframe.toml
+  EXPECT_NE(plan.runs[0].inputs.Text().find(" a/airframe.toml"), std::string::npos);
+  // An unknown airframe on an axis: exit 2 listing the known ones.
+  const std::string bad = Write("bad.toml", R"([sweep]
+name = "bad"
+[sweep.axes]
+"model.airframe" = ["clover4", "x9000"]
+)");
+  const std::string e = ErrorOf(bad);
+  EXPECT_NE(e.find("unknown airframe 'x9000'; known airframes: "), std::string::npos) << e;
+  // No airframe axis: the base's [cascade] keys stay, its airframe's [px4] under them.
+  const SweepPlan other = PlanSweep(Write("other.toml", R"([model]
+airframe_dir = "b"
+[cascade]
+MC_ROLLRATE_P = 0.3
+[sweep]
+name = "other"
+[sweep.axes]
+"evaluation.episodes" = [1, 2]
+)"),
+                                    {});
+  for (const PlannedRun& r : other.runs) {
+    const RunConfig c = LoadResolvedRunConfig(r.config_toml, r.id);
+    EXPECT_EQ(c.env.cascade.MC_ROLLRATE_P, 0.3);
+    EXPECT_EQ(c.env.cascade.MC_PITCHRATE_P, 0.13);
+  }
+}
+
 TEST_F(SweepTest, ABaseIsOverriddenKeyByKey) {
   Write("base.toml", kTwoAxes);
   const std::string path = Write("small.toml", R"(base = "base.toml"
