@@ -1,4 +1,5 @@
-<!-- What every obstacle room shares: the Clover, a 10 x 10 x 3 m room (read by the planner from
+<!-- What every obstacle room shares: the airframe flown (airframe.xml, which the env maps to
+     that airframe's MJCF: models/airframes/README.md), a 10 x 10 x 3 m room (read by the planner from
      the numerics room_min / room_max), a floor, light and cameras. Textures are small builtins
      (a few kB), unlike clover4/scene.xml's 5 MB skybox, because a scene is loaded per process
      and copied per env when the env randomises mass. Included by each room; not a model alone. -->

@@ -405,3 +405,29 @@ def test_a_huge_finite_float64_action_is_clipped_not_flagged_invalid():
     vec.reset()
     _, _, _, infos = vec.step(np.array([[1e300, 0, 0], [0, -1e300, 0]], np.float64))
     assert all(i["action_clipped"] and not i["action_invalid"] for i in infos)
+
+
+def test_make_env_and_make_vec_env_take_the_airframe(airframe_copy):
+    """airframe= is model.airframe: an unknown one raises the command line's message listing the
+    known ones; a folder of one's own (model.airframe_dir) flies another drone."""
+    for make in (lambda a: airpilot.make_env(airframe=a), lambda a: airpilot.make_vec_env(2, airframe=a)):
+        with pytest.raises(ValueError, match="unknown airframe 'x9000'; known airframes: clover4"):
+            make("x9000")
+    with pytest.raises(ValueError, match="airframe must be the name"):
+        airpilot.make_env(airframe=3)
+
+    def flown(env, steps=25):
+        obs, _ = env.reset(seed=3)
+        for _ in range(steps):
+            obs, *_ = env.step(np.zeros(3, np.float32))
+        env.close()
+        return obs
+
+    shipped = flown(airpilot.make_env())
+    assert np.array_equal(flown(airpilot.make_env(airframe="clover4")), shipped)
+    heavy = airframe_copy("heavy", mjcf={'mass="1.5"': 'mass="2.5"'})
+    assert not np.array_equal(flown(airpilot.make_env(overrides={"model.airframe_dir": str(heavy)})),
+                              shipped)
+    vec = airpilot.make_vec_env(2, airframe="clover4", seed=3)
+    assert vec.reset().shape[0] == 2
+    vec.close()
