@@ -127,7 +127,10 @@ void ExpandProduct(const std::string& path, const std::vector<std::string>& sets
       run.controller = config.run.controller;
       run.config_toml = e.toml.Write(sections);
       run.inputs = e.inputs.Of(config.env.model);
-      run.config_folder = config.env.model.folder;
+      // The folder the run's relative paths resolve from in a worker: model.path's, else that of
+      // model.airframe_dir (the same file sets both, or one of them, in a sweep).
+      run.config_folder = !config.env.model.folder.empty() ? config.env.model.folder
+                                                           : config.env.model.airframe_folder;
       run.id = RunId(run.config_toml, run.inputs);
       if (!e.ids.insert(run.id).second) {
         throw ConfigError(path,

@@ -98,7 +98,8 @@ TEST_F(RunInputsTest, NestedIncludesAndAssetsResolveAsMujocoResolvesThem) {
   const std::string dir = (temp_.path() / "m").string();
   EXPECT_EQ(Names(inputs), (std::vector<std::string>{
                                name, dir + "/sub/a.xml", dir + "/b.xml", dir + "/meshes/frame.stl",
-                               dir + "/textures/down.png", dir + "/textures/up.png"}));
+                               dir + "/textures/down.png", dir + "/textures/up.png",
+                               "models/airframes/clover4/airframe.toml"}));
   const std::string before = RunId("[run]\n", inputs);
   const std::string key_before = TrainingKeyId("[ppo]\n", inputs.Text());
   Write("m/textures/up.png", "up, edited");  // one byte of one asset
@@ -106,7 +107,7 @@ TEST_F(RunInputsTest, NestedIncludesAndAssetsResolveAsMujocoResolvesThem) {
   EXPECT_NE(RunId("[run]\n", edited), before);
   EXPECT_NE(TrainingKeyId("[ppo]\n", edited.Text()), key_before);
   EXPECT_EQ(RunId("[run]\n", ReadRunInputs(main)), RunId("[run]\n", edited));  // stable
-  EXPECT_EQ(ParseInputsText(edited.Text()).size(), 6u);
+  EXPECT_EQ(ParseInputsText(edited.Text()).size(), 7u);
   EXPECT_EQ(ParseInputsText(edited.Text())[1],
             std::make_pair(dir + "/sub/a.xml", edited.files[1].hash));
 }

@@ -205,7 +205,8 @@ name = "airframes"
 seeds = 1
 
 [sweep.axes]
-"model.airframe_dir" = ["a", "b"]
+"model.airframe_dir" = [")" + (dir_ / "a").string() + R"(", ")" +
+                                                       (dir_ / "b").string() + R"("]
 )");
   const SweepPlan plan = PlanSweep(path, {});
   ASSERT_EQ(plan.runs.size(), 2u);
@@ -216,7 +217,8 @@ seeds = 1
   EXPECT_EQ(a.env.cascade.MC_PITCHRATE_P, 0.2);  // the file's [cascade] over both
   EXPECT_EQ(b.env.cascade.MC_PITCHRATE_P, 0.2);
   EXPECT_NE(plan.runs[0].inputs.Text(), plan.runs[1].inputs.Text());  // b's airframe.toml
-  EXPECT_NE(plan.runs[0].inputs.Text().find(" a/airframe.toml"), std::string::npos);
+  EXPECT_NE(plan.runs[0].inputs.Text().find(" " + (dir_ / "a").string() + "/airframe.toml"),
+            std::string::npos);
   // An unknown airframe on an axis: exit 2 listing the known ones.
   const std::string bad = Write("bad.toml", R"([sweep]
 name = "bad"
@@ -227,7 +229,7 @@ name = "bad"
   EXPECT_NE(e.find("unknown airframe 'x9000'; known airframes: "), std::string::npos) << e;
   // No airframe axis: the base's [cascade] keys stay, its airframe's [px4] under them.
   const SweepPlan other = PlanSweep(Write("other.toml", R"([model]
-airframe_dir = "b"
+airframe_dir = ")" + (dir_ / "b").string() + R"("
 [cascade]
 MC_ROLLRATE_P = 0.3
 [sweep]
