@@ -1,5 +1,6 @@
 #include "experiments/run/scene_obstacles.h"
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <memory>
@@ -80,8 +81,18 @@ SceneObstacles ReadSceneObstacles(const mjModel* m, const std::string& source) {
 ModelPtr LoadSceneModel(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw ModelError(path + ": no such scene file");
+  // The drone is not needed to plan: a room's "airframe.xml" (models/airframes/README.md) is an
+  // empty model here.
+  std::unique_ptr<mjVFS> vfs(new mjVFS);
+  mj_defaultVFS(vfs.get());
+  const std::string empty = "<mujoco><worldbody/></mujoco>";  // an include needs an element
+  if (mj_makeEmptyFileVFS(vfs.get(), kAirframeInclude, static_cast<int>(empty.size())) == 0) {
+    const int index = mj_findFileVFS(vfs.get(), kAirframeInclude);
+    std::copy(empty.begin(), empty.end(), static_cast<char*>(vfs->filedata[index]));
+  }
   char error[1024] = "";
-  ModelPtr model(mj_loadXML(path.c_str(), nullptr, error, sizeof(error)));
+  ModelPtr model(mj_loadXML(path.c_str(), vfs.get(), error, sizeof(error)));
+  mj_deleteVFS(vfs.get());
   if (!model) throw ModelError(path + ": cannot load MJCF: " + std::string(error));
   return model;
 }

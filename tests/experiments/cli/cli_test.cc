@@ -76,8 +76,9 @@ void WriteDivergingModels(const std::filesystem::path& dir) {
   const std::filesystem::path models = std::filesystem::path(AIRPILOT_SOURCE_DIR) / "models";
   std::filesystem::create_directories(dir / "airframes/clover4");
   std::filesystem::create_directories(dir / "scenes");
-  std::filesystem::copy_file(models / "airframes/clover4/scene.xml",
-                             dir / "airframes/clover4/scene.xml");
+  std::filesystem::copy(
+      models / "airframes/clover4", dir / "airframes/clover4",
+      std::filesystem::copy_options::recursive | std::filesystem::copy_options::overwrite_existing);
   for (const char* scene : {"empty_lab.xml", "room_common.xml"}) {
     std::filesystem::copy_file(models / "scenes" / scene, dir / "scenes" / scene);
   }
@@ -113,8 +114,10 @@ TEST(CliTest, AMissionOfADivergingModelReportsDivergence) {
   airpilot::testing::TempDir dir("cli_diverging_mission");
   WriteDivergingModels(dir.path());
   const std::string scene = (dir / "scenes/empty_lab.xml").string();
-  const CommandRun r = Airpilot("mission --controller px4-default --scene " + scene +
-                                " --goal 3,3,1.5 --json --out " + (dir / "m.h5").string());
+  const CommandRun r =
+      Airpilot("mission --controller px4-default --scene " + scene +
+               " --goal 3,3,1.5 --json --out " + (dir / "m.h5").string() +
+               " --set model.airframe_dir=" + (dir / "airframes/clover4").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   for (const char* part :
        {"\"reached_goal\":false", "\"diverged\":true", "\"mean_path_error_m\":null",
