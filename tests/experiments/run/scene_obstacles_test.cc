@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "agents/planning/planner.h"
+#include "experiments/config/airframe_loader.h"
 #include "tests/support/temp_dir.h"
 
 namespace airpilot {
@@ -45,8 +46,9 @@ TEST(SceneObstaclesTest, ShippedRoomsSpanTheRoomAndKeepStartAndGoalClear) {
   for (const char* name : kScenes) {
     SCOPED_TRACE(name);
     const ModelPtr model = LoadSceneModel(ScenePath(name));
-    // Each room is a Clover scene too: the env's loader accepts it.
-    EXPECT_NO_THROW(QuadrotorModel{ScenePath(name)});
+    // Each room flies an airframe: the env's loader accepts it with the Clover's.
+    EXPECT_NO_THROW(QuadrotorModel(ScenePath(name), LoadAirframe(std::string(AIRPILOT_SOURCE_DIR) +
+                                                                 "/models/airframes/clover4")));
     const SceneObstacles scene = ReadSceneObstacles(model.get(), ScenePath(name));
     EXPECT_EQ(scene.room.min, Eigen::Vector3d(0, 0, 0));
     EXPECT_EQ(scene.room.max, Eigen::Vector3d(10, 10, 3));
