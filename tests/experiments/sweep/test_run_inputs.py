@@ -42,8 +42,9 @@ def test_an_edited_model_file_changes_the_ids_and_refuses_the_resume(airpilot, t
         run = next(g for g in f["runs"].values() if g.attrs["controller"] == "px4-default")
         lines = run["inputs"][()].decode().splitlines()
         run_id, config = run.attrs["id"], run["config_toml"][()].decode()
-    # The hash of each file read, under its name: the scene and the drone it includes.
-    assert [line.split(" ", 1)[1] for line in lines] == [str(scene), str(drone)]
+    # The hash of each file read, under its name: the scene, the drone it includes, the airframe.
+    assert [line.split(" ", 1)[1] for line in lines] == [str(scene), str(drone),
+                                                        "models/airframes/clover4/airframe.toml"]
     # Another sweep's run finished in its parts folder, not yet in its results file.
     other = str(tmp_path / "other.h5")
     os.makedirs(other + ".parts")
