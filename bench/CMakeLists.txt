@@ -7,4 +7,4 @@ target_link_libraries(ppo_bench PRIVATE airpilot_ppo airpilot_pendulum benchmark
 add_executable(planning_bench planning_bench.cc)
 target_link_libraries(planning_bench PRIVATE airpilot_planning benchmark::benchmark_main)
 add_executable(render_bench render_bench.cc)
-target_link_libraries(render_bench PRIVATE airpilot_render)
+target_link_libraries(render_bench PRIVATE airpilot_render airpilot_config)

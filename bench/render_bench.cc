@@ -34,6 +34,7 @@
 #include "envs/render/frame_writers.h"
 #include "envs/render/gl_context.h"
 #include "envs/render/render_trajectory.h"
+#include "experiments/config/airframe_loader.h"
 
 namespace airpilot::render {
 namespace {
@@ -43,9 +44,9 @@ using Clock = std::chrono::steady_clock;
 
 struct Options {
   // The shipped scene, found from this file's own path (CMake compiles it by absolute path).
-  std::string model =
-      (std::filesystem::path(__FILE__).parent_path().parent_path() / "models/airframes/clover4/scene.xml")
-          .string();
+  std::string model = (std::filesystem::path(__FILE__).parent_path().parent_path() /
+                       "models/airframes/clover4/scene.xml")
+                          .string();
   int width = 1280, height = 720, frames = 120, reps = 5;
   std::string camera = "overview";
   std::vector<std::string> qualities = {"fast", "paper"};
@@ -227,7 +228,11 @@ double Median(std::vector<double> v) {
 
 int Main(int argc, char** argv) {
   const Options o = Parse(argc, argv);
-  const QuadrotorModel clover(o.model);
+  // The scene with the Clover's airframe (the folder beside the shipped scene's).
+  const QuadrotorModel clover(
+      o.model, LoadAirframe((std::filesystem::path(__FILE__).parent_path().parent_path() /
+                             "models/airframes/clover4")
+                                .string()));
   const mjModel& model = *clover.model();
   const Trajectory flight = Flight(o.frames);
   const fs::path dir =
