@@ -83,8 +83,7 @@ RunRecord EvaluateRun(const RunConfig& config, const std::string& config_toml,
     if (options.on_progress) options.on_progress({phase, done, total});
   };
   RunRecord record;
-  const RunInputs read =
-      inputs ? RunInputs{} : ReadRunInputs(config.env.model);
+  const RunInputs read = inputs ? RunInputs{} : ReadRunInputs(config.env.model);
   if (!inputs) inputs = &read;
   record.id = RunId(config_toml, *inputs);
   record.inputs = inputs->Text();

@@ -95,7 +95,8 @@ TEST(MissionCommandTest, BadInputIsExitTwoAndNothingIsFlown) {
       "no collision-free path");
   ExpectBadInput("mission --scene " + kForest + " --controller airpilot", "needs --checkpoint");
   // The Clover's own scene has no room to plan in.
-  ExpectBadInput("mission --controller fixed-pid --scene models/airframes/clover4/scene.xml", "room_min");
+  ExpectBadInput("mission --controller fixed-pid --scene models/airframes/clover4/scene.xml",
+                 "room_min");
 }
 
 }  // namespace
