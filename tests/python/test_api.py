@@ -101,7 +101,7 @@ def test_a_leg_counts_its_invalid_actions_and_a_diverged_leg_has_no_error(tmp_pa
     assert truncated and not terminated and info["leg_done"]
     assert info["leg"]["invalid_actions"] == 3 and info["leg"]["diverged"] is False
     assert np.isfinite(info["leg"]["nav_error_m"])
-    models = os.path.join(ROOT, "models", "clover4")
+    models = os.path.join(ROOT, "models", "airframes", "clover4")
     shutil.copy(os.path.join(models, "scene.xml"), tmp_path)
     with open(os.path.join(models, "clover4.xml")) as f:
         drone = f.read()
@@ -457,3 +457,29 @@ def test_an_unknown_task_lists_the_known_ones_as_the_command_line_does():
 def test_frames_are_the_drones_only():
     with pytest.raises(ValueError, match="rgb_array"):
         airpilot.make_env(task="pendulum", render_mode="rgb_array")
+
+
+def test_make_env_and_make_vec_env_take_the_airframe(airframe_copy):
+    """airframe= is model.airframe: an unknown one raises the command line's message listing the
+    known ones; a folder of one's own (model.airframe_dir) flies another drone."""
+    for make in (lambda a: airpilot.make_env(airframe=a), lambda a: airpilot.make_vec_env(2, airframe=a)):
+        with pytest.raises(ValueError, match="unknown airframe 'x9000'; known airframes: clover4"):
+            make("x9000")
+    with pytest.raises(ValueError, match="airframe must be the name"):
+        airpilot.make_env(airframe=3)
+
+    def flown(env, steps=25):
+        obs, _ = env.reset(seed=3)
+        for _ in range(steps):
+            obs, *_ = env.step(np.zeros(3, np.float32))
+        env.close()
+        return obs
+
+    shipped = flown(airpilot.make_env())
+    assert np.array_equal(flown(airpilot.make_env(airframe="clover4")), shipped)
+    heavy = airframe_copy("heavy", mjcf={'mass="1.5"': 'mass="2.5"'})
+    assert not np.array_equal(flown(airpilot.make_env(overrides={"model.airframe_dir": str(heavy)})),
+                              shipped)
+    vec = airpilot.make_vec_env(2, airframe="clover4", seed=3)
+    assert vec.reset().shape[0] == 2
+    vec.close()
