@@ -76,9 +76,10 @@ airpilot_tests(planning_test DEPS airpilot_planning
   SOURCES agents/planning/grid_astar_test.cc agents/planning/occupancy_grid_test.cc
       agents/planning/path_tools_test.cc agents/planning/planner_params_test.cc
       agents/planning/planner_test.cc)
-# The shipped airframe folders as data (models/airframes/): bare MuJoCo and the TOML reader.
-airpilot_tests(airframes_test DEPS mujoco::mujoco tomlplusplus::tomlplusplus
-  SOURCES models/airframes/airframe_data_test.cc)
+# The shipped airframe folders (models/airframes/): as data, in bare MuJoCo and the TOML reader,
+# and flown through the config (model.airframe).
+airpilot_tests(airframes_test DEPS airpilot_config mujoco::mujoco tomlplusplus::tomlplusplus
+  SOURCES models/airframes/airframe_data_test.cc models/airframes/airframe_flight_test.cc)
 airpilot_tests(config_test DEPS airpilot_config
   SOURCES experiments/config/config_loader_test.cc experiments/config/edit_distance_test.cc
       experiments/config/data_paths_test.cc experiments/config/env_setup_test.cc

@@ -48,6 +48,15 @@ struct Source {
 };
 
 const Source kSources[] = {
+    // clover_description's 1.5 kg with the box inertia (clover4/README.md).
+    {"clover4",
+     1.5,
+     {0.017706, 0.017706, 0.031506},
+     {{{0.083, -0.083, 0.026},
+       {-0.083, 0.083, 0.026},
+       {0.083, 0.083, 0.026},
+       {-0.083, -0.083, 0.026}}},
+     0.0},
     // model.sdf: base_link 2.0 kg, four rotor links of 0.016076923 kg at z 0.06.
     {"x500",
      2.0 + 4 * 0.016076923076923075,
