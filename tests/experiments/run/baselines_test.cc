@@ -11,9 +11,13 @@ namespace {
 
 std::shared_ptr<const QuadrotorModel> Model(const EnvConfig& c) { return LoadModel(c); }
 
-// Every fixed baseline reaches a target in calm air.
-TEST(BaselinesTest, EachFixedBaselineReachesATargetInCalmAir) {
-  RunConfig config = ReadRunConfig("", {"baselines.tune_budget=8", "baselines.tune_targets=2"});
+// Every fixed baseline (px4-default and tuned-pid among them) reaches a target in calm air, on
+// every shipped airframe (models/airframes), each with its own PX4 parameters and tuning.
+class BaselinesAirframeTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(BaselinesAirframeTest, EachFixedBaselineReachesATargetInCalmAir) {
+  RunConfig config = ReadRunConfig(
+      "", {"baselines.tune_budget=8", "baselines.tune_targets=2", "model.airframe=" + GetParam()});
   const auto model = Model(config.env);
   for (const std::string& name : ControllerNames(/*with_policy=*/false)) {
     EnvConfig env = config.env;
@@ -24,6 +28,12 @@ TEST(BaselinesTest, EachFixedBaselineReachesATargetInCalmAir) {
     EXPECT_LT(r.summary.nav_error_m, 0.1) << name;
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Airframes, BaselinesAirframeTest,
+                         ::testing::Values("clover4", "x500", "iris"),
+                         [](const ::testing::TestParamInfo<std::string>& info) {
+                           return info.param;
+                         });
 
 // tuned-pid is never worse than fixed-pid's defaults on its own training targets.
 TEST(BaselinesTest, TunedPidIsNeverWorseThanTheDefaultsOnItsTrainingTargets) {
