@@ -2,12 +2,13 @@
 <mujoco model="iris scene">
   <include file="iris.xml"/>
 
-  <!-- Capacity for contacts and the solver's scratch stack, sized to the drone: MuJoCo's
-       defaults (njmax 500, nconmax 100, nstack about 1.28M numbers) make every mjData 13 MB,
-       which a fresh process pays in page faults (about 8 ms per env). Tumbling crashes into the
-       floor and the rooms' obstacles use at most 7 contacts, 28 constraint rows and 346 stack
-       numbers (measured on the Clover; this drone has the same capacity, see README.md); a scene that adds bodies may need more (MuJoCo then warns, and the env
-       ends the episode as diverged). -->
+  <!-- Capacity for contacts and the solver's scratch stack, sized to the drone: MuJoCo's defaults
+       (njmax 500, nconmax 100, nstack about 1.28M numbers) make every mjData 13 MB, which a fresh
+       process pays in page faults (about 8 ms per env). Tumbling crashes of the Clover into the floor
+       and the rooms' obstacles use at most 7 contacts, 28 constraint rows and 346 stack numbers
+       (measured); this drone's one box, dropped tumbling on the floor 20 times, used at most 4
+       contacts, 16 rows and 262 numbers (measured). A scene that adds bodies may need more (MuJoCo
+       then warns, and the env ends the episode as diverged). -->
   <size njmax="100" nconmax="25" nstack="50000"/>
 
   <statistic center="2.5 2.5 1" extent="8"/>
