@@ -76,16 +76,16 @@ airpilot_tests(planning_test DEPS airpilot_planning
   SOURCES agents/planning/grid_astar_test.cc agents/planning/occupancy_grid_test.cc
       agents/planning/path_tools_test.cc agents/planning/planner_params_test.cc
       agents/planning/planner_test.cc)
-# The shipped airframe folders (models/airframes/): as data, in bare MuJoCo and the TOML reader,
-# and flown through the config (model.airframe).
-airpilot_tests(airframes_test DEPS airpilot_config mujoco::mujoco tomlplusplus::tomlplusplus
-  SOURCES models/airframes/airframe_data_test.cc models/airframes/airframe_flight_test.cc)
+# The shipped airframe folders (models/airframes/) as data, in bare MuJoCo.
+airpilot_tests(airframes_test DEPS mujoco::mujoco
+  SOURCES models/airframes/airframe_data_test.cc)
 airpilot_tests(config_test DEPS airpilot_config
   SOURCES experiments/config/config_loader_test.cc experiments/config/edit_distance_test.cc
       experiments/config/data_paths_test.cc experiments/config/env_setup_test.cc
       experiments/config/toml_parse_test.cc
       experiments/config/toml_writer_test.cc
-      experiments/config/controllers_test.cc experiments/config/run_checks_test.cc)
+      experiments/config/controllers_test.cc experiments/config/run_checks_test.cc
+      experiments/config/airframe_flight_test.cc)
 airpilot_tests(hdf5_test DEPS airpilot_hdf5
   SOURCES experiments/hdf5/h5_test.cc)
 airpilot_tests(run_test DEPS airpilot_run

@@ -48,7 +48,7 @@ TEST_EXTRA = {"agents/ppo": ["envs/pendulum"]}
 
 # System headers that only some layers may use: MuJoCo, GL and the file/CLI libraries.
 EXTERNAL = {
-    "mujoco/": ["envs", "experiments", "python"],
+    "mujoco/": ["envs", "experiments", "python", "models"],  # models/: MuJoCo only (DESIGN.md)
     "GL/": ["envs/render"],
     "EGL/": ["envs/render"],
     "png.h": ["envs/render"],
