@@ -80,7 +80,8 @@ airpilot_tests(planning_test DEPS airpilot_planning
 airpilot_tests(airframes_test DEPS mujoco::mujoco
   SOURCES models/airframes/airframe_data_test.cc)
 airpilot_tests(config_test DEPS airpilot_config
-  SOURCES experiments/config/config_loader_test.cc experiments/config/edit_distance_test.cc
+  SOURCES experiments/config/airframe_loader_test.cc experiments/config/config_loader_test.cc
+      experiments/config/edit_distance_test.cc
       experiments/config/data_paths_test.cc experiments/config/env_setup_test.cc
       experiments/config/toml_parse_test.cc
       experiments/config/toml_writer_test.cc
