@@ -1,6 +1,6 @@
 // Each shipped airframe flown through the gym, chosen by config only (model.airframe): the hover
 // thrust at the hover keyframe, a cascade step response, the allocation round trip with the
-// airframe's own geometry, and every scene loading with it.
+// airframe's own geometry, a yaw turn, and every scene loading with it.
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
@@ -95,6 +95,19 @@ TEST_P(AirframeFlightTest, OneMetreStepOfTheCascadeSettles) {
   EXPECT_GT(max_x, 0.97);
   EXPECT_LT((env.position() - Vector3d(1, 0, 1)).norm(), 0.03);
   EXPECT_LT(env.velocity().norm(), 0.05);
+}
+
+// Yaw through the airframe's spins and moment constant: a quarter turn is reached, the right way.
+TEST_P(AirframeFlightTest, YawSetpointIsReachedWithTheRightSign) {
+  EnvConfig c = PositionConfig(GetParam());
+  c.task.yaw = M_PI / 2;  // ENU: nose north
+  DroneEnv env(LoadModel(c), c, 1);
+  std::vector<float> obs(env.observation_size());
+  env.Reset(obs.data());
+  Fly(env, {0.0f, 0.0f, 1.0f}, 6.0, [](const DroneEnv&) { return 0.0; });
+  const Vector3d nose = env.attitude() * Vector3d::UnitX();
+  EXPECT_NEAR(std::atan2(nose.y(), nose.x()), M_PI / 2, 0.03);
+  EXPECT_LT((env.position() - Vector3d(0, 0, 1)).norm(), 0.05);
 }
 
 // The allocator's geometry is the airframe's rotor sites (FRD, from the centre of mass), in PX4's
