@@ -140,7 +140,7 @@ def main():
     print("|---|---|---|---|---|")
     print(f"| `--lockstep` + fly (paper-pid leg, settled: {lock['settled']}), per wall s | "
           f"{lock['sim_s']:.2f} | {lock['wall_s']:.2f} | {lock['sim_s'] / lock['wall_s']:.1f}x "
-          "| >= 20x |")
+          "| none (fly's 1.2 s of setpoint stream before OFFBOARD is wall time) |")
     print(f"| the same, per CPU s of sitl + fly ({lock['cpu_s_both']:.3f} s; sitl alone "
           f"{lock['cpu_s_sitl']:.3f} s) | {lock['sim_s']:.2f} | | "
           f"{lock['sim_s'] / lock['cpu_s_both']:.0f}x | >= 20x |")

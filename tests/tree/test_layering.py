@@ -30,9 +30,10 @@ ALLOWED = {
     # room; the fly bridge and the sitl vehicle will add common, envs and the controllers).
     "mavlink": [],
     "mavlink/sitl": ["common", "envs/core", "envs/control", "envs/disturbances", "envs", "mavlink"],
-    # The fly bridge: the env's observation code and the controllers' interface.
+    # The fly bridge: the env's observation code, the controllers' interface and the planner's
+    # waypoint logic (the one NextWaypoint that `airpilot mission` uses too).
     "mavlink/fly": ["common", "envs/core", "envs/control", "envs/disturbances", "envs",
-                    "agents/baselines", "mavlink"],
+                    "agents/baselines", "agents/planning", "mavlink"],
 }
 BELOW_EXPERIMENTS = ["common", "envs", "agents"]
 EXPERIMENT_ROOMS = ["config", "hdf5", "run", "results", "sweep", "cli"]  # bottom up
