@@ -48,7 +48,7 @@ def small_stack_scene(tmp_path):
     stack inside mj_step, a MuJoCo error ("Stack overflow"). In tmp_path/model/."""
     folder = tmp_path / "model"
     folder.mkdir()
-    models = os.path.join(ROOT, "models", "clover4")
+    models = os.path.join(ROOT, "models", "airframes", "clover4")
     with open(os.path.join(models, "scene.xml")) as f:
         scene = f.read()
     assert 'nstack="50000"' in scene
@@ -58,6 +58,24 @@ def small_stack_scene(tmp_path):
     assert 'mass="1.5"' in drone
     (folder / "clover4.xml").write_text(drone.replace('mass="1.5"', 'mass="22.5"', 1))
     return str(folder / "scene.xml")
+
+
+@pytest.fixture
+def airframe_copy(tmp_path):
+    """copy(name, toml={old: new}, mjcf={old: new}): models/airframes/clover4 copied to
+    tmp_path/name with each `old` of its airframe.toml and its MJCF replaced once (each must be
+    there); returns the folder, for model.airframe_dir."""
+    def copy(name, toml=None, mjcf=None):
+        folder = tmp_path / name
+        shutil.copytree(os.path.join(ROOT, "models", "airframes", "clover4"), folder)
+        for file, edits in (("airframe.toml", toml or {}), ("clover4.xml", mjcf or {})):
+            text = (folder / file).read_text()
+            for old, new in edits.items():
+                assert old in text, (file, old)
+                text = text.replace(old, new, 1)
+            (folder / file).write_text(text)
+        return folder
+    return copy
 
 
 @pytest.fixture(autouse=True)

@@ -30,9 +30,10 @@ ALLOWED = {
     # room; the fly bridge and the sitl vehicle will add common, envs and the controllers).
     "mavlink": [],
     "mavlink/sitl": ["common", "envs/core", "envs/control", "envs/disturbances", "envs", "mavlink"],
-    # The fly bridge: the env's observation code and the controllers' interface.
+    # The fly bridge: the env's observation code, the controllers' interface and the planner's
+    # waypoint logic (the one NextWaypoint that `airpilot mission` uses too).
     "mavlink/fly": ["common", "envs/core", "envs/control", "envs/disturbances", "envs",
-                    "agents/baselines", "mavlink"],
+                    "agents/baselines", "agents/planning", "mavlink"],
 }
 BELOW_EXPERIMENTS = ["common", "envs", "agents"]
 EXPERIMENT_ROOMS = ["config", "hdf5", "run", "results", "sweep", "cli"]  # bottom up
@@ -50,7 +51,7 @@ TEST_EXTRA = {"agents/ppo": ["envs/pendulum"]}
 
 # System headers that only some layers may use: MuJoCo, GL and the file/CLI libraries.
 EXTERNAL = {
-    "mujoco/": ["envs", "experiments", "python"],
+    "mujoco/": ["envs", "experiments", "python", "models"],  # models/: MuJoCo only (DESIGN.md)
     "GL/": ["envs/render"],
     "EGL/": ["envs/render"],
     "png.h": ["envs/render"],
