@@ -315,13 +315,54 @@ struct StatusText {
   }
 };
 
+// The gym's mocap ground truth (airpilot sitl --mocap; docs/mavlink.md) and a motion-capture
+// system's forwarded pose use it with estimator_type = MAV_ESTIMATOR_TYPE_MOCAP.
+struct Odometry {
+  static constexpr uint32_t kId = 331;
+  static constexpr uint8_t kCrcExtra = 91;
+  static constexpr std::string_view kName = "ODOMETRY";
+  uint64_t time_usec = 0;                             // [us]
+  uint8_t frame_id = 0;                               // MAV_FRAME of the pose
+  uint8_t child_frame_id = 0;                         // MAV_FRAME of the velocity and rates
+  float x = 0, y = 0, z = 0;                          // [m]
+  std::array<float, 4> q{1, 0, 0, 0};                 // w, x, y, z
+  float vx = 0, vy = 0, vz = 0;                       // [m/s]
+  float rollspeed = 0, pitchspeed = 0, yawspeed = 0;  // [rad/s]
+  std::array<float, 21> pose_covariance{};            // NaN in [0]: unknown
+  std::array<float, 21> velocity_covariance{};
+  uint8_t reset_counter = 0;
+  uint8_t estimator_type = 0;  // MAV_ESTIMATOR_TYPE
+  int8_t quality = 0;          // [%]; -1 invalid, 0 unknown
+  static constexpr auto Fields() {
+    using O = Odometry;
+    return std::tuple{F("time_usec", &O::time_usec),
+                      F("frame_id", &O::frame_id),
+                      F("child_frame_id", &O::child_frame_id),
+                      F("x", &O::x),
+                      F("y", &O::y),
+                      F("z", &O::z),
+                      F("q", &O::q),
+                      F("vx", &O::vx),
+                      F("vy", &O::vy),
+                      F("vz", &O::vz),
+                      F("rollspeed", &O::rollspeed),
+                      F("pitchspeed", &O::pitchspeed),
+                      F("yawspeed", &O::yawspeed),
+                      F("pose_covariance", &O::pose_covariance),
+                      F("velocity_covariance", &O::velocity_covariance),
+                      Ext("reset_counter", &O::reset_counter),
+                      Ext("estimator_type", &O::estimator_type),
+                      Ext("quality", &O::quality)};
+  }
+};
+
 // Every message of the codec; the registry (codec.h) and the tests iterate over it.
 template <class... M>
 struct MessageList {};
 using AllMessages =
     MessageList<Heartbeat, SysStatus, SystemTime, SetMode, Attitude, AttitudeQuaternion,
                 LocalPositionNed, CommandLong, CommandAck, SetPositionTargetLocalNed,
-                PositionTargetLocalNed, Timesync, ExtendedSysState, StatusText>;
+                PositionTargetLocalNed, Timesync, ExtendedSysState, StatusText, Odometry>;
 
 // Enum values the gym uses (XML; PX4's custom modes: px4_custom_mode.h).
 namespace mav {
@@ -329,7 +370,8 @@ constexpr uint8_t kTypeQuadrotor = 2, kTypeGcs = 6, kTypeOnboardController = 18;
 constexpr uint8_t kAutopilotGeneric = 0, kAutopilotInvalid = 8, kAutopilotPx4 = 12;
 constexpr uint8_t kStateStandby = 3, kStateActive = 4, kStateCritical = 5;
 constexpr uint8_t kModeFlagCustomModeEnabled = 1, kModeFlagSafetyArmed = 128;
-constexpr uint8_t kFrameLocalNed = 1, kFrameBodyNed = 8;
+constexpr uint8_t kFrameLocalNed = 1, kFrameBodyNed = 8, kFrameBodyFrd = 12;
+constexpr uint8_t kEstimatorTypeMocap = 6;  // MAV_ESTIMATOR_TYPE_MOCAP
 constexpr uint16_t kCmdNavLand = 21, kCmdNavTakeoff = 22, kCmdDoSetMode = 176,
                    kCmdComponentArmDisarm = 400, kCmdSetMessageInterval = 511,
                    kCmdRequestMessage = 512;

@@ -201,6 +201,10 @@ void WriteFlightFile(const FlyOptions& o, const FlySetup& f, const mavlink::FlyR
     g.SetAttribute("send_failures", static_cast<int64_t>(s.send_failures));
     g.SetAttribute("heartbeats", static_cast<int64_t>(r.heartbeats));
     g.SetAttribute("telemetry", static_cast<int64_t>(r.telemetry));
+    g.SetAttribute("mocap", static_cast<int64_t>(r.mocap));
+    // What the leg metrics and the trajectory were taken from (FlyReport::mocap_samples).
+    g.SetAttribute("metrics_source", r.MetricsSource());
+    g.SetAttribute("mocap_samples", int64_t{r.mocap_samples});
     g.SetAttribute("setpoints_sent", static_cast<int64_t>(r.setpoints_sent));
     g.SetAttribute("commands_sent", static_cast<int64_t>(r.commands_sent));
     g.SetAttribute("control_steps", static_cast<int64_t>(r.latency_s.size()));
@@ -325,7 +329,10 @@ int RunFly(const FlyOptions& o, const CLI::App& cmd) {
           .EndObject();
     }
     WriteFields(j, SummaryFields(), summary);
-    j.Value("wall_s", r.wall_s).BeginArray("per_leg");
+    j.Value("wall_s", r.wall_s)
+        .Value("metrics_source", r.MetricsSource())
+        .Value("mocap_samples", r.mocap_samples)
+        .BeginArray("per_leg");
     for (const LegMetrics& leg : r.legs) {
       j.BeginObject();
       WriteFields(j, LegFields(), leg);
@@ -348,6 +355,7 @@ int RunFly(const FlyOptions& o, const CLI::App& cmd) {
         .Value("send_failures", static_cast<long>(s.send_failures))
         .Value("heartbeats", static_cast<long>(r.heartbeats))
         .Value("telemetry", static_cast<long>(r.telemetry))
+        .Value("mocap", static_cast<long>(r.mocap))
         .Value("setpoints_sent", static_cast<long>(r.setpoints_sent))
         .Value("commands_sent", static_cast<long>(r.commands_sent))
         .Value("control_steps", static_cast<long>(r.latency_s.size()))

@@ -38,6 +38,7 @@ struct SitlOptions {
   std::string gcs;  // "": no second link
   double speed = 1.0;
   bool lockstep = false;
+  bool mocap = false;   // ODOMETRY (MOCAP) of the true state after every physics step
   double duration = 0;  // simulated seconds; 0: until a signal
 };
 
@@ -113,6 +114,7 @@ int RunSitl(const SitlOptions& o) {
                                config.task.agent_rate_hz,
                                static_cast<uint64_t>(config.vec_env.seed));
   if (links.size() > 1) vehicle.AddLink(mavlink::LinkMode::kSitlGcs);
+  vehicle.set_mocap(o.mocap);
 
   // The line a client waits for (stderr, so that --json's stdout stays one object).
   // Home (the local frame's origin) in the arena's ENU: `airpilot fly --origin` takes it.
@@ -281,6 +283,9 @@ void RegisterSitlCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--speed", options->speed, "F x real time (default 1)")->type_name("F");
   cmd->add_flag("--lockstep", options->lockstep,
                 "advance one agent period per setpoint received (the gym's extension)");
+  cmd->add_flag("--mocap", options->mocap,
+                "send the true state as ODOMETRY (MAV_ESTIMATOR_TYPE_MOCAP) after every physics "
+                "step, as a motion-capture system would (the gym's extension)");
   cmd->add_option("--duration", options->duration, "simulated seconds (default: until SIGINT)")
       ->type_name("S");
   cmd->callback(

@@ -129,6 +129,13 @@ void FlyBridge::Handle(const Packet& p) {
     attitude_at_ = Now();
     ++attitude_count_;
     ++report_.telemetry;
+  } else if (const auto o = Decode<Odometry>(p)) {
+    if (o->estimator_type == mav::kEstimatorTypeMocap && o->frame_id == mav::kFrameLocalNed &&
+        o->child_frame_id == mav::kFrameBodyFrd) {
+      ++report_.mocap;
+      if (mocap_.size() >= 4096) mocap_.erase(mocap_.begin());  // a step never came to take them
+      mocap_.push_back(*o);
+    }
   } else if (const auto ack = Decode<CommandAck>(p)) {
     if (pending_command_ && ack->command == *pending_command_ && ack->result != kResultInProgress) {
       ack_result_ = ack->result;
@@ -259,6 +266,31 @@ void FlyBridge::Hold(bool zero_velocity) {
   streaming_ = false;
 }
 
+std::optional<FlyBridge::Judged> FlyBridge::JudgeStep() {
+  const int64_t at_us = static_cast<int64_t>(position_->time_boot_ms) * 1000;
+  auto truth = mocap_.end();
+  for (auto it = mocap_.begin(); it != mocap_.end(); ++it) {
+    if (std::llabs(static_cast<int64_t>(it->time_usec) - at_us) <= kMocapMatchUs) truth = it;
+  }
+  if (truth == mocap_.end()) {
+    ++report_.telemetry_samples;
+    return std::nullopt;
+  }
+  Judged j{MeasurementOf(*truth, params_.origin), 0.0};
+  // As the env's: the largest tilt of the period's physics steps, each taken at its start (the
+  // previous step's truth included, this one's not); a single sample: its own.
+  bool any = false;
+  for (auto it = mocap_.begin(); it != truth; ++it) {
+    if (it->time_usec >= truth->time_usec) continue;
+    j.max_tilt_deg = std::max(j.max_tilt_deg, TiltDeg(MeasurementOf(*it, params_.origin)));
+    any = true;
+  }
+  if (!any) j.max_tilt_deg = TiltDeg(j.state);
+  mocap_.erase(mocap_.begin(), truth);  // the truth starts the next period
+  ++report_.mocap_samples;
+  return j;
+}
+
 void FlyBridge::RecordSample(const disturbances::Measurement& meas) {
   TrajectorySample x;
   x.time_s = (position_->time_boot_ms - leg_start_ms_) * 1e-3;
@@ -286,10 +318,11 @@ void FlyBridge::FlyLeg() {
                    " as the flight begins: nothing was flown (is --origin right?)",
                true};
   }
-  control_.Begin(meas);
+  std::optional<Judged> judged = JudgeStep();
+  control_.Begin(meas, judged ? judged->state.position : meas.position);
   leg_begun_ = true;
   leg_start_ms_ = position_->time_boot_ms;
-  RecordSample(meas);
+  RecordSample(judged ? judged->state : meas);
   log_((mission ? "mission of " + std::to_string(waypoints.size() - 1) + " waypoints from "
                 : "leg from ") +
        Point(meas.position) + " to " +
@@ -315,8 +348,11 @@ void FlyBridge::FlyLeg() {
         [&] { return position_->time_boot_ms >= next_ms && attitude_->time_boot_ms >= next_ms; },
         1e9, "", true);
     meas = MeasurementOf(*position_, *attitude_, params_.origin);
-    const bool settled = control_.Update(meas);
-    RecordSample(meas);
+    judged = JudgeStep();
+    const bool settled = judged
+                             ? control_.Update(meas, judged->state.position, judged->max_tilt_deg)
+                             : control_.Update(meas);
+    RecordSample(judged ? judged->state : meas);
     if (!control_.InsideArena(meas.position)) {
       throw Stop{"the vehicle left the arena (task.arena_min/max) at " + Point(meas.position),
                  true};

@@ -75,12 +75,24 @@ struct FlyReport {
   int sysid = 0;     // the vehicle's
   std::string mode;  // its last reported mode
   uint64_t heartbeats = 0, telemetry = 0, setpoints_sent = 0, commands_sent = 0;
+  // The leg's samples (its start and each control step) judged on a mocap ground truth: an
+  // ODOMETRY with estimator_type MAV_ESTIMATOR_TYPE_MOCAP stamped within kMocapMatchUs of the
+  // step's LOCAL_POSITION_NED (its position, velocity, attitude for the metrics and the
+  // trajectory; the largest tilt of the mocap samples since the previous step); the others on
+  // the telemetry. The controller always sees the telemetry.
+  int mocap_samples = 0, telemetry_samples = 0;
+  std::string MetricsSource() const {
+    return mocap_samples == 0 ? "telemetry" : telemetry_samples == 0 ? "mocap" : "mixed";
+  }
+  uint64_t mocap = 0;             // ODOMETRY (MOCAP) received
   std::vector<double> latency_s;  // per control step: LOCAL_POSITION_NED received -> setpoint sent
   double wall_s = 0.0;
 };
 
 class FlyBridge {
  public:
+  // An ODOMETRY (MOCAP) judges a step when stamped this close to its time_boot_ms (its ms).
+  static constexpr int64_t kMocapMatchUs = 500;
   // `stop` is read between packets: non-zero (a signal number) ends the flight with the hold.
   // `log` gets one line per step of the protocol and each STATUSTEXT (for stderr).
   FlyBridge(const FlyParams& params, Link& link, agents::Controller& controller,
@@ -104,6 +116,14 @@ class FlyBridge {
                  bool hold);
   void Hold(bool zero_velocity);
   void FlyLeg();
+  // The step's ground truth (ODOMETRY MOCAP at the telemetry's time) and the period's largest
+  // tilt among the mocap samples since the previous step (else the truth's own tilt); counts
+  // the sample's source; samples before the truth's are dropped.
+  struct Judged {
+    disturbances::Measurement state;
+    double max_tilt_deg;
+  };
+  std::optional<Judged> JudgeStep();
   void RecordSample(const disturbances::Measurement& meas);
 
   FlyParams params_;
@@ -126,6 +146,7 @@ class FlyBridge {
   std::optional<Attitude> attitude_;
   double position_at_ = 0, attitude_at_ = 0;
   uint64_t position_count_ = 0, attitude_count_ = 0;
+  std::vector<Odometry> mocap_;  // ODOMETRY (MOCAP) since the previous step's, oldest first
   std::optional<uint16_t> pending_command_;
   std::optional<uint8_t> ack_result_;
 

@@ -22,6 +22,15 @@ disturbances::Measurement MeasurementOf(const LocalPositionNed& l, const Attitud
   return m;
 }
 
+disturbances::Measurement MeasurementOf(const Odometry& o, const Eigen::Vector3d& origin) {
+  disturbances::Measurement m;
+  m.position = origin + frames::NedToEnu(Eigen::Vector3d(o.x, o.y, o.z));
+  m.velocity = frames::NedToEnu(Eigen::Vector3d(o.vx, o.vy, o.vz));
+  m.attitude = frames::NedFrdToEnuFlu(Eigen::Quaterniond(o.q[0], o.q[1], o.q[2], o.q[3]));
+  m.body_rates = frames::FrdToFlu(Eigen::Vector3d(o.rollspeed, o.pitchspeed, o.yawspeed));
+  return m;
+}
+
 SetPositionTargetLocalNed SetpointMessage(const TaskSetpoint& sp, const Eigen::Vector3d& origin,
                                           uint32_t time_boot_ms, uint8_t target_system,
                                           uint8_t target_component) {
@@ -61,13 +70,15 @@ FlyControl::FlyControl(const TaskParams& task, const Eigen::Vector3d& target)
   leg_.Configure(task_.settle_steps, task_.tolerance, dt_);
 }
 
-void FlyControl::Begin(const disturbances::Measurement& meas) {
+void FlyControl::Begin(const disturbances::Measurement& meas,
+                       const Eigen::Vector3d& judged_position) {
   meas_ = meas;
+  judged_position_ = judged_position;
   error_integral_.setZero();
   pe_integral_ = 0.0;
   gains_ = {};
   leg_index_ = 0;
-  leg_.Begin(leg_index_, meas.position, target_);
+  leg_.Begin(leg_index_, judged_position, target_);
   WriteTaskObservation(modes_.observation, target_, meas_, error_integral_, pe_integral_,
                        observation_.data());
 }
@@ -84,9 +95,11 @@ TaskSetpoint FlyControl::Act(agents::Controller& controller, float* action, uint
   return TaskActionSetpoint(task_, modes_, action, meas_, target_, error_integral_, gains_, flags);
 }
 
-bool FlyControl::Update(const disturbances::Measurement& meas) {
+bool FlyControl::Update(const disturbances::Measurement& meas,
+                        const Eigen::Vector3d& judged_position, double judged_tilt_deg) {
   meas_ = meas;
-  const bool settled = leg_.Update(meas.position, TiltDeg(meas), 0.0);
+  judged_position_ = judged_position;
+  const bool settled = leg_.Update(judged_position, judged_tilt_deg, 0.0);
   IntegrateTaskError(target_, meas.position, dt_, task_.integral_limit, error_integral_,
                      pe_integral_);
   WriteTaskObservation(modes_.observation, target_, meas_, error_integral_, pe_integral_,
@@ -96,7 +109,7 @@ bool FlyControl::Update(const disturbances::Measurement& meas) {
 
 void FlyControl::SetTarget(const Eigen::Vector3d& target) {
   target_ = target;
-  leg_.Begin(++leg_index_, meas_.position, target_);
+  leg_.Begin(++leg_index_, judged_position_, target_);
   error_integral_.setZero();
   pe_integral_ = 0.0;
   WriteTaskObservation(modes_.observation, target_, meas_, error_integral_, pe_integral_,

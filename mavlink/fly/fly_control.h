@@ -24,6 +24,9 @@ namespace airpilot::mavlink {
 // the local frame's origin (PX4's EKF origin) lies in the arena (ENU m).
 disturbances::Measurement MeasurementOf(const LocalPositionNed& position, const Attitude& attitude,
                                         const Eigen::Vector3d& origin);
+// The state an ODOMETRY gives (NED / body FRD, as MAV_FRAME_LOCAL_NED / MAV_FRAME_BODY_FRD), in
+// the env's frames; `origin` as above.
+disturbances::Measurement MeasurementOf(const Odometry& odometry, const Eigen::Vector3d& origin);
 // The setpoint as PX4 takes it, to target_system / target_component.
 SetPositionTargetLocalNed SetpointMessage(const TaskSetpoint& sp, const Eigen::Vector3d& origin,
                                           uint32_t time_boot_ms, uint8_t target_system,
@@ -36,13 +39,21 @@ class FlyControl {
   FlyControl(const TaskParams& task, const Eigen::Vector3d& target);
 
   // The leg begins at `meas` (the env's Reset: integrals zero, its first observation).
-  void Begin(const disturbances::Measurement& meas);
+  // The leg's metrics judge `judged_position` (a ground truth: mocap), the observation `meas`.
+  void Begin(const disturbances::Measurement& meas) { Begin(meas, meas.position); }
+  void Begin(const disturbances::Measurement& meas, const Eigen::Vector3d& judged_position);
   // The controller's action on the current observation -> the setpoint; the action into
   // `action` (kActionSize values), kActionInvalid / kActionClipped into `flags`.
   TaskSetpoint Act(agents::Controller& controller, float* action, uint32_t& flags);
   // One agent period later, at `meas`: the leg's bookkeeping (true on the step it settles), the
   // integrals and the next observation, in the env's order.
-  bool Update(const disturbances::Measurement& meas);
+  // The leg's bookkeeping on `judged_position` and `judged_tilt_deg` (the period's largest tilt)
+  // where a ground truth gives them, else on `meas` itself.
+  bool Update(const disturbances::Measurement& meas) {
+    return Update(meas, meas.position, TiltDeg(meas));
+  }
+  bool Update(const disturbances::Measurement& meas, const Eigen::Vector3d& judged_position,
+              double judged_tilt_deg);
   // A new leg toward `target` from the current measurement, its integrals zero, and its
   // observation (the env's SetTarget: what a mission does at each next waypoint).
   void SetTarget(const Eigen::Vector3d& target);
@@ -67,6 +78,7 @@ class FlyControl {
   LegTracker leg_;
   int leg_index_ = 0;
   disturbances::Measurement meas_;
+  Eigen::Vector3d judged_position_ = Eigen::Vector3d::Zero();  // where the leg's metrics are
   Eigen::Vector3d error_integral_ = Eigen::Vector3d::Zero();
   double pe_integral_ = 0.0;
   PidGains gains_;

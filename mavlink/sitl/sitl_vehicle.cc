@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "envs/frames.h"
@@ -75,6 +76,8 @@ void SitlVehicle::Handle(const Packet& p, std::vector<Frame>* out, int link) {
   endpoint_.Reply(ack, out, link);
   // The new state at once, before any step: a client (`airpilot fly --sitl-reset`) starts its
   // leg from it, as the env's first observation is that of its reset.
+  // With --mocap the truth first: a client that waits for the telemetry has it by then.
+  if (mocap_) endpoint_.Reply(Mocap(), out, link);
   for (uint32_t id : {LocalPositionNed::kId, Attitude::kId, AttitudeQuaternion::kId}) {
     SendNow(id, out, link);
   }
@@ -100,6 +103,36 @@ VehicleTelemetry SitlVehicle::Telemetry() const {
   t.rates_frd = {static_cast<float>(w.x()), static_cast<float>(w.y()), static_cast<float>(w.z())};
   t.landed = m.position.z() - home_.z() < kLandedHeight && m.velocity.norm() < 0.2;
   return t;
+}
+
+Odometry SitlVehicle::Mocap() const {
+  Odometry o;
+  o.time_usec = static_cast<uint64_t>(std::llround(time() * 1e6));
+  o.frame_id = mav::kFrameLocalNed;
+  o.child_frame_id = mav::kFrameBodyFrd;
+  const Eigen::Vector3d p = frames::EnuToNed(drone_->position() - home_);
+  const Eigen::Vector3d v = frames::EnuToNed(drone_->velocity());
+  const Eigen::Quaterniond q = frames::EnuFluToNedFrd(drone_->attitude());
+  // A free joint's angular velocity (qvel[3..5]) is in the body frame: FLU.
+  const Eigen::Vector3d w = frames::FluToFrd(
+      Eigen::Vector3d(drone_->data()->qvel + drone_->quadrotor_model().ids().qvel_adr + 3));
+  o.x = static_cast<float>(p.x());
+  o.y = static_cast<float>(p.y());
+  o.z = static_cast<float>(p.z());
+  o.q = {static_cast<float>(q.w()), static_cast<float>(q.x()), static_cast<float>(q.y()),
+         static_cast<float>(q.z())};
+  o.vx = static_cast<float>(v.x());
+  o.vy = static_cast<float>(v.y());
+  o.vz = static_cast<float>(v.z());
+  o.rollspeed = static_cast<float>(w.x());
+  o.pitchspeed = static_cast<float>(w.y());
+  o.yawspeed = static_cast<float>(w.z());
+  // Covariances unknown (NaN first, as common.xml asks); the simulator's truth is exact.
+  o.pose_covariance[0] = std::numeric_limits<float>::quiet_NaN();
+  o.velocity_covariance[0] = std::numeric_limits<float>::quiet_NaN();
+  o.estimator_type = mav::kEstimatorTypeMocap;
+  o.quality = 100;
+  return o;
 }
 
 void SitlVehicle::FlyMode() {
@@ -143,6 +176,10 @@ void SitlVehicle::FlyMode() {
 DroneStepResult SitlVehicle::SubStep(std::span<std::vector<Frame>* const> outs) {
   FlyMode();
   const DroneStepResult r = drone_->Step();
+  if (mocap_) {  // before the step's telemetry: a client that waits for that has the truth
+    const Odometry o = Mocap();
+    for (size_t i = 0; i < outs.size(); ++i) endpoint_.Reply(o, outs[i], static_cast<int>(i));
+  }
   endpoint_.Tick(time(), Telemetry(), outs);
   return r;
 }

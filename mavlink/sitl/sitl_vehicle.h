@@ -69,6 +69,14 @@ class SitlVehicle {
     std::vector<Frame>* outs[] = {out};
     return Step(outs);
   }
+  // The gym's mocap ground truth (`airpilot sitl --mocap`, docs/mavlink.md): after every
+  // physics step (and at a reset) ODOMETRY with estimator_type MAV_ESTIMATOR_TYPE_MOCAP on every
+  // link, carrying the drone's TRUE state (not the sensors'): position from home and velocity in
+  // MAV_FRAME_LOCAL_NED, attitude body FRD -> NED, body rates in MAV_FRAME_BODY_FRD, stamped with
+  // the vehicle's time at the step's end (time_usec). What a motion-capture system forwarding its
+  // pose gives a lab's real drone.
+  void set_mocap(bool on) { mocap_ = on; }
+  Odometry Mocap() const;  // the true state as that ODOMETRY
   int steps_per_period() const { return steps_per_period_; }
   double physics_dt() const;
 
@@ -92,6 +100,7 @@ class SitlVehicle {
   Rng rng_;  // the drone's per-episode randomisation at a reset
   double time_offset_ = 0;
   int steps_per_period_ = 1;
+  bool mocap_ = false;
 };
 
 }  // namespace airpilot::mavlink

@@ -213,6 +213,40 @@ def test_fly_against_lockstep_sitl_flies_the_leg_eval_flies(airpilot, trained_po
     assert stats["latency_ms_max"] >= stats["latency_ms_median"] >= 0
 
 
+@pytest.mark.parametrize("controller", ["paper-pid", "airpilot"])
+def test_fly_against_lockstep_mocap_sitl_judges_the_leg_as_eval(airpilot, trained_policy,
+                                                              lockstep_flight, controller):
+    # `sitl --mocap` sends the true state as ODOMETRY (MOCAP) after every physics step; fly
+    # judges the leg on it (the controller still on the telemetry): eval's metrics to float32.
+    args = [*policy_args(controller, trained_policy), "--target", "5,5,1.5", "--json"]
+    r, _ = fly_against_sitl(airpilot, args, ["--lockstep", "--mocap", "--json"])
+    assert r.returncode == 0, r.stderr
+    flown = json.loads(r.stdout)
+    e = run(airpilot, "eval", *policy_args(controller, trained_policy), "--target", "5,5,1.5",
+            "--episodes", "1", "--json")
+    assert e.returncode == 0, e.stderr
+    leg, ref = flown["per_leg"][0], json.loads(e.stdout)["per_leg"][0]
+    assert flown["completed"] is True and flown["metrics_source"] == "mocap", flown
+    steps = round(ref["duration_s"] * 25)
+    assert flown["mocap_samples"] == steps + 1  # the leg's start and every control step
+    assert flown["link_stats"]["mocap"] >= steps * 20  # one per physics step (2 ms)
+    # The controller flew on the same telemetry as without --mocap: the same flight.
+    telemetry, _ = lockstep_flight(controller)
+    assert leg["settling_time_s"] == telemetry["per_leg"][0]["settling_time_s"]
+    assert leg["settled"] and ref["settled"]
+    assert leg["settling_time_s"] == ref["settling_time_s"]
+    assert leg["duration_s"] == ref["duration_s"]
+    for key in ["distance_m", "effective_speed_mps"]:
+        assert leg[key] == pytest.approx(ref[key], rel=1e-12), key
+    # The wire's float32 NED position from home (|x| < 8 m: half an ulp <= 4.8e-7 m per axis):
+    # a distance to the target within 1e-6 m of eval's double one.
+    for key in ["nav_error_m", "final_error_m", "overshoot_m"]:
+        assert leg[key] == pytest.approx(ref[key], rel=0, abs=1e-6), (key, leg[key], ref[key])
+    # The largest tilt of the period's physics steps, as the env takes it, from the float32
+    # quaternion (each component to 6e-8 relative): relative 1e-6.
+    assert leg["max_tilt_deg"] == pytest.approx(ref["max_tilt_deg"], rel=1e-6, abs=1e-9)
+
+
 def test_fly_against_real_time_sitl_settles_as_fast_as_against_lockstep(airpilot, trained_policy,
                                                                         lockstep_flight):
     # Issue 25 §4: the trained policy flown against `sitl --speed 1` settles, its EffectiveSpeed
