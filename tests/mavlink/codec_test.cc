@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <string>
@@ -136,6 +137,14 @@ TEST(MavlinkCodec, TablesGiveTheWireOrderAndLengthsOfTheReference) {
   EXPECT_EQ(offset(StatusText::kId, "text"), 1);
   EXPECT_EQ(offset(StatusText::kId, "chunk_seq"), 53);
   EXPECT_EQ(offset(Timesync::kId, "target_system"), 16);
+  // ODOMETRY: by size (uint64, floats and their arrays, then the uint8s), extensions last.
+  EXPECT_EQ(offset(Odometry::kId, "x"), 8);
+  EXPECT_EQ(offset(Odometry::kId, "q"), 20);
+  EXPECT_EQ(offset(Odometry::kId, "velocity_covariance"), 144);
+  EXPECT_EQ(offset(Odometry::kId, "frame_id"), 228);
+  EXPECT_EQ(offset(Odometry::kId, "child_frame_id"), 229);
+  EXPECT_EQ(offset(Odometry::kId, "estimator_type"), 231);
+  EXPECT_EQ(offset(Odometry::kId, "quality"), 232);
   struct Lengths {
     uint32_t id;
     int base, max;
@@ -153,14 +162,15 @@ TEST(MavlinkCodec, TablesGiveTheWireOrderAndLengthsOfTheReference) {
                            {85, 51, 51},
                            {111, 16, 18},
                            {245, 2, 2},
-                           {253, 51, 54}}) {
+                           {253, 51, 54},
+                           {331, 230, 233}}) {
     const MessageInfo* info = FindMessage(l.id);
     ASSERT_NE(info, nullptr) << l.id;
     EXPECT_EQ(info->base_length, l.base) << info->name;
     EXPECT_EQ(info->max_length, l.max) << info->name;
   }
-  EXPECT_EQ(Messages().size(), 14u);
-  EXPECT_EQ(FindMessage(331), nullptr);  // ODOMETRY: not in the codec
+  EXPECT_EQ(Messages().size(), 15u);
+  EXPECT_EQ(FindMessage(33), nullptr);  // GLOBAL_POSITION_INT: not in the codec
 }
 
 TEST(MavlinkCodec, CrcExtraOfEveryTableEqualsTheReference) {
@@ -179,6 +189,46 @@ TEST(MavlinkCodec, CrcExtraOfEveryTableEqualsTheReference) {
   EXPECT_EQ(ComputeCrcExtra<Timesync>(), 34);
   EXPECT_EQ(ComputeCrcExtra<ExtendedSysState>(), 130);
   EXPECT_EQ(ComputeCrcExtra<StatusText>(), 83);
+  EXPECT_EQ(ComputeCrcExtra<Odometry>(), 91);
+}
+
+TEST(MavlinkCodec, OdometryRoundTripsItsMocapFieldsAndExtensions) {
+  Odometry o;
+  o.time_usec = 12'345'678'901ull;
+  o.frame_id = mav::kFrameLocalNed;
+  o.child_frame_id = mav::kFrameBodyFrd;
+  o.x = 1.5f;
+  o.y = -2.25f;
+  o.z = -1.5f;
+  o.q = {0.5f, 0.5f, -0.5f, 0.5f};
+  o.vx = 0.125f;
+  o.yawspeed = -0.75f;
+  o.pose_covariance[0] = std::numeric_limits<float>::quiet_NaN();
+  o.velocity_covariance[20] = 3.0f;
+  o.estimator_type = mav::kEstimatorTypeMocap;
+  o.quality = -1;
+  const Frame f = Encode(o, 7, 1, 1);
+  EXPECT_EQ(f.size, 12 + 233);  // quality (-1) is the last byte: nothing to strip
+  Parser parser;
+  parser.Push(f.span());
+  Packet p;
+  ASSERT_TRUE(parser.Next(&p));
+  const auto d = Decode<Odometry>(p);
+  ASSERT_TRUE(d.has_value());
+  EXPECT_EQ(d->time_usec, o.time_usec);
+  EXPECT_EQ(d->frame_id, 1);
+  EXPECT_EQ(d->child_frame_id, 12);
+  EXPECT_EQ(d->x, 1.5f);
+  EXPECT_EQ(d->y, -2.25f);
+  EXPECT_EQ(d->z, -1.5f);
+  EXPECT_EQ(d->q, o.q);
+  EXPECT_EQ(d->vx, 0.125f);
+  EXPECT_EQ(d->yawspeed, -0.75f);
+  EXPECT_TRUE(std::isnan(d->pose_covariance[0]));
+  EXPECT_EQ(d->velocity_covariance[20], 3.0f);
+  EXPECT_EQ(d->estimator_type, 6);
+  EXPECT_EQ(d->quality, -1);
+  EXPECT_EQ(d->reset_counter, 0);
 }
 
 TEST(MavlinkCodec, X25CrcOfTheCheckString) {
@@ -190,6 +240,7 @@ TEST(MavlinkCodec, X25CrcOfTheCheckString) {
 
 template <class M>
 void RoundTrip(std::mt19937_64& rng, int version) {
+  if (version == 1 && M::kId > 255) return;  // v1 has one byte for the id (ODOMETRY: 331)
   Parser parser;
   for (int i = 0; i < 200; ++i) {
     const M m = RandomMessage<M>(rng);

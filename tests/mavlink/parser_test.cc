@@ -113,11 +113,11 @@ TEST(MavlinkParser, RejectsASignedPacketAndSkipsItsSignature) {
 }
 
 TEST(MavlinkParser, SkipsUnknownIdsWholeAndCountsThem) {
-  // ODOMETRY (331) as PX4 sends it: not in the codec. Its payload holds a start byte.
-  std::vector<uint8_t> odometry(230, 0);
-  odometry[5] = 0xFD;
-  odometry[6] = 0x05;
-  std::vector<uint8_t> bytes = RawV2(230, 0, 331, 91, odometry);
+  // GLOBAL_POSITION_INT (33) as PX4 sends it: not in the codec. Its payload holds a start byte.
+  std::vector<uint8_t> global(28, 0);
+  global[5] = 0xFD;
+  global[6] = 0x05;
+  std::vector<uint8_t> bytes = RawV2(28, 0, 33, 104, global);
   Append(&bytes, Bytes(Encode(SomeHeartbeat(9), 1, 1, 1)));
   Parser parser;
   parser.Push(bytes);
@@ -129,7 +129,7 @@ TEST(MavlinkParser, SkipsUnknownIdsWholeAndCountsThem) {
 }
 
 TEST(MavlinkParser, AnUnknownFrameInAStreamIsSkippedOnceTheNextFrameStarts) {
-  std::vector<uint8_t> unknown = RawV2(4, 0, 331, 91, {0xFD, 0x10, 0x00, 0x01});
+  std::vector<uint8_t> unknown = RawV2(4, 0, 33, 104, {0xFD, 0x10, 0x00, 0x01});
   Parser parser;
   parser.Push(unknown);
   EXPECT_TRUE(Drain(&parser).empty());  // where it ends is not known yet

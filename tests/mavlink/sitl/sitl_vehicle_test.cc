@@ -7,6 +7,7 @@
 #include <optional>
 #include <vector>
 
+#include "envs/frames.h"
 #include "mavlink/parser.h"
 #include "tests/envs/mujoco_test_support.h"
 #include "tests/mavlink/mavlink_test_support.h"
@@ -151,6 +152,61 @@ TEST_F(SitlVehicleTest, TheResetCommandPutsTheDroneWhereItIsToldAndKeepsItsMode)
   EXPECT_NEAR(l.x, 3, 0.1);
   EXPECT_NEAR(l.y, 4, 0.1);
   EXPECT_NEAR(l.z, -SitlVehicle::kTakeoffAltitude, 0.15);
+}
+
+// `sitl --mocap`: after every physics step the TRUE state (not the sensors') as ODOMETRY
+// (MOCAP, LOCAL_NED / BODY_FRD), stamped with the step's end and sent before its telemetry;
+// without it none.
+TEST_F(SitlVehicleTest, MocapSendsTheTrueStateAfterEveryPhysicsStepBeforeItsTelemetry) {
+  ASSERT_EQ(Command(mav::kCmdComponentArmDisarm, 1), mav::kResultAccepted);
+  ASSERT_EQ(Command(mav::kCmdNavTakeoff), mav::kResultAccepted);
+  Fly(1, false);  // climbing: the measurement (a step older) differs from the truth
+  std::vector<Frame> out;
+  vehicle_->Step(&out);
+  for (const Packet& p : Parse(out)) EXPECT_NE(p.msgid, Odometry::kId) << "without --mocap";
+  vehicle_->set_mocap(true);
+  const double start = vehicle_->time();
+  std::vector<Odometry> odometry;
+  std::optional<LocalPositionNed> position;
+  bool position_after_its_truth = true;
+  for (int k = 0; k < vehicle_->steps_per_period(); ++k) {
+    out.clear();
+    vehicle_->SubStep(&out);
+    const auto packets = Parse(out);
+    ASSERT_FALSE(packets.empty());
+    EXPECT_EQ(packets[0].msgid, Odometry::kId) << "the truth before the step's telemetry";
+    for (const Packet& p : packets) {
+      if (auto o = Decode<Odometry>(p)) odometry.push_back(*o);
+      if (auto l = Decode<LocalPositionNed>(p)) {
+        position = l;
+        position_after_its_truth &=
+            !odometry.empty() && odometry.back().time_usec == uint64_t{l->time_boot_ms} * 1000;
+      }
+    }
+  }
+  ASSERT_EQ(odometry.size(), static_cast<size_t>(vehicle_->steps_per_period()));
+  EXPECT_TRUE(position_after_its_truth);
+  const Odometry& o = odometry.back();
+  EXPECT_EQ(o.time_usec, static_cast<uint64_t>(std::llround(vehicle_->time() * 1e6)));
+  EXPECT_EQ(o.time_usec - odometry.front().time_usec,
+            static_cast<uint64_t>(std::llround((vehicle_->time() - start) * 1e6)) -
+                static_cast<uint64_t>(std::llround(vehicle_->physics_dt() * 1e6)));
+  EXPECT_EQ(o.estimator_type, mav::kEstimatorTypeMocap);
+  EXPECT_EQ(o.frame_id, mav::kFrameLocalNed);
+  EXPECT_EQ(o.child_frame_id, mav::kFrameBodyFrd);
+  // The truth, NED from home, to float32.
+  const Eigen::Vector3d p = vehicle_->drone().position() - home_;  // ENU
+  EXPECT_EQ(o.x, static_cast<float>(p.y()));
+  EXPECT_EQ(o.y, static_cast<float>(p.x()));
+  EXPECT_EQ(o.z, static_cast<float>(-p.z()));
+  EXPECT_EQ(o.vz, static_cast<float>(-vehicle_->drone().velocity().z()));
+  const Eigen::Quaterniond q = frames::EnuFluToNedFrd(vehicle_->drone().attitude());
+  EXPECT_EQ(o.q[0], static_cast<float>(q.w()));
+  EXPECT_EQ(o.q[3], static_cast<float>(q.z()));
+  // Not the telemetry: that is the measurement, taken at the step's start.
+  ASSERT_TRUE(position.has_value());
+  EXPECT_NE(position->z, o.z);
+  EXPECT_NEAR(position->z, o.z, 0.05);  // a step and the sensor noise apart
 }
 
 // The streams leave at their own rates, stamped with the physics step they come from, not
