@@ -198,5 +198,42 @@ TEST(FlyFramesTest, TelemetryFromTheOriginInTheArena) {
   EXPECT_NEAR(TiltDeg(MeasurementOf(l, a, Eigen::Vector3d::Zero())), 30, 1e-4);
 }
 
+// A mocap ground truth (ODOMETRY, NED / body FRD) in the env's frames; a leg judged on it
+// while the observation stays the telemetry's.
+TEST(FlyFramesTest, MocapOdometryFromTheOriginAndALegJudgedOnIt) {
+  Odometry o;
+  o.x = 1;  // north
+  o.y = 2;  // east
+  o.z = -3;
+  o.vy = 0.5f;  // east
+  const Eigen::Quaterniond east = frames::EnuFluToNedFrd(Eigen::Quaterniond::Identity());
+  o.q = {static_cast<float>(east.w()), static_cast<float>(east.x()), static_cast<float>(east.y()),
+         static_cast<float>(east.z())};
+  o.rollspeed = 0.1f;
+  o.pitchspeed = 0.2f;  // FRD right -> FLU left: -0.2
+  const disturbances::Measurement m = MeasurementOf(o, Eigen::Vector3d(10, 0, 0.5));
+  EXPECT_NEAR((m.position - Eigen::Vector3d(12, 1, 3.5)).norm(), 0, 1e-12);
+  EXPECT_NEAR((m.velocity - Eigen::Vector3d(0.5, 0, 0)).norm(), 0, 1e-7);
+  EXPECT_NEAR(m.attitude.angularDistance(Eigen::Quaterniond::Identity()), 0, 1e-6);
+  EXPECT_NEAR((m.body_rates - Eigen::Vector3d(0.1, -0.2, 0)).norm(), 0, 1e-7);
+
+  const TaskParams task = airpilot::testing::TestConfig().task;
+  const Eigen::Vector3d target(1, 1, 1.5);
+  FlyControl judged(task, target), plain(task, target);
+  disturbances::Measurement meas;
+  meas.position = Eigen::Vector3d(0, 0, 1.5);
+  judged.Begin(meas, Eigen::Vector3d(0, 0, 1.5));
+  plain.Begin(meas);
+  meas.position = Eigen::Vector3d(0.5, 0.5, 1.5);
+  judged.Update(meas, Eigen::Vector3d(0.6, 0.6, 1.5), 12.0);
+  plain.Update(meas);
+  EXPECT_EQ(judged.observation(), plain.observation());  // the controller sees the telemetry
+  // The truth's distance, 0.4 * sqrt(2) m from the target, not the telemetry's 0.5 * sqrt(2).
+  EXPECT_NEAR(judged.Metrics().final_error_m, 0.4 * std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(plain.Metrics().final_error_m, 0.5 * std::sqrt(2.0), 1e-12);
+  EXPECT_EQ(judged.Metrics().max_tilt_deg, 12.0);
+  EXPECT_EQ(plain.Metrics().max_tilt_deg, 0.0);
+}
+
 }  // namespace
 }  // namespace airpilot::mavlink
