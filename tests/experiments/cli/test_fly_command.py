@@ -215,10 +215,12 @@ def test_fly_against_lockstep_sitl_flies_the_leg_eval_flies(airpilot, trained_po
 
 @pytest.mark.parametrize("controller", ["paper-pid", "airpilot"])
 def test_fly_against_lockstep_mocap_sitl_judges_the_leg_as_eval(airpilot, trained_policy,
-                                                              lockstep_flight, controller):
+                                                              lockstep_flight, controller,
+                                                              tmp_path):
     # `sitl --mocap` sends the true state as ODOMETRY (MOCAP) after every physics step; fly
     # judges the leg on it (the controller still on the telemetry): eval's metrics to float32.
-    args = [*policy_args(controller, trained_policy), "--target", "5,5,1.5", "--json"]
+    args = [*policy_args(controller, trained_policy), "--target", "5,5,1.5", "--json", "--out",
+            tmp_path / "flight.h5"]
     r, _ = fly_against_sitl(airpilot, args, ["--lockstep", "--mocap", "--json"])
     assert r.returncode == 0, r.stderr
     flown = json.loads(r.stdout)
@@ -245,6 +247,13 @@ def test_fly_against_lockstep_mocap_sitl_judges_the_leg_as_eval(airpilot, traine
     # The largest tilt of the period's physics steps, as the env takes it, from the float32
     # quaternion (each component to 6e-8 relative): relative 1e-6.
     assert leg["max_tilt_deg"] == pytest.approx(ref["max_tilt_deg"], rel=1e-6, abs=1e-9)
+    # --out records the source, and its trajectory is the truth's: one sample per judged step.
+    h5py = pytest.importorskip("h5py")
+    with h5py.File(tmp_path / "flight.h5", "r") as f:
+        (g,) = f["runs"].values()
+        assert g["flight"].attrs["metrics_source"] == "mocap"
+        assert g["flight"].attrs["mocap_samples"] == steps + 1
+        assert g["trajectories/leg_0"].attrs["samples"] == steps + 1
 
 
 def test_fly_against_real_time_sitl_settles_as_fast_as_against_lockstep(airpilot, trained_policy,
