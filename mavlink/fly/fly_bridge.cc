@@ -133,7 +133,7 @@ void FlyBridge::Handle(const Packet& p) {
     if (o->estimator_type == mav::kEstimatorTypeMocap && o->frame_id == mav::kFrameLocalNed &&
         o->child_frame_id == mav::kFrameBodyFrd) {
       ++report_.mocap;
-      if (mocap_.size() >= 4096) mocap_.erase(mocap_.begin());  // a step never came to take them
+      if (mocap_.size() >= 1024) mocap_.pop_front();  // no step came to take them (before a leg)
       mocap_.push_back(*o);
     }
   } else if (const auto ack = Decode<CommandAck>(p)) {

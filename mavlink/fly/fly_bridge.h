@@ -16,6 +16,7 @@
 #include <array>
 #include <atomic>
 #include <chrono>
+#include <deque>
 #include <functional>
 #include <optional>
 #include <string>
@@ -146,7 +147,7 @@ class FlyBridge {
   std::optional<Attitude> attitude_;
   double position_at_ = 0, attitude_at_ = 0;
   uint64_t position_count_ = 0, attitude_count_ = 0;
-  std::vector<Odometry> mocap_;  // ODOMETRY (MOCAP) since the previous step's, oldest first
+  std::deque<Odometry> mocap_;  // ODOMETRY (MOCAP) since the previous step's, oldest first
   std::optional<uint16_t> pending_command_;
   std::optional<uint8_t> ack_result_;
 
